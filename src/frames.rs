@@ -1,0 +1,203 @@
+//! Conventions, written once (see README "Conventions").
+//!
+//! - SI units inside: metres, seconds, radians, kg/m³.
+//! - Ground frame: local North-East, target at the origin, `x` = north, `y` = east, height `h` up
+//!   (AGL). Headings ψ are measured from north toward east (clockwise seen from above), which is
+//!   the paper's convention (ψ from x toward y, y 90° clockwise of x).
+//! - The paper's planning frame (Sec. II.B.3) is the ground frame rotated so that `x` lies along
+//!   the required final heading ψ_f; it is written [`PlanningFrame`].
+//! - Wind: people see the meteorological *from* direction in degrees true; code holds the
+//!   *toward* vector (north, east) in m/s. A wind from 270° at 10 m/s is toward (0, +10).
+//! - At the edges (JSON, CLI, JS) headings are degrees true clockwise from north.
+
+use glam::DVec2;
+
+/// 2π.
+pub const TWO_PI: f64 = core::f64::consts::TAU;
+
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.80665;
+
+/// Degrees to radians (exact multiply, no libm needed).
+#[inline]
+pub fn deg_to_rad(deg: f64) -> f64 {
+    deg * (core::f64::consts::PI / 180.0)
+}
+
+/// Radians to degrees.
+#[inline]
+pub fn rad_to_deg(rad: f64) -> f64 {
+    rad * (180.0 / core::f64::consts::PI)
+}
+
+/// Wraps an angle to `[0, 2π)`.
+#[inline]
+pub fn wrap_two_pi(a: f64) -> f64 {
+    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+    if w >= TWO_PI {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Wraps an angle to `(-π, π]`.
+#[inline]
+pub fn wrap_pi(a: f64) -> f64 {
+    let w = wrap_two_pi(a);
+    if w > core::f64::consts::PI {
+        w - TWO_PI
+    } else {
+        w
+    }
+}
+
+/// Heading in degrees true at the edge → radians in `[0, 2π)`.
+#[inline]
+pub fn heading_from_deg(deg: f64) -> f64 {
+    wrap_two_pi(deg_to_rad(deg))
+}
+
+/// Heading in radians → degrees true in `[0, 360)`.
+#[inline]
+pub fn heading_to_deg(rad: f64) -> f64 {
+    let d = rad_to_deg(wrap_two_pi(rad));
+    if d >= 360.0 {
+        0.0
+    } else {
+        d
+    }
+}
+
+/// Unit vector (north, east) of a heading in radians.
+#[inline]
+pub fn heading_unit(psi: f64) -> DVec2 {
+    DVec2::new(libm::cos(psi), libm::sin(psi))
+}
+
+/// Heading (radians, `[0, 2π)`) of a (north, east) vector; 0 for the zero vector.
+#[inline]
+pub fn heading_of(v: DVec2) -> f64 {
+    if v.x == 0.0 && v.y == 0.0 {
+        0.0
+    } else {
+        wrap_two_pi(libm::atan2(v.y, v.x))
+    }
+}
+
+/// Meteorological wind (from-direction in degrees true, speed in m/s) → toward-vector (north, east).
+#[inline]
+pub fn wind_toward(from_deg: f64, speed: f64) -> DVec2 {
+    -heading_unit(deg_to_rad(from_deg)) * speed
+}
+
+/// Toward-vector (north, east) → (from-direction degrees true in `[0, 360)`, speed m/s).
+#[inline]
+pub fn wind_from(toward: DVec2) -> (f64, f64) {
+    let speed = libm::hypot(toward.x, toward.y);
+    if speed == 0.0 {
+        (0.0, 0.0)
+    } else {
+        (heading_to_deg(heading_of(-toward)), speed)
+    }
+}
+
+/// The paper's planning frame: the ground frame rotated by the final heading ψ_f, so that the
+/// required landing heading is ψ = 0 along +x (eqs. 38–40).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanningFrame {
+    /// Required final heading in the ground frame, radians.
+    pub final_heading: f64,
+    cos: f64,
+    sin: f64,
+}
+
+impl PlanningFrame {
+    /// Frame whose x axis points along `final_heading` (radians, ground frame).
+    pub fn new(final_heading: f64) -> Self {
+        Self {
+            final_heading,
+            cos: libm::cos(final_heading),
+            sin: libm::sin(final_heading),
+        }
+    }
+
+    /// Ground (north, east) → planning (x, y).
+    #[inline]
+    pub fn to_planning(&self, ne: DVec2) -> DVec2 {
+        DVec2::new(
+            ne.x * self.cos + ne.y * self.sin,
+            -ne.x * self.sin + ne.y * self.cos,
+        )
+    }
+
+    /// Planning (x, y) → ground (north, east).
+    #[inline]
+    pub fn to_ground(&self, xy: DVec2) -> DVec2 {
+        DVec2::new(
+            xy.x * self.cos - xy.y * self.sin,
+            xy.x * self.sin + xy.y * self.cos,
+        )
+    }
+
+    /// Ground heading → planning heading (both radians), wrapped to `[0, 2π)`.
+    #[inline]
+    pub fn heading_to_planning(&self, psi: f64) -> f64 {
+        wrap_two_pi(psi - self.final_heading)
+    }
+
+    /// Planning heading → ground heading, wrapped to `[0, 2π)`.
+    #[inline]
+    pub fn heading_to_ground(&self, psi: f64) -> f64 {
+        wrap_two_pi(psi + self.final_heading)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wind_from_270_blows_toward_east() {
+        let w = wind_toward(270.0, 10.0);
+        assert!(w.x.abs() < 1e-12, "north component {}", w.x);
+        assert!((w.y - 10.0).abs() < 1e-12, "east component {}", w.y);
+        let (from, speed) = wind_from(w);
+        assert!((from - 270.0).abs() < 1e-9 && (speed - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn north_wind_blows_south() {
+        let w = wind_toward(0.0, 5.0);
+        assert!((w.x + 5.0).abs() < 1e-12 && w.y.abs() < 1e-12);
+        assert_eq!(wind_from(w).0, 0.0);
+    }
+
+    #[test]
+    fn heading_90_points_east() {
+        let u = heading_unit(heading_from_deg(90.0));
+        assert!(u.x.abs() < 1e-15 && (u.y - 1.0).abs() < 1e-15);
+        assert!((heading_to_deg(heading_of(DVec2::new(0.0, 3.0))) - 90.0).abs() < 1e-12);
+        assert!((heading_to_deg(heading_of(DVec2::new(-1.0, 0.0))) - 180.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn planning_frame_puts_final_heading_on_x() {
+        // Final heading east: a point 100 m east of the target is at planning x = +100.
+        let f = PlanningFrame::new(heading_from_deg(90.0));
+        let p = f.to_planning(DVec2::new(0.0, 100.0));
+        assert!((p.x - 100.0).abs() < 1e-12 && p.y.abs() < 1e-12);
+        // y is 90° clockwise of x: a point south of the target (east rotated clockwise).
+        let q = f.to_planning(DVec2::new(-50.0, 0.0));
+        assert!(q.x.abs() < 1e-12 && (q.y - 50.0).abs() < 1e-12);
+        let back = f.to_ground(q);
+        assert!((back.x + 50.0).abs() < 1e-12 && back.y.abs() < 1e-12);
+        assert!(f.heading_to_planning(heading_from_deg(90.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wraps() {
+        assert!((wrap_two_pi(-0.5) - (TWO_PI - 0.5)).abs() < 1e-15);
+        assert!((wrap_pi(3.5 * core::f64::consts::PI) + 0.5 * core::f64::consts::PI).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,24 @@
+//! # parafoil-planner
+//!
+//! In-flight trajectory planning and guidance for autonomous parafoils, after Rademacher, Lu,
+//! Strahan & Cerimele, "In-Flight Trajectory Planning and Guidance for Autonomous Parafoils",
+//! JGCD 32(6), 2009. Equation numbers in the documentation are the paper's.
+//!
+//! Modules follow the paper: [`model`] and [`wind`] (Sec. II), planning (Sec. III–IV), guidance
+//! (Sec. V), simulation and Monte Carlo (Sec. VI). Conventions are in [`frames`].
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod frames;
+pub mod guidance;
+pub mod model;
+pub mod planning;
+pub mod sim;
+pub mod wind;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use error::{Error, Result};

@@ -1,0 +1,5 @@
+//! Wind input and the wind-fixed frame (paper Sec. II.B.3 and II.C).
+
+pub mod drift;
+pub mod profile;
+pub mod sounding;
