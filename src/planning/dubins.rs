@@ -1,1 +1,1124 @@
-//! (in progress)
+//! Dubins paths with altitude as the cost (paper Sec. III.B–C, eqs. 63–66 and 78–97).
+//!
+//! The six words RSR, LSL, RSL, LSR, RLR and LRL of maximum-rate turns and straight lines join a
+//! start configuration (x0, y0, ψ0) to a goal (xf, yf, ψf). The paper's closed forms contain
+//! printing errors; this module uses the corrected set of `shared/notes/dubins.md` (errata
+//! E1–E12): every inverse tangent is `atan2`, every angle is wrapped with [`wrap_angle`] (W), and
+//! the costs sum the wrapped segments.
+//!
+//! Conventions are the paper's: ψ is measured from x toward y, y is 90° clockwise of x, and a
+//! right turn R (eq. 82) *increases* ψ. For CSC words `Segments::p` is a length (m); for CCC
+//! words it is the middle turn angle (rad).
+//!
+//! The cost is τ, the altitude lost (eq. 23): a turn at bank σ descends k_T = k_G / cos σ metres
+//! per metre flown (eq. 18, erratum E11), a straight segment k_G = D/L. With k_T ≠ k_G the word
+//! that loses least altitude is not always the shortest one, so words are compared by τ.
+//!
+//! Everything here is allocation-free except [`WordPath::sample`], which returns a new vector
+//! (use [`WordPath::sample_into`] in loops).
+
+use crate::error::{check_finite, invalid, Result};
+use crate::frames::TWO_PI;
+use crate::model::canopy::Performance;
+
+/// Wrapped angles closer than this below 2π are snapped to 0 (notes: avoids spurious 2πr loops).
+pub const WRAP_SNAP: f64 = 5e-7;
+
+/// A tangent CSC word (p = 0) is accepted while p² ≥ −`TANGENT_TOLERANCE`·r².
+pub const TANGENT_TOLERANCE: f64 = 1e-9;
+
+/// RSR/LSL with a straight shorter than `ON_CIRCLE_TOLERANCE`·r whose general formula loops are
+/// replaced by the single arc (the goal lies on the start circle).
+pub const ON_CIRCLE_TOLERANCE: f64 = 1e-6;
+
+/// CCC words whose cosine argument exceeds 1 by at most this are clamped rather than rejected.
+pub const CCC_CLAMP_TOLERANCE: f64 = 1e-9;
+
+/// W(a): `a` wrapped to [0, 2π), with values within [`WRAP_SNAP`] below 2π snapped to 0.
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+    // NaN passes through (so invalid input stays visible); rounding below 0 or just under 2π → 0.
+    if w.is_nan() || (0.0..=TWO_PI - WRAP_SNAP).contains(&w) {
+        w
+    } else {
+        0.0
+    }
+}
+
+/// One of the six Dubins words (Sec. III.B).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Word {
+    /// Right turn, straight, right turn.
+    Rsr,
+    /// Left turn, straight, left turn.
+    Lsl,
+    /// Right turn, straight, left turn.
+    Rsl,
+    /// Left turn, straight, right turn.
+    Lsr,
+    /// Right turn, left turn, right turn.
+    Rlr,
+    /// Left turn, right turn, left turn.
+    Lrl,
+}
+
+/// The kind of one segment of a word.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SegmentKind {
+    /// Right turn R (eq. 82): ψ increases.
+    Right,
+    /// Left turn L (eq. 83): ψ decreases.
+    Left,
+    /// Straight line S (eq. 84).
+    Straight,
+}
+
+impl SegmentKind {
+    /// Sign of the curvature: +1 right, −1 left, 0 straight.
+    #[inline]
+    pub fn curvature_sign(self) -> f64 {
+        match self {
+            SegmentKind::Right => 1.0,
+            SegmentKind::Left => -1.0,
+            SegmentKind::Straight => 0.0,
+        }
+    }
+}
+
+impl Word {
+    /// All six words; [`all_words`] returns its results in this order ([`Word::index`]).
+    pub const ALL: [Word; 6] = [
+        Word::Rsr,
+        Word::Lsl,
+        Word::Rsl,
+        Word::Lsr,
+        Word::Rlr,
+        Word::Lrl,
+    ];
+
+    /// Position of the word in [`Word::ALL`].
+    #[inline]
+    pub fn index(self) -> usize {
+        match self {
+            Word::Rsr => 0,
+            Word::Lsl => 1,
+            Word::Rsl => 2,
+            Word::Lsr => 3,
+            Word::Rlr => 4,
+            Word::Lrl => 5,
+        }
+    }
+
+    /// Upper-case label, e.g. `"RSL"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Word::Rsr => "RSR",
+            Word::Lsl => "LSL",
+            Word::Rsl => "RSL",
+            Word::Lsr => "LSR",
+            Word::Rlr => "RLR",
+            Word::Lrl => "LRL",
+        }
+    }
+
+    /// Looks a word up by its label (case-insensitive).
+    pub fn from_label(label: &str) -> Result<Word> {
+        Word::ALL
+            .into_iter()
+            .find(|w| w.label().eq_ignore_ascii_case(label))
+            .ok_or_else(|| {
+                invalid(
+                    "dubins.word",
+                    format!("unknown word {label:?}; known: RSR, LSL, RSL, LSR, RLR, LRL"),
+                )
+            })
+    }
+
+    /// True for RLR and LRL (three turns; `p` is an angle).
+    #[inline]
+    pub fn is_ccc(self) -> bool {
+        matches!(self, Word::Rlr | Word::Lrl)
+    }
+
+    /// The word with every turn reversed (its mirror image about the x axis).
+    pub fn mirrored(self) -> Word {
+        match self {
+            Word::Rsr => Word::Lsl,
+            Word::Lsl => Word::Rsr,
+            Word::Rsl => Word::Lsr,
+            Word::Lsr => Word::Rsl,
+            Word::Rlr => Word::Lrl,
+            Word::Lrl => Word::Rlr,
+        }
+    }
+
+    /// The kinds of the three segments.
+    pub fn kinds(self) -> [SegmentKind; 3] {
+        use SegmentKind::{Left as L, Right as R, Straight as S};
+        match self {
+            Word::Rsr => [R, S, R],
+            Word::Lsl => [L, S, L],
+            Word::Rsl => [R, S, L],
+            Word::Lsr => [L, S, R],
+            Word::Rlr => [R, L, R],
+            Word::Lrl => [L, R, L],
+        }
+    }
+}
+
+impl core::fmt::Display for Word {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+/// A configuration: position (m) and heading ψ (rad, from x toward y).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Config {
+    /// x, m.
+    pub x: f64,
+    /// y, m (90° clockwise of x).
+    pub y: f64,
+    /// Heading ψ, radians from x toward y.
+    pub psi: f64,
+}
+
+impl Config {
+    /// The planning goal (0, 0, 0): the target, approached along +x.
+    pub const ORIGIN: Config = Config {
+        x: 0.0,
+        y: 0.0,
+        psi: 0.0,
+    };
+
+    /// A configuration from its three numbers.
+    #[inline]
+    pub const fn new(x: f64, y: f64, psi: f64) -> Config {
+        Config { x, y, psi }
+    }
+
+    /// Checks that all three numbers are finite; `field` names the configuration in the error.
+    pub fn validate(&self, field: &str) -> Result<()> {
+        check_finite(&format!("{field}.x"), self.x)?;
+        check_finite(&format!("{field}.y"), self.y)?;
+        check_finite(&format!("{field}.psi"), self.psi)?;
+        Ok(())
+    }
+
+    /// Horizontal distance to `other`, m.
+    #[inline]
+    pub fn distance(&self, other: &Config) -> f64 {
+        libm::hypot(other.x - self.x, other.y - self.y)
+    }
+}
+
+/// R_ν (eq. 82): right turn through ν ≥ 0 on radius r.
+#[inline]
+pub fn turn_right(c: Config, nu: f64, r: f64) -> Config {
+    let (s1, c1) = libm::sincos(c.psi);
+    let (s2, c2) = libm::sincos(c.psi + nu);
+    Config {
+        x: c.x + r * s2 - r * s1,
+        y: c.y - r * c2 + r * c1,
+        psi: c.psi + nu,
+    }
+}
+
+/// L_ν (eq. 83): left turn through ν ≥ 0 on radius r.
+#[inline]
+pub fn turn_left(c: Config, nu: f64, r: f64) -> Config {
+    let (s1, c1) = libm::sincos(c.psi);
+    let (s2, c2) = libm::sincos(c.psi - nu);
+    Config {
+        x: c.x - r * s2 + r * s1,
+        y: c.y + r * c2 - r * c1,
+        psi: c.psi - nu,
+    }
+}
+
+/// S_ν (eq. 84): straight line of length ν.
+#[inline]
+pub fn straight(c: Config, nu: f64) -> Config {
+    let (s, co) = libm::sincos(c.psi);
+    Config {
+        x: c.x + nu * co,
+        y: c.y + nu * s,
+        psi: c.psi,
+    }
+}
+
+/// Applies one segment of `kind`: `amount` is an angle for turns and a length for straights.
+#[inline]
+pub fn apply_segment(c: Config, kind: SegmentKind, amount: f64, r: f64) -> Config {
+    match kind {
+        SegmentKind::Right => turn_right(c, amount, r),
+        SegmentKind::Left => turn_left(c, amount, r),
+        SegmentKind::Straight => straight(c, amount),
+    }
+}
+
+/// The three segment parameters of a word (Fig. 3): `t`, `q` are turn angles (rad) in [0, 2π);
+/// `p` is the straight length (m) of a CSC word or the middle turn angle (rad) of a CCC word.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Segments {
+    /// First turn angle, rad.
+    pub t: f64,
+    /// Straight length (CSC, m) or middle turn angle (CCC, rad).
+    pub p: f64,
+    /// Last turn angle, rad.
+    pub q: f64,
+}
+
+impl Segments {
+    /// Horizontal length of the word on radius `r`, m.
+    #[inline]
+    pub fn length(&self, word: Word, r: f64) -> f64 {
+        if word.is_ccc() {
+            r * (self.t + self.p + self.q)
+        } else {
+            r * (self.t + self.q) + self.p
+        }
+    }
+
+    /// τ, the altitude lost along the word (corrected eqs. 87–97, errata E7, E11, E12):
+    /// CSC τ = r k_T (t + q) + k_G p, CCC τ = r k_T (t + p + q).
+    #[inline]
+    pub fn tau(&self, word: Word, r: f64, turn_slope: f64, glide_slope: f64) -> f64 {
+        if word.is_ccc() {
+            r * turn_slope * (self.t + self.p + self.q)
+        } else {
+            r * turn_slope * (self.t + self.q) + glide_slope * self.p
+        }
+    }
+
+    /// The amounts of the three segments in the units [`apply_segment`] takes.
+    #[inline]
+    pub fn amounts(&self) -> [f64; 3] {
+        [self.t, self.p, self.q]
+    }
+}
+
+/// The radius-independent set-up of a start/goal pair (corrected eqs. 78–81, errata E1–E2):
+/// Γ, λ = W(ψ0 − Γ), μ = W(ψf − Γ), d and their sines and cosines. Build it once and evaluate any
+/// word at any radius with [`Setup::segments`] (the modified-Dubins iteration does exactly that).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setup {
+    /// Start configuration.
+    pub start: Config,
+    /// Goal configuration.
+    pub goal: Config,
+    /// Line-of-sight angle Γ (eq. 78), rad; 0 when d = 0.
+    pub gamma: f64,
+    /// λ = W(ψ0 − Γ) (eq. 79 corrected).
+    pub lambda: f64,
+    /// μ = W(ψf − Γ) (eq. 80 corrected).
+    pub mu: f64,
+    /// Distance d (eq. 81), m.
+    pub d: f64,
+    sin_l: f64,
+    cos_l: f64,
+    sin_m: f64,
+    cos_m: f64,
+}
+
+impl Setup {
+    /// Validates both configurations (finite) and computes the set-up.
+    pub fn new(start: Config, goal: Config) -> Result<Setup> {
+        start.validate("start")?;
+        goal.validate("goal")?;
+        Ok(Setup::new_unchecked(start, goal))
+    }
+
+    /// The set-up of finite configurations (not checked: non-finite input gives NaN results, no
+    /// panic).
+    #[inline]
+    pub fn new_unchecked(start: Config, goal: Config) -> Setup {
+        let dx = goal.x - start.x;
+        let dy = goal.y - start.y;
+        let d = libm::sqrt(dx * dx + dy * dy);
+        let gamma = if d > 0.0 { libm::atan2(dy, dx) } else { 0.0 };
+        let lambda = wrap_angle(start.psi - gamma);
+        let mu = wrap_angle(goal.psi - gamma);
+        let (sin_l, cos_l) = libm::sincos(lambda);
+        let (sin_m, cos_m) = libm::sincos(mu);
+        Setup {
+            start,
+            goal,
+            gamma,
+            lambda,
+            mu,
+            d,
+            sin_l,
+            cos_l,
+            sin_m,
+            cos_m,
+        }
+    }
+
+    /// Straight-segment heading θ and centre distance for RSR (also used by RLR): the vector
+    /// between the two right-turn centres in the line-of-sight frame is (B, A).
+    #[inline]
+    fn right_centres(&self, r: f64) -> (f64, f64) {
+        (
+            r * (self.cos_m - self.cos_l),
+            self.d + r * (self.sin_l - self.sin_m),
+        )
+    }
+
+    /// As [`Setup::right_centres`] for the two left-turn centres (LSL, LRL).
+    #[inline]
+    fn left_centres(&self, r: f64) -> (f64, f64) {
+        (
+            r * (self.cos_l - self.cos_m),
+            self.d - r * self.sin_l + r * self.sin_m,
+        )
+    }
+
+    /// The segments of `word` on radius `r` (> 0), or `None` when the word does not exist.
+    #[inline]
+    pub fn segments(&self, word: Word, r: f64) -> Option<Segments> {
+        match word {
+            Word::Rsr => Some(self.rsr(r)),
+            Word::Lsl => Some(self.lsl(r)),
+            Word::Rsl => self.rsl(r),
+            Word::Lsr => self.lsr(r),
+            Word::Rlr => self.rlr(r),
+            Word::Lrl => self.lrl(r),
+        }
+    }
+
+    /// RSR (eq. 90, errata E5–E6): always exists.
+    #[inline]
+    fn rsr(&self, r: f64) -> Segments {
+        let (a, b) = self.right_centres(r);
+        let p = libm::sqrt(a * a + b * b);
+        let theta = libm::atan2(a, b);
+        let general = Segments {
+            t: wrap_angle(theta - self.lambda),
+            p,
+            q: wrap_angle(self.mu - theta),
+        };
+        let arc = wrap_angle(self.mu - self.lambda);
+        on_circle(general, arc, r)
+    }
+
+    /// LSL (eq. 92): always exists.
+    #[inline]
+    fn lsl(&self, r: f64) -> Segments {
+        let (a, b) = self.left_centres(r);
+        let p = libm::sqrt(a * a + b * b);
+        let theta = libm::atan2(a, b);
+        let general = Segments {
+            t: wrap_angle(self.lambda - theta),
+            p,
+            q: wrap_angle(theta - self.mu),
+        };
+        let arc = wrap_angle(self.lambda - self.mu);
+        on_circle(general, arc, r)
+    }
+
+    /// RSL (eq. 86, erratum E3): exists while the centres are at least 2r apart.
+    #[inline]
+    fn rsl(&self, r: f64) -> Option<Segments> {
+        let a = -r * (self.cos_l + self.cos_m);
+        let b = self.d + r * (self.sin_l + self.sin_m);
+        let p2 = a * a + b * b - 4.0 * r * r;
+        if p2 < -TANGENT_TOLERANCE * r * r {
+            return None;
+        }
+        let p = tangent_length(p2, r);
+        // θ = atan2(a, b) + atan2(2r, p), as one atan2 of the product (b + ia)(p + i2r);
+        // |(b, a)| ≥ 2r > 0 here, so the product never vanishes.
+        let theta = libm::atan2(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
+        Some(Segments {
+            t: wrap_angle(theta - self.lambda),
+            p,
+            q: wrap_angle(theta - self.mu),
+        })
+    }
+
+    /// LSR (eq. 88, erratum E4).
+    #[inline]
+    fn lsr(&self, r: f64) -> Option<Segments> {
+        let a = r * (self.cos_l + self.cos_m);
+        let b = self.d - r * (self.sin_l + self.sin_m);
+        let p2 = a * a + b * b - 4.0 * r * r;
+        if p2 < -TANGENT_TOLERANCE * r * r {
+            return None;
+        }
+        let p = tangent_length(p2, r);
+        // θ = atan2(a, b) − atan2(2r, p) = arg((b + ia)(p − i2r)).
+        let theta = libm::atan2(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
+        Some(Segments {
+            t: wrap_angle(self.lambda - theta),
+            p,
+            q: wrap_angle(self.mu - theta),
+        })
+    }
+
+    /// Middle angle of a CCC word from the distance² between the outer centres:
+    /// c = 1 − D²/(8r²) (the bracket of eqs. 94/96), p = 2π − acos c (erratum E8).
+    #[inline]
+    fn ccc_middle(d2: f64, r: f64) -> Option<f64> {
+        let c = 1.0 - d2 / (8.0 * r * r);
+        if c < -1.0 - CCC_CLAMP_TOLERANCE {
+            return None;
+        }
+        Some(wrap_angle(TWO_PI - libm::acos(c.max(-1.0))))
+    }
+
+    /// LRL (eq. 94, erratum E8): exists while the left centres are at most 4r apart.
+    #[inline]
+    fn lrl(&self, r: f64) -> Option<Segments> {
+        let (a, b) = self.left_centres(r);
+        let p = Setup::ccc_middle(a * a + b * b, r)?;
+        let theta = libm::atan2(a, b);
+        let t = wrap_angle(self.lambda + 0.5 * p - theta);
+        Some(Segments {
+            t,
+            p,
+            q: wrap_angle(self.lambda - t + p - self.mu),
+        })
+    }
+
+    /// RLR (eq. 96, errata E8–E10).
+    #[inline]
+    fn rlr(&self, r: f64) -> Option<Segments> {
+        let (a, b) = self.right_centres(r);
+        let p = Setup::ccc_middle(a * a + b * b, r)?;
+        let theta = libm::atan2(a, b);
+        let t = wrap_angle(-self.lambda + 0.5 * p + theta);
+        Some(Segments {
+            t,
+            p,
+            q: wrap_angle(self.mu - self.lambda - t + p),
+        })
+    }
+
+    /// The word on radius `r` with its τ, or `None` when it does not exist.
+    #[inline]
+    pub fn word_path(
+        &self,
+        word: Word,
+        r: f64,
+        turn_slope: f64,
+        glide_slope: f64,
+    ) -> Option<WordPath> {
+        self.segments(word, r).map(|segments| WordPath {
+            word,
+            start: self.start,
+            segments,
+            radius: r,
+            turn_slope,
+            glide_slope,
+            tau: segments.tau(word, r, turn_slope, glide_slope),
+        })
+    }
+
+    /// All six words on radius `r`, indexed by [`Word::index`].
+    #[inline]
+    pub fn all_words(&self, r: f64, turn_slope: f64, glide_slope: f64) -> [Option<WordPath>; 6] {
+        Word::ALL.map(|w| self.word_path(w, r, turn_slope, glide_slope))
+    }
+}
+
+/// Straight length of a mixed CSC word from p² = D² − 4r² (D: distance between the two turn
+/// centres). p is ill-conditioned near tangency (rounding of order ε r² in p² becomes √ε r in p),
+/// but the landing error of p = 0 there is only |D − 2r| ≈ p²/4r, so p² below 10⁻¹² r² is snapped
+/// to 0 and p² ≥ −[`TANGENT_TOLERANCE`]·r² is accepted as tangent (notes).
+#[inline]
+fn tangent_length(p2: f64, r: f64) -> f64 {
+    if p2 < 1e-12 * r * r {
+        0.0
+    } else {
+        libm::sqrt(p2)
+    }
+}
+
+/// RSR/LSL whose turn centres (nearly) coincide: the goal lies on the start circle. The general
+/// formula is exact there but, with θ the direction of a vanishing vector, may wrap t + q past
+/// 2π (a spurious full loop); then, and only for p < [`ON_CIRCLE_TOLERANCE`]·r, the single arc
+/// (`arc`, 0, 0) replaces it (it misses the goal by at most p).
+#[inline]
+fn on_circle(general: Segments, arc: f64, r: f64) -> Segments {
+    if general.p < ON_CIRCLE_TOLERANCE * r && general.t + general.q > arc + core::f64::consts::PI {
+        Segments {
+            t: arc,
+            p: 0.0,
+            q: 0.0,
+        }
+    } else {
+        general
+    }
+}
+
+/// One Dubins word joining a start to a goal, with its radius and slopes: everything needed to
+/// replay and sample it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WordPath {
+    /// The word.
+    pub word: Word,
+    /// Start configuration.
+    pub start: Config,
+    /// Segment parameters.
+    pub segments: Segments,
+    /// Turn radius r, m.
+    pub radius: f64,
+    /// k_T: altitude lost per metre in the turns.
+    pub turn_slope: f64,
+    /// k_G: altitude lost per metre on the straight.
+    pub glide_slope: f64,
+    /// τ: altitude lost along the whole word, m.
+    pub tau: f64,
+}
+
+/// One sample of a reference path.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading ψ, rad (continuous along the path: start heading plus the turns flown, not
+    /// wrapped).
+    pub psi: f64,
+    /// Signed horizontal curvature, 1/m: + right, − left, 0 straight.
+    pub curvature: f64,
+    /// τ: altitude lost since the start, m.
+    pub tau: f64,
+    /// Horizontal distance flown since the start, m.
+    pub s: f64,
+}
+
+impl WordPath {
+    /// Horizontal length, m.
+    #[inline]
+    pub fn length(&self) -> f64 {
+        self.segments.length(self.word, self.radius)
+    }
+
+    /// Horizontal length of each segment, m.
+    #[inline]
+    pub fn segment_lengths(&self) -> [f64; 3] {
+        let r = self.radius;
+        let s = self.segments;
+        let middle = if self.word.is_ccc() { r * s.p } else { s.p };
+        [r * s.t, middle, r * s.q]
+    }
+
+    /// Altitude lost on each segment, m (sums to [`WordPath::tau`]).
+    #[inline]
+    pub fn segment_taus(&self) -> [f64; 3] {
+        let kinds = self.word.kinds();
+        let lengths = self.segment_lengths();
+        let mut taus = [0.0; 3];
+        for i in 0..3 {
+            taus[i] = lengths[i] * self.slope_of(kinds[i]);
+        }
+        taus
+    }
+
+    #[inline]
+    fn slope_of(&self, kind: SegmentKind) -> f64 {
+        match kind {
+            SegmentKind::Straight => self.glide_slope,
+            _ => self.turn_slope,
+        }
+    }
+
+    /// Replays the word through the operators (82)–(84) and returns the end configuration.
+    pub fn end(&self) -> Config {
+        let kinds = self.word.kinds();
+        let amounts = self.segments.amounts();
+        let mut c = self.start;
+        for i in 0..3 {
+            c = apply_segment(c, kinds[i], amounts[i], self.radius);
+        }
+        c
+    }
+
+    /// The configuration at the start of each segment and at the end: [start, joint 1, joint 2,
+    /// end].
+    pub fn joints(&self) -> [Config; 4] {
+        let kinds = self.word.kinds();
+        let amounts = self.segments.amounts();
+        let mut out = [self.start; 4];
+        for i in 0..3 {
+            out[i + 1] = apply_segment(out[i], kinds[i], amounts[i], self.radius);
+        }
+        out
+    }
+
+    /// The point reached after losing altitude `tau` (clamped to [0, τ]). Allocation-free.
+    pub fn point_at(&self, tau: f64) -> Sample {
+        self.point_with(&self.joints(), Along::Tau(tau))
+    }
+
+    /// The point after flying horizontal distance `s` (clamped to [0, length]). Allocation-free.
+    pub fn point_at_length(&self, s: f64) -> Sample {
+        self.point_with(&self.joints(), Along::Length(s))
+    }
+
+    fn point_with(&self, joints: &[Config; 4], along: Along) -> Sample {
+        let kinds = self.word.kinds();
+        let lengths = self.segment_lengths();
+        let mut tau0 = 0.0;
+        let mut s0 = 0.0;
+        for i in 0..3 {
+            let slope = self.slope_of(kinds[i]);
+            let seg_tau = lengths[i] * slope;
+            // Distance into this segment, or None if the point lies beyond it.
+            let into = match along {
+                Along::Tau(tau) => {
+                    let rest = tau - tau0;
+                    if rest <= seg_tau || i == 2 {
+                        Some(if slope > 0.0 { rest / slope } else { 0.0 })
+                    } else {
+                        None
+                    }
+                }
+                Along::Length(s) => {
+                    let rest = s - s0;
+                    if rest <= lengths[i] || i == 2 {
+                        Some(rest)
+                    } else {
+                        None
+                    }
+                }
+            };
+            if let Some(into) = into {
+                let into = into.clamp(0.0, lengths[i]);
+                return self.sample_in_segment(joints[i], kinds[i], into, tau0, s0, slope);
+            }
+            tau0 += seg_tau;
+            s0 += lengths[i];
+        }
+        // Unreachable in practice (i == 2 always returns); keep a defined value.
+        self.sample_in_segment(joints[3], kinds[2], 0.0, self.tau, self.length(), 0.0)
+    }
+
+    #[inline]
+    fn sample_in_segment(
+        &self,
+        from: Config,
+        kind: SegmentKind,
+        distance: f64,
+        tau0: f64,
+        s0: f64,
+        slope: f64,
+    ) -> Sample {
+        let r = self.radius;
+        let amount = match kind {
+            SegmentKind::Straight => distance,
+            _ => distance / r,
+        };
+        let c = apply_segment(from, kind, amount, r);
+        Sample {
+            x: c.x,
+            y: c.y,
+            psi: c.psi,
+            curvature: kind.curvature_sign() / r,
+            tau: tau0 + distance * slope,
+            s: s0 + distance,
+        }
+    }
+
+    /// Samples the path at each τ in `taus` (clamped to [0, τ]) into `out`, which is cleared
+    /// first and reused (no allocation once its capacity suffices).
+    pub fn sample_into(&self, taus: &[f64], out: &mut Vec<Sample>) {
+        out.clear();
+        let joints = self.joints();
+        for &tau in taus {
+            out.push(self.point_with(&joints, Along::Tau(tau)));
+        }
+    }
+
+    /// Samples `n` points evenly spaced in τ from 0 to τ (both ends included when n ≥ 2) into
+    /// `out` (cleared first, reused).
+    pub fn sample_even_into(&self, n: usize, out: &mut Vec<Sample>) {
+        out.clear();
+        let joints = self.joints();
+        for k in 0..n {
+            let tau = if n > 1 {
+                self.tau * (k as f64) / ((n - 1) as f64)
+            } else {
+                0.0
+            };
+            out.push(self.point_with(&joints, Along::Tau(tau)));
+        }
+    }
+
+    /// `n` points evenly spaced in τ, in a new vector.
+    pub fn sample(&self, n: usize) -> Vec<Sample> {
+        let mut out = Vec::with_capacity(n);
+        self.sample_even_into(n, &mut out);
+        out
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Along {
+    Tau(f64),
+    Length(f64),
+}
+
+/// Validates a radius and the two slopes.
+fn check_word_parameters(radius: f64, turn_slope: f64, glide_slope: f64) -> Result<()> {
+    for (field, value) in [
+        ("dubins.radius", radius),
+        ("dubins.turn_slope", turn_slope),
+        ("dubins.glide_slope", glide_slope),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(invalid(
+                field,
+                format!("must be a finite number greater than 0, got {value}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One word from `start` to `goal` on radius `radius` with turn slope k_T and glide slope k_G;
+/// `Ok(None)` when the word does not exist.
+pub fn word_path(
+    word: Word,
+    start: Config,
+    goal: Config,
+    radius: f64,
+    turn_slope: f64,
+    glide_slope: f64,
+) -> Result<Option<WordPath>> {
+    check_word_parameters(radius, turn_slope, glide_slope)?;
+    Ok(Setup::new(start, goal)?.word_path(word, radius, turn_slope, glide_slope))
+}
+
+/// All six words (indexed by [`Word::index`]); `None` for words that do not exist.
+/// Allocation-free: this is the fast core (validation is a handful of comparisons).
+#[inline]
+pub fn all_words(
+    start: Config,
+    goal: Config,
+    radius: f64,
+    turn_slope: f64,
+    glide_slope: f64,
+) -> Result<[Option<WordPath>; 6]> {
+    check_word_parameters(radius, turn_slope, glide_slope)?;
+    Ok(Setup::new(start, goal)?.all_words(radius, turn_slope, glide_slope))
+}
+
+/// The word of least τ among those that exist (τ_min, eq. 63). RSR always exists, so there is
+/// always one. Ties go to the earlier word of [`Word::ALL`].
+pub fn min_altitude_path(
+    start: Config,
+    goal: Config,
+    radius: f64,
+    turn_slope: f64,
+    glide_slope: f64,
+) -> Result<WordPath> {
+    let words = all_words(start, goal, radius, turn_slope, glide_slope)?;
+    least_tau(&words).ok_or_else(|| {
+        crate::Error::Planning(format!(
+            "no Dubins word exists from {start:?} to {goal:?} on radius {radius}"
+        ))
+    })
+}
+
+/// The word of least τ in `words`.
+pub fn least_tau(words: &[Option<WordPath>]) -> Option<WordPath> {
+    let mut best: Option<WordPath> = None;
+    for w in words.iter().flatten() {
+        if best.map_or(true, |b| w.tau < b.tau) {
+            best = Some(*w);
+        }
+    }
+    best
+}
+
+/// The word of least horizontal length in `words` (the classical Dubins shortest path).
+pub fn least_length(words: &[Option<WordPath>]) -> Option<WordPath> {
+    let mut best: Option<WordPath> = None;
+    for w in words.iter().flatten() {
+        if best.map_or(true, |b| w.length() < b.length()) {
+            best = Some(*w);
+        }
+    }
+    best
+}
+
+/// Checks a bank angle σ for planning: finite, in (0, 89°].
+fn check_bank(bank: f64) -> Result<()> {
+    let limit = crate::frames::deg_to_rad(89.0);
+    if !(bank.is_finite() && bank > 0.0 && bank <= limit) {
+        return Err(invalid(
+            "dubins.bank",
+            format!("must be a finite angle in (0, 89°] (radians), got {bank}"),
+        ));
+    }
+    Ok(())
+}
+
+/// All six words at bank σ for a canopy: r = `perf.radius(σ)`, k_T = `perf.turn_slope(σ)`,
+/// k_G = `perf.glide_slope`.
+pub fn all_words_for(
+    perf: &Performance,
+    bank: f64,
+    start: Config,
+    goal: Config,
+) -> Result<[Option<WordPath>; 6]> {
+    check_bank(bank)?;
+    all_words(
+        start,
+        goal,
+        perf.radius(bank),
+        perf.turn_slope(bank),
+        perf.glide_slope,
+    )
+}
+
+/// The least-τ word at bank σ for a canopy (see [`all_words_for`]).
+pub fn min_altitude_path_for(
+    perf: &Performance,
+    bank: f64,
+    start: Config,
+    goal: Config,
+) -> Result<WordPath> {
+    check_bank(bank)?;
+    min_altitude_path(
+        start,
+        goal,
+        perf.radius(bank),
+        perf.turn_slope(bank),
+        perf.glide_slope,
+    )
+}
+
+/// τ_360 = 2π r k_T: altitude lost in one full turn on radius r at turn slope k_T (Sec. III.C).
+#[inline]
+pub fn tau_360(radius: f64, turn_slope: f64) -> f64 {
+    TWO_PI * radius * turn_slope
+}
+
+/// Altitude margin η = (τ_f − τ_min) / τ_360 (eq. 65); η ≥ 0 is the necessary condition (66).
+#[inline]
+pub fn altitude_margin(tau_f: f64, tau_min: f64, tau_360: f64) -> f64 {
+    (tau_f - tau_min) / tau_360
+}
+
+/// The altitude margin of a start configuration and its ingredients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margin {
+    /// η (eq. 65).
+    pub eta: f64,
+    /// τ_min (eq. 63), m.
+    pub tau_min: f64,
+    /// τ_360 at the planning limit, m.
+    pub tau_360: f64,
+    /// The word that attains τ_min.
+    pub word: Word,
+    /// That word's path.
+    pub path: WordPath,
+}
+
+/// η for reaching the goal (0, 0, 0) from `start` with altitude `tau_f` to lose, at the planning
+/// limit (σ = `perf.max_bank`, r = `perf.min_radius`).
+pub fn altitude_margin_for(perf: &Performance, start: Config, tau_f: f64) -> Result<Margin> {
+    check_finite("dubins.tau_f", tau_f)?;
+    let k_t = perf.turn_slope(perf.max_bank);
+    let path = min_altitude_path(
+        start,
+        Config::ORIGIN,
+        perf.min_radius,
+        k_t,
+        perf.glide_slope,
+    )?;
+    let t360 = tau_360(perf.min_radius, k_t);
+    Ok(Margin {
+        eta: altitude_margin(tau_f, path.tau, t360),
+        tau_min: path.tau,
+        tau_360: t360,
+        word: path.word,
+        path,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frames::deg_to_rad;
+    use crate::model::canopy::Preset;
+
+    const K_T: f64 = 0.55;
+    const K_G: f64 = 0.47;
+
+    #[test]
+    fn wrap_snaps_just_below_two_pi() {
+        assert_eq!(wrap_angle(TWO_PI - 1e-7), 0.0);
+        assert_eq!(wrap_angle(-1e-18), 0.0);
+        assert!((wrap_angle(TWO_PI - 1e-5) - (TWO_PI - 1e-5)).abs() < 1e-12);
+        assert!((wrap_angle(-0.5) - (TWO_PI - 0.5)).abs() < 1e-15);
+        assert!((wrap_angle(3.0 * TWO_PI + 1.0) - 1.0).abs() < 1e-12);
+        assert!(wrap_angle(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn labels_round_trip_and_mirror() {
+        for w in Word::ALL {
+            assert_eq!(Word::from_label(w.label()).unwrap(), w);
+            assert_eq!(Word::ALL[w.index()], w);
+            assert_eq!(w.mirrored().mirrored(), w);
+            let k = w.kinds();
+            let m = w.mirrored().kinds();
+            for i in 0..3 {
+                assert_eq!(k[i].curvature_sign(), -m[i].curvature_sign());
+            }
+            assert_eq!(w.is_ccc(), k[1] != SegmentKind::Straight);
+        }
+        assert!(Word::from_label("SSS").is_err());
+    }
+
+    /// A hand-checked case: start 100 m behind the target heading north-east, goal (0, 0, 0).
+    #[test]
+    fn hand_case_lands_and_costs_sum_segments() {
+        let start = Config::new(-300.0, -120.0, deg_to_rad(60.0));
+        let r = 20.0;
+        let words = all_words(start, Config::ORIGIN, r, K_T, K_G).unwrap();
+        for p in words.iter().flatten() {
+            let end = p.end();
+            assert!(end.distance(&Config::ORIGIN) < 1e-9 * r, "{}", p.word);
+            assert!(wrap_angle(end.psi + 1e-12) < 1e-9);
+            let taus = p.segment_taus();
+            assert!((taus.iter().sum::<f64>() - p.tau).abs() < 1e-9);
+        }
+        // All four CSC words exist this far away; the CCC words cannot (d > 4r).
+        assert!(words[..4].iter().all(Option::is_some));
+        assert!(words[4].is_none() && words[5].is_none());
+        let best = min_altitude_path(start, Config::ORIGIN, r, K_T, K_G).unwrap();
+        assert!(words.iter().flatten().all(|w| w.tau >= best.tau));
+    }
+
+    #[test]
+    fn sampling_follows_the_path() {
+        let start = Config::new(-60.0, 40.0, deg_to_rad(200.0));
+        let r = 25.0;
+        let mut buf = Vec::new();
+        for p in all_words(start, Config::ORIGIN, r, K_T, K_G)
+            .unwrap()
+            .iter()
+            .flatten()
+        {
+            let a = p.point_at(0.0);
+            assert!((a.x - start.x).abs() < 1e-12 && (a.y - start.y).abs() < 1e-12);
+            let b = p.point_at(p.tau);
+            assert!(libm::hypot(b.x, b.y) < 1e-9 * r);
+            assert!((b.s - p.length()).abs() < 1e-9);
+            // Clamped outside [0, τ].
+            assert_eq!(p.point_at(-5.0).tau, 0.0);
+            assert!((p.point_at(p.tau + 50.0).tau - p.tau).abs() < 1e-9);
+            p.sample_even_into(101, &mut buf);
+            assert_eq!(buf.len(), 101);
+            let cap = buf.capacity();
+            let kinds = p.word.kinds();
+            let lengths = p.segment_lengths();
+            for pair in buf.windows(2) {
+                assert!(pair[1].tau >= pair[0].tau && pair[1].s >= pair[0].s);
+                // Chord no longer than the arc between samples.
+                let chord = libm::hypot(pair[1].x - pair[0].x, pair[1].y - pair[0].y);
+                assert!(chord <= pair[1].s - pair[0].s + 1e-9);
+            }
+            for smp in &buf {
+                // Curvature is ±1/r in the turns, 0 on the straight; ψ advances with it.
+                let seg = if smp.s <= lengths[0] {
+                    0
+                } else if smp.s <= lengths[0] + lengths[1] {
+                    1
+                } else {
+                    2
+                };
+                let expected = kinds[seg].curvature_sign() / r;
+                let on_boundary = [lengths[0], lengths[0] + lengths[1]]
+                    .iter()
+                    .any(|b| (smp.s - b).abs() < 1e-9);
+                assert!(on_boundary || (smp.curvature - expected).abs() < 1e-15);
+            }
+            // The same samples through a τ list, with the buffer reused.
+            let taus: Vec<f64> = buf.iter().map(|s| s.tau).collect();
+            let copy = buf.clone();
+            p.sample_into(&taus, &mut buf);
+            assert_eq!(buf.capacity(), cap);
+            for (x, y) in copy.iter().zip(&buf) {
+                assert!((x.x - y.x).abs() < 1e-9 && (x.psi - y.psi).abs() < 1e-12);
+            }
+            let mid = p.point_at_length(0.5 * p.length());
+            assert!((mid.s - 0.5 * p.length()).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn invalid_input_names_the_field() {
+        let bad = Config::new(f64::NAN, 0.0, 0.0);
+        let e = all_words(bad, Config::ORIGIN, 10.0, K_T, K_G).unwrap_err();
+        assert!(e.to_string().contains("start.x"), "{e}");
+        let e = all_words(
+            Config::ORIGIN,
+            Config::new(0.0, 1.0, f64::INFINITY),
+            10.0,
+            K_T,
+            K_G,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("goal.psi"), "{e}");
+        let e = all_words(Config::ORIGIN, Config::ORIGIN, -1.0, K_T, K_G).unwrap_err();
+        assert!(e.to_string().contains("dubins.radius"), "{e}");
+        let e = min_altitude_path(Config::ORIGIN, Config::ORIGIN, 1.0, 0.0, K_G).unwrap_err();
+        assert!(e.to_string().contains("dubins.turn_slope"), "{e}");
+        let c = Preset::Parafoil1.canopy();
+        let perf = c.performance(c.reference_density);
+        let e = all_words_for(&perf, 0.0, Config::ORIGIN, Config::ORIGIN).unwrap_err();
+        assert!(e.to_string().contains("dubins.bank"), "{e}");
+        let e = altitude_margin_for(&perf, Config::ORIGIN, f64::NAN).unwrap_err();
+        assert!(e.to_string().contains("dubins.tau_f"), "{e}");
+    }
+
+    #[test]
+    fn margin_at_the_planning_limit() {
+        let c = Preset::Parafoil1.canopy();
+        let perf = c.performance(c.reference_density);
+        let start = Config::new(-400.0, 150.0, deg_to_rad(135.0));
+        let tau_min = min_altitude_path_for(&perf, perf.max_bank, start, Config::ORIGIN)
+            .unwrap()
+            .tau;
+        let m = altitude_margin_for(&perf, start, tau_min + 0.5 * perf.tau_360()).unwrap();
+        assert!((m.tau_min - tau_min).abs() < 1e-9);
+        assert!((m.tau_360 - perf.tau_360()).abs() < 1e-9);
+        assert!((m.eta - 0.5).abs() < 1e-12);
+        assert_eq!(m.word, m.path.word);
+        let low = altitude_margin_for(&perf, start, tau_min - 1.0).unwrap();
+        assert!(low.eta < 0.0);
+        // Straight in from behind: τ_min = k_G d exactly, η = 0 at that altitude.
+        let behind = Config::new(-500.0, 0.0, 0.0);
+        let m = altitude_margin_for(&perf, behind, 500.0 * perf.glide_slope).unwrap();
+        assert!(m.eta.abs() < 1e-12, "{m:?}");
+    }
+
+    /// With k_T > k_G a longer word can lose less altitude, so words are ranked by τ.
+    #[test]
+    fn least_tau_is_not_always_least_length() {
+        let r = 10.0;
+        let steep = 3.0 * K_G; // σ ≈ 70°
+        let mut differs = 0;
+        for i in 0..2000 {
+            let a = i as f64 * 0.618_033_988_7 * TWO_PI;
+            let start = Config::new(-40.0 * libm::cos(a * 0.37), 25.0 * libm::sin(a), a);
+            let words = all_words(start, Config::ORIGIN, r, steep, K_G).unwrap();
+            let t = least_tau(&words).unwrap();
+            let l = least_length(&words).unwrap();
+            assert!(t.tau <= l.tau && t.length() >= l.length());
+            if t.tau < l.tau - 1e-9 {
+                differs += 1;
+            }
+        }
+        assert!(differs > 0);
+    }
+}
