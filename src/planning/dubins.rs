@@ -383,8 +383,8 @@ impl Setup {
             Word::Lsl => Some(self.lsl(r)),
             Word::Rsl => self.rsl(r),
             Word::Lsr => self.lsr(r),
-            Word::Rlr => self.rlr(r),
-            Word::Lrl => self.lrl(r),
+            Word::Rlr => self.rlr(r, true),
+            Word::Lrl => self.lrl(r, true),
         }
     }
 
@@ -458,21 +458,23 @@ impl Setup {
     }
 
     /// Middle angle of a CCC word from the distance² between the outer centres:
-    /// c = 1 − D²/(8r²) (the bracket of eqs. 94/96), p = 2π − acos c (erratum E8).
+    /// c = 1 − D²/(8r²) (the bracket of eqs. 94/96), p = 2π − acos c (erratum E8), or, for the
+    /// printed short-middle branch, p = acos c.
     #[inline]
-    fn ccc_middle(d2: f64, r: f64) -> Option<f64> {
+    fn ccc_middle(d2: f64, r: f64, long: bool) -> Option<f64> {
         let c = 1.0 - d2 / (8.0 * r * r);
         if c < -1.0 - CCC_CLAMP_TOLERANCE {
             return None;
         }
-        Some(wrap_angle(TWO_PI - libm::acos(c.max(-1.0))))
+        let alpha = libm::acos(c.max(-1.0));
+        Some(wrap_angle(if long { TWO_PI - alpha } else { alpha }))
     }
 
     /// LRL (eq. 94, erratum E8): exists while the left centres are at most 4r apart.
     #[inline]
-    fn lrl(&self, r: f64) -> Option<Segments> {
+    fn lrl(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.left_centres(r);
-        let p = Setup::ccc_middle(a * a + b * b, r)?;
+        let p = Setup::ccc_middle(a * a + b * b, r, long)?;
         let theta = libm::atan2(a, b);
         let t = wrap_angle(self.lambda + 0.5 * p - theta);
         Some(Segments {
@@ -484,9 +486,9 @@ impl Setup {
 
     /// RLR (eq. 96, errata E8–E10).
     #[inline]
-    fn rlr(&self, r: f64) -> Option<Segments> {
+    fn rlr(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.right_centres(r);
-        let p = Setup::ccc_middle(a * a + b * b, r)?;
+        let p = Setup::ccc_middle(a * a + b * b, r, long)?;
         let theta = libm::atan2(a, b);
         let t = wrap_angle(-self.lambda + 0.5 * p + theta);
         Some(Segments {
@@ -494,6 +496,20 @@ impl Setup {
             p,
             q: wrap_angle(self.mu - self.lambda - t + p),
         })
+    }
+
+    /// The other CCC branch, with the middle circle on the other side of the line of centres and
+    /// a middle turn p = acos c < π (the branch the paper printed, erratum E8). It lands on the
+    /// goal but is never the shortest path; it is the continuation of RSL/LSR past tangency as
+    /// the radius grows, which the modified-Dubins search uses. `None` for CSC words and where the
+    /// word does not exist.
+    #[inline]
+    pub fn segments_short_middle(&self, word: Word, r: f64) -> Option<Segments> {
+        match word {
+            Word::Rlr => self.rlr(r, false),
+            Word::Lrl => self.lrl(r, false),
+            _ => None,
+        }
     }
 
     /// The word on radius `r` with its τ, or `None` when it does not exist.
