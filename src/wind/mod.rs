@@ -3,3 +3,4 @@
 pub mod drift;
 pub mod profile;
 pub mod sounding;
+pub mod source;

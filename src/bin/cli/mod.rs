@@ -1,12 +1,15 @@
 //! Command-line interface: argument parsing with clap; every subcommand is a thin call into the
 //! library and prints text or JSON.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
 use parafoil_planner::frames::rad_to_deg;
 use parafoil_planner::model::canopy::Preset;
+
+mod wind;
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +30,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Parse a wind sounding (Wyoming TEXT:LIST/CSV, IGRA 2, simple CSV) and show what was
+    /// understood: station, time, units, ground elevation and the level table.
+    Wind {
+        /// The sounding file.
+        file: PathBuf,
+        /// Which sounding of a multi-sounding page (0-based; default the first).
+        #[arg(long)]
+        pick: Option<usize>,
+        /// Ground elevation, m MSL (default: the station elevation, else the lowest level).
+        #[arg(long)]
+        ground_elevation: Option<f64>,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Parses the arguments and runs the subcommand.
@@ -34,6 +52,12 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Canopies { json } => canopies(json),
+        Command::Wind {
+            file,
+            pick,
+            ground_elevation,
+            json,
+        } => wind::run(&file, pick, ground_elevation, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
