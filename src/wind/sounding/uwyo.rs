@@ -422,10 +422,8 @@ fn parse_block(
         };
         let value = value.trim();
         match key.trim() {
-            k if k.ends_with("Station identifier") => {
-                if !value.is_empty() {
-                    station.identifier = Some(super::truncate(value, 16));
-                }
+            k if k.ends_with("Station identifier") && !value.is_empty() => {
+                station.identifier = Some(super::truncate(value, 16));
             }
             k if k.ends_with("Station number") => match value.parse::<u32>() {
                 Ok(n) => station.number = Some(n),
@@ -491,7 +489,10 @@ fn parse_block(
     })
 }
 
-fn page(text: &str) -> Result<(Vec<(usize, &str)>, Vec<Block>, SoundingFormat)> {
+/// Numbered lines, the tables found in them, and the page flavour.
+type Page<'a> = (Vec<(usize, &'a str)>, Vec<Block>, SoundingFormat);
+
+fn page(text: &str) -> Result<Page<'_>> {
     check_size(text)?;
     let lines = numbered_lines(text);
     let blocks = find_blocks(&lines);
