@@ -263,6 +263,14 @@ fn parse_row(line_no: usize, raw: &str, cols: &Columns) -> Result<SoundingLevel>
             "non-ASCII character in a table row",
         ));
     }
+    if let Some(p) = row.find('\t') {
+        return Err(parse_error(
+            line_no,
+            Some(p + 1 + offset),
+            "tab character in a fixed-width row (the table must keep its spaces; re-copy it \
+             from the page or the saved file)",
+        ));
+    }
     let trimmed = row.trim_end();
     if trimmed.len() > cols.width {
         return Err(parse_error(
@@ -584,6 +592,41 @@ mod tests {
         );
         assert_eq!(block_time("99123/0000"), None);
         assert_eq!(decode_entities("A &amp; B &lt;x&gt;"), "A & B <x>");
+    }
+
+    #[test]
+    fn tags_anywhere_on_table_lines_and_missing_metadata() {
+        let page = "<h2>99999 Camp &amp; Field Observations at 00Z 02 Jan 2024</h2>\n\
+<pre>   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV\n\
+-----------------------------------------------------------------------------\n\
+  900.0   1000    5.0                          10     10\n\
+  800.0   2000    1.0                          20     20</pre><h3>Station</h3><pre>\n\
+                           Station number: 99999\n\
+                           Observation time: 240102/0000\n\
+                           Station latitude: ******\n\
+                          Station elevation: -9999.0\n</pre>";
+        let s = parse_sounding(page, None).unwrap();
+        assert_eq!(s.format, SoundingFormat::UwyoListHtml);
+        assert_eq!(
+            s.title.as_deref(),
+            Some("99999 Camp & Field Observations at 00Z 02 Jan 2024")
+        );
+        assert_eq!(s.station.name.as_deref(), Some("Camp & Field"));
+        assert_eq!(s.station.identifier, None);
+        assert_eq!(
+            (s.station.latitude_deg, s.station.elevation_m),
+            (None, None)
+        );
+        assert_eq!(s.time.as_deref(), Some("2024-01-02 00:00Z"));
+        assert_eq!(s.levels.len(), 2);
+        assert_eq!(s.levels[1].wind(), Some((20.0, 20.0 * 1852.0 / 3600.0)));
+    }
+
+    #[test]
+    fn tabs_are_refused_not_misread() {
+        let bad = TABLE.replace("  900.0   1000", "  900.0\t1000");
+        let e = parse_sounding(&bad, None).unwrap_err();
+        assert!(e.to_string().contains("line 6, column 8"), "{e}");
     }
 
     #[test]
