@@ -29,3 +29,47 @@ pub struct Command {
     /// positive = more brake. Always 0 when longitudinal control is disabled.
     pub longitudinal: f64,
 }
+
+/// Which phase a guidance law is in (for records and colouring).
+///
+/// The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
+/// 0 ≤ η ≤ 1); the rest name the terminal and fallback modes shared with the baselines.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Phase {
+    /// Losing excess altitude (paper: Dubins path to the energy-management circle; T-approach:
+    /// crosswind shuttling).
+    EnergyManagement,
+    /// Tracking a minimum-control-energy path (paper Sec. III.B).
+    MinimumControlEnergy,
+    /// Tracking a modified Dubins path (paper Sec. III.C).
+    ModifiedDubins,
+    /// Flying straight at an aim point (η < 0 in the paper; the baselines' homing legs).
+    Homing,
+    /// Final leg into the wind.
+    FinalApproach,
+    /// Flare just above the ground.
+    Flare,
+}
+
+/// What a guidance law reports about itself each cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceStatus {
+    /// Current phase.
+    pub phase: Phase,
+    /// Normalised altitude margin η (Sec. IV); NaN when the law does not compute one.
+    pub altitude_margin: f64,
+    /// Along-track error e_atrack of eq. 100, m; NaN when the law tracks no reference.
+    pub along_track_error: f64,
+    /// Cross-track error e_xtrack of eq. 100, m; NaN when the law tracks no reference.
+    pub cross_track_error: f64,
+}
+
+/// A guidance law: navigation in, command out; no allocation per call after construction.
+pub trait GuidanceLaw {
+    /// One guidance cycle: reads the navigation solution, returns the command to hold until the
+    /// next cycle.
+    fn update(&mut self, nav: &Navigation) -> Command;
+    /// The law's status after the latest [`GuidanceLaw::update`].
+    fn status(&self) -> GuidanceStatus;
+}

@@ -1,1 +1,323 @@
-//! (in progress)
+//! Navigation errors (paper Table 3: low-cost GPS + barometric-aided IMU) and the navigation
+//! solution the guidance sees. The guidance never sees the truth state.
+//!
+//! Table 3 gives: horizontal position < 1 m, time-correlated; altitude < 1.7 m, time-correlated;
+//! two angle channels of 2° (1σ). The text adds "the position and altitude error models include a
+//! time-varying bias and noise". Our choices (all defaults of [`NavigationErrorConfig`]):
+//!
+//! | channel | model | 1σ | correlation time | bound |
+//! |---|---|---|---|---|
+//! | horizontal position (north, east each) | Gauss–Markov bias + white noise | 0.3 m + 0.1 m | 60 s | radius 1 m |
+//! | altitude | Gauss–Markov bias + white noise | 0.5 m + 0.15 m | 60 s | ±1.7 m |
+//! | heading (air-relative) | Gauss–Markov | 2° | 10 s | none |
+//! | ground-track direction of the reported ground velocity | Gauss–Markov | 2° | 10 s | none |
+//!
+//! Why: a bias of about a third of the bound keeps the table's "< 1 m" / "< 1.7 m" true at the
+//! 3σ level, and the hard bound (saturation) makes it true always. Sixty seconds is typical of GPS
+//! and baro drift and is about half a Parafoil 1 descent, so the error matters (a 1 m altitude
+//! bias is ~2 m of landing error) without being a constant. The angle channels are 1σ = 2° as the
+//! table says; we correlate them over 10 s because an IMU/GPS heading is a filtered estimate whose
+//! error wanders rather than jumps (white 2° noise at 10 Hz would be mostly filtered by τ_σ and is
+//! the easier case for the guidance).
+//!
+//! Every process is propagated exactly for the elapsed time between measurements
+//! (x ← a·x + σ√(1−a²)·n, a = e^(−Δt/T)) and starts from its stationary distribution.
+
+use glam::DVec2;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_positive, check_range, Result};
+use crate::frames::{deg_to_rad, wrap_two_pi};
+use crate::guidance::Navigation;
+use crate::sim::truth::TruthState;
+use crate::sim::wind_error::standard_normal;
+
+/// Settings of the navigation errors (see the module table for the defaults and why).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NavigationErrorConfig {
+    /// Whether errors are applied (false: navigation = truth).
+    pub enabled: bool,
+    /// 1σ of the horizontal Gauss–Markov bias per axis, m.
+    pub horizontal_bias_sigma_m: f64,
+    /// 1σ of the horizontal white noise per axis, m.
+    pub horizontal_noise_sigma_m: f64,
+    /// Correlation time of the horizontal bias, s.
+    pub horizontal_correlation_time_s: f64,
+    /// Largest horizontal error (radius), m (Table 3: < 1 m).
+    pub horizontal_bound_m: f64,
+    /// 1σ of the altitude Gauss–Markov bias, m.
+    pub altitude_bias_sigma_m: f64,
+    /// 1σ of the altitude white noise, m.
+    pub altitude_noise_sigma_m: f64,
+    /// Correlation time of the altitude bias, s.
+    pub altitude_correlation_time_s: f64,
+    /// Largest altitude error, m (Table 3: < 1.7 m).
+    pub altitude_bound_m: f64,
+    /// 1σ heading error, degrees (Table 3: 2°).
+    pub heading_sigma_deg: f64,
+    /// 1σ error of the ground-track direction of the reported ground velocity, degrees (2°).
+    pub track_sigma_deg: f64,
+    /// Correlation time of both angle channels, s.
+    pub angle_correlation_time_s: f64,
+}
+
+impl Default for NavigationErrorConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            horizontal_bias_sigma_m: 0.3,
+            horizontal_noise_sigma_m: 0.1,
+            horizontal_correlation_time_s: 60.0,
+            horizontal_bound_m: 1.0,
+            altitude_bias_sigma_m: 0.5,
+            altitude_noise_sigma_m: 0.15,
+            altitude_correlation_time_s: 60.0,
+            altitude_bound_m: 1.7,
+            heading_sigma_deg: 2.0,
+            track_sigma_deg: 2.0,
+            angle_correlation_time_s: 10.0,
+        }
+    }
+}
+
+impl NavigationErrorConfig {
+    /// Perfect navigation.
+    pub fn none() -> Self {
+        Self {
+            enabled: false,
+            ..Self::default()
+        }
+    }
+
+    /// Table 3 as modelled here (the defaults).
+    pub fn table3() -> Self {
+        Self::default()
+    }
+
+    /// Checks every field; `prefix` names the place in the input (e.g. `drop.navigation`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| format!("{prefix}.{n}");
+        check_range(&f("horizontal_bias_sigma_m"), self.horizontal_bias_sigma_m, 0.0, 1_000.0)?;
+        check_range(&f("horizontal_noise_sigma_m"), self.horizontal_noise_sigma_m, 0.0, 1_000.0)?;
+        check_positive(
+            &f("horizontal_correlation_time_s"),
+            self.horizontal_correlation_time_s,
+            1e6,
+        )?;
+        check_range(&f("horizontal_bound_m"), self.horizontal_bound_m, 0.0, 10_000.0)?;
+        check_range(&f("altitude_bias_sigma_m"), self.altitude_bias_sigma_m, 0.0, 1_000.0)?;
+        check_range(&f("altitude_noise_sigma_m"), self.altitude_noise_sigma_m, 0.0, 1_000.0)?;
+        check_positive(
+            &f("altitude_correlation_time_s"),
+            self.altitude_correlation_time_s,
+            1e6,
+        )?;
+        check_range(&f("altitude_bound_m"), self.altitude_bound_m, 0.0, 10_000.0)?;
+        check_range(&f("heading_sigma_deg"), self.heading_sigma_deg, 0.0, 90.0)?;
+        check_range(&f("track_sigma_deg"), self.track_sigma_deg, 0.0, 90.0)?;
+        check_positive(&f("angle_correlation_time_s"), self.angle_correlation_time_s, 1e6)?;
+        Ok(())
+    }
+}
+
+/// The current navigation errors (measured − truth).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NavigationErrors {
+    /// Horizontal position error (north, east), m.
+    pub position: DVec2,
+    /// Altitude error, m.
+    pub height: f64,
+    /// Heading error, radians.
+    pub heading: f64,
+    /// Rotation of the reported ground velocity's direction, radians.
+    pub track: f64,
+}
+
+/// One first-order Gauss–Markov process.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct GaussMarkov {
+    sigma: f64,
+    correlation_time: f64,
+    value: f64,
+}
+
+impl GaussMarkov {
+    fn new(sigma: f64, correlation_time: f64, rng: &mut ChaCha8Rng) -> Self {
+        Self {
+            sigma,
+            correlation_time,
+            value: sigma * standard_normal(rng),
+        }
+    }
+
+    #[inline]
+    fn advance(&mut self, dt: f64, rng: &mut ChaCha8Rng) {
+        if dt <= 0.0 || self.sigma == 0.0 {
+            return;
+        }
+        let a = libm::exp(-dt / self.correlation_time);
+        self.value = a * self.value + self.sigma * libm::sqrt(1.0 - a * a) * standard_normal(rng);
+    }
+}
+
+/// The navigation system: turns the truth state into what the guidance sees.
+#[derive(Debug, Clone)]
+pub struct NavigationModel {
+    config: NavigationErrorConfig,
+    rng: ChaCha8Rng,
+    north: GaussMarkov,
+    east: GaussMarkov,
+    altitude: GaussMarkov,
+    heading: GaussMarkov,
+    track: GaussMarkov,
+    last_time: Option<f64>,
+    errors: NavigationErrors,
+}
+
+impl NavigationModel {
+    /// Builds the model; all randomness comes from `rng` (use a stream of its own).
+    pub fn new(config: &NavigationErrorConfig, mut rng: ChaCha8Rng) -> Result<Self> {
+        config.validate("navigation")?;
+        let c = config;
+        let north = GaussMarkov::new(
+            c.horizontal_bias_sigma_m,
+            c.horizontal_correlation_time_s,
+            &mut rng,
+        );
+        let east = GaussMarkov::new(
+            c.horizontal_bias_sigma_m,
+            c.horizontal_correlation_time_s,
+            &mut rng,
+        );
+        let altitude = GaussMarkov::new(
+            c.altitude_bias_sigma_m,
+            c.altitude_correlation_time_s,
+            &mut rng,
+        );
+        let heading = GaussMarkov::new(
+            deg_to_rad(c.heading_sigma_deg),
+            c.angle_correlation_time_s,
+            &mut rng,
+        );
+        let track = GaussMarkov::new(
+            deg_to_rad(c.track_sigma_deg),
+            c.angle_correlation_time_s,
+            &mut rng,
+        );
+        Ok(Self {
+            config: *config,
+            rng,
+            north,
+            east,
+            altitude,
+            heading,
+            track,
+            last_time: None,
+            errors: NavigationErrors::default(),
+        })
+    }
+
+    /// The errors applied by the latest [`NavigationModel::measure`].
+    pub fn errors(&self) -> NavigationErrors {
+        self.errors
+    }
+
+    /// The navigation solution at time `t` for truth state `truth` with truth ground velocity
+    /// `ground_velocity` (north, east m/s). Call with non-decreasing `t`.
+    pub fn measure(&mut self, t: f64, truth: &TruthState, ground_velocity: DVec2) -> Navigation {
+        if self.config.enabled {
+            let dt = self.last_time.map_or(0.0, |last| t - last);
+            self.last_time = Some(t);
+            let rng = &mut self.rng;
+            self.north.advance(dt, rng);
+            self.east.advance(dt, rng);
+            self.altitude.advance(dt, rng);
+            self.heading.advance(dt, rng);
+            self.track.advance(dt, rng);
+            let c = &self.config;
+            let mut position = DVec2::new(
+                self.north.value + c.horizontal_noise_sigma_m * standard_normal(rng),
+                self.east.value + c.horizontal_noise_sigma_m * standard_normal(rng),
+            );
+            let r = position.length();
+            if r > c.horizontal_bound_m && r > 0.0 {
+                position *= c.horizontal_bound_m / r;
+            }
+            let height = (self.altitude.value + c.altitude_noise_sigma_m * standard_normal(rng))
+                .clamp(-c.altitude_bound_m, c.altitude_bound_m);
+            self.errors = NavigationErrors {
+                position,
+                height,
+                heading: self.heading.value,
+                track: self.track.value,
+            };
+        }
+        let e = self.errors;
+        let (s, c) = (libm::sin(e.track), libm::cos(e.track));
+        let v = ground_velocity;
+        Navigation {
+            time: t,
+            position: truth.position() + e.position,
+            height: truth.height + e.height,
+            heading: wrap_two_pi(truth.heading + e.heading),
+            ground_velocity: DVec2::new(v.x * c - v.y * s, v.x * s + v.y * c),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_core::SeedableRng;
+
+    fn truth() -> TruthState {
+        TruthState {
+            airspeed: 9.0,
+            flight_path_angle: -0.4,
+            heading: 1.0,
+            north: 10.0,
+            east: -20.0,
+            height: 300.0,
+            bank: 0.0,
+            brake_increment: 0.0,
+        }
+    }
+
+    #[test]
+    fn disabled_is_the_truth() {
+        let mut nav =
+            NavigationModel::new(&NavigationErrorConfig::none(), ChaCha8Rng::seed_from_u64(1))
+                .unwrap();
+        let n = nav.measure(2.0, &truth(), DVec2::new(3.0, 4.0));
+        assert_eq!(n.position, DVec2::new(10.0, -20.0));
+        assert_eq!(n.height, 300.0);
+        assert_eq!(n.heading, 1.0);
+        assert_eq!(n.ground_velocity, DVec2::new(3.0, 4.0));
+    }
+
+    #[test]
+    fn errors_honour_table3() {
+        let mut nav =
+            NavigationModel::new(&NavigationErrorConfig::table3(), ChaCha8Rng::seed_from_u64(7))
+                .unwrap();
+        let (mut sum_h2, mut sum_track2, mut lag_corr, mut prev) = (0.0, 0.0, 0.0, 0.0);
+        let n = 200_000;
+        for k in 0..n {
+            let m = nav.measure(k as f64 * 0.1, &truth(), DVec2::new(5.0, 0.0));
+            let e = nav.errors();
+            assert!(e.position.length() <= 1.0 + 1e-12 && e.height.abs() <= 1.7 + 1e-12);
+            assert!((m.ground_velocity.length() - 5.0).abs() < 1e-9);
+            sum_h2 += e.heading * e.heading;
+            sum_track2 += e.track * e.track;
+            lag_corr += e.heading * prev;
+            prev = e.heading;
+        }
+        let sd = crate::frames::rad_to_deg(libm::sqrt(sum_h2 / n as f64));
+        let sd_t = crate::frames::rad_to_deg(libm::sqrt(sum_track2 / n as f64));
+        assert!((sd - 2.0).abs() < 0.25 && (sd_t - 2.0).abs() < 0.25, "{sd} {sd_t}");
+        // One-step autocorrelation e^(−0.1/10) ≈ 0.99: time-correlated, not white.
+        assert!(lag_corr / sum_h2 > 0.95);
+    }
+}

@@ -1,1 +1,312 @@
-//! (in progress)
+//! The wind the guidance does not know (paper eqs. 36–37 and 107).
+//!
+//! Truth wind = a priori profile W_ap(h) + unknown error W̃(t) (eq. 36). The error has two parts:
+//!
+//! 1. **Bounded random walk** in magnitude and direction, |W̃| ≤ k·V0 (eq. 107, default k = 0.2).
+//!    At construction the initial magnitude is drawn uniform in [0, k·V0] and the direction uniform
+//!    in [0, 2π). At every knot (default every 1 s) the magnitude takes a Gaussian step of 1σ =
+//!    `magnitude_step_fraction`·k·V0 (default 5 % of the bound, so about ±0.6 of the bound over a
+//!    150 s descent) and the direction a Gaussian step of 1σ = `direction_step_deg` (default 3°,
+//!    about ±37° over 150 s). Reflection at the bounds: a magnitude above the bound B becomes
+//!    2B − m; a negative magnitude becomes −m with the direction turned by π (the vector has passed
+//!    through zero). The result is clamped to [0, B] for steps larger than the bound. The paper
+//!    gives only the bound and "random walk in magnitude and direction"; the step sizes are ours.
+//! 2. **Optional gusts**: first-order Gauss–Markov per axis (north, east) with 1σ `gust_sigma_ms`
+//!    and correlation time `gust_correlation_time_s`, exactly discretised at the knots
+//!    (x ← a·x + σ√(1−a²)·n, a = e^(−Δ/T)). Gusts are not counted against the bound. Off by default.
+//!
+//! Everything is drawn from one `ChaCha8Rng` at construction into preallocated knots and
+//! interpolated linearly in time, so the RK4 substeps of the truth model see one consistent
+//! continuous signal and nothing allocates per step. After the last knot the error is held.
+
+use glam::DVec2;
+use rand_chacha::ChaCha8Rng;
+use rand_core::RngCore;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_positive, check_range, Result};
+use crate::frames::{deg_to_rad, heading_unit, TWO_PI};
+use crate::wind::profile::WindProfile;
+
+/// Longest span a wind-error realisation may cover, s (bounds memory).
+pub const MAX_DURATION: f64 = 100_000.0;
+
+/// Uniform draw in [0, 1) from the top 53 bits of one `u64`.
+#[inline]
+pub fn uniform01(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Standard normal draw (Box–Muller through `libm`, one draw per call, deterministic).
+#[inline]
+pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1 = 1.0 - uniform01(rng); // (0, 1]
+    let u2 = uniform01(rng);
+    libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(TWO_PI * u2)
+}
+
+/// Settings of the unknown wind error.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WindErrorConfig {
+    /// Whether any error is added (false: truth wind = a priori profile).
+    pub enabled: bool,
+    /// k of eq. 107: the random walk stays within k·V0. Default 0.2.
+    pub bound_fraction: f64,
+    /// 1σ magnitude step per knot as a fraction of the bound k·V0. Default 0.05.
+    pub magnitude_step_fraction: f64,
+    /// 1σ direction step per knot, degrees. Default 3.
+    pub direction_step_deg: f64,
+    /// Spacing of the precomputed knots, s. Default 1.
+    pub knot_interval_s: f64,
+    /// Gust 1σ per axis, m/s (0 = no gusts). Default 0.
+    pub gust_sigma_ms: f64,
+    /// Gust correlation time, s. Default 5.
+    pub gust_correlation_time_s: f64,
+}
+
+impl Default for WindErrorConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            bound_fraction: 0.2,
+            magnitude_step_fraction: 0.05,
+            direction_step_deg: 3.0,
+            knot_interval_s: 1.0,
+            gust_sigma_ms: 0.0,
+            gust_correlation_time_s: 5.0,
+        }
+    }
+}
+
+impl WindErrorConfig {
+    /// No wind error at all.
+    pub fn none() -> Self {
+        Self {
+            enabled: false,
+            ..Self::default()
+        }
+    }
+
+    /// The paper's Monte Carlo setting: random walk bounded by 0.2·V0, no gusts.
+    pub fn paper() -> Self {
+        Self::default()
+    }
+
+    /// Checks every field; `prefix` names the place in the input (e.g. `drop.wind_error`).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        let f = |n: &str| format!("{prefix}.{n}");
+        check_range(&f("bound_fraction"), self.bound_fraction, 0.0, 5.0)?;
+        check_range(
+            &f("magnitude_step_fraction"),
+            self.magnitude_step_fraction,
+            0.0,
+            1.0,
+        )?;
+        check_range(&f("direction_step_deg"), self.direction_step_deg, 0.0, 180.0)?;
+        check_range(&f("knot_interval_s"), self.knot_interval_s, 0.01, 60.0)?;
+        check_range(&f("gust_sigma_ms"), self.gust_sigma_ms, 0.0, 30.0)?;
+        check_positive(
+            &f("gust_correlation_time_s"),
+            self.gust_correlation_time_s,
+            10_000.0,
+        )?;
+        Ok(())
+    }
+}
+
+/// One realisation of the unknown wind error W̃(t), sampled on fixed time knots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindError {
+    interval: f64,
+    bound: f64,
+    knots: Vec<DVec2>,
+}
+
+impl WindError {
+    /// Zero error.
+    pub fn none() -> Self {
+        Self {
+            interval: 1.0,
+            bound: 0.0,
+            knots: vec![DVec2::ZERO],
+        }
+    }
+
+    /// Draws a realisation covering `[0, duration]` s for a canopy of glide airspeed `airspeed`
+    /// (V0, m/s) from `rng`.
+    pub fn new(
+        config: &WindErrorConfig,
+        airspeed: f64,
+        duration: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self> {
+        config.validate("wind_error")?;
+        check_positive("wind_error.airspeed", airspeed, 1_000.0)?;
+        check_positive("wind_error.duration_s", duration, MAX_DURATION)?;
+        if !config.enabled {
+            return Ok(Self::none());
+        }
+        let interval = config.knot_interval_s;
+        let n = (libm::ceil(duration / interval) as usize).max(1) + 1;
+        let bound = config.bound_fraction * airspeed;
+        let magnitude_step = config.magnitude_step_fraction * bound;
+        let direction_step = deg_to_rad(config.direction_step_deg);
+        let gust_a = libm::exp(-interval / config.gust_correlation_time_s);
+        let gust_b = config.gust_sigma_ms * libm::sqrt(1.0 - gust_a * gust_a);
+
+        let mut magnitude = bound * uniform01(rng);
+        let mut direction = TWO_PI * uniform01(rng);
+        let mut gust = DVec2::new(standard_normal(rng), standard_normal(rng)) * config.gust_sigma_ms;
+        let mut knots = Vec::with_capacity(n);
+        for _ in 0..n {
+            knots.push(heading_unit(direction) * magnitude + gust);
+            magnitude += magnitude_step * standard_normal(rng);
+            direction += direction_step * standard_normal(rng);
+            if magnitude > bound {
+                magnitude = 2.0 * bound - magnitude;
+            }
+            if magnitude < 0.0 {
+                magnitude = -magnitude;
+                direction += core::f64::consts::PI;
+            }
+            magnitude = magnitude.clamp(0.0, bound);
+            direction = crate::frames::wrap_two_pi(direction);
+            gust = gust * gust_a
+                + DVec2::new(standard_normal(rng), standard_normal(rng)) * gust_b;
+        }
+        Ok(Self {
+            interval,
+            bound,
+            knots,
+        })
+    }
+
+    /// The random walk's bound k·V0, m/s (0 when disabled).
+    pub fn bound(&self) -> f64 {
+        self.bound
+    }
+
+    /// Knot spacing, s.
+    pub fn knot_interval(&self) -> f64 {
+        self.interval
+    }
+
+    /// The knot values (toward-vectors, m/s).
+    pub fn knots(&self) -> &[DVec2] {
+        &self.knots
+    }
+
+    /// W̃(t): linear between knots, held before 0 and after the last knot.
+    #[inline]
+    pub fn at(&self, t: f64) -> DVec2 {
+        let n = self.knots.len();
+        let x = t / self.interval;
+        if n == 1 || x <= 0.0 || x.is_nan() {
+            return self.knots[0];
+        }
+        let i = libm::floor(x) as usize;
+        if i >= n - 1 {
+            return self.knots[n - 1];
+        }
+        let f = x - i as f64;
+        self.knots[i] + (self.knots[i + 1] - self.knots[i]) * f
+    }
+}
+
+/// The truth environment: a priori profile plus the unknown error (eq. 36). Density comes from the
+/// profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TruthWind {
+    /// The a priori profile W_ap(h) (also the truth density).
+    pub profile: WindProfile,
+    /// The unknown error W̃(t).
+    pub error: WindError,
+}
+
+impl TruthWind {
+    /// Truth wind W_ap(h) + W̃(t), toward-vector (north, east) m/s.
+    #[inline]
+    pub fn wind(&self, h: f64, t: f64) -> DVec2 {
+        self.profile.wind(h) + self.error.at(t)
+    }
+
+    /// Air density at height `h` AGL, kg/m³.
+    #[inline]
+    pub fn density(&self, h: f64) -> f64 {
+        self.profile.density(h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_core::SeedableRng;
+
+    #[test]
+    fn walk_respects_bound_and_moves() {
+        let cfg = WindErrorConfig::paper();
+        for seed in 0..20 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let e = WindError::new(&cfg, 9.27, 200.0, &mut rng).unwrap();
+            let b = 0.2 * 9.27;
+            assert!((e.bound() - b).abs() < 1e-12);
+            assert_eq!(e.knots().len(), 201);
+            assert!(e.knots().iter().all(|k| k.length() <= b + 1e-12));
+            let first = e.knots()[0];
+            assert!(e.knots().iter().any(|k| (*k - first).length() > 0.05));
+        }
+    }
+
+    #[test]
+    fn interpolates_and_holds() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let e = WindError::new(&WindErrorConfig::paper(), 10.0, 10.0, &mut rng).unwrap();
+        let k = e.knots();
+        let mid = e.at(2.5);
+        assert!((mid - (k[2] + k[3]) * 0.5).length() < 1e-12);
+        assert_eq!(e.at(-1.0), k[0]);
+        assert_eq!(e.at(1e9), *k.last().unwrap());
+        assert_eq!(WindError::none().at(5.0), DVec2::ZERO);
+    }
+
+    #[test]
+    fn gusts_have_the_requested_spread() {
+        let cfg = WindErrorConfig {
+            bound_fraction: 0.0,
+            gust_sigma_ms: 1.5,
+            gust_correlation_time_s: 2.0,
+            ..WindErrorConfig::paper()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let e = WindError::new(&cfg, 10.0, 50_000.0, &mut rng).unwrap();
+        let n = e.knots().len() as f64;
+        let var = e.knots().iter().map(|k| k.x * k.x).sum::<f64>() / n;
+        assert!((libm::sqrt(var) - 1.5).abs() < 0.05, "σ {}", libm::sqrt(var));
+    }
+
+    #[test]
+    fn same_seed_same_wind_and_bad_input_named() {
+        let a = WindError::new(
+            &WindErrorConfig::paper(),
+            9.0,
+            60.0,
+            &mut ChaCha8Rng::seed_from_u64(1),
+        )
+        .unwrap();
+        let b = WindError::new(
+            &WindErrorConfig::paper(),
+            9.0,
+            60.0,
+            &mut ChaCha8Rng::seed_from_u64(1),
+        )
+        .unwrap();
+        assert_eq!(a, b);
+        let cfg = WindErrorConfig {
+            knot_interval_s: f64::NAN,
+            ..WindErrorConfig::paper()
+        };
+        let e = WindError::new(&cfg, 9.0, 60.0, &mut ChaCha8Rng::seed_from_u64(1)).unwrap_err();
+        assert!(e.to_string().contains("wind_error.knot_interval_s"));
+    }
+}

@@ -1,0 +1,409 @@
+//! The closed-loop drop (paper Sec. VI): truth model + unknown wind error + navigation errors +
+//! a guidance law, from release to touchdown.
+//!
+//! Loop: at every guidance time t_k = k / rate (default 10 Hz, a common rate for parafoil
+//! autopilots and fast compared with τ_σ = 1 s), the navigation model measures the truth, the law
+//! returns a command, a record row is written, and the truth is integrated with RK4 to t_{k+1} in
+//! n = ⌈period / max_step⌉ equal substeps (0.05 s at 10 Hz with the default step) with the command
+//! held. Touchdown is located inside the step where h crosses 0 (cubic Hermite, see
+//! [`TruthModel::touchdown`]) and written as the final record row.
+//!
+//! Randomness: one seed; the wind error draws from ChaCha8 stream 1 and the navigation errors from
+//! stream 2 of that seed, so switching one on or off leaves the other unchanged.
+
+use glam::DVec2;
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_finite, check_positive, check_range, invalid, Result};
+use crate::frames::{wrap_two_pi, heading_of};
+use crate::guidance::{GuidanceLaw, Phase};
+use crate::model::canopy::Canopy;
+use crate::sim::navigation::{NavigationErrorConfig, NavigationModel};
+use crate::sim::truth::{Controls, Dispersions, TruthModel, TruthState, DEFAULT_STEP};
+use crate::sim::wind_error::{TruthWind, WindError, WindErrorConfig};
+use crate::wind::profile::WindProfile;
+
+/// Default guidance rate, Hz.
+pub const DEFAULT_GUIDANCE_RATE: f64 = 10.0;
+/// Default flight-time guard, s.
+pub const DEFAULT_MAX_FLIGHT_TIME: f64 = 3_600.0;
+
+/// Everything that defines one drop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DropSetup {
+    /// The nominal canopy (what the guidance is told).
+    pub canopy: Canopy,
+    /// Truth dispersions of the canopy (mass, C_L, C_D factors).
+    pub dispersions: Dispersions,
+    /// The a priori wind profile; the truth wind is this plus the wind error.
+    pub wind: WindProfile,
+    /// The unknown wind error.
+    pub wind_error: WindErrorConfig,
+    /// Navigation errors.
+    pub navigation: NavigationErrorConfig,
+    /// Release point north of the target, m.
+    pub release_north: f64,
+    /// Release point east of the target, m.
+    pub release_east: f64,
+    /// Release height above the target's ground level, m.
+    pub release_height: f64,
+    /// Release heading, radians clockwise from north.
+    pub release_heading: f64,
+    /// Seed of every random draw of this drop.
+    pub seed: u64,
+    /// Guidance rate, Hz (default 10).
+    pub guidance_rate_hz: f64,
+    /// Largest RK4 step, s (default 0.05).
+    pub max_step: f64,
+    /// Whether the longitudinal channel is used (false: ε_com forced to 0).
+    pub longitudinal_control: bool,
+    /// Abort with an error when no touchdown happens within this time, s.
+    pub max_flight_time: f64,
+}
+
+impl DropSetup {
+    /// A drop with no dispersions, no wind error and perfect navigation, longitudinal control on.
+    pub fn nominal(
+        canopy: Canopy,
+        wind: WindProfile,
+        release: DVec2,
+        release_height: f64,
+        release_heading: f64,
+    ) -> Self {
+        Self {
+            canopy,
+            dispersions: Dispersions::default(),
+            wind,
+            wind_error: WindErrorConfig::none(),
+            navigation: NavigationErrorConfig::none(),
+            release_north: release.x,
+            release_east: release.y,
+            release_height,
+            release_heading,
+            seed: 0,
+            guidance_rate_hz: DEFAULT_GUIDANCE_RATE,
+            max_step: DEFAULT_STEP,
+            longitudinal_control: true,
+            max_flight_time: DEFAULT_MAX_FLIGHT_TIME,
+        }
+    }
+
+    /// Checks every field; errors name the field (`drop.<field>`).
+    pub fn validate(&self) -> Result<()> {
+        self.dispersions.validate("drop.dispersions")?;
+        self.wind_error.validate("drop.wind_error")?;
+        self.navigation.validate("drop.navigation")?;
+        check_range("drop.release_north_m", self.release_north, -1e6, 1e6)?;
+        check_range("drop.release_east_m", self.release_east, -1e6, 1e6)?;
+        check_positive("drop.release_height_m", self.release_height, 30_000.0)?;
+        check_finite("drop.release_heading", self.release_heading)?;
+        check_range("drop.guidance_rate_hz", self.guidance_rate_hz, 0.1, 1_000.0)?;
+        check_range("drop.max_step_s", self.max_step, 1e-4, 1.0)?;
+        check_range(
+            "drop.max_flight_time_s",
+            self.max_flight_time,
+            1.0,
+            crate::sim::wind_error::MAX_DURATION,
+        )?;
+        Ok(())
+    }
+}
+
+/// Time histories of one drop, one row per guidance cycle plus a touchdown row.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct FlightRecord {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Truth north, m.
+    pub north: Vec<f64>,
+    /// Truth east, m.
+    pub east: Vec<f64>,
+    /// Truth height AGL, m.
+    pub height: Vec<f64>,
+    /// Truth heading ψ, radians in [0, 2π).
+    pub heading: Vec<f64>,
+    /// Truth pseudo bank σ, radians.
+    pub bank: Vec<f64>,
+    /// Truth longitudinal control ε.
+    pub brake_increment: Vec<f64>,
+    /// Guidance phase.
+    pub phase: Vec<Phase>,
+    /// Altitude margin η reported by the law (NaN when none).
+    pub altitude_margin: Vec<f64>,
+    /// Along-track error reported by the law, m (NaN when none).
+    pub along_track_error: Vec<f64>,
+    /// Cross-track error reported by the law, m (NaN when none).
+    pub cross_track_error: Vec<f64>,
+}
+
+impl FlightRecord {
+    /// An empty record.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Empties every history, keeping the allocated capacity.
+    pub fn clear(&mut self) {
+        self.t.clear();
+        self.north.clear();
+        self.east.clear();
+        self.height.clear();
+        self.heading.clear();
+        self.bank.clear();
+        self.brake_increment.clear();
+        self.phase.clear();
+        self.altitude_margin.clear();
+        self.along_track_error.clear();
+        self.cross_track_error.clear();
+    }
+
+    /// Makes room for at least `rows` rows in total (no-op when already large enough).
+    pub fn reserve(&mut self, rows: usize) {
+        let extra = rows.saturating_sub(self.t.len());
+        self.t.reserve(extra);
+        self.north.reserve(extra);
+        self.east.reserve(extra);
+        self.height.reserve(extra);
+        self.heading.reserve(extra);
+        self.bank.reserve(extra);
+        self.brake_increment.reserve(extra);
+        self.phase.reserve(extra);
+        self.altitude_margin.reserve(extra);
+        self.along_track_error.reserve(extra);
+        self.cross_track_error.reserve(extra);
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether the record has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Rows the record can hold without reallocating.
+    pub fn capacity(&self) -> usize {
+        self.t.capacity()
+    }
+
+    fn push(&mut self, t: f64, s: &TruthState, status: &crate::guidance::GuidanceStatus) {
+        self.t.push(t);
+        self.north.push(s.north);
+        self.east.push(s.east);
+        self.height.push(s.height);
+        self.heading.push(wrap_two_pi(s.heading));
+        self.bank.push(s.bank);
+        self.brake_increment.push(s.brake_increment);
+        self.phase.push(status.phase);
+        self.altitude_margin.push(status.altitude_margin);
+        self.along_track_error.push(status.along_track_error);
+        self.cross_track_error.push(status.cross_track_error);
+    }
+}
+
+/// The result of one drop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DropOutcome {
+    /// Touchdown point (north, east), m; the target is the origin.
+    pub landing: DVec2,
+    /// Distance from the target at touchdown, m.
+    pub miss_distance: f64,
+    /// Ground-frame heading of the air-relative velocity at touchdown, radians in [0, 2π).
+    pub final_heading: f64,
+    /// Direction of the ground velocity at touchdown, radians in [0, 2π).
+    pub final_track: f64,
+    /// Horizontal ground speed at touchdown, m/s.
+    pub touchdown_ground_speed: f64,
+    /// Vertical (sink) speed at touchdown, m/s.
+    pub touchdown_vertical_speed: f64,
+    /// Time from release to touchdown, s.
+    pub flight_time: f64,
+    /// RK4 steps taken (the last one partial).
+    pub steps: usize,
+    /// Guidance cycles run.
+    pub guidance_cycles: usize,
+}
+
+/// Upper bound on the flight time (used to size the record): the release height over the least
+/// straight-glide sink rate in the brake range at the densest level, with 50 % margin, capped by
+/// the guard.
+fn flight_time_bound(setup: &DropSetup, truth: &TruthModel, env: &TruthWind) -> f64 {
+    let c = &setup.canopy;
+    let mut rho = env.density(0.0);
+    for i in 1..=8 {
+        rho = rho.max(env.density(setup.release_height * i as f64 / 8.0));
+    }
+    let mut min_sink = f64::INFINITY;
+    for i in 0..=10 {
+        let brake = c.min_brake + (c.max_brake - c.min_brake) * i as f64 / 10.0;
+        let (v, g) = truth
+            .aerodynamics()
+            .equilibrium_glide(brake, rho, truth.mass(), c.area);
+        min_sink = min_sink.min(-v * libm::sin(g));
+    }
+    let bound = if min_sink > 0.0 && min_sink.is_finite() {
+        1.5 * setup.release_height / min_sink + 10.0
+    } else {
+        setup.max_flight_time
+    };
+    bound.min(setup.max_flight_time)
+}
+
+/// Flies one drop of `setup` under `law`, writing the time histories into `record` (cleared
+/// first; its capacity is reused). Errors name the bad field; a law returning a non-finite
+/// command or a flight exceeding `max_flight_time` is an error too.
+pub fn fly(
+    setup: &DropSetup,
+    law: &mut dyn GuidanceLaw,
+    record: &mut FlightRecord,
+) -> Result<DropOutcome> {
+    setup.validate()?;
+    let truth = TruthModel::new(&setup.canopy, &setup.dispersions)?;
+    let mut wind_rng = ChaCha8Rng::seed_from_u64(setup.seed);
+    wind_rng.set_stream(1);
+    let mut nav_rng = ChaCha8Rng::seed_from_u64(setup.seed);
+    nav_rng.set_stream(2);
+    let env = TruthWind {
+        profile: setup.wind.clone(),
+        error: WindError::new(
+            &setup.wind_error,
+            setup.canopy.airspeed,
+            setup.max_flight_time,
+            &mut wind_rng,
+        )?,
+    };
+    let mut navigation = NavigationModel::new(&setup.navigation, nav_rng)?;
+
+    let period = 1.0 / setup.guidance_rate_hz;
+    let substeps = (libm::ceil(period / setup.max_step - 1e-9) as usize).max(1);
+    let dt = period / substeps as f64;
+    let bound = flight_time_bound(setup, &truth, &env);
+    record.clear();
+    record.reserve(libm::ceil(bound * setup.guidance_rate_hz) as usize + 2);
+
+    let mut state = truth.equilibrium(
+        env.density(setup.release_height),
+        setup.release_north,
+        setup.release_east,
+        setup.release_height,
+        setup.release_heading,
+    );
+    let mut steps = 0usize;
+    let mut cycle = 0usize;
+    loop {
+        let t = cycle as f64 * period;
+        if t > setup.max_flight_time {
+            return Err(invalid(
+                "drop.max_flight_time_s",
+                format!(
+                    "no touchdown within {} s (height still {:.1} m)",
+                    setup.max_flight_time, state.height
+                ),
+            ));
+        }
+        let ground_velocity = TruthModel::ground_velocity(&state, env.wind(state.height, t));
+        let nav = navigation.measure(t, &state, ground_velocity);
+        let command = law.update(&nav);
+        if !(command.bank.is_finite() && command.longitudinal.is_finite()) {
+            return Err(invalid(
+                "guidance.command",
+                format!(
+                    "the guidance law returned a non-finite command (bank {}, longitudinal {}) at t = {t} s",
+                    command.bank, command.longitudinal
+                ),
+            ));
+        }
+        let status = law.status();
+        record.push(t, &state, &status);
+        let controls = truth.clamp_controls(Controls {
+            bank: command.bank,
+            brake_increment: if setup.longitudinal_control {
+                command.longitudinal
+            } else {
+                0.0
+            },
+        });
+        cycle += 1;
+        for j in 0..substeps {
+            let ts = t + j as f64 * dt;
+            let (next, d0) = truth.rk4_step(&state, &controls, &env, ts, dt);
+            steps += 1;
+            if !next.height.is_finite() || !next.airspeed.is_finite() {
+                return Err(invalid(
+                    "drop",
+                    format!("the truth simulation diverged at t = {ts} s"),
+                ));
+            }
+            if next.height <= 0.0 {
+                let (td, theta) = truth.touchdown(&state, &d0, &next, &controls, &env, ts, dt);
+                let t_td = ts + theta * dt;
+                record.push(t_td, &td, &status);
+                let wind = env.wind(0.0, t_td);
+                let vg = TruthModel::ground_velocity(&td, wind);
+                let landing = td.position();
+                return Ok(DropOutcome {
+                    landing,
+                    miss_distance: landing.length(),
+                    final_heading: wrap_two_pi(td.heading),
+                    final_track: heading_of(vg),
+                    touchdown_ground_speed: vg.length(),
+                    touchdown_vertical_speed: td.sink_rate(),
+                    flight_time: t_td,
+                    steps,
+                    guidance_cycles: cycle,
+                });
+            }
+            state = next;
+        }
+    }
+}
+
+/// FNV-1a (64-bit) over the bit patterns of every number in `record` and `outcome`: equal hashes
+/// mean bit-identical flights (for determinism tests).
+pub fn flight_hash(record: &FlightRecord, outcome: &DropOutcome) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for v in [
+        &record.t,
+        &record.north,
+        &record.east,
+        &record.height,
+        &record.heading,
+        &record.bank,
+        &record.brake_increment,
+        &record.altitude_margin,
+        &record.along_track_error,
+        &record.cross_track_error,
+    ] {
+        for x in v.iter() {
+            eat(x.to_bits());
+        }
+    }
+    for p in &record.phase {
+        eat(*p as u64);
+    }
+    for x in [
+        outcome.landing.x,
+        outcome.landing.y,
+        outcome.miss_distance,
+        outcome.final_heading,
+        outcome.final_track,
+        outcome.touchdown_ground_speed,
+        outcome.touchdown_vertical_speed,
+        outcome.flight_time,
+    ] {
+        eat(x.to_bits());
+    }
+    eat(outcome.steps as u64);
+    eat(outcome.guidance_cycles as u64);
+    h
+}
