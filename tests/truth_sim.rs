@@ -6,7 +6,7 @@ use parafoil_planner::frames::{deg_to_rad, heading_from_deg, wind_toward};
 use parafoil_planner::guidance::baseline::DirectHoming;
 use parafoil_planner::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use parafoil_planner::model::canopy::Preset;
-use parafoil_planner::sim::drop::{fly, flight_hash, DropSetup, FlightRecord};
+use parafoil_planner::sim::drop::{flight_hash, fly, DropSetup, FlightRecord};
 use parafoil_planner::sim::navigation::NavigationErrorConfig;
 use parafoil_planner::sim::truth::{Controls, Dispersions, TruthModel};
 use parafoil_planner::sim::wind_error::{TruthWind, WindError, WindErrorConfig};
@@ -49,7 +49,11 @@ fn straight_glide_covers_height_times_glide_ratio() {
     // γ stays near γ_G while V follows the density (eq. 20): distance ≈ h · L/D. The lag of V
     // behind the rising density (a slow phugoid) flattens the path slightly: +0.6 m here.
     let range = 600.0 * setup.canopy.glide_ratio;
-    assert!((out.landing.y - range).abs() < 1.0, "{:?} vs {range}", out.landing);
+    assert!(
+        (out.landing.y - range).abs() < 1.0,
+        "{:?} vs {range}",
+        out.landing
+    );
     assert!(out.landing.x.abs() < 1e-9);
     assert!((out.final_heading - heading_from_deg(90.0)).abs() < 1e-12);
     let sink = 9.27 * libm::sin(deg_to_rad(25.2));
@@ -120,9 +124,10 @@ fn open_loop_landing(dt: f64) -> DVec2 {
             },
             brake_increment: if t < 10.0 - 1e-9 { 0.0 } else { 0.1 },
         };
-        let (next, d0) = model.rk4_step(&s, &c, &env, t, dt);
+        let step = model.rk4_step(&s, &c, &env, t, dt);
+        let next = step.end;
         if next.height <= 0.0 {
-            let (td, _) = model.touchdown(&s, &d0, &next, &c, &env, t, dt);
+            let (td, _) = model.touchdown(&step, &c, &env);
             return td.position();
         }
         s = next;
@@ -278,7 +283,10 @@ fn longitudinal_off_forces_trim() {
     let trim = fly(&setup, &mut Hold(hold), &mut record).unwrap();
     assert!(record.brake_increment.iter().all(|&e| e == 0.0));
     // More brake flattens the glide (L/D 2.9 at 90 % brake): it flies further.
-    assert!(braked.landing.x > trim.landing.x + 300.0, "{braked:?} {trim:?}");
+    assert!(
+        braked.landing.x > trim.landing.x + 300.0,
+        "{braked:?} {trim:?}"
+    );
 }
 
 #[test]

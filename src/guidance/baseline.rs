@@ -209,6 +209,8 @@ pub struct TApproach {
     config: TApproachConfig,
     mode: TApproachMode,
     toward_plus_end: bool,
+    final_heading: f64,
+    downwind: DVec2,
     crosswind: DVec2,
     final_turn_point: DVec2,
     centre: DVec2,
@@ -249,6 +251,8 @@ impl TApproach {
             config,
             mode: TApproachMode::HomingToCentre,
             toward_plus_end: true,
+            final_heading,
+            downwind,
             crosswind,
             final_turn_point,
             centre,
@@ -300,9 +304,11 @@ impl TApproach {
                 self.toward_plus_end = !self.toward_plus_end;
             }
         }
-        if matches!(self.mode, HomingToCentre | EnergyManagement | GoToFinalTurnPoint)
-            && (h <= c.final_approach_height
-                || (self.mode == GoToFinalTurnPoint && to_ftp < c.capture_radius))
+        if matches!(
+            self.mode,
+            HomingToCentre | EnergyManagement | GoToFinalTurnPoint
+        ) && (h <= c.final_approach_height
+            || (self.mode == GoToFinalTurnPoint && to_ftp < c.capture_radius))
         {
             self.mode = FinalApproach;
         }
@@ -322,16 +328,20 @@ impl GuidanceLaw for TApproach {
             HomingToCentre => self.steering.heading_to(nav, self.centre),
             EnergyManagement => self.steering.heading_to(nav, self.shuttle_end()),
             GoToFinalTurnPoint => self.steering.heading_to(nav, self.final_turn_point),
-            FinalApproach | Flare => {
+            FinalApproach => {
                 let (_, _, vz) = self.steering.speeds(nav.height);
                 let apparent = -self.mean_wind * (nav.height.max(0.0) / vz);
                 let to = apparent - nav.position;
-                if to.length() < 1e-9 {
-                    nav.heading
+                // Once the apparent target is captured or passed, hold the final heading rather
+                // than chase a point behind (pure pursuit would turn around near the ground).
+                if to.length() < self.config.capture_radius || to.dot(-self.downwind) <= 0.0 {
+                    self.final_heading
                 } else {
                     heading_of(to)
                 }
             }
+            // Flare wings-level into the wind.
+            Flare => self.final_heading,
         };
         Command {
             bank: self.steering.bank_toward(nav, heading),

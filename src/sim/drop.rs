@@ -17,7 +17,7 @@ use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_positive, check_range, invalid, Result};
-use crate::frames::{wrap_two_pi, heading_of};
+use crate::frames::{heading_of, wrap_two_pi};
 use crate::guidance::{GuidanceLaw, Phase};
 use crate::model::canopy::Canopy;
 use crate::sim::navigation::{NavigationErrorConfig, NavigationModel};
@@ -330,7 +330,8 @@ pub fn fly(
         cycle += 1;
         for j in 0..substeps {
             let ts = t + j as f64 * dt;
-            let (next, d0) = truth.rk4_step(&state, &controls, &env, ts, dt);
+            let step = truth.rk4_step(&state, &controls, &env, ts, dt);
+            let next = step.end;
             steps += 1;
             if !next.height.is_finite() || !next.airspeed.is_finite() {
                 return Err(invalid(
@@ -339,7 +340,7 @@ pub fn fly(
                 ));
             }
             if next.height <= 0.0 {
-                let (td, theta) = truth.touchdown(&state, &d0, &next, &controls, &env, ts, dt);
+                let (td, theta) = truth.touchdown(&step, &controls, &env);
                 let t_td = ts + theta * dt;
                 record.push(t_td, &td, &status);
                 let wind = env.wind(0.0, t_td);

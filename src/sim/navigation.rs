@@ -99,16 +99,41 @@ impl NavigationErrorConfig {
     /// Checks every field; `prefix` names the place in the input (e.g. `drop.navigation`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
         let f = |n: &str| format!("{prefix}.{n}");
-        check_range(&f("horizontal_bias_sigma_m"), self.horizontal_bias_sigma_m, 0.0, 1_000.0)?;
-        check_range(&f("horizontal_noise_sigma_m"), self.horizontal_noise_sigma_m, 0.0, 1_000.0)?;
+        check_range(
+            &f("horizontal_bias_sigma_m"),
+            self.horizontal_bias_sigma_m,
+            0.0,
+            1_000.0,
+        )?;
+        check_range(
+            &f("horizontal_noise_sigma_m"),
+            self.horizontal_noise_sigma_m,
+            0.0,
+            1_000.0,
+        )?;
         check_positive(
             &f("horizontal_correlation_time_s"),
             self.horizontal_correlation_time_s,
             1e6,
         )?;
-        check_range(&f("horizontal_bound_m"), self.horizontal_bound_m, 0.0, 10_000.0)?;
-        check_range(&f("altitude_bias_sigma_m"), self.altitude_bias_sigma_m, 0.0, 1_000.0)?;
-        check_range(&f("altitude_noise_sigma_m"), self.altitude_noise_sigma_m, 0.0, 1_000.0)?;
+        check_range(
+            &f("horizontal_bound_m"),
+            self.horizontal_bound_m,
+            0.0,
+            10_000.0,
+        )?;
+        check_range(
+            &f("altitude_bias_sigma_m"),
+            self.altitude_bias_sigma_m,
+            0.0,
+            1_000.0,
+        )?;
+        check_range(
+            &f("altitude_noise_sigma_m"),
+            self.altitude_noise_sigma_m,
+            0.0,
+            1_000.0,
+        )?;
         check_positive(
             &f("altitude_correlation_time_s"),
             self.altitude_correlation_time_s,
@@ -117,7 +142,11 @@ impl NavigationErrorConfig {
         check_range(&f("altitude_bound_m"), self.altitude_bound_m, 0.0, 10_000.0)?;
         check_range(&f("heading_sigma_deg"), self.heading_sigma_deg, 0.0, 90.0)?;
         check_range(&f("track_sigma_deg"), self.track_sigma_deg, 0.0, 90.0)?;
-        check_positive(&f("angle_correlation_time_s"), self.angle_correlation_time_s, 1e6)?;
+        check_positive(
+            &f("angle_correlation_time_s"),
+            self.angle_correlation_time_s,
+            1e6,
+        )?;
         Ok(())
     }
 }
@@ -299,9 +328,11 @@ mod tests {
 
     #[test]
     fn errors_honour_table3() {
-        let mut nav =
-            NavigationModel::new(&NavigationErrorConfig::table3(), ChaCha8Rng::seed_from_u64(7))
-                .unwrap();
+        let mut nav = NavigationModel::new(
+            &NavigationErrorConfig::table3(),
+            ChaCha8Rng::seed_from_u64(7),
+        )
+        .unwrap();
         let (mut sum_h2, mut sum_track2, mut lag_corr, mut prev) = (0.0, 0.0, 0.0, 0.0);
         let n = 200_000;
         for k in 0..n {
@@ -316,7 +347,10 @@ mod tests {
         }
         let sd = crate::frames::rad_to_deg(libm::sqrt(sum_h2 / n as f64));
         let sd_t = crate::frames::rad_to_deg(libm::sqrt(sum_track2 / n as f64));
-        assert!((sd - 2.0).abs() < 0.25 && (sd_t - 2.0).abs() < 0.25, "{sd} {sd_t}");
+        assert!(
+            (sd - 2.0).abs() < 0.25 && (sd_t - 2.0).abs() < 0.25,
+            "{sd} {sd_t}"
+        );
         // One-step autocorrelation e^(−0.1/10) ≈ 0.99: time-correlated, not white.
         assert!(lag_corr / sum_h2 > 0.95);
     }

@@ -149,6 +149,21 @@ impl TruthState {
     }
 }
 
+/// One RK4 step: its two ends and the derivative at the start (reused to locate touchdown).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4Step {
+    /// State at the start of the step.
+    pub start: TruthState,
+    /// Derivative at the start (the first RK4 stage).
+    pub start_derivative: TruthState,
+    /// State at the end of the step.
+    pub end: TruthState,
+    /// Time at the start, s.
+    pub t: f64,
+    /// Step length, s.
+    pub dt: f64,
+}
+
 /// The commands held over one integration step (eqs. 7–8).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Controls {
@@ -239,9 +254,9 @@ impl TruthModel {
         height: f64,
         heading: f64,
     ) -> TruthState {
-        let (v, gamma) =
-            self.aero
-                .equilibrium_glide(self.brake(0.0), rho, self.mass, self.area);
+        let (v, gamma) = self
+            .aero
+            .equilibrium_glide(self.brake(0.0), rho, self.mass, self.area);
         TruthState {
             airspeed: v,
             flight_path_angle: gamma,
@@ -273,8 +288,8 @@ impl TruthModel {
         } else {
             cg
         };
-        let turn_rate = (lift * ss / (self.mass * v * cg_guard))
-            .clamp(-self.max_turn_rate, self.max_turn_rate);
+        let turn_rate =
+            (lift * ss / (self.mass * v * cg_guard)).clamp(-self.max_turn_rate, self.max_turn_rate);
         let vh = s.airspeed * cg;
         TruthState {
             airspeed: -(drag + weight * sg) / self.mass,
@@ -292,12 +307,17 @@ impl TruthModel {
 
     /// Derivative at time `t` in the truth environment.
     #[inline]
-    pub fn derivative_at(&self, s: &TruthState, c: &Controls, env: &TruthWind, t: f64) -> TruthState {
+    pub fn derivative_at(
+        &self,
+        s: &TruthState,
+        c: &Controls,
+        env: &TruthWind,
+        t: f64,
+    ) -> TruthState {
         self.derivative(s, c, env.wind(s.height, t), env.density(s.height))
     }
 
     /// One classic RK4 step of length `dt` from time `t` with the commands held.
-    /// Returns the new state and the derivative at the start (reused for touchdown location).
     #[inline]
     pub fn rk4_step(
         &self,
@@ -306,7 +326,7 @@ impl TruthModel {
         env: &TruthWind,
         t: f64,
         dt: f64,
-    ) -> (TruthState, TruthState) {
+    ) -> Rk4Step {
         let k1 = self.derivative_at(s, c, env, t);
         let k2 = self.derivative_at(&s.add_scaled(k1, 0.5 * dt), c, env, t + 0.5 * dt);
         let k3 = self.derivative_at(&s.add_scaled(k2, 0.5 * dt), c, env, t + 0.5 * dt);
@@ -322,23 +342,21 @@ impl TruthModel {
         for i in 0..8 {
             out[i] = a[i] + dt / 6.0 * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
         }
-        (TruthState::from_array(out), k1)
+        Rk4Step {
+            start: *s,
+            start_derivative: k1,
+            end: TruthState::from_array(out),
+            t,
+            dt,
+        }
     }
 
-    /// Locates h = 0 inside a step from `s0` (derivative `d0`, time `t0`) to `s1` (time `t0 + dt`)
-    /// by cubic Hermite interpolation of every state component; returns the touchdown state and
-    /// the elapsed fraction θ ∈ [0, 1] of the step. Requires `s0.height > 0 ≥ s1.height`.
-    pub fn touchdown(
-        &self,
-        s0: &TruthState,
-        d0: &TruthState,
-        s1: &TruthState,
-        c: &Controls,
-        env: &TruthWind,
-        t0: f64,
-        dt: f64,
-    ) -> (TruthState, f64) {
-        let d1 = self.derivative_at(s1, c, env, t0 + dt);
+    /// Locates h = 0 inside `step` (which must start above the ground and end at or below it) by
+    /// cubic Hermite interpolation of every state component (state and derivative at both ends);
+    /// returns the touchdown state and the elapsed fraction θ ∈ [0, 1] of the step.
+    pub fn touchdown(&self, step: &Rk4Step, c: &Controls, env: &TruthWind) -> (TruthState, f64) {
+        let (s0, d0, s1, dt) = (&step.start, &step.start_derivative, &step.end, step.dt);
+        let d1 = self.derivative_at(s1, c, env, step.t + dt);
         let (h0, h1) = (s0.height, s1.height);
         let (m0, m1) = (d0.height * dt, d1.height * dt);
         let hermite = |x0: f64, x1: f64, v0: f64, v1: f64, th: f64| {
@@ -368,7 +386,11 @@ impl TruthModel {
                 hi = th;
             }
             let df = hermite_slope(h0, h1, m0, m1, th);
-            let mut next = if df < 0.0 { th - f / df } else { 0.5 * (lo + hi) };
+            let mut next = if df < 0.0 {
+                th - f / df
+            } else {
+                0.5 * (lo + hi)
+            };
             if !(next >= lo && next <= hi) {
                 next = 0.5 * (lo + hi);
             }

@@ -103,7 +103,12 @@ impl WindErrorConfig {
             0.0,
             1.0,
         )?;
-        check_range(&f("direction_step_deg"), self.direction_step_deg, 0.0, 180.0)?;
+        check_range(
+            &f("direction_step_deg"),
+            self.direction_step_deg,
+            0.0,
+            180.0,
+        )?;
         check_range(&f("knot_interval_s"), self.knot_interval_s, 0.01, 60.0)?;
         check_range(&f("gust_sigma_ms"), self.gust_sigma_ms, 0.0, 30.0)?;
         check_positive(
@@ -157,7 +162,8 @@ impl WindError {
 
         let mut magnitude = bound * uniform01(rng);
         let mut direction = TWO_PI * uniform01(rng);
-        let mut gust = DVec2::new(standard_normal(rng), standard_normal(rng)) * config.gust_sigma_ms;
+        let mut gust =
+            DVec2::new(standard_normal(rng), standard_normal(rng)) * config.gust_sigma_ms;
         let mut knots = Vec::with_capacity(n);
         for _ in 0..n {
             knots.push(heading_unit(direction) * magnitude + gust);
@@ -172,8 +178,7 @@ impl WindError {
             }
             magnitude = magnitude.clamp(0.0, bound);
             direction = crate::frames::wrap_two_pi(direction);
-            gust = gust * gust_a
-                + DVec2::new(standard_normal(rng), standard_normal(rng)) * gust_b;
+            gust = gust * gust_a + DVec2::new(standard_normal(rng), standard_normal(rng)) * gust_b;
         }
         Ok(Self {
             interval,
@@ -282,7 +287,11 @@ mod tests {
         let e = WindError::new(&cfg, 10.0, 50_000.0, &mut rng).unwrap();
         let n = e.knots().len() as f64;
         let var = e.knots().iter().map(|k| k.x * k.x).sum::<f64>() / n;
-        assert!((libm::sqrt(var) - 1.5).abs() < 0.05, "σ {}", libm::sqrt(var));
+        assert!(
+            (libm::sqrt(var) - 1.5).abs() < 0.05,
+            "σ {}",
+            libm::sqrt(var)
+        );
     }
 
     #[test]
