@@ -1,0 +1,37 @@
+// Writes pkg/package.json for the dual (browser + Node) package. Usage: node write-pkg-json.mjs OUT VERSION
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+const [out, version] = process.argv.slice(2);
+if (!out || !version) {
+  console.error('usage: node write-pkg-json.mjs OUT_DIR VERSION');
+  process.exit(2);
+}
+
+const web = { types: './web/parafoil_planner.d.ts', default: './web/parafoil_planner.js' };
+const node = { types: './node/parafoil_planner.d.ts', default: './node/parafoil_planner.js' };
+
+const pkg = {
+  name: 'parafoil-planner',
+  version,
+  description:
+    'In-flight trajectory planning and guidance for autonomous parafoils (Rademacher et al., JGCD 2009): Rust core compiled to WebAssembly.',
+  license: 'MIT OR Apache-2.0',
+  type: 'module',
+  // Fallbacks for tools that ignore `exports`.
+  main: './node/parafoil_planner.js',
+  module: './web/parafoil_planner.js',
+  types: './web/parafoil_planner.d.ts',
+  exports: {
+    '.': { node: node, default: web },
+    './web': web,
+    './node': node,
+    './web/parafoil_planner_bg.wasm': './web/parafoil_planner_bg.wasm',
+    './package.json': './package.json',
+  },
+  files: ['web/', 'node/', 'README.md'],
+  sideEffects: ['./web/parafoil_planner.js', './node/parafoil_planner.js'],
+  keywords: ['parafoil', 'guidance', 'trajectory-planning', 'dubins', 'wasm'],
+};
+
+writeFileSync(join(out, 'package.json'), JSON.stringify(pkg, null, 2) + '\n');

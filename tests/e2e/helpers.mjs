@@ -1,0 +1,74 @@
+// Shared helpers for the browser end-to-end tests (node --test + playwright-core + Debian Chromium).
+// Never downloads a browser: it drives the system Chromium (CHROMIUM env, default /usr/bin/chromium).
+import { mkdtemp, mkdir, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+import { startServer } from '../../scripts/serve.mjs';
+
+export const ROOT = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+export const OUTPUT_DIR = join(ROOT, 'test-output');
+export const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+
+export const CHROMIUM_ARGS = [
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
+
+/** Serves www/ and pkg/ on a free 127.0.0.1 port. Returns `{ url, close() }`. */
+export async function serve() {
+  return startServer({ port: 0 });
+}
+
+/**
+ * Launches headless Chromium with a fresh user-data dir (removed by `close()`).
+ * Returns `{ context, close() }`; open pages with `context.newPage()`.
+ */
+export async function launchBrowser() {
+  const userDataDir = await mkdtemp(join(tmpdir(), 'parafoil-e2e-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1000, height: 700 },
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      await rm(userDataDir, { recursive: true, force: true });
+    },
+  };
+}
+
+/**
+ * Records console errors, uncaught page errors and failed requests of `page`.
+ * `problems()` lists them as strings: a test asserts it is empty.
+ */
+export function collectProblems(page) {
+  const problems = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
+  });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} (${req.failure()?.errorText})`));
+  page.on('response', (res) => {
+    if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
+  });
+  return { problems: () => [...problems] };
+}
+
+/** Saves a full-page screenshot as test-output/<name>.png and returns its path. */
+export async function screenshot(page, name) {
+  await mkdir(OUTPUT_DIR, { recursive: true });
+  const path = join(OUTPUT_DIR, `${name}.png`);
+  await page.screenshot({ path, fullPage: true });
+  return path;
+}
