@@ -1,4 +1,120 @@
+//! The JS-facing API (src/wasm.rs) exercised through the Rust side of the wasm-bindgen bindings,
+//! inside a real wasm engine: Node by default, headless Chromium with `WASM_BINDGEN_USE_BROWSER=1`
+//! (see scripts/test.sh). Run: `cargo test --target wasm32-unknown-unknown --test wasm` (no `-q`).
+//!
+//! Determinism tests go here (later work): compute a scenario in wasm, hash the result bit-for-bit
+//! (e.g. FNV-1a over `f64::to_bits`), and compare with the golden hash the native tests produce
+//! for the same input, so native and wasm builds are proven to give identical numbers.
+
 #![cfg(target_arch = "wasm32")]
-use wasm_bindgen_test::*;
+
+use js_sys::Reflect;
+use parafoil_planner::wasm::{canopy_preset, glide_performance, version};
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn get(obj: &JsValue, key: &str) -> JsValue {
+    Reflect::get(obj, &JsValue::from_str(key)).unwrap_or_else(|_| panic!("no property {key}"))
+}
+
+fn number(obj: &JsValue, key: &str) -> f64 {
+    get(obj, key)
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number"))
+}
+
+fn set(obj: &JsValue, key: &str, value: JsValue) {
+    Reflect::set(obj, &JsValue::from_str(key), &value).expect("set property");
+}
+
+/// The message of the JS `Error` a binding threw.
+fn error_message(err: wasm_bindgen::JsError) -> String {
+    let value: JsValue = err.into();
+    let error: js_sys::Error = value.dyn_into().expect("a JS Error object");
+    error.message().into()
+}
+
 #[wasm_bindgen_test]
-fn smoke() { assert_eq!(parafoil_planner::wasm::version(), "0.1.0"); }
+fn version_is_the_crate_version() {
+    assert_eq!(version(), env!("CARGO_PKG_VERSION"));
+}
+
+#[wasm_bindgen_test]
+fn parafoil_1_preset_is_the_papers_table_2() {
+    let spec = canopy_preset("parafoil-1").expect("preset");
+    assert!(get(&spec, "name")
+        .as_string()
+        .unwrap()
+        .contains("Parafoil 1"));
+    assert_eq!(number(&spec, "airspeed_ms"), 9.27);
+    assert_eq!(number(&spec, "max_turn_rate_deg_s"), 30.0);
+    assert_eq!(number(&spec, "planning_turn_fraction"), 0.8);
+    // L/D = 1 / tan 25.2°.
+    assert!((number(&spec, "glide_ratio") - 2.1251).abs() < 1e-3);
+}
+
+#[wasm_bindgen_test]
+fn parafoil_1_glide_performance() {
+    let perf = glide_performance(canopy_preset("parafoil-1").expect("preset")).expect("valid");
+    assert!((number(&perf, "glide_angle_deg") + 25.2).abs() < 1e-9);
+    // Eq. 77 at full ψ̇max: 16.4 m (paper quotes 15.7 m, see src/model/canopy.rs).
+    let r = number(&perf, "min_turn_radius_m");
+    assert!((r - 16.4).abs() < 0.05, "min turn radius {r}");
+    // V0 sin|γ_G| = 9.27 · sin 25.2° ≈ 3.947 m/s.
+    let sink = number(&perf, "sink_rate_ms");
+    assert!((sink - 3.947).abs() < 0.005, "sink rate {sink}");
+    // At 80 % of ψ̇max the radius is larger, and a full turn costs altitude.
+    assert!(number(&perf, "planning_turn_radius_m") > r);
+    assert!(number(&perf, "altitude_per_turn_m") > 0.0);
+}
+
+#[wasm_bindgen_test]
+fn parafoil_2_turns_wider() {
+    let perf = glide_performance(canopy_preset("parafoil-2").expect("preset")).expect("valid");
+    assert!((number(&perf, "glide_angle_deg") + 25.2).abs() < 1e-9);
+    let r = number(&perf, "min_turn_radius_m");
+    assert!((r - 97.0).abs() < 0.5, "min turn radius {r}");
+}
+
+#[wasm_bindgen_test]
+fn every_preset_is_valid() {
+    for id in ["parafoil-1", "parafoil-2", "snowflake", "x-38"] {
+        let perf = glide_performance(canopy_preset(id).expect(id)).expect(id);
+        let angle = number(&perf, "glide_angle_deg");
+        assert!(angle < 0.0 && angle > -60.0, "{id}: {angle}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn unknown_preset_names_the_field() {
+    let msg = error_message(canopy_preset("parafoil-9").unwrap_err());
+    assert!(msg.contains("canopy.preset"), "{msg}");
+    assert!(msg.contains("parafoil-9"), "{msg}");
+}
+
+#[wasm_bindgen_test]
+fn out_of_range_field_is_named() {
+    let spec = canopy_preset("parafoil-1").expect("preset");
+    set(&spec, "glide_ratio", JsValue::from_f64(-1.0));
+    let msg = error_message(glide_performance(spec).unwrap_err());
+    assert!(msg.contains("canopy.glide_ratio"), "{msg}");
+
+    let spec = canopy_preset("parafoil-1").expect("preset");
+    set(&spec, "max_turn_rate_deg_s", JsValue::from_f64(f64::NAN));
+    let msg = error_message(glide_performance(spec).unwrap_err());
+    assert!(msg.contains("canopy.max_turn_rate_deg_s"), "{msg}");
+}
+
+#[wasm_bindgen_test]
+fn malformed_input_is_an_error_not_a_panic() {
+    for bad in [
+        JsValue::NULL,
+        JsValue::from_str("parafoil-1"),
+        js_sys::Object::new().into(),
+    ] {
+        let msg = error_message(glide_performance(bad).unwrap_err());
+        assert!(msg.starts_with("canopy"), "{msg}");
+    }
+    // Note: serde-wasm-bindgen reads only the struct's known properties, so an unknown extra
+    // property is silently ignored here despite `deny_unknown_fields` (JSON input rejects it).
+}

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Every test suite, in order, stopping at the first failure:
+#   fmt · clippy · native tests · wasm tests in Node · wasm tests in headless Chromium ·
+#   package build · npm consumer test · browser e2e test.
+# Runs scripts/setup.sh first (quick when everything is installed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+export PATH=$ROOT/.tools/bin:$PATH
+CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
+
+if [ -t 1 ]; then B=$'\033[1m' RED=$'\033[1;31m' GREEN=$'\033[1;32m' N=$'\033[0m'; else B= RED= GREEN= N=; fi
+START=$SECONDS
+DONE=()
+CURRENT=
+banner() { printf '\n%s==> [%d/%d] %s%s\n' "$B" "$1" "$TOTAL" "$2" "$N"; }
+on_exit() {
+  status=$?
+  if [ $status -ne 0 ] && [ -n "$CURRENT" ]; then
+    printf '\n%sFAILED at stage "%s" (exit %d) after %ds; passed before it: %s%s\n' "$RED" \
+      "$CURRENT" "$status" "$((SECONDS - START))" "${DONE[*]:-none}" "$N" >&2
+  fi
+}
+trap on_exit EXIT
+
+STAGES=(
+  "setup|bash scripts/setup.sh"
+  "fmt|cargo fmt --check"
+  "clippy|cargo clippy --all-targets -- -D warnings"
+  "native tests|cargo test"
+  "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
+  "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
+  "build pkg|bash scripts/build-pkg.sh"
+  "npm consumer test|node --test tests/consumer/consumer.test.mjs"
+  "browser e2e test|node --test tests/e2e/*.test.mjs"
+)
+TOTAL=${#STAGES[@]}
+
+i=0
+for entry in "${STAGES[@]}"; do
+  i=$((i + 1))
+  CURRENT=${entry%%|*}
+  cmd=${entry#*|}
+  banner "$i" "$CURRENT: $cmd"
+  t0=$SECONDS
+  eval "$cmd"
+  DONE+=("$CURRENT ($((SECONDS - t0))s)")
+done
+CURRENT=
+
+printf '\n%sALL %d STAGES PASSED in %ds:%s %s\n' "$GREEN" "$TOTAL" "$((SECONDS - START))" "$N" "$(IFS=,; echo "${DONE[*]}" | sed 's/,/, /g')"

@@ -1,0 +1,85 @@
+// Packaging test: `npm pack` pkg/, install the tarball into a fresh project in a temp dir, and use
+// it the ways consumers do — ESM import, CommonJS require, the web build in Node, TypeScript.
+// Needs pkg/ built (scripts/build-pkg.sh) and the root node_modules (typescript).
+import assert from 'node:assert/strict';
+import { execFile } from 'node:child_process';
+import { cp, mkdtemp, readdir, rm, writeFile } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { promisify } from 'node:util';
+
+const run = promisify(execFile);
+const ROOT = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const PKG = join(ROOT, 'pkg');
+const TSC = join(ROOT, 'node_modules', 'typescript', 'bin', 'tsc');
+const NPM_FLAGS = ['--no-audit', '--no-fund', '--loglevel=error', '--offline'];
+
+let work;
+let project;
+
+async function sh(cmd, args, cwd) {
+  try {
+    return await run(cmd, args, { cwd, env: { ...process.env, npm_config_update_notifier: 'false' } });
+  } catch (e) {
+    throw new Error(`${cmd} ${args.join(' ')} failed in ${cwd}:\n${e.stdout ?? ''}${e.stderr ?? ''}`);
+  }
+}
+
+before(async () => {
+  work = await mkdtemp(join(tmpdir(), 'parafoil-consumer-'));
+  await sh('npm', ['pack', PKG, '--pack-destination', work, ...NPM_FLAGS], work);
+  const tarballs = (await readdir(work)).filter((f) => f.endsWith('.tgz'));
+  assert.equal(tarballs.length, 1, `one tarball expected, got ${tarballs}`);
+
+  project = join(work, 'project');
+  await cp(join(ROOT, 'tests', 'consumer', 'project'), project, { recursive: true });
+  await writeFile(
+    join(project, 'package.json'),
+    JSON.stringify({ name: 'consumer', private: true, type: 'module' }, null, 2) + '\n',
+  );
+  await sh('npm', ['install', join(work, tarballs[0]), ...NPM_FLAGS], project);
+});
+
+after(async () => {
+  if (work) await rm(work, { recursive: true, force: true });
+});
+
+test('the tarball holds both builds, the README and no stray files', async () => {
+  const { stdout } = await sh('npm', ['pack', PKG, '--dry-run', '--json', ...NPM_FLAGS], work);
+  const files = JSON.parse(stdout)[0].files.map((f) => f.path).sort();
+  for (const f of [
+    'README.md',
+    'package.json',
+    'node/package.json',
+    'node/parafoil_planner.js',
+    'node/parafoil_planner.d.ts',
+    'node/parafoil_planner_bg.wasm',
+    'web/parafoil_planner.js',
+    'web/parafoil_planner.d.ts',
+    'web/parafoil_planner_bg.wasm',
+  ]) {
+    assert.ok(files.includes(f), `missing ${f} in ${files}`);
+  }
+  assert.ok(files.every((f) => /^(README\.md|package\.json|node\/|web\/)/.test(f)), `stray files: ${files}`);
+});
+
+test('ESM import', async () => {
+  const { stdout } = await sh(process.execPath, ['esm.mjs'], project);
+  assert.match(stdout, /esm: ok/);
+});
+
+test('CommonJS require', async () => {
+  const { stdout } = await sh(process.execPath, ['cjs.cjs'], project);
+  assert.match(stdout, /cjs: ok/);
+});
+
+test('web build in Node with init({ module_or_path: bytes })', async () => {
+  const { stdout } = await sh(process.execPath, ['web.mjs'], project);
+  assert.match(stdout, /web: ok/);
+});
+
+test('TypeScript consumer type-checks with tsc --strict --noEmit', async () => {
+  await sh(process.execPath, [TSC, '-p', 'tsconfig.json'], project);
+});
