@@ -3,7 +3,7 @@
 // Needs pkg/ built (scripts/build-pkg.sh) and the root node_modules (typescript).
 import assert from 'node:assert/strict';
 import { execFile } from 'node:child_process';
-import { cp, mkdtemp, readdir, rm, writeFile } from 'node:fs/promises';
+import { cp, mkdtemp, readFile, readdir, rm, writeFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { after, before, test } from 'node:test';
@@ -82,4 +82,16 @@ test('web build in Node with init({ module_or_path: bytes })', async () => {
 
 test('TypeScript consumer type-checks with tsc --strict --noEmit', async () => {
   await sh(process.execPath, [TSC, '-p', 'tsconfig.json'], project);
+});
+
+test('every JS example in the package README runs against the installed package', async () => {
+  const readme = await readFile(join(project, 'node_modules', 'parafoil-planner', 'README.md'), 'utf8');
+  const blocks = [...readme.matchAll(/```js\n([\s\S]*?)```/g)].map((m) => m[1]);
+  assert.ok(blocks.length >= 3, `expected the README's Node examples, found ${blocks.length}`);
+  for (const [i, code] of blocks.entries()) {
+    const file = join(project, `readme-${i}.${code.includes('require(') ? 'cjs' : 'mjs'}`);
+    await writeFile(file, code);
+    const { stdout } = await sh(process.execPath, [file], project);
+    assert.notEqual(stdout.trim(), '', `README example ${i} printed nothing`);
+  }
 });
