@@ -35,15 +35,28 @@ log "wasm-bindgen $WASM_BINDGEN_VERSION --target web / --target nodejs"
 "$WASM_BINDGEN" --target nodejs --out-dir "$OUT/node" "$WASM"
 printf '{\n  "type": "commonjs"\n}\n' >"$OUT/node/package.json"
 
-for f in "$OUT/web/parafoil_planner_bg.wasm" "$OUT/node/parafoil_planner_bg.wasm"; do
+optimise() { # in out
   # Enable exactly the features the module declares in its target_features section.
-  features=$("$WASM_OPT" --print-features "$f" -o /dev/null | tr '\n' ' ')
-  before=$(wc -c <"$f")
+  local features
+  features=$("$WASM_OPT" --print-features "$1" -o /dev/null | tr '\n' ' ')
   # shellcheck disable=SC2086 # word splitting of the feature flags is intended
-  "$WASM_OPT" -Oz $features "$f" -o "$f.opt"
-  mv "$f.opt" "$f"
-  log "wasm-opt -Oz ${f#"$ROOT"/}: $before → $(wc -c <"$f") bytes"
-done
+  "$WASM_OPT" -Oz $features "$1" -o "$2"
+  log "wasm-opt -Oz $features: $(wc -c <"$1") → $(wc -c <"$2") bytes"
+}
+web_wasm=$OUT/web/parafoil_planner_bg.wasm
+node_wasm=$OUT/node/parafoil_planner_bg.wasm
+# npm binaryen's wasm-opt is itself wasm (slow): the two targets' modules are usually
+# byte-identical, so optimise once and copy; otherwise optimise each.
+if cmp -s "$web_wasm" "$node_wasm"; then
+  optimise "$web_wasm" "$web_wasm.opt"
+  mv "$web_wasm.opt" "$web_wasm"
+  cp "$web_wasm" "$node_wasm"
+else
+  for f in "$web_wasm" "$node_wasm"; do
+    optimise "$f" "$f.opt"
+    mv "$f.opt" "$f"
+  done
+fi
 
 node "$ROOT/scripts/write-pkg-json.mjs" "$OUT" "$version"
 sed "s/@VERSION@/$version/g" scripts/pkg-README.md >"$OUT/README.md"

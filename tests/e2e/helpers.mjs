@@ -48,6 +48,20 @@ export async function launchBrowser() {
   };
 }
 
+/** Generous timeout for loaded CI machines (2 cores shared with compilers). */
+export const TIMEOUT_MS = 60_000;
+
+/**
+ * Opens a page in `browser` with the e2e timeouts and problem collection set up.
+ * Returns `{ page, problems() }`.
+ */
+export async function openPage(browser) {
+  const page = await browser.context.newPage();
+  page.setDefaultTimeout(TIMEOUT_MS);
+  page.setDefaultNavigationTimeout(TIMEOUT_MS);
+  return { page, ...collectProblems(page) };
+}
+
 /**
  * Records console errors, uncaught page errors and failed requests of `page`.
  * `problems()` lists them as strings: a test asserts it is empty.

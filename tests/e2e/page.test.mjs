@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 
-import { collectProblems, launchBrowser, screenshot, serve } from './helpers.mjs';
+import { launchBrowser, openPage, screenshot, serve } from './helpers.mjs';
 
 let server;
 let browser;
@@ -22,10 +22,9 @@ const cellValue = (page, key) =>
   page.locator(`#performance tr[data-key="${key}"] td.num`).textContent();
 
 test('page renders Parafoil 1 glide performance from the core', async () => {
-  const page = await browser.context.newPage();
-  const watch = collectProblems(page);
+  const { page, problems } = await openPage(browser);
   await page.goto(server.url);
-  await page.waitForSelector('#performance[data-ready="true"]', { timeout: 15_000 });
+  await page.waitForSelector('#performance[data-ready="true"]');
 
   assert.equal(await page.locator('#performance').getAttribute('data-preset'), 'parafoil-1');
   assert.equal(await cellValue(page, 'glide_angle_deg'), '-25.2');
@@ -35,15 +34,14 @@ test('page renders Parafoil 1 glide performance from the core', async () => {
   assert.equal(await page.locator('#performance tbody tr').count(), 5);
   await screenshot(page, 'page-parafoil-1');
 
-  assert.deepEqual(watch.problems(), []);
+  assert.deepEqual(problems(), []);
   await page.close();
 });
 
 test('switching the preset re-renders with the new canopy', async () => {
-  const page = await browser.context.newPage();
-  const watch = collectProblems(page);
+  const { page, problems } = await openPage(browser);
   await page.goto(server.url);
-  await page.waitForSelector('#performance[data-ready="true"]', { timeout: 15_000 });
+  await page.waitForSelector('#performance[data-ready="true"]');
 
   await page.selectOption('#preset', 'parafoil-2');
   await page.waitForSelector('#performance[data-ready="true"][data-preset="parafoil-2"]');
@@ -53,7 +51,7 @@ test('switching the preset re-renders with the new canopy', async () => {
   assert.ok(Math.abs(radius - 97.0) < 1.0, `Parafoil 2 min turn radius ${radius}`);
   await screenshot(page, 'page-parafoil-2');
 
-  assert.deepEqual(watch.problems(), []);
+  assert.deepEqual(problems(), []);
   await page.close();
 });
 
