@@ -10,11 +10,16 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod api;
 pub mod error;
+pub mod experiment;
 pub mod frames;
 pub mod guidance;
 pub mod model;
+pub mod montecarlo;
 pub mod planning;
+pub mod random;
+pub mod scenario;
 pub mod sim;
 pub mod wind;
 

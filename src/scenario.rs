@@ -190,9 +190,19 @@ impl Options {
             self.min_control_energy_margin,
             1000.0,
         )?;
-        check_range("options.replan_threshold_m", self.replan_threshold_m, 0.0, 1e6)?;
+        check_range(
+            "options.replan_threshold_m",
+            self.replan_threshold_m,
+            0.0,
+            1e6,
+        )?;
         check_range("options.replan_rate_hz", self.replan_rate_hz, 1e-3, 100.0)?;
-        check_range("options.guidance_rate_hz", self.guidance_rate_hz, 0.5, 100.0)?;
+        check_range(
+            "options.guidance_rate_hz",
+            self.guidance_rate_hz,
+            0.5,
+            100.0,
+        )?;
         if !(20..=20_000).contains(&self.reference_samples) {
             return Err(Error::InvalidParameter {
                 field: "options.reference_samples".into(),
@@ -237,7 +247,12 @@ impl Default for Dispersions {
 impl Dispersions {
     /// Validates, naming the field at fault.
     pub fn validate(&self) -> Result<()> {
-        check_range("errors.wind_error_fraction", self.wind_error_fraction, 0.0, 2.0)?;
+        check_range(
+            "errors.wind_error_fraction",
+            self.wind_error_fraction,
+            0.0,
+            2.0,
+        )?;
         check_range("errors.gust_ms", self.gust_ms, 0.0, 30.0)?;
         check_range("errors.mass_factor", self.mass_factor, 0.2, 5.0)?;
         check_range("errors.lift_factor", self.lift_factor, 0.2, 5.0)?;
@@ -321,9 +336,19 @@ impl Scenario {
 
     /// Validates every numeric field, naming the one at fault.
     pub fn validate(&self) -> Result<()> {
-        check_range("release.north_m", self.release.north_m, -200_000.0, 200_000.0)?;
+        check_range(
+            "release.north_m",
+            self.release.north_m,
+            -200_000.0,
+            200_000.0,
+        )?;
         check_range("release.east_m", self.release.east_m, -200_000.0, 200_000.0)?;
-        check_range("release.altitude_agl_m", self.release.altitude_agl_m, 1.0, 15_000.0)?;
+        check_range(
+            "release.altitude_agl_m",
+            self.release.altitude_agl_m,
+            1.0,
+            15_000.0,
+        )?;
         check_finite("release.heading_deg", self.release.heading_deg)?;
         if let Some(h) = self.final_heading_deg {
             check_finite("final_heading_deg", h)?;

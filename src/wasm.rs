@@ -1,9 +1,17 @@
-//! The JS-facing API (wasm-bindgen). Thin: every function validates through the core and turns
-//! [`crate::Error`] into a JS `Error` with the same message.
+//! The JS-facing API (wasm-bindgen). Thin: every function parses its input through the core,
+//! which validates it, and turns [`crate::Error`] into a JS `Error` with the same message. Bulk
+//! series cross as `Float64Array`/`Uint8Array` copies (safe to keep after later calls); small
+//! results as plain objects. `MonteCarlo` and `Guidance` hold wasm memory: call `free()`.
 
+use js_sys::{Float64Array, Reflect, Uint8Array};
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use crate::api::{self, Prepared};
+use crate::guidance::GuidanceLaw;
 use crate::model::canopy::{CanopySpec, Preset};
+use crate::montecarlo::{Campaign, CampaignSpec};
+use crate::planning::release::{MarginMapSpec, ReleaseObjective, Track};
 
 /// Installs the panic hook so that an unexpected panic shows in the console with its message.
 #[wasm_bindgen(start)]
@@ -11,14 +19,134 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+export type WindSource =
+  | { kind: "sounding"; text: string; pick?: number | null; ground_elevation_m?: number | null }
+  | { kind: "constant"; from_deg: number; speed_ms: number; ground_elevation_m?: number | null }
+  | { kind: "table"; levels: { height_agl_m: number; from_deg: number; speed_ms: number }[]; ground_elevation_m?: number | null };
+export type CanopyChoice = { preset: string; overrides?: Partial<CanopySpec> } | CanopySpec;
+export type GuidanceKind = "paper" | "homing" | "t-approach";
+export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
+export interface Scenario {
+  canopy?: CanopyChoice;
+  wind: WindSource;
+  wind_speed_cap_ms?: number | null;
+  target?: { latitude_deg: number; longitude_deg: number; elevation_m?: number | null } | null;
+  final_heading_deg?: number | null;
+  release?: { north_m: number; east_m: number; altitude_agl_m: number; heading_deg: number };
+  guidance?: GuidanceKind;
+  longitudinal_control?: boolean;
+  options?: Partial<{ energy_management_margin: number; min_control_energy_margin: number; replan_threshold_m: number; replan_rate_hz: number; replan_every_cycle: boolean; guidance_rate_hz: number; reference_samples: number }>;
+  errors?: Partial<{ navigation: boolean; wind_error_fraction: number; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;
+  seed?: number;
+}
+export interface GlidePerformance { glide_angle_deg: number; sink_rate_ms: number; min_turn_radius_m: number; planning_turn_radius_m: number; altitude_per_turn_m: number }
+export interface WindReport {
+  format: string; station: Record<string, string | number | null>; time: string | null; wind_units: string | null;
+  ground_elevation_m: number; level_count: number; wind_level_count: number; density_level_count: number;
+  warnings: { line: number; message: string }[]; soundings: { index: number; station: string; time: string; level_count: number }[];
+  levels: { height_msl_m: number; height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number; density_kg_m3: number }[];
+}
+export interface Plan {
+  kind: PlanKind; reachable: boolean; altitude_margin: number; tau_f_m: number; tau_min_m: number; tau_360_m: number; word: string | null;
+  final_heading_deg: number; planning_turn_radius_m: number; min_turn_radius_m: number; surface_wind_from_deg: number; surface_wind_ms: number;
+  tau_m: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; wind_fixed_x_m: Float64Array; wind_fixed_y_m: Float64Array;
+}
+export interface InFlightPlan { time_s: number; kind: PlanKind; altitude_margin: number; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array }
+export interface Flight {
+  guidance: GuidanceKind; landing_north_m: number; landing_east_m: number; miss_m: number; final_heading_deg: number; required_heading_deg: number; heading_error_deg: number;
+  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: string[]; initial_plan: Plan | null; plans: InFlightPlan[];
+  t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; brake: Float64Array;
+  altitude_margin: Float64Array; along_track_m: Float64Array; cross_track_m: Float64Array; phase: Uint8Array;
+}
+export interface MarginMapSpec { half_width_m: number; resolution: number }
+export interface MarginMap { resolution: number; half_width_m: number; altitude_agl_m: number; heading_deg: number; feasible_fraction: number; eta: Float64Array }
+export interface Track { through_north_m: number; through_east_m: number; heading_deg: number; half_length_m: number }
+export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
+export interface CampaignSpec { runs?: number; seed?: number; position_square_m?: number; random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
+export interface Progress { done: number; total: number; finished: boolean }
+export interface Statistics {
+  runs: number; failed_runs: number; unreachable_runs: number; miss_mean_m: number; miss_median_m: number; miss_p90_m: number; miss_max_m: number; cep50_m: number; cep90_m: number;
+  rmin_m: number; within_rmin: number; within_2rmin: number; heading_error_mean_deg: number; heading_error_max_deg: number; touchdown_horizontal_mean_ms: number; touchdown_vertical_mean_ms: number;
+  mean_landing_m: [number, number]; landing_covariance_m2: [number, number, number]; failures: { run: number; error: string }[];
+  run: Float64Array; seed: string[]; north_m: Float64Array; east_m: Float64Array; miss_m: Float64Array; heading_error_deg: Float64Array; failed: Uint8Array;
+}
+export interface NavigationInput { time_s: number; north_m: number; east_m: number; height_agl_m: number; heading_deg: number; ground_velocity_north_ms?: number; ground_velocity_east_ms?: number }
+export interface GuidanceCommand { bank_deg: number; longitudinal: number; phase: string; altitude_margin: number; along_track_m: number; cross_track_m: number }
+"#;
+
 fn js_error(e: crate::Error) -> JsError {
     JsError::new(&e.to_string())
+}
+
+fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&e.to_string()))
+}
+
+fn set(obj: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
+    Reflect::set(obj, &JsValue::from_str(key), value)
+        .map(|_| ())
+        .map_err(|_| JsError::new(&format!("could not set {key}")))
+}
+
+fn with_series(obj: JsValue, series: &[(&str, &[f64])]) -> Result<JsValue, JsError> {
+    for (name, data) in series {
+        set(&obj, name, &Float64Array::from(*data).into())?;
+    }
+    Ok(obj)
+}
+
+/// Reads a JS value as JSON text (so that the core's JSON-path errors apply).
+fn json_text(value: &JsValue, what: &str) -> Result<String, JsError> {
+    if let Some(s) = value.as_string() {
+        return Ok(s);
+    }
+    js_sys::JSON::stringify(value)
+        .ok()
+        .and_then(|s| s.as_string())
+        .ok_or_else(|| JsError::new(&format!("{what}: expected an object or a JSON string")))
+}
+
+fn prepared(scenario: &JsValue) -> Result<Prepared, JsError> {
+    Prepared::from_json(&json_text(scenario, "scenario")?).map_err(js_error)
+}
+
+fn parse_json<T: serde::de::DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
+    let text = json_text(value, what)?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de)
+        .map_err(|e| JsError::new(&format!("{what}.{}: {}", e.path(), e.inner())))
+}
+
+fn plan_js(plan: &api::PlanOutput) -> Result<JsValue, JsError> {
+    with_series(to_js(plan)?, &plan.series())
 }
 
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// Every canopy preset: `{ id, spec }[]`.
+#[wasm_bindgen(js_name = canopyPresets, unchecked_return_type = "{ id: string; spec: CanopySpec }[]")]
+pub fn canopy_presets() -> Result<JsValue, JsError> {
+    #[derive(Serialize)]
+    struct Entry {
+        id: &'static str,
+        spec: CanopySpec,
+    }
+    let list: Vec<Entry> = Preset::ALL
+        .iter()
+        .map(|p| Entry {
+            id: p.id(),
+            spec: p.spec(),
+        })
+        .collect();
+    to_js(&list)
 }
 
 /// The parameters of a named canopy preset (`parafoil-1`, `parafoil-2`, `snowflake`, `x-38`).
@@ -28,44 +156,210 @@ pub fn canopy_preset(id: &str) -> Result<JsValue, JsError> {
     to_js(&spec)
 }
 
-fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))
-}
-
-fn from_js<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("{what}: {e}")))
-}
-
-/// Glide performance of a canopy: validated figures the page shows.
-#[derive(serde::Serialize, tsify::Tsify)]
-pub struct GlidePerformance {
-    /// Straight-glide angle γ_G, degrees (negative).
-    pub glide_angle_deg: f64,
-    /// Straight-glide sink rate at the reference density, m/s.
-    pub sink_rate_ms: f64,
-    /// Minimum turn radius at full ψ̇max, m.
-    pub min_turn_radius_m: f64,
-    /// Turn radius at the planning limit, m.
-    pub planning_turn_radius_m: f64,
-    /// Altitude a full turn at the planning limit costs, m (τ_360).
-    pub altitude_per_turn_m: f64,
-}
-
-/// Validates a canopy and returns its glide performance.
+/// Validates a canopy and returns its glide performance (throws naming `canopy.<field>`).
 #[wasm_bindgen(js_name = glidePerformance, unchecked_return_type = "GlidePerformance")]
 pub fn glide_performance(
     #[wasm_bindgen(unchecked_param_type = "CanopySpec")] spec: JsValue,
 ) -> Result<JsValue, JsError> {
-    let spec: CanopySpec = from_js(spec, "canopy")?;
-    let c = spec.build().map_err(js_error)?;
-    let perf = c.performance(c.reference_density);
-    to_js(&GlidePerformance {
-        glide_angle_deg: crate::frames::rad_to_deg(c.glide_angle()),
-        sink_rate_ms: c.straight_sink_rate(c.reference_density),
-        min_turn_radius_m: c.min_turn_radius(),
-        planning_turn_radius_m: perf.min_radius,
-        altitude_per_turn_m: perf.tau_360(),
-    })
+    let spec: CanopySpec = parse_json(&spec, "canopy")?;
+    let perf = crate::api::glide_performance(&spec).map_err(js_error)?;
+    to_js(&perf)
+}
+
+/// Parses a wind sounding or CSV; `pick` chooses a sounding of a multi-sounding page.
+#[wasm_bindgen(js_name = parseWind, unchecked_return_type = "WindReport")]
+pub fn parse_wind(
+    text: &str,
+    pick: Option<usize>,
+    ground_elevation_m: Option<f64>,
+) -> Result<JsValue, JsError> {
+    let report = crate::api::parse_wind(text, pick, ground_elevation_m).map_err(js_error)?;
+    to_js(&report)
+}
+
+/// Plans the drop from the release (the first plan the guidance would make).
+#[wasm_bindgen(unchecked_return_type = "Plan")]
+pub fn plan(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+) -> Result<JsValue, JsError> {
+    let p = prepared(&scenario)?;
+    plan_js(&api::plan(&p).map_err(js_error)?)
+}
+
+/// Simulates the scenario's drop (truth model, navigation errors, the scenario's guidance).
+#[wasm_bindgen(unchecked_return_type = "Flight")]
+pub fn simulate(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+) -> Result<JsValue, JsError> {
+    let p = prepared(&scenario)?;
+    let flight = api::simulate(&p).map_err(js_error)?;
+    let obj = with_series(to_js(&flight)?, &flight.series())?;
+    set(
+        &obj,
+        "phase",
+        &Uint8Array::from(flight.phase.as_slice()).into(),
+    )?;
+    if let Some(initial) = &flight.initial_plan {
+        set(&obj, "initial_plan", &plan_js(initial)?)?;
+    }
+    let plans = js_sys::Array::new();
+    for p in &flight.plans {
+        let o = with_series(
+            to_js(p)?,
+            &[
+                ("north_m", &p.north_m),
+                ("east_m", &p.east_m),
+                ("height_agl_m", &p.height_agl_m),
+            ],
+        )?;
+        plans.push(&o);
+    }
+    set(&obj, "plans", &plans.into())?;
+    Ok(obj)
+}
+
+/// η over a square of release points centred on the target (release altitude and heading from
+/// the scenario); η ≥ 0 is feasible.
+#[wasm_bindgen(js_name = marginMap, unchecked_return_type = "MarginMap")]
+pub fn margin_map(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MarginMapSpec")] spec: JsValue,
+) -> Result<JsValue, JsError> {
+    let p = prepared(&scenario)?;
+    let spec: MarginMapSpec = parse_json(&spec, "map")?;
+    let map = api::margin_map(&p, &spec).map_err(js_error)?;
+    with_series(to_js(&map)?, &[("eta", &map.eta)])
+}
+
+/// Best release point along an aircraft track: the largest margin, or the one closest to
+/// `desiredMargin`. `null` when no point of the track is feasible.
+#[wasm_bindgen(js_name = bestRelease, unchecked_return_type = "ReleasePoint | null")]
+pub fn best_release(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Track")] track: JsValue,
+    desired_margin: Option<f64>,
+) -> Result<JsValue, JsError> {
+    let p = prepared(&scenario)?;
+    let track: Track = parse_json(&track, "track")?;
+    let objective = match desired_margin {
+        Some(altitude_margin) => ReleaseObjective::ClosestMargin { altitude_margin },
+        None => ReleaseObjective::LargestMargin,
+    };
+    match api::best_release(&p, &track, objective).map_err(js_error)? {
+        Some(r) => to_js(&r),
+        None => Ok(JsValue::NULL),
+    }
+}
+
+/// A Monte Carlo campaign run in chunks (`step(n)`), for a Web Worker that reports progress and
+/// can stop. Holds wasm memory: call `free()` when done.
+#[wasm_bindgen]
+pub struct MonteCarlo {
+    campaign: Campaign,
+}
+
+#[wasm_bindgen]
+impl MonteCarlo {
+    /// A campaign of `campaign` (defaults: the paper's all-dispersions case) over `scenario`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "CampaignSpec")] campaign: JsValue,
+    ) -> Result<MonteCarlo, JsError> {
+        let p = prepared(&scenario)?;
+        let spec: CampaignSpec = parse_json(&campaign, "campaign")?;
+        Ok(Self {
+            campaign: Campaign::new(p, spec).map_err(js_error)?,
+        })
+    }
+
+    /// Runs the next `n` drops.
+    #[wasm_bindgen(unchecked_return_type = "Progress")]
+    pub fn step(&mut self, n: usize) -> Result<JsValue, JsError> {
+        to_js(&self.campaign.step(n))
+    }
+
+    /// Progress so far.
+    #[wasm_bindgen(unchecked_return_type = "Progress")]
+    pub fn progress(&self) -> Result<JsValue, JsError> {
+        to_js(&self.campaign.progress())
+    }
+
+    /// Statistics and per-run landings of the drops so far.
+    #[wasm_bindgen(unchecked_return_type = "Statistics")]
+    pub fn result(&self) -> Result<JsValue, JsError> {
+        let stats = self.campaign.statistics();
+        let obj = to_js(&stats)?;
+        let results = self.campaign.results();
+        let col = |f: &dyn Fn(&crate::montecarlo::RunResult) -> f64| {
+            results.iter().map(f).collect::<Vec<f64>>()
+        };
+        let obj = with_series(
+            obj,
+            &[
+                ("run", &col(&|r| r.run as f64)),
+                ("north_m", &col(&|r| r.north_m)),
+                ("east_m", &col(&|r| r.east_m)),
+                ("miss_m", &col(&|r| r.miss_m)),
+                ("heading_error_deg", &col(&|r| r.heading_error_deg)),
+            ],
+        )?;
+        let failed: Vec<u8> = results.iter().map(|r| u8::from(r.failed)).collect();
+        set(&obj, "failed", &Uint8Array::from(failed.as_slice()).into())?;
+        let seeds: Vec<String> = results.iter().map(|r| r.seed.to_string()).collect();
+        set(&obj, "seed", &to_js(&seeds)?)?;
+        let failures: Vec<serde_json::Value> = self
+            .campaign
+            .failures()
+            .iter()
+            .map(|(run, e)| serde_json::json!({ "run": run, "error": e }))
+            .collect();
+        set(&obj, "failures", &to_js(&failures)?)?;
+        Ok(obj)
+    }
+
+    /// The scenario of run `run` as a single drop (release, heading, errors and seed drawn), so
+    /// that `simulate` replays it.
+    #[wasm_bindgen(js_name = runScenario, unchecked_return_type = "Scenario")]
+    pub fn run_scenario(&self, run: usize) -> Result<JsValue, JsError> {
+        to_js(&self.campaign.run_scenario(run).map_err(js_error)?)
+    }
+}
+
+/// The guidance as an embeddable stepping object: `update(navigation)` each cycle returns the
+/// command. Holds wasm memory: call `free()` when done.
+#[wasm_bindgen]
+pub struct Guidance {
+    inner: crate::guidance::select::Guidance,
+    final_heading: f64,
+}
+
+#[wasm_bindgen]
+impl Guidance {
+    /// The scenario's guidance law, told the canopy, the a priori wind and the final heading.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+    ) -> Result<Guidance, JsError> {
+        let p = prepared(&scenario)?;
+        Ok(Self {
+            final_heading: p.final_heading,
+            inner: crate::guidance::select::Guidance::new(api::guidance_config(&p))
+                .map_err(js_error)?,
+        })
+    }
+
+    /// One guidance cycle.
+    #[wasm_bindgen(unchecked_return_type = "GuidanceCommand")]
+    pub fn update(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "NavigationInput")] navigation: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let input: api::NavigationInput = parse_json(&navigation, "navigation")?;
+        let nav = input.to_navigation().map_err(js_error)?;
+        let command = self.inner.update(&nav);
+        let status = self.inner.status();
+        let _ = self.final_heading;
+        to_js(&api::CommandOutput::new(command, status))
+    }
 }

@@ -4,6 +4,9 @@
 use glam::DVec2;
 
 pub mod baseline;
+pub mod paper;
+pub mod select;
+pub mod tracking;
 
 /// What the navigation system tells the guidance each cycle (never the truth state).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

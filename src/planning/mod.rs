@@ -2,5 +2,10 @@
 //! final heading, y 90° clockwise, target at the origin, independent variable τ = altitude lost.
 
 pub mod dubins;
+pub mod energy_management;
+pub mod hybrid;
 pub mod min_energy;
 pub mod modified_dubins;
+pub mod reference;
+pub mod release;
+pub mod sampling;

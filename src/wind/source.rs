@@ -348,6 +348,24 @@ fn build_sounding(
     Ok((profile, report))
 }
 
+/// Every sounding in `text` as a wind profile (each with its station's ground elevation), for
+/// campaigns that draw winds from a set of files. Soundings that do not build are skipped.
+pub fn all_profiles(text: &str) -> Vec<WindProfile> {
+    let count = crate::wind::sounding::list_soundings(text).map_or(1, |l| l.len().max(1));
+    (0..count)
+        .filter_map(|pick| {
+            WindSource::Sounding {
+                text: text.to_string(),
+                pick: Some(pick),
+                ground_elevation_m: None,
+            }
+            .build()
+            .ok()
+            .map(|(profile, _)| profile)
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

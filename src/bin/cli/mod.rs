@@ -9,6 +9,8 @@ use clap::{Parser, Subcommand};
 use parafoil_planner::frames::rad_to_deg;
 use parafoil_planner::model::canopy::Preset;
 
+mod plan;
+mod sim;
 mod wind;
 
 #[derive(Parser)]
@@ -45,6 +47,106 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plan a drop: the hybrid planner's reference from the release (Sec. IV).
+    Plan {
+        /// The scenario JSON (see the README, "Scenario format").
+        scenario: PathBuf,
+        /// Print JSON (with the sampled reference) instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Map the altitude margin η over release points around the target (η ≥ 0 is feasible).
+    MarginMap {
+        /// The scenario JSON.
+        scenario: PathBuf,
+        /// Half the side of the square map, m.
+        #[arg(long, default_value_t = 2000.0)]
+        half_width: f64,
+        /// Cells per side.
+        #[arg(long, default_value_t = 200)]
+        resolution: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Simulate one drop: truth model, navigation errors and the chosen guidance.
+    Simulate {
+        /// The scenario JSON.
+        scenario: PathBuf,
+        /// Guidance law (overrides the scenario's).
+        #[arg(long, value_parser = ["paper", "homing", "t-approach"])]
+        guidance: Option<String>,
+        /// Print JSON (with the time histories).
+        #[arg(long)]
+        json: bool,
+    },
+    /// A Monte Carlo campaign of the scenario with the paper's dispersions.
+    Montecarlo {
+        /// The scenario JSON.
+        scenario: PathBuf,
+        /// Number of drops.
+        #[arg(long, default_value_t = 100)]
+        runs: usize,
+        /// Campaign seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print the JSON report.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The paper's Monte Carlo table (Sec. VI), side by side with the homing and T-approach
+    /// baselines.
+    Paper {
+        /// A directory of soundings (every sounding of every file is used); default: built-in
+        /// synthetic wind profiles.
+        #[arg(long)]
+        soundings: Option<PathBuf>,
+        /// Drops per cell.
+        #[arg(long, default_value_t = 100)]
+        runs: usize,
+        /// Campaign seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print one JSON report per case, mode and guidance.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn threads(requested: Option<usize>) -> usize {
+    requested
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1)
+}
+
+/// Reads and prepares a scenario file (size-bounded; errors name the file).
+pub fn read_scenario(
+    path: &std::path::Path,
+) -> Result<parafoil_planner::api::Prepared, parafoil_planner::Error> {
+    let meta = std::fs::metadata(path).map_err(|e| {
+        parafoil_planner::error::invalid("scenario", format!("{}: {e}", path.display()))
+    })?;
+    if meta.len() as usize > parafoil_planner::scenario::MAX_SCENARIO_BYTES {
+        return Err(parafoil_planner::error::invalid(
+            "scenario",
+            format!(
+                "{} is {} bytes; at most {} are accepted",
+                path.display(),
+                meta.len(),
+                parafoil_planner::scenario::MAX_SCENARIO_BYTES
+            ),
+        ));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        parafoil_planner::error::invalid("scenario", format!("{}: {e}", path.display()))
+    })?;
+    parafoil_planner::api::Prepared::from_json(&text)
 }
 
 /// Parses the arguments and runs the subcommand.
@@ -58,6 +160,32 @@ pub fn run() -> ExitCode {
             ground_elevation,
             json,
         } => wind::run(&file, pick, ground_elevation, json),
+        Command::Plan { scenario, json } => plan::plan(&scenario, json),
+        Command::MarginMap {
+            scenario,
+            half_width,
+            resolution,
+            json,
+        } => plan::margin_map(&scenario, half_width, resolution, json),
+        Command::Simulate {
+            scenario,
+            guidance,
+            json,
+        } => sim::simulate(&scenario, guidance.as_deref(), json),
+        Command::Montecarlo {
+            scenario,
+            runs,
+            seed,
+            threads: t,
+            json,
+        } => sim::montecarlo(&scenario, runs, seed, threads(t), json),
+        Command::Paper {
+            soundings,
+            runs,
+            seed,
+            threads: t,
+            json,
+        } => sim::paper(soundings.as_deref(), runs, seed, threads(t), json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,667 @@
+//! The front-facing operations on a [`Scenario`], shared by the CLI and the wasm bindings so both
+//! stay thin: prepare (validate, parse the wind, choose the final heading), plan, margin map, best
+//! release, simulate. Results are plain structs: scalars serialise with serde, bulk series are
+//! `Vec<f64>` fields the fronts turn into typed arrays or tables.
+
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::frames::{heading_from_deg, heading_to_deg, rad_to_deg, PlanningFrame};
+use crate::model::canopy::{Canopy, Performance};
+use crate::planning::dubins::Config;
+use crate::planning::hybrid::{Plan, Planner, Thresholds};
+use crate::planning::release::{
+    self, MarginMapSpec, ReleaseGeometry, ReleaseObjective, ReleasePoint, Track,
+};
+use crate::scenario::Scenario;
+use crate::wind::drift::DriftTable;
+use crate::wind::profile::WindProfile;
+use crate::wind::source::ParseReport;
+
+/// A validated scenario with everything derived from it once.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The scenario as given.
+    pub scenario: Scenario,
+    /// The nominal canopy.
+    pub canopy: Canopy,
+    /// The a priori wind (capped when the scenario says so).
+    pub wind: WindProfile,
+    /// What the wind parser understood.
+    pub wind_report: ParseReport,
+    /// Required final heading, radians (ground frame).
+    pub final_heading: f64,
+    /// Planning frame.
+    pub frame: PlanningFrame,
+    /// Drift table of the a priori wind for the nominal canopy.
+    pub drift: DriftTable,
+}
+
+impl Prepared {
+    /// Validates and prepares a scenario.
+    pub fn new(scenario: Scenario) -> Result<Self> {
+        scenario.validate()?;
+        let canopy = scenario.canopy.build()?;
+        let (mut wind, wind_report) = scenario.wind.build()?;
+        if let Some(cap) = scenario.wind_speed_cap_ms {
+            wind = wind.with_speed_cap(cap);
+        }
+        let final_heading = match scenario.final_heading_deg {
+            Some(deg) => heading_from_deg(deg),
+            // Into the surface wind: the surface wind's from-direction (north in calm air).
+            None => heading_from_deg(wind.wind_from_at(0.0).0),
+        };
+        let drift = DriftTable::new(&wind, &canopy);
+        Ok(Self {
+            frame: PlanningFrame::new(final_heading),
+            canopy,
+            wind,
+            wind_report,
+            final_heading,
+            drift,
+            scenario,
+        })
+    }
+
+    /// Parses JSON and prepares it.
+    pub fn from_json(text: &str) -> Result<Self> {
+        Self::new(Scenario::from_json(text)?)
+    }
+
+    /// Planning performance for a descent from `height`: the density halfway down.
+    pub fn performance(&self, height: f64) -> Performance {
+        self.canopy.performance(self.wind.density(0.5 * height))
+    }
+
+    /// The release configuration in the wind-fixed planning frame.
+    pub fn release_config(&self) -> Config {
+        let r = &self.scenario.release;
+        let ground = DVec2::new(r.north_m, r.east_m);
+        let p = self
+            .frame
+            .to_planning(self.drift.to_wind_fixed(ground, r.altitude_agl_m));
+        Config {
+            x: p.x,
+            y: p.y,
+            psi: self
+                .frame
+                .heading_to_planning(heading_from_deg(r.heading_deg)),
+        }
+    }
+
+    fn thresholds(&self) -> Thresholds {
+        Thresholds {
+            energy_management: self.scenario.options.energy_management_margin,
+            min_control_energy: self.scenario.options.min_control_energy_margin,
+        }
+    }
+
+    /// The release geometry for margin maps and track searches.
+    fn release_geometry<'a>(&'a self, perf: &'a Performance) -> ReleaseGeometry<'a> {
+        let r = &self.scenario.release;
+        ReleaseGeometry {
+            performance: perf,
+            drift: &self.drift,
+            frame: &self.frame,
+            altitude: r.altitude_agl_m,
+            heading: heading_from_deg(r.heading_deg),
+        }
+    }
+}
+
+/// A plan as the fronts show it.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanOutput {
+    /// `energy-management`, `minimum-control-energy`, `modified-dubins` or `homing`.
+    pub kind: &'static str,
+    /// η ≥ 0.
+    pub reachable: bool,
+    /// η (eq. 65).
+    pub altitude_margin: f64,
+    /// Altitude to lose, m.
+    pub tau_f_m: f64,
+    /// τ_min, m.
+    pub tau_min_m: f64,
+    /// τ_360, m.
+    pub tau_360_m: f64,
+    /// The minimum-τ Dubins word.
+    pub word: Option<String>,
+    /// Required final heading, degrees true.
+    pub final_heading_deg: f64,
+    /// Turn radius at the planning limit, m.
+    pub planning_turn_radius_m: f64,
+    /// Turn radius at full ψ̇max, m (the R_min circles).
+    pub min_turn_radius_m: f64,
+    /// Surface wind from-direction, degrees.
+    pub surface_wind_from_deg: f64,
+    /// Surface wind speed, m/s.
+    pub surface_wind_ms: f64,
+    /// τ per sample, m.
+    #[serde(skip)]
+    pub tau_m: Vec<f64>,
+    /// Ground frame north per sample, m.
+    #[serde(skip)]
+    pub north_m: Vec<f64>,
+    /// Ground frame east per sample, m.
+    #[serde(skip)]
+    pub east_m: Vec<f64>,
+    /// Height AGL per sample, m.
+    #[serde(skip)]
+    pub height_agl_m: Vec<f64>,
+    /// Ground heading per sample, degrees true.
+    #[serde(skip)]
+    pub heading_deg: Vec<f64>,
+    /// Reference bank per sample, degrees (positive right).
+    #[serde(skip)]
+    pub bank_deg: Vec<f64>,
+    /// Wind-fixed planning x per sample, m.
+    #[serde(skip)]
+    pub wind_fixed_x_m: Vec<f64>,
+    /// Wind-fixed planning y per sample, m.
+    #[serde(skip)]
+    pub wind_fixed_y_m: Vec<f64>,
+}
+
+impl PlanOutput {
+    /// The bulk series by name, for typed arrays and CSV.
+    pub fn series(&self) -> [(&'static str, &[f64]); 8] {
+        [
+            ("tau_m", &self.tau_m),
+            ("north_m", &self.north_m),
+            ("east_m", &self.east_m),
+            ("height_agl_m", &self.height_agl_m),
+            ("heading_deg", &self.heading_deg),
+            ("bank_deg", &self.bank_deg),
+            ("wind_fixed_x_m", &self.wind_fixed_x_m),
+            ("wind_fixed_y_m", &self.wind_fixed_y_m),
+        ]
+    }
+
+    /// Converts a core plan.
+    pub fn from_plan(prepared: &Prepared, plan: &Plan) -> Self {
+        let (from, speed) = prepared.wind.wind_from_at(0.0);
+        let perf = prepared.performance(plan.reference.start_height);
+        let track = plan
+            .reference
+            .ground_track(&prepared.frame, &prepared.drift);
+        let pts = &plan.reference.points;
+        Self {
+            kind: plan.kind.id(),
+            reachable: plan.reachable,
+            altitude_margin: plan.altitude_margin,
+            tau_f_m: plan.tau_f,
+            tau_min_m: plan.tau_min,
+            tau_360_m: plan.tau_360,
+            word: plan.word.map(|w| w.label().to_string()),
+            final_heading_deg: heading_to_deg(prepared.final_heading),
+            planning_turn_radius_m: perf.min_radius,
+            min_turn_radius_m: prepared.canopy.min_turn_radius(),
+            surface_wind_from_deg: from,
+            surface_wind_ms: speed,
+            tau_m: pts.iter().map(|p| p.tau).collect(),
+            north_m: track.iter().map(|(g, _)| g.x).collect(),
+            east_m: track.iter().map(|(g, _)| g.y).collect(),
+            height_agl_m: track.iter().map(|(_, h)| *h).collect(),
+            heading_deg: pts
+                .iter()
+                .map(|p| heading_to_deg(prepared.frame.heading_to_ground(p.psi)))
+                .collect(),
+            bank_deg: pts.iter().map(|p| rad_to_deg(p.bank)).collect(),
+            wind_fixed_x_m: pts.iter().map(|p| p.x).collect(),
+            wind_fixed_y_m: pts.iter().map(|p| p.y).collect(),
+        }
+    }
+}
+
+/// Plans the drop from the release (the first plan the guidance would make).
+pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
+    let h = prepared.scenario.release.altitude_agl_m;
+    let samples = prepared.scenario.options.reference_samples;
+    let mut planner = Planner::new(prepared.performance(h), prepared.thresholds(), samples);
+    let mut plan = Plan::with_capacity(samples);
+    planner
+        .plan(prepared.release_config(), h, h, &mut plan)
+        .map_err(|f| crate::Error::Planning(f.reasons.join("; ")))?;
+    Ok(PlanOutput::from_plan(prepared, &plan))
+}
+
+/// A margin map over release points.
+#[derive(Debug, Clone, Serialize)]
+pub struct MarginMapOutput {
+    /// Cells per side.
+    pub resolution: usize,
+    /// Half the side, m.
+    pub half_width_m: f64,
+    /// Release altitude, m AGL.
+    pub altitude_agl_m: f64,
+    /// Release heading, degrees.
+    pub heading_deg: f64,
+    /// Share of cells with η ≥ 0.
+    pub feasible_fraction: f64,
+    /// η per cell, index `i_north * resolution + i_east`.
+    #[serde(skip)]
+    pub eta: Vec<f64>,
+}
+
+/// η over a square of release points centred on the target.
+pub fn margin_map(prepared: &Prepared, spec: &MarginMapSpec) -> Result<MarginMapOutput> {
+    let r = &prepared.scenario.release;
+    let perf = prepared.performance(r.altitude_agl_m);
+    let mut eta = Vec::new();
+    release::margin_map(&prepared.release_geometry(&perf), spec, &mut eta)?;
+    let feasible = eta.iter().filter(|&&e| e >= 0.0).count();
+    Ok(MarginMapOutput {
+        resolution: spec.resolution,
+        half_width_m: spec.half_width_m,
+        altitude_agl_m: r.altitude_agl_m,
+        heading_deg: r.heading_deg,
+        feasible_fraction: feasible as f64 / eta.len().max(1) as f64,
+        eta,
+    })
+}
+
+/// Best release along an aircraft track.
+pub fn best_release(
+    prepared: &Prepared,
+    track: &Track,
+    objective: ReleaseObjective,
+) -> Result<Option<ReleasePoint>> {
+    let perf = prepared.performance(prepared.scenario.release.altitude_agl_m);
+    release::best_release(&prepared.release_geometry(&perf), track, objective)
+}
+
+/// A plan made in flight, as recorded by [`simulate`].
+#[derive(Debug, Clone, Serialize)]
+pub struct InFlightPlan {
+    /// When, s after release.
+    pub time_s: f64,
+    /// Kind (kebab-case).
+    pub kind: &'static str,
+    /// η at that time.
+    pub altitude_margin: f64,
+    /// Ground-frame north per sample, m.
+    #[serde(skip)]
+    pub north_m: Vec<f64>,
+    /// Ground-frame east per sample, m.
+    #[serde(skip)]
+    pub east_m: Vec<f64>,
+    /// Height AGL per sample, m.
+    #[serde(skip)]
+    pub height_agl_m: Vec<f64>,
+}
+
+/// A simulated drop as the fronts show it.
+#[derive(Debug, Clone, Serialize)]
+pub struct FlightOutput {
+    /// Guidance law flown.
+    pub guidance: &'static str,
+    /// Landing point, m north of the target.
+    pub landing_north_m: f64,
+    /// Landing point, m east of the target.
+    pub landing_east_m: f64,
+    /// Miss distance, m.
+    pub miss_m: f64,
+    /// Final heading, degrees true.
+    pub final_heading_deg: f64,
+    /// Required final heading, degrees true.
+    pub required_heading_deg: f64,
+    /// |final − required|, degrees.
+    pub heading_error_deg: f64,
+    /// Touchdown horizontal (ground) speed, m/s.
+    pub touchdown_horizontal_ms: f64,
+    /// Touchdown sink speed, m/s.
+    pub touchdown_vertical_ms: f64,
+    /// Flight time, s.
+    pub flight_time_s: f64,
+    /// Deterministic hash of the flight (hex), for reproducibility checks.
+    pub hash: String,
+    /// Names of the phase codes in `phase`.
+    pub phases: Vec<&'static str>,
+    /// The plan made at release (paper guidance).
+    pub initial_plan: Option<PlanOutput>,
+    /// The plans made in flight (paper guidance), in order.
+    pub plans: Vec<InFlightPlan>,
+    /// Time, s.
+    #[serde(skip)]
+    pub t_s: Vec<f64>,
+    /// North, m.
+    #[serde(skip)]
+    pub north_m: Vec<f64>,
+    /// East, m.
+    #[serde(skip)]
+    pub east_m: Vec<f64>,
+    /// Height AGL, m.
+    #[serde(skip)]
+    pub height_agl_m: Vec<f64>,
+    /// Heading, degrees true.
+    #[serde(skip)]
+    pub heading_deg: Vec<f64>,
+    /// Bank σ, degrees.
+    #[serde(skip)]
+    pub bank_deg: Vec<f64>,
+    /// Longitudinal control ε (brake fraction relative to trim).
+    #[serde(skip)]
+    pub brake: Vec<f64>,
+    /// Altitude margin η.
+    #[serde(skip)]
+    pub altitude_margin: Vec<f64>,
+    /// Along-track error, m.
+    #[serde(skip)]
+    pub along_track_m: Vec<f64>,
+    /// Cross-track error, m.
+    #[serde(skip)]
+    pub cross_track_m: Vec<f64>,
+    /// Phase code per row (index into `phases`).
+    #[serde(skip)]
+    pub phase: Vec<u8>,
+}
+
+impl FlightOutput {
+    /// The float series by name, for typed arrays and CSV.
+    pub fn series(&self) -> [(&'static str, &[f64]); 10] {
+        [
+            ("t_s", &self.t_s),
+            ("north_m", &self.north_m),
+            ("east_m", &self.east_m),
+            ("height_agl_m", &self.height_agl_m),
+            ("heading_deg", &self.heading_deg),
+            ("bank_deg", &self.bank_deg),
+            ("brake", &self.brake),
+            ("altitude_margin", &self.altitude_margin),
+            ("along_track_m", &self.along_track_m),
+            ("cross_track_m", &self.cross_track_m),
+        ]
+    }
+}
+
+/// Phase names in code order.
+pub const PHASE_NAMES: [&str; 6] = [
+    "energy-management",
+    "minimum-control-energy",
+    "modified-dubins",
+    "homing",
+    "final-approach",
+    "flare",
+];
+
+fn phase_code(p: crate::guidance::Phase) -> u8 {
+    use crate::guidance::Phase::*;
+    match p {
+        EnergyManagement => 0,
+        MinimumControlEnergy => 1,
+        ModifiedDubins => 2,
+        Homing => 3,
+        FinalApproach => 4,
+        Flare => 5,
+    }
+}
+
+/// Wraps a guidance law and copies every new paper plan (recording only: the guidance itself
+/// does not allocate per step).
+struct PlanRecorder<'a> {
+    inner: crate::guidance::select::Guidance,
+    prepared: &'a Prepared,
+    seen: usize,
+    plans: Vec<(f64, PlanOutput)>,
+}
+
+impl crate::guidance::GuidanceLaw for PlanRecorder<'_> {
+    fn update(&mut self, nav: &crate::guidance::Navigation) -> crate::guidance::Command {
+        let command = self.inner.update(nav);
+        if let Some(p) = self.inner.paper() {
+            if p.plan_count() != self.seen {
+                self.seen = p.plan_count();
+                self.plans
+                    .push((nav.time, PlanOutput::from_plan(self.prepared, p.plan())));
+            }
+        }
+        command
+    }
+
+    fn status(&self) -> crate::guidance::GuidanceStatus {
+        self.inner.status()
+    }
+}
+
+/// The drop set-up of a scenario (truth = a priori wind + the scenario's errors).
+pub fn drop_setup(prepared: &Prepared) -> crate::sim::drop::DropSetup {
+    use crate::sim::drop::DropSetup;
+    let s = &prepared.scenario;
+    let r = &s.release;
+    let mut setup = DropSetup::nominal(
+        prepared.canopy.clone(),
+        prepared.wind.clone(),
+        DVec2::new(r.north_m, r.east_m),
+        r.altitude_agl_m,
+        heading_from_deg(r.heading_deg),
+    );
+    setup.dispersions = crate::sim::truth::Dispersions {
+        mass_factor: s.errors.mass_factor,
+        lift_factor: s.errors.lift_factor,
+        drag_factor: s.errors.drag_factor,
+    };
+    if s.errors.wind_error_fraction > 0.0 || s.errors.gust_ms > 0.0 {
+        setup.wind_error = crate::sim::wind_error::WindErrorConfig {
+            enabled: true,
+            bound_fraction: s.errors.wind_error_fraction,
+            gust_sigma_ms: s.errors.gust_ms,
+            ..Default::default()
+        };
+    }
+    if s.errors.navigation {
+        setup.navigation = crate::sim::navigation::NavigationErrorConfig::default();
+    }
+    setup.seed = s.seed;
+    setup.longitudinal_control = s.longitudinal_control;
+    setup.guidance_rate_hz = s.options.guidance_rate_hz;
+    setup
+}
+
+/// The guidance configuration of a scenario.
+pub fn guidance_config(prepared: &Prepared) -> crate::guidance::select::GuidanceConfig {
+    crate::guidance::select::GuidanceConfig {
+        kind: prepared.scenario.guidance,
+        canopy: prepared.canopy.clone(),
+        wind: prepared.wind.clone(),
+        final_heading: prepared.final_heading,
+        options: prepared.scenario.options,
+        longitudinal_control: prepared.scenario.longitudinal_control,
+    }
+}
+
+/// Simulates the scenario's drop with its guidance law.
+pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
+    use crate::sim::drop::{flight_hash, fly, FlightRecord};
+    let setup = drop_setup(prepared);
+    let mut law = PlanRecorder {
+        inner: crate::guidance::select::Guidance::new(guidance_config(prepared))?,
+        prepared,
+        seen: 0,
+        plans: Vec::new(),
+    };
+    let mut record = FlightRecord::new();
+    let outcome = fly(&setup, &mut law, &mut record)?;
+    let required = prepared.final_heading;
+    let mut plans = law.plans.into_iter();
+    let initial_plan = plans.next().map(|(_, p)| p);
+    let mut in_flight: Vec<InFlightPlan> = Vec::new();
+    if let Some(p) = &initial_plan {
+        in_flight.push(InFlightPlan {
+            time_s: 0.0,
+            kind: p.kind,
+            altitude_margin: p.altitude_margin,
+            north_m: p.north_m.clone(),
+            east_m: p.east_m.clone(),
+            height_agl_m: p.height_agl_m.clone(),
+        });
+    }
+    for (t, p) in plans {
+        in_flight.push(InFlightPlan {
+            time_s: t,
+            kind: p.kind,
+            altitude_margin: p.altitude_margin,
+            north_m: p.north_m,
+            east_m: p.east_m,
+            height_agl_m: p.height_agl_m,
+        });
+    }
+    Ok(FlightOutput {
+        guidance: match prepared.scenario.guidance {
+            crate::scenario::GuidanceKind::Paper => "paper",
+            crate::scenario::GuidanceKind::Homing => "homing",
+            crate::scenario::GuidanceKind::TApproach => "t-approach",
+        },
+        landing_north_m: outcome.landing.x,
+        landing_east_m: outcome.landing.y,
+        miss_m: outcome.miss_distance,
+        final_heading_deg: heading_to_deg(outcome.final_heading),
+        required_heading_deg: heading_to_deg(required),
+        heading_error_deg: rad_to_deg(libm::fabs(crate::frames::wrap_pi(
+            outcome.final_heading - required,
+        ))),
+        touchdown_horizontal_ms: outcome.touchdown_ground_speed,
+        touchdown_vertical_ms: outcome.touchdown_vertical_speed,
+        flight_time_s: outcome.flight_time,
+        hash: format!("{:016x}", flight_hash(&record, &outcome)),
+        phases: PHASE_NAMES.to_vec(),
+        initial_plan,
+        plans: in_flight,
+        t_s: record.t.clone(),
+        north_m: record.north.clone(),
+        east_m: record.east.clone(),
+        height_agl_m: record.height.clone(),
+        heading_deg: record.heading.iter().map(|&h| heading_to_deg(h)).collect(),
+        bank_deg: record.bank.iter().map(|&b| rad_to_deg(b)).collect(),
+        brake: record.brake_increment.clone(),
+        altitude_margin: record.altitude_margin.clone(),
+        along_track_m: record.along_track_error.clone(),
+        cross_track_m: record.cross_track_error.clone(),
+        phase: record.phase.iter().map(|&p| phase_code(p)).collect(),
+    })
+}
+
+/// Glide performance of a canopy: validated figures the page shows.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct GlidePerformance {
+    /// Straight-glide angle γ_G, degrees (negative).
+    pub glide_angle_deg: f64,
+    /// Straight-glide sink rate at the reference density, m/s.
+    pub sink_rate_ms: f64,
+    /// Minimum turn radius at full ψ̇max, m.
+    pub min_turn_radius_m: f64,
+    /// Turn radius at the planning limit, m.
+    pub planning_turn_radius_m: f64,
+    /// Altitude a full turn at the planning limit costs, m (τ_360).
+    pub altitude_per_turn_m: f64,
+}
+
+/// Validates a canopy and computes its glide performance at its reference density.
+pub fn glide_performance(spec: &crate::model::canopy::CanopySpec) -> Result<GlidePerformance> {
+    let c = spec.build()?;
+    let perf = c.performance(c.reference_density);
+    Ok(GlidePerformance {
+        glide_angle_deg: rad_to_deg(c.glide_angle()),
+        sink_rate_ms: c.straight_sink_rate(c.reference_density),
+        min_turn_radius_m: c.min_turn_radius(),
+        planning_turn_radius_m: perf.min_radius,
+        altitude_per_turn_m: perf.tau_360(),
+    })
+}
+
+/// Parses pasted wind text (any supported format) and reports what was understood.
+pub fn parse_wind(
+    text: &str,
+    pick: Option<usize>,
+    ground_elevation_m: Option<f64>,
+) -> Result<ParseReport> {
+    let source = crate::wind::source::WindSource::Sounding {
+        text: text.to_string(),
+        pick,
+        ground_elevation_m,
+    };
+    source.build().map(|(_, report)| report)
+}
+
+/// A navigation fix as the JS API and hardware-in-the-loop rigs send it (edge units).
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationInput {
+    /// Time since release, s.
+    pub time_s: f64,
+    /// m north of the target.
+    pub north_m: f64,
+    /// m east of the target.
+    pub east_m: f64,
+    /// Height above the target's ground, m.
+    pub height_agl_m: f64,
+    /// Heading, degrees true.
+    pub heading_deg: f64,
+    /// Ground velocity north, m/s.
+    #[serde(default)]
+    pub ground_velocity_north_ms: f64,
+    /// Ground velocity east, m/s.
+    #[serde(default)]
+    pub ground_velocity_east_ms: f64,
+}
+
+impl NavigationInput {
+    /// Validates and converts to SI.
+    pub fn to_navigation(&self) -> Result<crate::guidance::Navigation> {
+        use crate::error::check_finite;
+        check_finite("navigation.time_s", self.time_s)?;
+        check_finite("navigation.north_m", self.north_m)?;
+        check_finite("navigation.east_m", self.east_m)?;
+        check_finite("navigation.height_agl_m", self.height_agl_m)?;
+        check_finite("navigation.heading_deg", self.heading_deg)?;
+        check_finite(
+            "navigation.ground_velocity_north_ms",
+            self.ground_velocity_north_ms,
+        )?;
+        check_finite(
+            "navigation.ground_velocity_east_ms",
+            self.ground_velocity_east_ms,
+        )?;
+        Ok(crate::guidance::Navigation {
+            time: self.time_s,
+            position: DVec2::new(self.north_m, self.east_m),
+            height: self.height_agl_m,
+            heading: heading_from_deg(self.heading_deg),
+            ground_velocity: DVec2::new(
+                self.ground_velocity_north_ms,
+                self.ground_velocity_east_ms,
+            ),
+        })
+    }
+}
+
+/// A guidance command at the edge (degrees).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct CommandOutput {
+    /// Commanded bank σ, degrees (positive right).
+    pub bank_deg: f64,
+    /// Commanded longitudinal control ε (brake fraction relative to trim).
+    pub longitudinal: f64,
+    /// Guidance phase.
+    pub phase: &'static str,
+    /// Current altitude margin η (NaN when not applicable).
+    pub altitude_margin: f64,
+    /// Along-track error, m.
+    pub along_track_m: f64,
+    /// Cross-track error, m.
+    pub cross_track_m: f64,
+}
+
+impl CommandOutput {
+    /// From a command and the law's status.
+    pub fn new(command: crate::guidance::Command, status: crate::guidance::GuidanceStatus) -> Self {
+        Self {
+            bank_deg: rad_to_deg(command.bank),
+            longitudinal: command.longitudinal,
+            phase: PHASE_NAMES[phase_code(status.phase) as usize],
+            altitude_margin: status.altitude_margin,
+            along_track_m: status.along_track_error,
+            cross_track_m: status.cross_track_error,
+        }
+    }
+}

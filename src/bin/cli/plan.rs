@@ -1,0 +1,134 @@
+//! `parafoil plan` and `parafoil margin-map`.
+
+use std::path::Path;
+
+use parafoil_planner::api::{self, Prepared};
+use parafoil_planner::planning::release::MarginMapSpec;
+use parafoil_planner::Error;
+
+use super::read_scenario;
+
+/// `parafoil plan SCENARIO.json [--json]`.
+pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
+    let prepared = read_scenario(path)?;
+    let out = api::plan(&prepared)?;
+    if json {
+        let mut value = serde_json::to_value(&out).map_err(|e| Error::Planning(e.to_string()))?;
+        if let Some(obj) = value.as_object_mut() {
+            for (name, series) in out.series() {
+                obj.insert(name.to_string(), serde_json::json!(series));
+            }
+        }
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    print_wind_line(&prepared);
+    println!(
+        "plan: {}  altitude margin η = {:.3}  ({})",
+        out.kind,
+        out.altitude_margin,
+        if out.reachable {
+            "reachable"
+        } else {
+            "target UNREACHABLE: homing to minimise the miss"
+        }
+    );
+    println!(
+        "τ_f = {:.1} m   τ_min = {:.1} m ({})   τ_360 = {:.1} m   final heading {:.1}°",
+        out.tau_f_m,
+        out.tau_min_m,
+        out.word.as_deref().unwrap_or("-"),
+        out.tau_360_m,
+        out.final_heading_deg
+    );
+    println!(
+        "turn radius: {:.1} m planning limit, {:.1} m at full turn rate",
+        out.planning_turn_radius_m, out.min_turn_radius_m
+    );
+    println!(
+        "{:>8} {:>9} {:>9} {:>8} {:>8} {:>7}",
+        "τ m", "north m", "east m", "h AGL m", "hdg °", "bank °"
+    );
+    let n = out.tau_m.len();
+    let stride = (n / 20).max(1);
+    for i in (0..n).step_by(stride).chain(std::iter::once(n - 1)) {
+        println!(
+            "{:>8.1} {:>9.1} {:>9.1} {:>8.1} {:>8.1} {:>7.1}",
+            out.tau_m[i],
+            out.north_m[i],
+            out.east_m[i],
+            out.height_agl_m[i],
+            out.heading_deg[i],
+            out.bank_deg[i]
+        );
+    }
+    Ok(())
+}
+
+fn print_wind_line(prepared: &Prepared) {
+    let (from, speed) = prepared.wind.wind_from_at(0.0);
+    println!(
+        "canopy: {}   surface wind from {:.0}° at {:.1} m/s   release {:.0} m AGL",
+        prepared.canopy.name, from, speed, prepared.scenario.release.altitude_agl_m
+    );
+}
+
+/// `parafoil margin-map SCENARIO.json [--half-width M] [--resolution N] [--json]`.
+pub fn margin_map(
+    path: &Path,
+    half_width: f64,
+    resolution: usize,
+    json: bool,
+) -> Result<(), Error> {
+    let prepared = read_scenario(path)?;
+    let spec = MarginMapSpec {
+        half_width_m: half_width,
+        resolution,
+    };
+    let start = std::time::Instant::now();
+    let out = api::margin_map(&prepared, &spec)?;
+    let elapsed = start.elapsed();
+    if json {
+        let mut value = serde_json::to_value(&out).map_err(|e| Error::Planning(e.to_string()))?;
+        if let Some(obj) = value.as_object_mut() {
+            obj.insert("eta".into(), serde_json::json!(out.eta));
+        }
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    print_wind_line(&prepared);
+    println!(
+        "margin map {}×{} over ±{:.0} m, release heading {:.0}°: {:.1} % feasible (η ≥ 0), {:.1} ms",
+        resolution,
+        resolution,
+        half_width,
+        out.heading_deg,
+        100.0 * out.feasible_fraction,
+        elapsed.as_secs_f64() * 1e3
+    );
+    // A coarse character picture: north up, east right.
+    let step = (resolution / 40).max(1);
+    for i in (0..resolution).rev().step_by(step) {
+        let row: String = (0..resolution)
+            .step_by(step)
+            .map(|j| {
+                let e = out.eta[i * resolution + j];
+                match e {
+                    e if !(e >= 0.0) => '.',
+                    e if e <= 1.0 => 'd',
+                    e if e <= 5.0 => 'm',
+                    _ => 'E',
+                }
+            })
+            .collect();
+        println!("{row}");
+    }
+    println!("legend: . unreachable  d modified Dubins (η ≤ 1)  m minimum control energy (η ≤ 5)  E energy management");
+    Ok(())
+}

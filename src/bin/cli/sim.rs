@@ -1,0 +1,260 @@
+//! `parafoil simulate`, `parafoil montecarlo` and `parafoil paper`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use parafoil_planner::api;
+use parafoil_planner::experiment::{self, CellReport, CASES, GUIDANCES, MODES};
+use parafoil_planner::montecarlo::{Campaign, CampaignSpec, Statistics};
+use parafoil_planner::scenario::GuidanceKind;
+use parafoil_planner::wind::profile::WindProfile;
+use parafoil_planner::Error;
+
+use super::read_scenario;
+
+fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value, Error> {
+    serde_json::to_value(v).map_err(|e| Error::Planning(e.to_string()))
+}
+
+/// `parafoil simulate SCENARIO.json [--guidance G] [--json]`.
+pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), Error> {
+    let mut prepared = read_scenario(path)?;
+    if let Some(g) = guidance {
+        prepared.scenario.guidance = GuidanceKind::from_id(g)?;
+    }
+    let start = Instant::now();
+    let out = api::simulate(&prepared)?;
+    let elapsed = start.elapsed();
+    if json {
+        let mut value = to_json(&out)?;
+        if let Some(obj) = value.as_object_mut() {
+            for (name, series) in out.series() {
+                obj.insert(name.into(), serde_json::json!(series));
+            }
+            obj.insert("phase".into(), serde_json::json!(out.phase));
+        }
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    println!(
+        "guidance: {}   flight time {:.1} s   ({:.2} ms to simulate)",
+        out.guidance,
+        out.flight_time_s,
+        elapsed.as_secs_f64() * 1e3
+    );
+    if let Some(p) = &out.initial_plan {
+        println!(
+            "initial plan: {}  η = {:.2}  ({})",
+            p.kind,
+            p.altitude_margin,
+            if p.reachable {
+                "reachable"
+            } else {
+                "UNREACHABLE"
+            }
+        );
+    }
+    println!(
+        "landing: {:.1} m north, {:.1} m east   miss {:.2} m",
+        out.landing_north_m, out.landing_east_m, out.miss_m
+    );
+    println!(
+        "final heading {:.1}° (required {:.1}°, error {:.1}°)   touchdown {:.2} m/s horizontal, {:.2} m/s vertical",
+        out.final_heading_deg, out.required_heading_deg, out.heading_error_deg, out.touchdown_horizontal_ms, out.touchdown_vertical_ms
+    );
+    println!("plans made in flight: {}", out.plans.len());
+    for p in out.plans.iter().take(30) {
+        println!(
+            "  t = {:6.1} s  {:<24} η = {:.2}",
+            p.time_s, p.kind, p.altitude_margin
+        );
+    }
+    println!("flight hash {}", out.hash);
+    Ok(())
+}
+
+fn progress_bar(total: u64, label: &str) -> ProgressBar {
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise} eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(label.to_string());
+    bar
+}
+
+/// The JSON report of a campaign (documented in the README).
+pub fn campaign_report(
+    stats: &Statistics,
+    campaign: &Campaign,
+) -> Result<serde_json::Value, Error> {
+    let mut v = to_json(stats)?;
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert("landings".into(), to_json(&campaign.results())?);
+        let failed: Vec<serde_json::Value> = campaign
+            .failures()
+            .iter()
+            .map(|(run, why)| serde_json::json!({ "run": run, "error": why }))
+            .collect();
+        obj.insert("failures".into(), serde_json::Value::Array(failed));
+    }
+    Ok(v)
+}
+
+fn print_stats(s: &Statistics) {
+    println!(
+        "runs {}  miss mean {:.2} m  median {:.2}  p90 {:.2}  max {:.2}  CEP50 {:.2}  CEP90 {:.2}",
+        s.runs, s.miss_mean_m, s.miss_median_m, s.miss_p90_m, s.miss_max_m, s.cep50_m, s.cep90_m
+    );
+    println!(
+        "within R_min ({:.1} m) {:.0} %  within 2 R_min {:.0} %  heading error mean {:.1}° max {:.1}°  touchdown {:.2} / {:.2} m/s  failed {}  unreachable at release {}",
+        s.rmin_m,
+        100.0 * s.within_rmin,
+        100.0 * s.within_2rmin,
+        s.heading_error_mean_deg,
+        s.heading_error_max_deg,
+        s.touchdown_horizontal_mean_ms,
+        s.touchdown_vertical_mean_ms,
+        s.failed_runs,
+        s.unreachable_runs
+    );
+}
+
+/// `parafoil montecarlo SCENARIO.json --runs N --seed S [--threads T] [--json]`.
+pub fn montecarlo(
+    path: &Path,
+    runs: usize,
+    seed: u64,
+    threads: usize,
+    json: bool,
+) -> Result<(), Error> {
+    let prepared = read_scenario(path)?;
+    let spec = CampaignSpec {
+        runs,
+        seed,
+        ..CampaignSpec::default()
+    };
+    let mut campaign = Campaign::new(prepared, spec)?;
+    let bar = progress_bar(runs as u64, "drops");
+    let start = Instant::now();
+    campaign.run_parallel(threads, &|done| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+    let elapsed = start.elapsed();
+    let stats = campaign.statistics();
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&campaign_report(&stats, &campaign)?).unwrap_or_default()
+        );
+    } else {
+        print_stats(&stats);
+    }
+    eprintln!(
+        "timing: {} drops in {:.3} s on {} thread(s) ({:.2} ms per drop)",
+        runs,
+        elapsed.as_secs_f64(),
+        threads,
+        elapsed.as_secs_f64() * 1e3 / runs as f64
+    );
+    Ok(())
+}
+
+/// Every sounding in every file of `dir` as a capped wind profile.
+pub fn load_soundings(dir: &Path) -> Result<Vec<WindProfile>, Error> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|e| {
+            parafoil_planner::error::invalid("--soundings", format!("{}: {e}", dir.display()))
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x != "md"))
+        .collect();
+    entries.sort();
+    let mut winds = Vec::new();
+    for p in entries {
+        let text = std::fs::read_to_string(&p).map_err(|e| {
+            parafoil_planner::error::invalid("--soundings", format!("{}: {e}", p.display()))
+        })?;
+        for profile in parafoil_planner::wind::source::all_profiles(&text) {
+            winds.push(profile.with_speed_cap(experiment::WIND_CAP));
+        }
+    }
+    if winds.is_empty() {
+        return Err(parafoil_planner::error::invalid(
+            "--soundings",
+            format!("no soundings found in {}", dir.display()),
+        ));
+    }
+    Ok(winds)
+}
+
+/// `parafoil paper [--soundings DIR] [--runs N] [--seed S] [--threads T] [--json]`.
+pub fn paper(
+    soundings: Option<&Path>,
+    runs: usize,
+    seed: u64,
+    threads: usize,
+    json: bool,
+) -> Result<(), Error> {
+    let winds = match soundings {
+        Some(dir) => load_soundings(dir)?,
+        None => experiment::synthetic_winds(),
+    };
+    let total = CASES.len() * MODES.len() * GUIDANCES.len();
+    let bar = progress_bar(total as u64, "cells");
+    let start = Instant::now();
+    let cells = experiment::run(&winds, runs, seed, threads, &mut |done, _| {
+        bar.set_position(done as u64)
+    })?;
+    bar.finish_and_clear();
+    let elapsed = start.elapsed();
+    if json {
+        let mut map = serde_json::Map::new();
+        for c in &cells {
+            map.insert(c.key.clone(), to_json(c)?);
+        }
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
+        );
+    } else {
+        print_table(&cells, winds.len(), runs);
+    }
+    eprintln!(
+        "timing: {} drops in {:.1} s on {} thread(s)",
+        cells.len() * runs,
+        elapsed.as_secs_f64(),
+        threads
+    );
+    Ok(())
+}
+
+fn print_table(cells: &[CellReport], winds: usize, runs: usize) {
+    println!("Paper experiment: {runs} drops per cell, winds drawn from {winds} profiles (capped at 30 m/s)");
+    println!(
+        "{:<14} {:<21} {:<11} {:>8} {:>8} {:>7} {:>7} {:>14}",
+        "case", "mode", "guidance", "mean m", "max m", "<Rmin", "<2Rmin", "paper mean/max"
+    );
+    for c in cells {
+        let s = &c.statistics;
+        let paper = match (c.paper_mean_m, c.paper_max_m) {
+            (Some(a), Some(b)) => format!("{a}/{b}"),
+            _ => String::new(),
+        };
+        println!(
+            "{:<14} {:<21} {:<11} {:>8.2} {:>8.1} {:>6.0}% {:>6.0}% {:>14}",
+            c.case,
+            c.mode,
+            c.guidance,
+            s.miss_mean_m,
+            s.miss_max_m,
+            100.0 * s.within_rmin,
+            100.0 * s.within_2rmin,
+            paper
+        );
+    }
+}

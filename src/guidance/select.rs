@@ -1,0 +1,94 @@
+//! `Guidance`: one embeddable stepping object over every guidance law (`Guidance::new(config)`,
+//! then `update(navigation) -> Command` each cycle), so a flight computer, a hardware-in-the-loop
+//! rig, the simulator and the page all run the same code.
+
+use crate::error::Result;
+use crate::guidance::baseline::{DirectHoming, TApproach, TApproachConfig};
+use crate::guidance::paper::{PaperGuidance, PaperGuidanceConfig};
+use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation};
+use crate::model::canopy::Canopy;
+use crate::scenario::{GuidanceKind, Options};
+use crate::wind::profile::WindProfile;
+
+/// What every guidance law is told before release.
+#[derive(Debug, Clone)]
+pub struct GuidanceConfig {
+    /// Which law.
+    pub kind: GuidanceKind,
+    /// The canopy as known (nominal).
+    pub canopy: Canopy,
+    /// The a priori wind.
+    pub wind: WindProfile,
+    /// Required final heading, radians (ground frame).
+    pub final_heading: f64,
+    /// Options (the paper guidance's thresholds and replanning).
+    pub options: Options,
+    /// Longitudinal control available.
+    pub longitudinal_control: bool,
+}
+
+/// Any guidance law.
+#[derive(Debug, Clone)]
+pub enum Guidance {
+    /// The paper's planner and tracking controller.
+    Paper(Box<PaperGuidance>),
+    /// Direct homing baseline.
+    Homing(Box<DirectHoming>),
+    /// T-approach baseline.
+    TApproach(Box<TApproach>),
+}
+
+impl Guidance {
+    /// Builds the law (validates the configuration).
+    pub fn new(config: GuidanceConfig) -> Result<Self> {
+        Ok(match config.kind {
+            GuidanceKind::Paper => {
+                Guidance::Paper(Box::new(PaperGuidance::new(PaperGuidanceConfig {
+                    canopy: config.canopy,
+                    wind: config.wind,
+                    final_heading: config.final_heading,
+                    options: config.options,
+                    longitudinal_control: config.longitudinal_control,
+                })?))
+            }
+            GuidanceKind::Homing => {
+                Guidance::Homing(Box::new(DirectHoming::new(&config.canopy, &config.wind)))
+            }
+            GuidanceKind::TApproach => Guidance::TApproach(Box::new(TApproach::new(
+                &config.canopy,
+                &config.wind,
+                config.final_heading,
+                TApproachConfig {
+                    longitudinal_control: config.longitudinal_control,
+                    ..TApproachConfig::default()
+                },
+            ))),
+        })
+    }
+
+    /// The paper guidance inside, if that is the law.
+    pub fn paper(&self) -> Option<&PaperGuidance> {
+        match self {
+            Guidance::Paper(p) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+impl GuidanceLaw for Guidance {
+    fn update(&mut self, nav: &Navigation) -> Command {
+        match self {
+            Guidance::Paper(g) => g.update(nav),
+            Guidance::Homing(g) => g.update(nav),
+            Guidance::TApproach(g) => g.update(nav),
+        }
+    }
+
+    fn status(&self) -> GuidanceStatus {
+        match self {
+            Guidance::Paper(g) => g.status(),
+            Guidance::Homing(g) => g.status(),
+            Guidance::TApproach(g) => g.status(),
+        }
+    }
+}

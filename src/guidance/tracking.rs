@@ -1,0 +1,160 @@
+//! Trajectory tracking control (paper Sec. V, eqs. 98–104): PD on the cross-track error with the
+//! reference bank as feed-forward, P on the along-track error through the longitudinal control.
+//!
+//! ## Gains from the canopy's parameters (no hand tuning per canopy)
+//! Small-angle cross-track dynamics of a canopy at airspeed V: ė_x ≈ V sin e_ψ, ė_ψ ≈ (g/V) σ, so
+//! ë_x ≈ g σ — independent of V. With σ = σ* + k_p e_x + k_d ė_x (sign as eq. 103 with the paper's
+//! e_xtrack) the loop is ë + g k_d ė + g k_p e = 0: natural frequency ω² = g k_p, damping
+//! 2ζω = g k_d. The bank lag τ_σ (eq. 7) and the bank-rate limit bound how fast that loop may be:
+//! we place ω = 1 / (3 τ_σ + 2 σ_ref/σ̇max) with ζ = 0.8, where σ_ref is the planning bank — the
+//! time to reach it at the rate limit. Parafoil 1: ω ≈ 0.28 rad/s; Parafoil 2: ω ≈ 0.1 rad/s.
+//!
+//! Along track, ε changes the glide ratio by dL/D/dε (the nominal brake curve's slope at trim):
+//! the along-track error grows by ΔL/D metres per metre of height lost. Closing an error over a
+//! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 2 (half the height of a full
+//! planning turn), so faster-sinking, slower-turning canopies correct over more height. Positive ε
+//! is more brake, which in our calibration *raises* L/D (see `model::aero`), so a canopy ahead of
+//! its reference (e_a > 0, excess energy) gets less brake: ε = −k_a e_a. The paper writes
+//! ε_com = k_p,lon e_atrack with its own sign of ε.
+
+use glam::DVec2;
+
+use crate::frames::{wrap_pi, GRAVITY};
+use crate::model::aero::Aerodynamics;
+use crate::model::canopy::{Canopy, Performance};
+use crate::planning::reference::ReferencePoint;
+
+/// Controller gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingGains {
+    /// k_p (lateral), rad of bank per metre of cross-track error.
+    pub cross_track: f64,
+    /// k_d, rad of bank per m/s of cross-track error rate.
+    pub cross_track_rate: f64,
+    /// k_p,lon, brake fraction per metre of along-track error.
+    pub along_track: f64,
+}
+
+impl TrackingGains {
+    /// Gains from the canopy's parameters by the rule in the module documentation.
+    pub fn for_canopy(canopy: &Canopy, perf: &Performance) -> Self {
+        let damping = 0.8;
+        let rate_time = perf.max_bank / canopy.max_bank_rate;
+        let omega = 1.0 / (3.0 * canopy.bank_time_constant + 2.0 * rate_time);
+        let aero = Aerodynamics::for_canopy(canopy);
+        let h = 1e-3;
+        let ld_slope = (aero.lift_to_drag(canopy.trim_brake + h)
+            - aero.lift_to_drag(canopy.trim_brake - h))
+            / (2.0 * h);
+        let correction_height = 0.5 * perf.tau_360();
+        Self {
+            cross_track: omega * omega / GRAVITY,
+            cross_track_rate: 2.0 * damping * omega / GRAVITY,
+            along_track: if ld_slope.abs() > 1e-6 {
+                1.0 / (correction_height * ld_slope.abs())
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+/// Tracking errors against one reference point (eqs. 99–102).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrackingErrors {
+    /// e_atrack, m: positive when ahead of the reference along its heading.
+    pub along_track: f64,
+    /// e_xtrack, m (eq. 100): positive when left of the reference (y is to the right).
+    pub cross_track: f64,
+    /// ė_xtrack, m/s (eq. 102).
+    pub cross_track_rate: f64,
+    /// e_3 = ψ − ψ*, wrapped to (−π, π].
+    pub heading: f64,
+}
+
+impl TrackingErrors {
+    /// Distance to the reference point, m.
+    pub fn magnitude(&self) -> f64 {
+        libm::hypot(self.along_track, self.cross_track)
+    }
+}
+
+/// Errors of the wind-fixed position `position` and heading `psi` against `reference`, with the
+/// equilibrium-glide horizontal speed `horizontal_speed` = V_T cos γ_T (eq. 102).
+pub fn tracking_errors(
+    position: DVec2,
+    psi: f64,
+    reference: &ReferencePoint,
+    horizontal_speed: f64,
+) -> TrackingErrors {
+    let e1 = position.x - reference.x;
+    let e2 = position.y - reference.y;
+    let e3 = wrap_pi(psi - reference.psi);
+    let (s, c) = (libm::sin(reference.psi), libm::cos(reference.psi));
+    let along = e1 * c + e2 * s;
+    let cross = e1 * s - e2 * c;
+    let psi_rate = reference.curvature * horizontal_speed;
+    TrackingErrors {
+        along_track: along,
+        cross_track: cross,
+        cross_track_rate: -horizontal_speed * libm::sin(e3) + along * psi_rate,
+        heading: e3,
+    }
+}
+
+/// Bank command, eq. 103: σ_com = σ* + k_p e_xtrack + k_d ė_xtrack, limited to ±`max_bank`.
+pub fn bank_command(
+    gains: &TrackingGains,
+    reference_bank: f64,
+    e: &TrackingErrors,
+    max_bank: f64,
+) -> f64 {
+    let sigma = reference_bank
+        + gains.cross_track * e.cross_track
+        + gains.cross_track_rate * e.cross_track_rate;
+    sigma.clamp(-max_bank, max_bank)
+}
+
+/// Longitudinal command, eq. 104 with our sign of ε (module docs), limited to `[lo, hi]`.
+pub fn longitudinal_command(gains: &TrackingGains, e: &TrackingErrors, lo: f64, hi: f64) -> f64 {
+    (-gains.along_track * e.along_track).clamp(lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::canopy::Preset;
+
+    #[test]
+    fn signs_steer_back_to_the_track() {
+        let reference = ReferencePoint {
+            x: 0.0,
+            y: 0.0,
+            psi: 0.0,
+            ..Default::default()
+        };
+        // 5 m right of a northbound track (y is to the right): cross-track negative → bank left.
+        let e = tracking_errors(DVec2::new(0.0, 5.0), 0.0, &reference, 9.0);
+        assert!(e.cross_track < 0.0);
+        let c = Preset::Parafoil1.canopy();
+        let perf = c.performance(1.2);
+        let g = TrackingGains::for_canopy(&c, &perf);
+        assert!(bank_command(&g, 0.0, &e, 0.5) < 0.0);
+        // Heading right of the reference: the rate term banks left too.
+        let e = tracking_errors(DVec2::ZERO, 0.2, &reference, 9.0);
+        assert!(bank_command(&g, 0.0, &e, 0.5) < 0.0);
+        // Ahead of the reference: less brake.
+        let e = tracking_errors(DVec2::new(10.0, 0.0), 0.0, &reference, 9.0);
+        assert!(e.along_track > 0.0 && longitudinal_command(&g, &e, -0.2, 0.2) < 0.0);
+    }
+
+    #[test]
+    fn gains_scale_with_the_canopy() {
+        let p1 = Preset::Parafoil1.canopy();
+        let p2 = Preset::Parafoil2.canopy();
+        let g1 = TrackingGains::for_canopy(&p1, &p1.performance(1.2));
+        let g2 = TrackingGains::for_canopy(&p2, &p2.performance(1.2));
+        assert!(g1.cross_track > g2.cross_track && g1.along_track > g2.along_track);
+        assert!(g1.cross_track.is_finite() && g2.along_track > 0.0);
+    }
+}

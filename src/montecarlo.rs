@@ -1,0 +1,596 @@
+//! Monte Carlo campaigns (paper Sec. VI, Figs. 10–15): many drops of one scenario with dispersed
+//! initial position and heading, mass, C_L and C_D, wind error and navigation errors, every run
+//! reproducible from (campaign seed, run index). Natively runs in parallel; in a browser in chunks
+//! ([`Campaign::step`]) so a Web Worker can report progress and stop.
+
+use glam::DVec2;
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use crate::api::Prepared;
+use crate::error::{check_range, invalid, Result};
+use crate::frames::{heading_from_deg, rad_to_deg, wrap_pi, TWO_PI};
+use crate::guidance::select::{Guidance, GuidanceConfig};
+use crate::planning::dubins::{self, Config};
+use crate::random::{run_seed, standard_normal, uniform};
+use crate::scenario::GuidanceKind;
+use crate::sim::drop::{fly, DropSetup, FlightRecord};
+use crate::sim::navigation::NavigationErrorConfig;
+use crate::sim::truth::Dispersions;
+use crate::sim::wind_error::WindErrorConfig;
+use crate::wind::profile::WindProfile;
+
+/// Most runs one campaign may hold.
+pub const MAX_RUNS: usize = 100_000;
+
+/// The dispersions and size of a campaign (defaults: the paper's all-dispersions case).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CampaignSpec {
+    /// Number of drops.
+    pub runs: usize,
+    /// Campaign seed.
+    pub seed: u64,
+    /// Side of the square of initial positions centred on the target in the wind-fixed frame, m
+    /// (paper: 800). 0 keeps the scenario's release point.
+    pub position_square_m: f64,
+    /// Draw the initial heading uniformly in [0, 360°) (paper) instead of the scenario's.
+    pub random_heading: bool,
+    /// 1σ of the mass dispersion, fraction (paper eq. 105: 0.1).
+    pub mass_sigma: f64,
+    /// 1σ of the C_L dispersion, fraction (eq. 106: 0.05).
+    pub lift_sigma: f64,
+    /// 1σ of the C_D dispersion, fraction (eq. 106: 0.05).
+    pub drag_sigma: f64,
+    /// Bound of the wind-error random walk as a fraction of V0 (eq. 107: 0.2).
+    pub wind_error_fraction: f64,
+    /// Navigation errors of Table 3.
+    pub navigation: bool,
+    /// Gust 1σ, m/s.
+    pub gust_ms: f64,
+    /// Override the scenario's control mode.
+    pub longitudinal_control: Option<bool>,
+    /// Override the scenario's guidance.
+    pub guidance: Option<GuidanceKind>,
+}
+
+impl Default for CampaignSpec {
+    fn default() -> Self {
+        Self {
+            runs: 100,
+            seed: 1,
+            position_square_m: 800.0,
+            random_heading: true,
+            mass_sigma: 0.1,
+            lift_sigma: 0.05,
+            drag_sigma: 0.05,
+            wind_error_fraction: 0.2,
+            navigation: true,
+            gust_ms: 0.0,
+            longitudinal_control: None,
+            guidance: None,
+        }
+    }
+}
+
+impl CampaignSpec {
+    /// A campaign with no dispersion at all (each switched on by the caller).
+    pub fn none(runs: usize, seed: u64) -> Self {
+        Self {
+            runs,
+            seed,
+            mass_sigma: 0.0,
+            lift_sigma: 0.0,
+            drag_sigma: 0.0,
+            wind_error_fraction: 0.0,
+            navigation: false,
+            ..Self::default()
+        }
+    }
+
+    /// Validates, naming the field at fault.
+    pub fn validate(&self) -> Result<()> {
+        if !(1..=MAX_RUNS).contains(&self.runs) {
+            return Err(invalid(
+                "campaign.runs",
+                format!("must be 1 to {MAX_RUNS}, got {}", self.runs),
+            ));
+        }
+        check_range(
+            "campaign.position_square_m",
+            self.position_square_m,
+            0.0,
+            100_000.0,
+        )?;
+        check_range("campaign.mass_sigma", self.mass_sigma, 0.0, 0.5)?;
+        check_range("campaign.lift_sigma", self.lift_sigma, 0.0, 0.5)?;
+        check_range("campaign.drag_sigma", self.drag_sigma, 0.0, 0.5)?;
+        check_range(
+            "campaign.wind_error_fraction",
+            self.wind_error_fraction,
+            0.0,
+            2.0,
+        )?;
+        check_range("campaign.gust_ms", self.gust_ms, 0.0, 30.0)?;
+        Ok(())
+    }
+}
+
+/// One drop of a campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunResult {
+    /// Run index.
+    pub run: usize,
+    /// Seed that reproduces this run (with the campaign's scenario).
+    pub seed: u64,
+    /// Landing point, m north of the target.
+    pub north_m: f64,
+    /// Landing point, m east of the target.
+    pub east_m: f64,
+    /// Miss distance, m.
+    pub miss_m: f64,
+    /// |final heading − required heading|, degrees.
+    pub heading_error_deg: f64,
+    /// Touchdown horizontal (ground) speed, m/s.
+    pub touchdown_horizontal_ms: f64,
+    /// Touchdown sink speed, m/s.
+    pub touchdown_vertical_ms: f64,
+    /// Altitude margin at release (a priori wind, nominal canopy).
+    pub release_margin: f64,
+    /// Index of the wind profile used (into the campaign's set).
+    pub wind_index: usize,
+    /// Whether the run failed (no landing: see `Campaign::failures`).
+    pub failed: bool,
+}
+
+/// The scenario of one run, fully drawn.
+#[derive(Debug, Clone)]
+pub struct RunDraw {
+    /// Seed of this run.
+    pub seed: u64,
+    /// Release point (north, east), m.
+    pub release: DVec2,
+    /// Release heading, degrees.
+    pub heading_deg: f64,
+    /// Truth dispersions.
+    pub dispersions: Dispersions,
+    /// Which wind profile.
+    pub wind_index: usize,
+    /// Seed of the truth simulation (wind error, navigation errors).
+    pub truth_seed: u64,
+}
+
+/// A campaign: the base scenario, its wind set and the results so far.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    prepared: Prepared,
+    spec: CampaignSpec,
+    winds: Vec<WindProfile>,
+    results: Vec<RunResult>,
+    failures: Vec<(usize, String)>,
+}
+
+/// Progress of a chunked campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Progress {
+    /// Runs done.
+    pub done: usize,
+    /// Runs in all.
+    pub total: usize,
+    /// All done.
+    pub finished: bool,
+}
+
+impl Campaign {
+    /// A campaign of `spec` over the scenario's own wind.
+    pub fn new(prepared: Prepared, spec: CampaignSpec) -> Result<Self> {
+        let wind = prepared.wind.clone();
+        Self::with_winds(prepared, spec, vec![wind])
+    }
+
+    /// A campaign whose runs draw their wind at random from `winds` (each already capped).
+    pub fn with_winds(
+        prepared: Prepared,
+        spec: CampaignSpec,
+        winds: Vec<WindProfile>,
+    ) -> Result<Self> {
+        spec.validate()?;
+        if winds.is_empty() {
+            return Err(invalid(
+                "campaign.winds",
+                "at least one wind profile is needed",
+            ));
+        }
+        Ok(Self {
+            results: Vec::with_capacity(spec.runs),
+            failures: Vec::new(),
+            prepared,
+            spec,
+            winds,
+        })
+    }
+
+    /// The campaign's specification.
+    pub fn spec(&self) -> &CampaignSpec {
+        &self.spec
+    }
+
+    /// The prepared base scenario.
+    pub fn prepared(&self) -> &Prepared {
+        &self.prepared
+    }
+
+    /// Draws run `run`: a pure function of (campaign seed, run index).
+    pub fn draw(&self, run: usize) -> RunDraw {
+        let seed = run_seed(self.spec.seed, run as u64);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let wind_index = if self.winds.len() > 1 {
+            (rng.next_u64() % self.winds.len() as u64) as usize
+        } else {
+            0
+        };
+        let r = &self.prepared.scenario.release;
+        let release = if self.spec.position_square_m > 0.0 {
+            let half = 0.5 * self.spec.position_square_m;
+            let wind_fixed = DVec2::new(
+                uniform(&mut rng, -half, half),
+                uniform(&mut rng, -half, half),
+            );
+            // Uniform in the wind-fixed frame (Sec. VI): back to the ground with this run's wind.
+            let drift =
+                crate::wind::drift::DriftTable::new(&self.winds[wind_index], &self.prepared.canopy);
+            drift.to_ground(wind_fixed, r.altitude_agl_m)
+        } else {
+            DVec2::new(r.north_m, r.east_m)
+        };
+        let heading_deg = if self.spec.random_heading {
+            rad_to_deg(uniform(&mut rng, 0.0, TWO_PI))
+        } else {
+            r.heading_deg
+        };
+        let mut factor = |sigma: f64| (1.0 + sigma * standard_normal(&mut rng)).clamp(0.5, 1.5);
+        let dispersions = Dispersions {
+            mass_factor: factor(self.spec.mass_sigma),
+            lift_factor: factor(self.spec.lift_sigma),
+            drag_factor: factor(self.spec.drag_sigma),
+        };
+        RunDraw {
+            seed,
+            release,
+            heading_deg,
+            dispersions,
+            wind_index,
+            truth_seed: rng.next_u64(),
+        }
+    }
+
+    /// Flies run `run` (pure: the same run always gives the same result).
+    pub fn run_one(&self, run: usize, record: &mut FlightRecord) -> (RunResult, Option<String>) {
+        let draw = self.draw(run);
+        let wind = &self.winds[draw.wind_index];
+        let scenario = &self.prepared.scenario;
+        let final_heading = match scenario.final_heading_deg {
+            Some(deg) => heading_from_deg(deg),
+            None => heading_from_deg(wind.wind_from_at(0.0).0),
+        };
+        let longitudinal = self
+            .spec
+            .longitudinal_control
+            .unwrap_or(scenario.longitudinal_control);
+        let kind = self.spec.guidance.unwrap_or(scenario.guidance);
+        let h0 = scenario.release.altitude_agl_m;
+        let heading = heading_from_deg(draw.heading_deg);
+        let mut result = RunResult {
+            run,
+            seed: draw.seed,
+            north_m: f64::NAN,
+            east_m: f64::NAN,
+            miss_m: f64::NAN,
+            heading_error_deg: f64::NAN,
+            touchdown_horizontal_ms: f64::NAN,
+            touchdown_vertical_ms: f64::NAN,
+            release_margin: f64::NAN,
+            wind_index: draw.wind_index,
+            failed: true,
+        };
+        let config = GuidanceConfig {
+            kind,
+            canopy: self.prepared.canopy.clone(),
+            wind: wind.clone(),
+            final_heading,
+            options: scenario.options,
+            longitudinal_control: longitudinal,
+        };
+        let mut guidance = match Guidance::new(config) {
+            Ok(g) => g,
+            Err(e) => return (result, Some(e.to_string())),
+        };
+        result.release_margin = release_margin(
+            &self.prepared,
+            wind,
+            final_heading,
+            draw.release,
+            h0,
+            heading,
+        );
+        let mut setup = DropSetup::nominal(
+            self.prepared.canopy.clone(),
+            wind.clone(),
+            draw.release,
+            h0,
+            heading,
+        );
+        setup.dispersions = draw.dispersions;
+        setup.seed = draw.truth_seed;
+        setup.longitudinal_control = longitudinal;
+        setup.guidance_rate_hz = scenario.options.guidance_rate_hz;
+        if self.spec.wind_error_fraction > 0.0 || self.spec.gust_ms > 0.0 {
+            setup.wind_error = WindErrorConfig {
+                enabled: true,
+                bound_fraction: self.spec.wind_error_fraction,
+                gust_sigma_ms: self.spec.gust_ms,
+                ..WindErrorConfig::default()
+            };
+        }
+        if self.spec.navigation {
+            setup.navigation = NavigationErrorConfig::default();
+        }
+        match fly(&setup, &mut guidance, record) {
+            Ok(outcome) => {
+                result.north_m = outcome.landing.x;
+                result.east_m = outcome.landing.y;
+                result.miss_m = outcome.miss_distance;
+                result.heading_error_deg =
+                    rad_to_deg(libm::fabs(wrap_pi(outcome.final_heading - final_heading)));
+                result.touchdown_horizontal_ms = outcome.touchdown_ground_speed;
+                result.touchdown_vertical_ms = outcome.touchdown_vertical_speed;
+                result.failed = false;
+                (result, None)
+            }
+            Err(e) => (result, Some(e.to_string())),
+        }
+    }
+
+    /// Runs the next `n` drops (in order) and reports progress.
+    pub fn step(&mut self, n: usize) -> Progress {
+        let mut record = FlightRecord::new();
+        let end = (self.results.len() + n).min(self.spec.runs);
+        for run in self.results.len()..end {
+            let (r, err) = self.run_one(run, &mut record);
+            self.push(r, err);
+        }
+        self.progress()
+    }
+
+    fn push(&mut self, r: RunResult, err: Option<String>) {
+        if let Some(e) = err {
+            self.failures.push((r.run, e));
+        }
+        self.results.push(r);
+    }
+
+    /// Runs every remaining drop on `threads` threads (natively; results in run order).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn run_parallel(
+        &mut self,
+        threads: usize,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<Progress> {
+        use rayon::prelude::*;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build()
+            .map_err(|e| invalid("threads", e.to_string()))?;
+        let start = self.results.len();
+        let done = AtomicUsize::new(start);
+        let this = &*self;
+        let out: Vec<(RunResult, Option<String>)> = pool.install(|| {
+            (start..this.spec.runs)
+                .into_par_iter()
+                .map_init(FlightRecord::new, |record, run| {
+                    let r = this.run_one(run, record);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+                    r
+                })
+                .collect()
+        });
+        for (r, e) in out {
+            self.push(r, e);
+        }
+        Ok(self.progress())
+    }
+
+    /// Progress so far.
+    pub fn progress(&self) -> Progress {
+        Progress {
+            done: self.results.len(),
+            total: self.spec.runs,
+            finished: self.results.len() >= self.spec.runs,
+        }
+    }
+
+    /// Per-run results so far.
+    pub fn results(&self) -> &[RunResult] {
+        &self.results
+    }
+
+    /// Runs that produced no landing, with the reason.
+    pub fn failures(&self) -> &[(usize, String)] {
+        &self.failures
+    }
+
+    /// Statistics of the runs so far.
+    pub fn statistics(&self) -> Statistics {
+        Statistics::of(&self.results, self.prepared.canopy.min_turn_radius())
+    }
+}
+
+/// η at release for a drop (a priori wind, nominal canopy, planning limit).
+pub fn release_margin(
+    prepared: &Prepared,
+    wind: &WindProfile,
+    final_heading: f64,
+    release: DVec2,
+    height: f64,
+    heading: f64,
+) -> f64 {
+    let frame = crate::frames::PlanningFrame::new(final_heading);
+    let drift = crate::wind::drift::DriftTable::new(wind, &prepared.canopy);
+    let p = frame.to_planning(drift.to_wind_fixed(release, height));
+    let perf = prepared.canopy.performance(wind.density(0.5 * height));
+    let start = Config {
+        x: p.x,
+        y: p.y,
+        psi: frame.heading_to_planning(heading),
+    };
+    dubins::altitude_margin_for(&perf, start, height).map_or(f64::NAN, |m| m.eta)
+}
+
+/// Landing statistics (miss distances about the target, not about the mean impact point).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Statistics {
+    /// Runs counted (landed).
+    pub runs: usize,
+    /// Runs that failed.
+    pub failed_runs: usize,
+    /// Runs released with η < 0 (target unreachable from the start).
+    pub unreachable_runs: usize,
+    /// Mean miss, m.
+    pub miss_mean_m: f64,
+    /// Median miss, m.
+    pub miss_median_m: f64,
+    /// 90th percentile miss, m.
+    pub miss_p90_m: f64,
+    /// Largest miss, m.
+    pub miss_max_m: f64,
+    /// Radius about the target holding 50 % of the landings, m.
+    pub cep50_m: f64,
+    /// Radius about the target holding 90 % of the landings, m.
+    pub cep90_m: f64,
+    /// Minimum turn radius used for the next two, m.
+    pub rmin_m: f64,
+    /// Share of landings within R_min.
+    pub within_rmin: f64,
+    /// Share within 2 R_min.
+    pub within_2rmin: f64,
+    /// Mean |final-heading error|, degrees.
+    pub heading_error_mean_deg: f64,
+    /// Largest |final-heading error|, degrees.
+    pub heading_error_max_deg: f64,
+    /// Mean touchdown horizontal speed, m/s.
+    pub touchdown_horizontal_mean_ms: f64,
+    /// Mean touchdown sink speed, m/s.
+    pub touchdown_vertical_mean_ms: f64,
+    /// Mean landing point (north, east), m.
+    pub mean_landing_m: [f64; 2],
+    /// Landing covariance [nn, ne, ee], m².
+    pub landing_covariance_m2: [f64; 3],
+}
+
+/// Quantile by linear interpolation between order statistics (`sorted` ascending, non-empty).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let i = libm::floor(pos) as usize;
+    let j = (i + 1).min(sorted.len() - 1);
+    sorted[i] + (sorted[j] - sorted[i]) * (pos - i as f64)
+}
+
+impl Statistics {
+    /// Statistics of `results` with minimum turn radius `rmin`.
+    pub fn of(results: &[RunResult], rmin: f64) -> Self {
+        let landed: Vec<&RunResult> = results.iter().filter(|r| !r.failed).collect();
+        let n = landed.len();
+        let mut misses: Vec<f64> = landed.iter().map(|r| r.miss_m).collect();
+        misses.sort_by(f64::total_cmp);
+        let nf = n.max(1) as f64;
+        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(|r| f(r)).sum::<f64>() / nf;
+        let (q50, q90, max) = if n > 0 {
+            (
+                quantile(&misses, 0.5),
+                quantile(&misses, 0.9),
+                misses[n - 1],
+            )
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        };
+        let mn = mean(&|r| r.north_m);
+        let me = mean(&|r| r.east_m);
+        let cov = |f: &dyn Fn(&RunResult) -> f64| {
+            if n > 1 {
+                landed.iter().map(|r| f(r)).sum::<f64>() / (n - 1) as f64
+            } else {
+                0.0
+            }
+        };
+        Self {
+            runs: n,
+            failed_runs: results.len() - n,
+            unreachable_runs: results.iter().filter(|r| r.release_margin < 0.0).count(),
+            miss_mean_m: if n > 0 { mean(&|r| r.miss_m) } else { f64::NAN },
+            miss_median_m: q50,
+            miss_p90_m: q90,
+            miss_max_m: max,
+            cep50_m: q50,
+            cep90_m: q90,
+            rmin_m: rmin,
+            within_rmin: landed.iter().filter(|r| r.miss_m <= rmin).count() as f64 / nf,
+            within_2rmin: landed.iter().filter(|r| r.miss_m <= 2.0 * rmin).count() as f64 / nf,
+            heading_error_mean_deg: mean(&|r| r.heading_error_deg),
+            heading_error_max_deg: landed
+                .iter()
+                .map(|r| r.heading_error_deg)
+                .fold(0.0, f64::max),
+            touchdown_horizontal_mean_ms: mean(&|r| r.touchdown_horizontal_ms),
+            touchdown_vertical_mean_ms: mean(&|r| r.touchdown_vertical_ms),
+            mean_landing_m: [mn, me],
+            landing_covariance_m2: [
+                cov(&|r| (r.north_m - mn) * (r.north_m - mn)),
+                cov(&|r| (r.north_m - mn) * (r.east_m - me)),
+                cov(&|r| (r.east_m - me) * (r.east_m - me)),
+            ],
+        }
+    }
+}
+
+impl Campaign {
+    /// The scenario of run `run` as a single drop (release point and heading, truth errors and
+    /// seed as drawn), so that [`crate::api::simulate`] replays it exactly. Only for campaigns over
+    /// the scenario's own wind (one profile).
+    pub fn run_scenario(&self, run: usize) -> Result<crate::scenario::Scenario> {
+        if run >= self.spec.runs {
+            return Err(invalid(
+                "run",
+                format!("must be below {}, got {run}", self.spec.runs),
+            ));
+        }
+        if self.winds.len() != 1 {
+            return Err(invalid(
+                "run",
+                "replay needs a campaign over a single wind profile",
+            ));
+        }
+        let d = self.draw(run);
+        let mut s = self.prepared.scenario.clone();
+        s.release.north_m = d.release.x;
+        s.release.east_m = d.release.y;
+        s.release.heading_deg = d.heading_deg;
+        s.errors = crate::scenario::Dispersions {
+            navigation: self.spec.navigation,
+            wind_error_fraction: self.spec.wind_error_fraction,
+            gust_ms: self.spec.gust_ms,
+            mass_factor: d.dispersions.mass_factor,
+            lift_factor: d.dispersions.lift_factor,
+            drag_factor: d.dispersions.drag_factor,
+        };
+        s.seed = d.truth_seed;
+        if let Some(l) = self.spec.longitudinal_control {
+            s.longitudinal_control = l;
+        }
+        if let Some(g) = self.spec.guidance {
+            s.guidance = g;
+        }
+        Ok(s)
+    }
+}

@@ -1,0 +1,318 @@
+//! The hybrid planner (paper Sec. IV, steps 1–5): from the current wind-fixed configuration and
+//! the altitude left, pick the trajectory type by the altitude margin η (eq. 65) and produce the
+//! reference trajectory.
+//!
+//! | η | trajectory |
+//! |---|---|
+//! | η > 5 | energy management: Dubins path to a loiter circle (Sec. IV) |
+//! | 1 < η ≤ 5 | minimum control energy (Sec. III.D–E), else modified Dubins |
+//! | 0 ≤ η ≤ 1 | modified Dubins (Sec. III.F), else minimum control energy |
+//! | η < 0 | homing: straight toward the target (unreachable, minimise the miss) |
+//!
+//! When both methods fail the caller keeps its last good reference (the guidance does that).
+//! Thresholds are [`crate::scenario::Options`] fields with the paper's defaults.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::canopy::Performance;
+use crate::planning::dubins::{self, Config};
+use crate::planning::energy_management;
+use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver, PathSample};
+use crate::planning::modified_dubins;
+use crate::planning::reference::{Reference, ReferencePoint};
+use crate::planning::sampling::push_word_path;
+
+/// What kind of trajectory a plan is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlanKind {
+    /// Loiter-circle energy management (η > 5).
+    EnergyManagement,
+    /// Minimum-control-energy path (1 < η ≤ 5).
+    MinimumControlEnergy,
+    /// Modified Dubins path (0 ≤ η ≤ 1).
+    ModifiedDubins,
+    /// Straight toward the target: not enough altitude (η < 0).
+    Homing,
+}
+
+impl PlanKind {
+    /// Kebab-case name used in JSON and on the page.
+    pub fn id(self) -> &'static str {
+        match self {
+            PlanKind::EnergyManagement => "energy-management",
+            PlanKind::MinimumControlEnergy => "minimum-control-energy",
+            PlanKind::ModifiedDubins => "modified-dubins",
+            PlanKind::Homing => "homing",
+        }
+    }
+}
+
+/// The thresholds of Sec. IV.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thresholds {
+    /// η above which energy is managed (5).
+    pub energy_management: f64,
+    /// η above which minimum-control-energy paths are preferred (1).
+    pub min_control_energy: f64,
+}
+
+impl Default for Thresholds {
+    fn default() -> Self {
+        Self {
+            energy_management: 5.0,
+            min_control_energy: 1.0,
+        }
+    }
+}
+
+/// A plan: its kind, the margins that chose it, and the reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Trajectory type.
+    pub kind: PlanKind,
+    /// Altitude margin η at planning time (eq. 65).
+    pub altitude_margin: f64,
+    /// Altitude to lose, m (τ_f).
+    pub tau_f: f64,
+    /// Least altitude any Dubins word needs, m (τ_min, eq. 63).
+    pub tau_min: f64,
+    /// Altitude of one full turn at the planning limit, m (τ_360).
+    pub tau_360: f64,
+    /// The minimum-τ Dubins word (label), when one exists.
+    pub word: Option<dubins::Word>,
+    /// Whether the target configuration is reachable (η ≥ 0).
+    pub reachable: bool,
+    /// The reference trajectory.
+    pub reference: Reference,
+}
+
+impl Plan {
+    /// An empty plan with room for `samples` reference points.
+    pub fn with_capacity(samples: usize) -> Self {
+        Self {
+            kind: PlanKind::Homing,
+            altitude_margin: f64::NAN,
+            tau_f: 0.0,
+            tau_min: 0.0,
+            tau_360: 0.0,
+            word: None,
+            reachable: false,
+            reference: Reference::with_capacity(samples + 64),
+        }
+    }
+}
+
+/// Why a plan could not be made with the preferred methods.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanFailure {
+    /// What each method said.
+    pub reasons: Vec<String>,
+}
+
+/// The hybrid planner. Holds the warm start of the minimum-control-energy solver between calls.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    /// Planning model.
+    pub performance: Performance,
+    /// Sec. IV thresholds.
+    pub thresholds: Thresholds,
+    /// Samples per reference.
+    pub samples: usize,
+    warm_start: Option<Coefficients>,
+    solver: MinEnergySolver,
+    buffer: Vec<PathSample>,
+}
+
+impl Planner {
+    /// A planner for `performance` with `samples` points per reference.
+    pub fn new(performance: Performance, thresholds: Thresholds, samples: usize) -> Self {
+        let samples = samples.max(20);
+        Self {
+            performance,
+            thresholds,
+            samples,
+            warm_start: None,
+            solver: MinEnergySolver::new(performance),
+            buffer: Vec::with_capacity(samples),
+        }
+    }
+
+    /// Forgets the warm start (e.g. after a large jump in state).
+    pub fn reset(&mut self) {
+        self.warm_start = None;
+    }
+
+    /// The altitude margin of `start` with `tau_f` to lose (Sec. III.C).
+    pub fn margin(&self, start: Config, tau_f: f64) -> crate::Result<dubins::Margin> {
+        dubins::altitude_margin_for(&self.performance, start, tau_f)
+    }
+
+    /// Minimum-control-energy reference (Sec. III.D–E), warm-started from the previous solution.
+    fn min_control_energy(
+        &mut self,
+        start: Config,
+        tau_f: f64,
+        out: &mut Reference,
+    ) -> Result<(), String> {
+        if *self.solver.performance() != self.performance {
+            self.solver = MinEnergySolver::new(self.performance);
+        }
+        let problem = MinEnergyProblem {
+            start: (start.x, start.y, start.psi),
+            tau_f,
+            perf: self.performance,
+        };
+        match self.solver.solve(
+            &problem,
+            self.warm_start.as_ref(),
+            self.samples,
+            &mut self.buffer,
+        ) {
+            Ok(path) => {
+                self.warm_start = Some(path.coefficients);
+                out.points.clear();
+                out.points
+                    .extend(self.buffer.iter().map(|p| ReferencePoint {
+                        tau: p.tau,
+                        x: p.x,
+                        y: p.y,
+                        psi: p.psi,
+                        curvature: p.curvature,
+                        bank: p.bank,
+                    }));
+                Ok(())
+            }
+            Err(e) => {
+                self.warm_start = None;
+                Err(format!("{e:?}"))
+            }
+        }
+    }
+
+    /// Modified Dubins reference (Sec. III.F).
+    fn modified_dubins(
+        &self,
+        start: Config,
+        tau_f: f64,
+        out: &mut Reference,
+    ) -> Result<(), String> {
+        let md = modified_dubins::modified_dubins_to_target(&self.performance, start, tau_f)
+            .map_err(|e| format!("{e:?}"))?;
+        out.points.clear();
+        push_word_path(&self.performance, &md.path, 0.0, self.samples, false, out);
+        Ok(())
+    }
+
+    /// Plans from `start` (wind-fixed planning frame) at height `height` with `tau_f` = height
+    /// to lose into `plan` (buffers reused). Returns `Err` only when no method produced a
+    /// reference; `plan` is then left as it was.
+    pub fn plan(
+        &mut self,
+        start: Config,
+        height: f64,
+        tau_f: f64,
+        plan: &mut Plan,
+    ) -> Result<(), PlanFailure> {
+        let margin = self.margin(start, tau_f).map_err(|e| PlanFailure {
+            reasons: vec![e.to_string()],
+        })?;
+        let eta = margin.eta;
+        let mut reasons = Vec::new();
+        let kind = if eta.is_nan() || eta < 0.0 {
+            PlanKind::Homing
+        } else if eta > self.thresholds.energy_management {
+            PlanKind::EnergyManagement
+        } else if eta > self.thresholds.min_control_energy {
+            PlanKind::MinimumControlEnergy
+        } else {
+            PlanKind::ModifiedDubins
+        };
+        let order: &[PlanKind] = match kind {
+            PlanKind::Homing => &[PlanKind::Homing],
+            PlanKind::EnergyManagement => {
+                &[PlanKind::EnergyManagement, PlanKind::MinimumControlEnergy]
+            }
+            PlanKind::MinimumControlEnergy => {
+                &[PlanKind::MinimumControlEnergy, PlanKind::ModifiedDubins]
+            }
+            PlanKind::ModifiedDubins => &[PlanKind::ModifiedDubins, PlanKind::MinimumControlEnergy],
+        };
+        for &method in order {
+            let outcome = match method {
+                PlanKind::Homing => {
+                    homing_reference(
+                        &self.performance,
+                        start,
+                        tau_f,
+                        self.samples,
+                        &mut plan.reference,
+                    );
+                    Ok(())
+                }
+                PlanKind::EnergyManagement => energy_management::plan(
+                    &self.performance,
+                    start,
+                    tau_f,
+                    self.samples,
+                    &mut plan.reference,
+                ),
+                PlanKind::MinimumControlEnergy => {
+                    self.min_control_energy(start, tau_f, &mut plan.reference)
+                }
+                PlanKind::ModifiedDubins => self.modified_dubins(start, tau_f, &mut plan.reference),
+            };
+            match outcome {
+                Ok(()) => {
+                    plan.kind = method;
+                    plan.altitude_margin = eta;
+                    plan.tau_f = tau_f;
+                    plan.tau_min = margin.tau_min;
+                    plan.tau_360 = margin.tau_360;
+                    plan.word = Some(margin.word);
+                    plan.reachable = eta >= 0.0;
+                    plan.reference.start_height = height;
+                    return Ok(());
+                }
+                Err(reason) => reasons.push(format!("{}: {reason}", method.id())),
+            }
+        }
+        Err(PlanFailure { reasons })
+    }
+}
+
+/// Homing reference: straight toward the target in the wind-fixed frame, the best one can do when
+/// the target configuration is out of reach (η < 0): it minimises the miss distance.
+pub fn homing_reference(
+    perf: &Performance,
+    start: Config,
+    tau_f: f64,
+    samples: usize,
+    out: &mut Reference,
+) {
+    out.points.clear();
+    let dx = -start.x;
+    let dy = -start.y;
+    let dist = libm::hypot(dx, dy);
+    let psi = if dist > 0.0 {
+        libm::atan2(dy, dx)
+    } else {
+        start.psi
+    };
+    // Keep the heading continuous with the start (unwrapped), as every other planner does.
+    let psi = start.psi + crate::frames::wrap_pi(psi - start.psi);
+    let (ux, uy) = (libm::cos(psi), libm::sin(psi));
+    let n = samples.max(2);
+    for i in 0..n {
+        let tau = tau_f * i as f64 / (n - 1) as f64;
+        let s = tau / perf.glide_slope;
+        out.points.push(ReferencePoint {
+            tau,
+            x: start.x + ux * s,
+            y: start.y + uy * s,
+            psi,
+            curvature: 0.0,
+            bank: 0.0,
+        });
+    }
+}
