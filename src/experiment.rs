@@ -252,6 +252,7 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
         options: Default::default(),
         errors: Default::default(),
         seed: 0,
+        campaign: None,
     }
 }
 

@@ -297,6 +297,10 @@ pub struct Scenario {
     /// Seed for every random draw of the simulation.
     #[serde(default)]
     pub seed: u64,
+    /// Monte Carlo campaign settings (dispersions and their sizes); absent = the paper's
+    /// all-dispersions case ([`crate::montecarlo::CampaignSpec::default`]).
+    #[serde(default)]
+    pub campaign: Option<crate::montecarlo::CampaignSpec>,
 }
 
 fn default_true() -> bool {
@@ -365,6 +369,9 @@ impl Scenario {
         }
         self.options.validate()?;
         self.errors.validate()?;
+        if let Some(c) = &self.campaign {
+            c.validate()?;
+        }
         Ok(())
     }
 }

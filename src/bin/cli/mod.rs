@@ -84,12 +84,12 @@ enum Command {
     Montecarlo {
         /// The scenario JSON.
         scenario: PathBuf,
-        /// Number of drops.
-        #[arg(long, default_value_t = 100)]
-        runs: usize,
-        /// Campaign seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
+        /// Number of drops (default: the scenario's `campaign.runs`, else 100).
+        #[arg(long)]
+        runs: Option<usize>,
+        /// Campaign seed (default: the scenario's `campaign.seed`, else 1).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,

@@ -128,17 +128,20 @@ fn print_stats(s: &Statistics) {
 /// `parafoil montecarlo SCENARIO.json --runs N --seed S [--threads T] [--json]`.
 pub fn montecarlo(
     path: &Path,
-    runs: usize,
-    seed: u64,
+    runs: Option<usize>,
+    seed: Option<u64>,
     threads: usize,
     json: bool,
 ) -> Result<(), Error> {
     let prepared = read_scenario(path)?;
-    let spec = CampaignSpec {
-        runs,
-        seed,
-        ..CampaignSpec::default()
-    };
+    let mut spec: CampaignSpec = prepared.scenario.campaign.unwrap_or_default();
+    if let Some(r) = runs {
+        spec.runs = r;
+    }
+    if let Some(s) = seed {
+        spec.seed = s;
+    }
+    let runs = spec.runs;
     let mut campaign = Campaign::new(prepared, spec)?;
     let bar = progress_bar(runs as u64, "drops");
     let start = Instant::now();
