@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test suite, in order, stopping at the first failure:
-#   fmt · clippy · native tests · wasm tests in Node · wasm tests in headless Chromium ·
+#   fmt · clippy (native, and wasm32 for the wasm-only code) · native tests · wasm tests in Node · wasm tests in headless Chromium ·
 #   package build · npm consumer test · browser e2e test.
 # Runs scripts/setup.sh first (quick when everything is installed).
 set -euo pipefail
@@ -27,6 +27,7 @@ STAGES=(
   "setup|bash scripts/setup.sh"
   "fmt|cargo fmt --check"
   "clippy|cargo clippy --all-targets -- -D warnings"
+  "clippy wasm32 (src/wasm.rs + tests/wasm.rs)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm -- -D warnings"
   "native tests|cargo test"
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
