@@ -9,7 +9,7 @@ use parafoil_planner::model::canopy::Preset;
 use parafoil_planner::sim::drop::{flight_hash, fly, DropSetup, FlightRecord};
 use parafoil_planner::sim::navigation::NavigationErrorConfig;
 use parafoil_planner::sim::truth::{Controls, Dispersions, TruthModel};
-use parafoil_planner::sim::wind_error::{TruthWind, WindError, WindErrorConfig};
+use parafoil_planner::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig};
 use parafoil_planner::wind::profile::{WindLevel, WindProfile};
 use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
@@ -102,16 +102,18 @@ fn open_loop_landing(dt: f64) -> DVec2 {
         },
     )
     .unwrap();
-    let env = TruthWind {
-        profile: WindProfile::constant(300.0, 4.0, 0.0).unwrap(),
-        error: WindError::new(
+    let env = TruthWind::new(
+        WindProfile::constant(300.0, 4.0, 0.0).unwrap(),
+        WindError::new(
             &WindErrorConfig::paper(),
             canopy.airspeed,
             400.0,
-            &mut ChaCha8Rng::seed_from_u64(5),
+            &mut Gaussian::new(ChaCha8Rng::seed_from_u64(5)),
         )
         .unwrap(),
-    };
+        400.0,
+    )
+    .unwrap();
     let mut s = model.equilibrium(env.density(400.0), 0.0, 0.0, 400.0, 1.0);
     let mut t = 0.0;
     let mut k = 0usize;
@@ -150,6 +152,8 @@ fn rk4_converges_at_fourth_order() {
     }
 }
 
+/// Closed loop (homing, 10 Hz, rate limits active) from out of reach, so the flight does not end
+/// in pursuit loops over the target, which amplify any difference.
 #[test]
 fn closed_loop_step_halving_changes_little() {
     let wind = WindProfile::new(
@@ -167,7 +171,7 @@ fn closed_loop_step_halving_changes_little() {
         0.0,
     )
     .unwrap();
-    let mut setup = p1_setup(wind, DVec2::new(700.0, -400.0), 200.0);
+    let mut setup = p1_setup(wind, DVec2::new(1400.0, -700.0), 200.0);
     setup.wind_error = WindErrorConfig::paper();
     let mut record = FlightRecord::new();
     let mut landings = Vec::new();
@@ -178,7 +182,7 @@ fn closed_loop_step_halving_changes_little() {
     }
     let d = (landings[0] - landings[1]).length();
     eprintln!("closed loop, 0.05 s vs 0.025 s: {d} m");
-    assert!(d < 0.01, "{d}");
+    assert!(d < 1e-3, "{d}");
 }
 
 /// Wind stronger than the airspeed (9.27 m/s) between 200 and 450 m.

@@ -22,7 +22,7 @@ use crate::guidance::{GuidanceLaw, Phase};
 use crate::model::canopy::Canopy;
 use crate::sim::navigation::{NavigationErrorConfig, NavigationModel};
 use crate::sim::truth::{Controls, Dispersions, TruthModel, TruthState, DEFAULT_STEP};
-use crate::sim::wind_error::{TruthWind, WindError, WindErrorConfig};
+use crate::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig};
 use crate::wind::profile::WindProfile;
 
 /// Default guidance rate, Hz.
@@ -267,21 +267,20 @@ pub fn fly(
     wind_rng.set_stream(1);
     let mut nav_rng = ChaCha8Rng::seed_from_u64(setup.seed);
     nav_rng.set_stream(2);
-    let env = TruthWind {
-        profile: setup.wind.clone(),
-        error: WindError::new(
-            &setup.wind_error,
-            setup.canopy.airspeed,
-            setup.max_flight_time,
-            &mut wind_rng,
-        )?,
-    };
-    let mut navigation = NavigationModel::new(&setup.navigation, nav_rng)?;
-
     let period = 1.0 / setup.guidance_rate_hz;
     let substeps = (libm::ceil(period / setup.max_step - 1e-9) as usize).max(1);
     let dt = period / substeps as f64;
-    let bound = flight_time_bound(setup, &truth, &env);
+    // The wind error is drawn over the flight-time bound (beyond it, it is held).
+    let calm = TruthWind::new(setup.wind.clone(), WindError::none(), setup.release_height)?;
+    let bound = flight_time_bound(setup, &truth, &calm);
+    let error = WindError::new(
+        &setup.wind_error,
+        setup.canopy.airspeed,
+        bound,
+        &mut Gaussian::new(wind_rng),
+    )?;
+    let env = TruthWind::new(setup.wind.clone(), error, setup.release_height)?;
+    let mut navigation = NavigationModel::new(&setup.navigation, nav_rng)?;
     record.clear();
     record.reserve(libm::ceil(bound * setup.guidance_rate_hz) as usize + 2);
 

@@ -31,7 +31,7 @@ use crate::error::{check_positive, check_range, Result};
 use crate::frames::{deg_to_rad, wrap_two_pi};
 use crate::guidance::Navigation;
 use crate::sim::truth::TruthState;
-use crate::sim::wind_error::standard_normal;
+use crate::sim::wind_error::Gaussian;
 
 /// Settings of the navigation errors (see the module table for the defaults and why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -170,24 +170,35 @@ struct GaussMarkov {
     sigma: f64,
     correlation_time: f64,
     value: f64,
+    last_dt: f64,
+    decay: f64,
+    drive: f64,
 }
 
 impl GaussMarkov {
-    fn new(sigma: f64, correlation_time: f64, rng: &mut ChaCha8Rng) -> Self {
+    fn new(sigma: f64, correlation_time: f64, rng: &mut Gaussian) -> Self {
         Self {
             sigma,
             correlation_time,
-            value: sigma * standard_normal(rng),
+            value: sigma * rng.normal(),
+            last_dt: f64::NAN,
+            decay: 0.0,
+            drive: 0.0,
         }
     }
 
     #[inline]
-    fn advance(&mut self, dt: f64, rng: &mut ChaCha8Rng) {
+    fn advance(&mut self, dt: f64, rng: &mut Gaussian) {
         if dt <= 0.0 || self.sigma == 0.0 {
             return;
         }
-        let a = libm::exp(-dt / self.correlation_time);
-        self.value = a * self.value + self.sigma * libm::sqrt(1.0 - a * a) * standard_normal(rng);
+        // The guidance rate is fixed, so the discretisation is computed once.
+        if dt != self.last_dt {
+            self.last_dt = dt;
+            self.decay = libm::exp(-dt / self.correlation_time);
+            self.drive = self.sigma * libm::sqrt(1.0 - self.decay * self.decay);
+        }
+        self.value = self.decay * self.value + self.drive * rng.normal();
     }
 }
 
@@ -195,7 +206,7 @@ impl GaussMarkov {
 #[derive(Debug, Clone)]
 pub struct NavigationModel {
     config: NavigationErrorConfig,
-    rng: ChaCha8Rng,
+    rng: Gaussian,
     north: GaussMarkov,
     east: GaussMarkov,
     altitude: GaussMarkov,
@@ -207,8 +218,9 @@ pub struct NavigationModel {
 
 impl NavigationModel {
     /// Builds the model; all randomness comes from `rng` (use a stream of its own).
-    pub fn new(config: &NavigationErrorConfig, mut rng: ChaCha8Rng) -> Result<Self> {
+    pub fn new(config: &NavigationErrorConfig, rng: ChaCha8Rng) -> Result<Self> {
         config.validate("navigation")?;
+        let mut rng = Gaussian::new(rng);
         let c = config;
         let north = GaussMarkov::new(
             c.horizontal_bias_sigma_m,
@@ -267,14 +279,14 @@ impl NavigationModel {
             self.track.advance(dt, rng);
             let c = &self.config;
             let mut position = DVec2::new(
-                self.north.value + c.horizontal_noise_sigma_m * standard_normal(rng),
-                self.east.value + c.horizontal_noise_sigma_m * standard_normal(rng),
+                self.north.value + c.horizontal_noise_sigma_m * rng.normal(),
+                self.east.value + c.horizontal_noise_sigma_m * rng.normal(),
             );
             let r = position.length();
             if r > c.horizontal_bound_m && r > 0.0 {
                 position *= c.horizontal_bound_m / r;
             }
-            let height = (self.altitude.value + c.altitude_noise_sigma_m * standard_normal(rng))
+            let height = (self.altitude.value + c.altitude_noise_sigma_m * rng.normal())
                 .clamp(-c.altitude_bound_m, c.altitude_bound_m);
             self.errors = NavigationErrors {
                 position,

@@ -442,10 +442,7 @@ mod tests {
     use crate::wind::profile::WindProfile;
 
     fn calm() -> TruthWind {
-        TruthWind {
-            profile: WindProfile::calm(),
-            error: WindError::none(),
-        }
+        TruthWind::new(WindProfile::calm(), WindError::none(), 600.0).unwrap()
     }
 
     #[test]

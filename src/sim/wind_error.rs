@@ -24,7 +24,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_positive, check_range, Result};
+use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, heading_unit, TWO_PI};
 use crate::wind::profile::WindProfile;
 
@@ -37,12 +37,39 @@ pub fn uniform01(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-/// Standard normal draw (Box–Muller through `libm`, one draw per call, deterministic).
-#[inline]
-pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1 = 1.0 - uniform01(rng); // (0, 1]
-    let u2 = uniform01(rng);
-    libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(TWO_PI * u2)
+/// Standard normal draws from a `ChaCha8Rng` by Box–Muller through `libm`, using both values of
+/// each pair (deterministic: the same seed gives the same sequence).
+#[derive(Debug, Clone)]
+pub struct Gaussian {
+    rng: ChaCha8Rng,
+    spare: Option<f64>,
+}
+
+impl Gaussian {
+    /// Draws from `rng`.
+    pub fn new(rng: ChaCha8Rng) -> Self {
+        Self { rng, spare: None }
+    }
+
+    /// Uniform draw in [0, 1).
+    #[inline]
+    pub fn uniform(&mut self) -> f64 {
+        uniform01(&mut self.rng)
+    }
+
+    /// One N(0, 1) draw.
+    #[inline]
+    pub fn normal(&mut self) -> f64 {
+        if let Some(x) = self.spare.take() {
+            return x;
+        }
+        let u1 = 1.0 - uniform01(&mut self.rng); // (0, 1]
+        let u2 = uniform01(&mut self.rng);
+        let r = libm::sqrt(-2.0 * libm::log(u1));
+        let (s, c) = libm::sincos(TWO_PI * u2);
+        self.spare = Some(r * s);
+        r * c
+    }
 }
 
 /// Settings of the unknown wind error.
@@ -144,7 +171,7 @@ impl WindError {
         config: &WindErrorConfig,
         airspeed: f64,
         duration: f64,
-        rng: &mut ChaCha8Rng,
+        rng: &mut Gaussian,
     ) -> Result<Self> {
         config.validate("wind_error")?;
         check_positive("wind_error.airspeed", airspeed, 1_000.0)?;
@@ -160,15 +187,18 @@ impl WindError {
         let gust_a = libm::exp(-interval / config.gust_correlation_time_s);
         let gust_b = config.gust_sigma_ms * libm::sqrt(1.0 - gust_a * gust_a);
 
-        let mut magnitude = bound * uniform01(rng);
-        let mut direction = TWO_PI * uniform01(rng);
-        let mut gust =
-            DVec2::new(standard_normal(rng), standard_normal(rng)) * config.gust_sigma_ms;
+        let mut magnitude = bound * rng.uniform();
+        let mut direction = TWO_PI * rng.uniform();
+        let mut gust = if config.gust_sigma_ms > 0.0 {
+            DVec2::new(rng.normal(), rng.normal()) * config.gust_sigma_ms
+        } else {
+            DVec2::ZERO
+        };
         let mut knots = Vec::with_capacity(n);
         for _ in 0..n {
             knots.push(heading_unit(direction) * magnitude + gust);
-            magnitude += magnitude_step * standard_normal(rng);
-            direction += direction_step * standard_normal(rng);
+            magnitude += magnitude_step * rng.normal();
+            direction += direction_step * rng.normal();
             if magnitude > bound {
                 magnitude = 2.0 * bound - magnitude;
             }
@@ -178,7 +208,9 @@ impl WindError {
             }
             magnitude = magnitude.clamp(0.0, bound);
             direction = crate::frames::wrap_two_pi(direction);
-            gust = gust * gust_a + DVec2::new(standard_normal(rng), standard_normal(rng)) * gust_b;
+            if gust_b > 0.0 {
+                gust = gust * gust_a + DVec2::new(rng.normal(), rng.normal()) * gust_b;
+            }
         }
         Ok(Self {
             interval,
@@ -219,17 +251,65 @@ impl WindError {
     }
 }
 
-/// The truth environment: a priori profile plus the unknown error (eq. 36). Density comes from the
-/// profile.
+/// Spacing of the truth density table, m.
+const DENSITY_SPACING: f64 = 5.0;
+/// Step of the central difference that gives the table's slopes, m.
+const DENSITY_DIFF: f64 = 0.01;
+
+/// The truth environment: a priori profile plus the unknown error (eq. 36), and the density of the
+/// profile tabulated every 5 m over the flight's height range with cubic Hermite interpolation
+/// (slopes by central differences), so the truth model does not evaluate the ISA power law four
+/// times per step. For ISA the table's relative error is below 10⁻¹², and it is C¹, so RK4 keeps
+/// its order; outside the table the profile is evaluated directly.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthWind {
-    /// The a priori profile W_ap(h) (also the truth density).
-    pub profile: WindProfile,
-    /// The unknown error W̃(t).
-    pub error: WindError,
+    profile: WindProfile,
+    error: WindError,
+    density_base: f64,
+    densities: Vec<f64>,
+    slopes: Vec<f64>,
 }
 
 impl TruthWind {
+    /// The truth environment for heights up to `top` m AGL (the table spans −50 m … `top` + 50 m).
+    pub fn new(profile: WindProfile, error: WindError, top: f64) -> Result<Self> {
+        if !(top.is_finite() && (0.0..=30_000.0).contains(&top)) {
+            return Err(invalid(
+                "truth_wind.top_m",
+                format!("must be between 0 and 30000, got {top}"),
+            ));
+        }
+        let base = -50.0;
+        let n = (libm::ceil((top + 100.0) / DENSITY_SPACING) as usize) + 1;
+        let mut densities = Vec::with_capacity(n);
+        let mut slopes = Vec::with_capacity(n);
+        for i in 0..n {
+            let h = base + i as f64 * DENSITY_SPACING;
+            densities.push(profile.density(h));
+            slopes.push(
+                (profile.density(h + DENSITY_DIFF) - profile.density(h - DENSITY_DIFF))
+                    / (2.0 * DENSITY_DIFF),
+            );
+        }
+        Ok(Self {
+            profile,
+            error,
+            density_base: base,
+            densities,
+            slopes,
+        })
+    }
+
+    /// The a priori profile W_ap(h).
+    pub fn profile(&self) -> &WindProfile {
+        &self.profile
+    }
+
+    /// The unknown error W̃(t).
+    pub fn error(&self) -> &WindError {
+        &self.error
+    }
+
     /// Truth wind W_ap(h) + W̃(t), toward-vector (north, east) m/s.
     #[inline]
     pub fn wind(&self, h: f64, t: f64) -> DVec2 {
@@ -239,7 +319,24 @@ impl TruthWind {
     /// Air density at height `h` AGL, kg/m³.
     #[inline]
     pub fn density(&self, h: f64) -> f64 {
-        self.profile.density(h)
+        let x = (h - self.density_base) / DENSITY_SPACING;
+        let n = self.densities.len();
+        if !(x >= 0.0 && x < (n - 1) as f64) {
+            return self.profile.density(h);
+        }
+        let i = x as usize;
+        let th = x - i as f64;
+        let (y0, y1) = (self.densities[i], self.densities[i + 1]);
+        let (m0, m1) = (
+            self.slopes[i] * DENSITY_SPACING,
+            self.slopes[i + 1] * DENSITY_SPACING,
+        );
+        let t2 = th * th;
+        let t3 = t2 * th;
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+            + (t3 - 2.0 * t2 + th) * m0
+            + (-2.0 * t3 + 3.0 * t2) * y1
+            + (t3 - t2) * m1
     }
 }
 
@@ -252,7 +349,7 @@ mod tests {
     fn walk_respects_bound_and_moves() {
         let cfg = WindErrorConfig::paper();
         for seed in 0..20 {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(seed));
             let e = WindError::new(&cfg, 9.27, 200.0, &mut rng).unwrap();
             let b = 0.2 * 9.27;
             assert!((e.bound() - b).abs() < 1e-12);
@@ -265,7 +362,7 @@ mod tests {
 
     #[test]
     fn interpolates_and_holds() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(3));
         let e = WindError::new(&WindErrorConfig::paper(), 10.0, 10.0, &mut rng).unwrap();
         let k = e.knots();
         let mid = e.at(2.5);
@@ -276,6 +373,17 @@ mod tests {
     }
 
     #[test]
+    fn density_table_matches_the_profile() {
+        let env = TruthWind::new(WindProfile::calm(), WindError::none(), 1200.0).unwrap();
+        for i in 0..2000 {
+            let h = -60.0 + i as f64 * 0.6543;
+            let exact = env.profile().density(h);
+            assert!((env.density(h) / exact - 1.0).abs() < 1e-12, "{h}");
+        }
+        assert!(TruthWind::new(WindProfile::calm(), WindError::none(), f64::NAN).is_err());
+    }
+
+    #[test]
     fn gusts_have_the_requested_spread() {
         let cfg = WindErrorConfig {
             bound_fraction: 0.0,
@@ -283,7 +391,7 @@ mod tests {
             gust_correlation_time_s: 2.0,
             ..WindErrorConfig::paper()
         };
-        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(11));
         let e = WindError::new(&cfg, 10.0, 50_000.0, &mut rng).unwrap();
         let n = e.knots().len() as f64;
         let var = e.knots().iter().map(|k| k.x * k.x).sum::<f64>() / n;
@@ -300,14 +408,14 @@ mod tests {
             &WindErrorConfig::paper(),
             9.0,
             60.0,
-            &mut ChaCha8Rng::seed_from_u64(1),
+            &mut Gaussian::new(ChaCha8Rng::seed_from_u64(1)),
         )
         .unwrap();
         let b = WindError::new(
             &WindErrorConfig::paper(),
             9.0,
             60.0,
-            &mut ChaCha8Rng::seed_from_u64(1),
+            &mut Gaussian::new(ChaCha8Rng::seed_from_u64(1)),
         )
         .unwrap();
         assert_eq!(a, b);
@@ -315,7 +423,13 @@ mod tests {
             knot_interval_s: f64::NAN,
             ..WindErrorConfig::paper()
         };
-        let e = WindError::new(&cfg, 9.0, 60.0, &mut ChaCha8Rng::seed_from_u64(1)).unwrap_err();
+        let e = WindError::new(
+            &cfg,
+            9.0,
+            60.0,
+            &mut Gaussian::new(ChaCha8Rng::seed_from_u64(1)),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("wind_error.knot_interval_s"));
     }
 }
