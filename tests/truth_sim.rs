@@ -8,7 +8,7 @@ use parafoil_planner::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigatio
 use parafoil_planner::model::canopy::Preset;
 use parafoil_planner::sim::drop::{flight_hash, fly, DropSetup, FlightRecord};
 use parafoil_planner::sim::navigation::NavigationErrorConfig;
-use parafoil_planner::sim::truth::{Controls, Dispersions, TruthModel};
+use parafoil_planner::sim::truth::{Controls, Dispersions, TruthModel, DEFAULT_STEP};
 use parafoil_planner::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig};
 use parafoil_planner::wind::profile::{WindLevel, WindProfile};
 use rand_chacha::ChaCha8Rng;
@@ -175,14 +175,16 @@ fn closed_loop_step_halving_changes_little() {
     setup.wind_error = WindErrorConfig::paper();
     let mut record = FlightRecord::new();
     let mut landings = Vec::new();
-    for step in [0.05, 0.025] {
+    for step in [DEFAULT_STEP, 0.5 * DEFAULT_STEP] {
         setup.max_step = step;
         let mut law = DirectHoming::new(&setup.canopy, &setup.wind);
         landings.push(fly(&setup, &mut law, &mut record).unwrap().landing);
     }
     let d = (landings[0] - landings[1]).length();
-    eprintln!("closed loop, 0.05 s vs 0.025 s: {d} m");
-    assert!(d < 1e-3, "{d}");
+    eprintln!("closed loop, default step vs half: {d} m");
+    // Rate-limit and ψ̇-limit switchings inside a step lower the order locally; still sub-centimetre
+    // (8 mm from 0.1 s to 0.05 s, 0.06 mm from 0.05 s to 0.025 s when measured).
+    assert!(d < 0.02, "{d}");
 }
 
 /// Wind stronger than the airspeed (9.27 m/s) between 200 and 450 m.

@@ -4,8 +4,8 @@
 //! Loop: at every guidance time t_k = k / rate (default 10 Hz, a common rate for parafoil
 //! autopilots and fast compared with τ_σ = 1 s), the navigation model measures the truth, the law
 //! returns a command, a record row is written, and the truth is integrated with RK4 to t_{k+1} in
-//! n = ⌈period / max_step⌉ equal substeps (0.05 s at 10 Hz with the default step) with the command
-//! held. Touchdown is located inside the step where h crosses 0 (cubic Hermite, see
+//! n = ⌈period / max_step⌉ equal substeps (one 0.1 s step at 10 Hz with the default step) with the command
+//! held (the step is also kept at or below a quarter of the shortest of τ_σ, τ_ε). Touchdown is located inside the step where h crosses 0 (cubic Hermite, see
 //! [`TruthModel::touchdown`]) and written as the final record row.
 //!
 //! Randomness: one seed; the wind error draws from ChaCha8 stream 1 and the navigation errors from
@@ -55,7 +55,7 @@ pub struct DropSetup {
     pub seed: u64,
     /// Guidance rate, Hz (default 10).
     pub guidance_rate_hz: f64,
-    /// Largest RK4 step, s (default 0.05).
+    /// Largest RK4 step, s (default 0.1; the loop also caps it at min(τ_σ, τ_ε)/4).
     pub max_step: f64,
     /// Whether the longitudinal channel is used (false: ε_com forced to 0).
     pub longitudinal_control: bool,
@@ -268,7 +268,11 @@ pub fn fly(
     let mut nav_rng = ChaCha8Rng::seed_from_u64(setup.seed);
     nav_rng.set_stream(2);
     let period = 1.0 / setup.guidance_rate_hz;
-    let substeps = (libm::ceil(period / setup.max_step - 1e-9) as usize).max(1);
+    let c = &setup.canopy;
+    let max_step = setup
+        .max_step
+        .min(0.25 * c.bank_time_constant.min(c.brake_time_constant));
+    let substeps = (libm::ceil(period / max_step - 1e-9) as usize).max(1);
     let dt = period / substeps as f64;
     // The wind error is drawn over the flight-time bound (beyond it, it is held).
     let calm = TruthWind::new(setup.wind.clone(), WindError::none(), setup.release_height)?;

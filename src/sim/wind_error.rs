@@ -19,6 +19,8 @@
 //! interpolated linearly in time, so the RK4 substeps of the truth model see one consistent
 //! continuous signal and nothing allocates per step. After the last knot the error is held.
 
+use core::cell::Cell;
+
 use glam::DVec2;
 use rand_chacha::ChaCha8Rng;
 use rand_core::RngCore;
@@ -265,6 +267,11 @@ const DENSITY_DIFF: f64 = 0.01;
 pub struct TruthWind {
     profile: WindProfile,
     error: WindError,
+    wind_heights: Vec<f64>,
+    winds: Vec<DVec2>,
+    /// Index of the wind segment used last: successive heights are close, so the search starts
+    /// there (a plain `Cell`: the environment belongs to one flight).
+    wind_hint: Cell<usize>,
     density_base: f64,
     densities: Vec<f64>,
     slopes: Vec<f64>,
@@ -291,9 +298,13 @@ impl TruthWind {
                     / (2.0 * DENSITY_DIFF),
             );
         }
+        let (wind_heights, winds) = profile.levels().map(|l| (l.height_agl, l.toward)).unzip();
         Ok(Self {
             profile,
             error,
+            wind_heights,
+            winds,
+            wind_hint: Cell::new(0),
             density_base: base,
             densities,
             slopes,
@@ -313,7 +324,31 @@ impl TruthWind {
     /// Truth wind W_ap(h) + W̃(t), toward-vector (north, east) m/s.
     #[inline]
     pub fn wind(&self, h: f64, t: f64) -> DVec2 {
-        self.profile.wind(h) + self.error.at(t)
+        self.a_priori_wind(h) + self.error.at(t)
+    }
+
+    /// W_ap(h), the same values as [`WindProfile::wind`] (linear between levels, clamped), found
+    /// from the last segment used.
+    #[inline]
+    pub fn a_priori_wind(&self, h: f64) -> DVec2 {
+        let hs = &self.wind_heights;
+        let n = hs.len();
+        if n == 1 || h <= hs[0] || h.is_nan() {
+            return self.winds[0];
+        }
+        if h >= hs[n - 1] {
+            return self.winds[n - 1];
+        }
+        let mut i = self.wind_hint.get().min(n - 2);
+        while i > 0 && h < hs[i] {
+            i -= 1;
+        }
+        while i + 2 < n && h >= hs[i + 1] {
+            i += 1;
+        }
+        self.wind_hint.set(i);
+        let f = (h - hs[i]) / (hs[i + 1] - hs[i]);
+        self.winds[i] + (self.winds[i + 1] - self.winds[i]) * f
     }
 
     /// Air density at height `h` AGL, kg/m³.
@@ -381,6 +416,31 @@ mod tests {
             assert!((env.density(h) / exact - 1.0).abs() < 1e-12, "{h}");
         }
         assert!(TruthWind::new(WindProfile::calm(), WindError::none(), f64::NAN).is_err());
+        // The hinted wind lookup equals the profile's, in any order of heights.
+        let levels = [
+            (0.0, 3.0),
+            (40.0, 5.0),
+            (150.0, 9.0),
+            (151.0, 2.0),
+            (800.0, 12.0),
+        ];
+        let profile = WindProfile::new(
+            levels
+                .iter()
+                .map(|&(h, s)| crate::wind::profile::WindLevel {
+                    height_agl: h,
+                    toward: DVec2::new(s, -0.5 * s),
+                })
+                .collect(),
+            vec![],
+            0.0,
+        )
+        .unwrap();
+        let env = TruthWind::new(profile.clone(), WindError::none(), 900.0).unwrap();
+        for i in 0..3000 {
+            let h = libm::fmod(i as f64 * 37.77, 1000.0) - 50.0;
+            assert_eq!(env.a_priori_wind(h), profile.wind(h), "{h}");
+        }
     }
 
     #[test]
