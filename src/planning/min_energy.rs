@@ -1,1 +1,1264 @@
-//! (in progress)
+//! Minimum-control-energy fixed-time paths (paper Sec. III.D–E, eqs. 41–76).
+//!
+//! In the wind-fixed planning frame (x along the required final heading, y 90° clockwise, ψ from
+//! x toward y, target (0, 0, ψ ≡ 0) at τ = τ_f) the paper's minimum-control-energy problem
+//! (cost ½∫u² dτ, eq. 67) has the saturated linear feedback law (eqs. 71–72)
+//!
+//! ```text
+//!     u = sat(−(c1 x + c2 y + c3)),
+//! ```
+//!
+//! because the costates p_x, p_y are constant (eqs. 47–48) and p_ψ = c1 x + c2 y + c3 (eq. 52).
+//! Planning reduces to finding the three constants such that the trajectory ends on the target
+//! (eqs. 38–40), a three-equation root-finding problem (Sec. III.E).
+//!
+//! # Departure from the paper's normalised model
+//!
+//! The paper derives the law with ã = 1 (eqs. 32–34 normalised), i.e. τ measured as horizontal
+//! path length and u as the control. We keep the law's *form* but integrate the reduced model with
+//! the horizontal curvature κ as the control and the glide slope that curvature actually costs
+//! (turning steepens the glide, eq. 18): with k(κ) = [`Performance::slope_for_curvature`]
+//! (altitude lost per metre of horizontal path, k_G/cos σ(κ)),
+//!
+//! ```text
+//!     dx/dτ = cos ψ / k(κ),   dy/dτ = sin ψ / k(κ),   dψ/dτ = κ / k(κ),
+//!     κ = sat(−(c1 x + c2 y + c3)),  |κ| ≤ κ_max = 1 / r_min.
+//! ```
+//!
+//! The altitude bookkeeping therefore agrees with the Dubins costs (turns at k_T = k_G/cos σ,
+//! straights at k_G), so τ_f and the altitude margin mean the same thing for both planners. With
+//! k varying with κ the law is no longer exactly the optimum of ½∫κ² ds (the Hamiltonian gains a
+//! κ-dependent speed factor), but it is a three-parameter family that reaches the target with the
+//! same qualitative shape; the reported `control_energy` is ½∫κ² ds over horizontal path length s.
+//!
+//! # Numerics
+//!
+//! * k(κ) comes from a cubic-Hermite table in |κ|/κ_max built once per [`Performance`]
+//!   ([`SLOPE_TABLE_NODES`] nodes from `slope_for_curvature`, relative error below 1e-9), because
+//!   `bank_for_curvature` is a Newton solve and the integrator needs k and dk/dκ four times a step.
+//! * Fixed-step RK4 in τ. The step count ([`MinEnergySolver::steps_for`]) limits the horizontal
+//!   distance of a step to [`STEP_TURN_FRACTION`] of the minimum turn radius (a heading change of
+//!   at most that many radians per step), with the horizontal length bounded by τ_f / k_G; the
+//!   test suite shows the end-point error against a 16× finer integration is below 1e-3 m.
+//! * The 3×3 Jacobian of the end point with respect to (c1, c2, c3) comes from the variational
+//!   equations integrated with the same RK4 steps (so it is the exact derivative of the discrete
+//!   map), and a Levenberg–Marquardt iteration solves the scaled residuals: positions in metres and
+//!   heading error in radians × r_min. Unknowns are scaled so that each is a curvature × r_min.
+//! * Winding number: ψ(τ_f) ≡ 0 (mod 2π) is imposed as ψ(τ_f) = 2π m. For each initial guess the
+//!   free end-point heading of the guess's own trajectory picks m (the nearest multiple of 2π),
+//!   and m ± 1 are tried from the same guess when it fails; among the converged solutions the one
+//!   with the least control energy is kept.
+//! * Initial guesses are a deterministic set derived from the geometry (see
+//!   [`MinEnergySolver::solve`]); a warm start (previous solution, same winding) is tried first.
+//! * The iterations do not allocate: fixed-size arrays, and sampling writes into a caller's
+//!   reused `Vec`.
+
+use crate::error::{check_finite, check_positive, invalid, Error};
+use crate::frames::{wrap_pi, TWO_PI};
+use crate::model::canopy::Performance;
+
+/// Number of nodes in the k(|κ|/κ_max) cubic-Hermite table.
+pub const SLOPE_TABLE_NODES: usize = 33;
+
+/// Largest horizontal step of the RK4 integration as a fraction of the minimum turn radius.
+pub const STEP_TURN_FRACTION: f64 = 0.2;
+
+/// Fewest RK4 steps used for any problem.
+pub const MIN_STEPS: usize = 64;
+
+/// Most RK4 steps the solver will take; problems needing more are rejected as invalid.
+pub const MAX_STEPS: usize = 20_000;
+
+/// Convergence tolerance on the scaled residual norm, metres (positions in m, heading × r_min).
+pub const RESIDUAL_TOLERANCE: f64 = 1e-6;
+
+/// Levenberg–Marquardt iterations allowed from one initial guess.
+pub const MAX_ITERATIONS_PER_START: usize = 40;
+
+/// Position tolerance of [`ReplayCheck::reaches_target`], metres.
+pub const REPLAY_POSITION_TOLERANCE: f64 = 0.5;
+
+/// Heading tolerance of [`ReplayCheck::reaches_target`], radians (0.5°).
+pub const REPLAY_HEADING_TOLERANCE: f64 = 0.5 * core::f64::consts::PI / 180.0;
+
+/// A fixed-time planning problem in the wind-fixed planning frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MinEnergyProblem {
+    /// Initial (x, y, ψ): metres, metres, radians (ψ from x toward y).
+    pub start: (f64, f64, f64),
+    /// τ_f: altitude to lose before reaching the target, metres.
+    pub tau_f: f64,
+    /// Reduced planning model at the planning density.
+    pub perf: Performance,
+}
+
+impl MinEnergyProblem {
+    /// Checks that every field is finite and physically meaningful; errors name the field.
+    pub fn validate(&self) -> crate::Result<()> {
+        let (x, y, psi) = self.start;
+        check_finite("min_energy.start.x", x)?;
+        check_finite("min_energy.start.y", y)?;
+        check_finite("min_energy.start.psi", psi)?;
+        if libm::hypot(x, y) > 1.0e6 {
+            return Err(invalid(
+                "min_energy.start",
+                format!("offset from the target must be at most 1000 km, got ({x}, {y}) m"),
+            ));
+        }
+        if libm::fabs(psi) > 1.0e3 {
+            return Err(invalid(
+                "min_energy.start.psi",
+                format!("must be at most 1000 rad in magnitude, got {psi}"),
+            ));
+        }
+        check_positive("min_energy.tau_f", self.tau_f, 1.0e6)?;
+        let p = &self.perf;
+        check_positive("min_energy.perf.glide_slope", p.glide_slope, 1.0e3)?;
+        check_positive("min_energy.perf.min_radius", p.min_radius, 1.0e6)?;
+        check_positive(
+            "min_energy.perf.straight_airspeed",
+            p.straight_airspeed,
+            1.0e3,
+        )?;
+        check_positive("min_energy.perf.cos_glide_angle", p.cos_glide_angle, 1.0)?;
+        if !(p.max_bank > 0.0 && p.max_bank < core::f64::consts::FRAC_PI_2) {
+            return Err(invalid(
+                "min_energy.perf.max_bank",
+                format!("must be in (0, π/2) rad, got {}", p.max_bank),
+            ));
+        }
+        let steps = raw_steps(self);
+        if !(steps <= MAX_STEPS as f64) {
+            return Err(invalid(
+                "min_energy.tau_f",
+                format!(
+                    "{} m of altitude is {:.0} minimum turn radii of path, more than the {} the \
+                     integrator allows",
+                    self.tau_f,
+                    self.tau_f / (p.glide_slope * p.min_radius),
+                    (MAX_STEPS as f64 * STEP_TURN_FRACTION) as usize
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn raw_steps(problem: &MinEnergyProblem) -> f64 {
+    let p = &problem.perf;
+    let path_length = problem.tau_f / p.glide_slope;
+    libm::ceil(path_length / (STEP_TURN_FRACTION * p.min_radius))
+}
+
+/// The constants of the guidance law κ = sat(−(c1 x + c2 y + c3)) and the winding it was solved
+/// for (ψ(τ_f) = 2π · `winding`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// c1 = −p_y, 1/m².
+    pub c1: f64,
+    /// c2 = p_x, 1/m².
+    pub c2: f64,
+    /// c3, 1/m (the unsaturated curvature command at the target is −c3).
+    pub c3: f64,
+    /// Number of full turns m in ψ(τ_f) = 2π m.
+    pub winding: i32,
+}
+
+/// A converged minimum-control-energy path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MinEnergyPath {
+    /// Guidance-law constants.
+    pub coefficients: Coefficients,
+    /// Levenberg–Marquardt iterations spent in total (all starts and windings tried).
+    pub iterations: usize,
+    /// Scaled end-point residual of the solution, metres (‖(x, y, r_min Δψ)‖).
+    pub residual: f64,
+    /// ½∫κ² ds over the horizontal path, 1/m.
+    pub control_energy: f64,
+    /// RK4 steps used per integration.
+    pub steps: usize,
+    /// Whether the warm start converged (no cold multi-start was needed).
+    pub warm_started: bool,
+}
+
+/// Why a solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MinEnergyFailure {
+    /// The problem is malformed (the error names the field).
+    Invalid(Error),
+    /// No initial guess converged.
+    NoConvergence {
+        /// Smallest scaled residual reached, metres.
+        best_residual: f64,
+        /// Coefficients at that residual.
+        best: Coefficients,
+        /// Iterations spent in total.
+        iterations: usize,
+    },
+    /// The sample count requested is below 2.
+    TooFewSamples(usize),
+}
+
+impl core::fmt::Display for MinEnergyFailure {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            MinEnergyFailure::Invalid(e) => write!(f, "{e}"),
+            MinEnergyFailure::NoConvergence {
+                best_residual,
+                iterations,
+                ..
+            } => write!(
+                f,
+                "minimum-control-energy path did not converge: best end-point residual \
+                 {best_residual:.3} m after {iterations} iterations"
+            ),
+            MinEnergyFailure::TooFewSamples(n) => {
+                write!(f, "min_energy.samples must be at least 2, got {n}")
+            }
+        }
+    }
+}
+
+impl From<MinEnergyFailure> for Error {
+    fn from(f: MinEnergyFailure) -> Error {
+        match f {
+            MinEnergyFailure::Invalid(e) => e,
+            MinEnergyFailure::TooFewSamples(n) => {
+                invalid("min_energy.samples", format!("must be at least 2, got {n}"))
+            }
+            other => Error::Planning(other.to_string()),
+        }
+    }
+}
+
+/// One sample of a planned path.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathSample {
+    /// τ, altitude lost since the start, metres.
+    pub tau: f64,
+    /// x, metres (wind-fixed planning frame).
+    pub x: f64,
+    /// y, metres.
+    pub y: f64,
+    /// ψ, radians, continuous (not wrapped): ends at 2π · winding.
+    pub psi: f64,
+    /// Commanded horizontal curvature κ, 1/m (positive = right turn).
+    pub curvature: f64,
+    /// Bank σ that gives that curvature ([`Performance::bank_for_curvature`]), radians.
+    pub bank: f64,
+}
+
+/// k(κ) and dk/dκ from a cubic-Hermite table in u = |κ|/κ_max ∈ [0, 1].
+#[derive(Debug, Clone, Copy)]
+struct SlopeTable {
+    max_curvature: f64,
+    value: [f64; SLOPE_TABLE_NODES],
+    /// dk/du at the nodes.
+    slope: [f64; SLOPE_TABLE_NODES],
+}
+
+impl SlopeTable {
+    fn new(perf: &Performance) -> SlopeTable {
+        let max_curvature = perf.max_curvature();
+        let mut value = [0.0; SLOPE_TABLE_NODES];
+        let mut slope = [0.0; SLOPE_TABLE_NODES];
+        let last = (SLOPE_TABLE_NODES - 1) as f64;
+        for i in 0..SLOPE_TABLE_NODES {
+            let kappa = max_curvature * i as f64 / last;
+            let bank = perf.bank_for_curvature(kappa);
+            value[i] = perf.turn_slope(bank);
+            // dk/dκ = (dk_T/dσ) / (dκ/dσ); dk_T/dσ = k_G sin σ / cos² σ.
+            let c = libm::cos(bank);
+            let dk_dbank = perf.glide_slope * libm::sin(bank) / (c * c);
+            let h = 1e-6;
+            let dkappa_dbank = (perf.curvature(bank + h) - perf.curvature(bank - h)) / (2.0 * h);
+            slope[i] = dk_dbank / dkappa_dbank * max_curvature;
+        }
+        SlopeTable {
+            max_curvature,
+            value,
+            slope,
+        }
+    }
+
+    /// (k, dk/dκ) at signed curvature `kappa` (|κ| ≤ κ_max).
+    #[inline]
+    fn eval(&self, kappa: f64) -> (f64, f64) {
+        let u = (libm::fabs(kappa) / self.max_curvature).min(1.0);
+        let last = (SLOPE_TABLE_NODES - 1) as f64;
+        let s = u * last;
+        let i = (s as usize).min(SLOPE_TABLE_NODES - 2);
+        let t = s - i as f64;
+        let h = 1.0 / last;
+        let (p0, p1) = (self.value[i], self.value[i + 1]);
+        let (m0, m1) = (self.slope[i] * h, self.slope[i + 1] * h);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let k = (2.0 * t3 - 3.0 * t2 + 1.0) * p0
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * p1
+            + (t3 - t2) * m1;
+        let dk_dt = (6.0 * t2 - 6.0 * t) * p0
+            + (3.0 * t2 - 4.0 * t + 1.0) * m0
+            + (-6.0 * t2 + 6.0 * t) * p1
+            + (3.0 * t2 - 2.0 * t) * m1;
+        // dt/dκ = sign(κ) · last / κ_max.
+        let dk = dk_dt * last / self.max_curvature;
+        (k, if kappa < 0.0 { -dk } else { dk })
+    }
+}
+
+/// Augmented RK4 state: x, y, ψ, the 3×3 sensitivity ∂(x, y, ψ)/∂(c1, c2, c3) row by row, and
+/// the accumulated ½∫κ² ds.
+type Augmented = [f64; 13];
+
+/// The end of one integration.
+#[derive(Debug, Clone, Copy)]
+struct EndPoint {
+    state: [f64; 3],
+    sensitivity: [[f64; 3]; 3],
+    energy: f64,
+}
+
+/// Solver with the k(κ) table for one [`Performance`] (rebuilt when a problem brings another).
+#[derive(Debug, Clone)]
+pub struct MinEnergySolver {
+    perf: Performance,
+    table: SlopeTable,
+}
+
+/// Per-solve constants: scales and integration grid.
+#[derive(Debug, Clone, Copy)]
+struct Setup {
+    start: [f64; 3],
+    tau_f: f64,
+    steps: usize,
+    /// Length scale for the heading residual and the curvature unknowns: r_min.
+    length: f64,
+    /// Position scale of the c1, c2 unknowns: max(offset, r_min).
+    position: f64,
+    max_curvature: f64,
+}
+
+impl Setup {
+    /// Scaled unknowns → coefficients.
+    #[inline]
+    fn coefficients(&self, a: &[f64; 3]) -> [f64; 3] {
+        let s12 = 1.0 / (self.length * self.position);
+        [a[0] * s12, a[1] * s12, a[2] / self.length]
+    }
+
+    #[inline]
+    fn scaled(&self, c: &[f64; 3]) -> [f64; 3] {
+        let s12 = self.length * self.position;
+        [c[0] * s12, c[1] * s12, c[2] * self.length]
+    }
+}
+
+/// Outcome of one Levenberg–Marquardt run.
+#[derive(Debug, Clone, Copy)]
+struct Attempt {
+    scaled: [f64; 3],
+    residual: f64,
+    energy: f64,
+    iterations: usize,
+    converged: bool,
+}
+
+impl MinEnergySolver {
+    /// A solver for `perf` (builds the k(κ) table: a few dozen `bank_for_curvature` solves).
+    pub fn new(perf: Performance) -> MinEnergySolver {
+        MinEnergySolver {
+            perf,
+            table: SlopeTable::new(&perf),
+        }
+    }
+
+    /// The performance the table was built for.
+    pub fn performance(&self) -> &Performance {
+        &self.perf
+    }
+
+    /// RK4 steps used for `problem`: the horizontal path length is at most τ_f / k_G, and each
+    /// step covers at most [`STEP_TURN_FRACTION`] × r_min of it (clamped to
+    /// [[`MIN_STEPS`], [`MAX_STEPS`]]).
+    pub fn steps_for(problem: &MinEnergyProblem) -> usize {
+        let n = raw_steps(problem);
+        if n.is_finite() {
+            (n as usize).clamp(MIN_STEPS, MAX_STEPS)
+        } else {
+            MAX_STEPS
+        }
+    }
+
+    /// Validates, refreshes the table if `problem.perf` changed, and sets the grid: the step count
+    /// is [`MinEnergySolver::steps_for`] rounded up to a multiple of the sample intervals, so the
+    /// sampled path is exactly the solved one.
+    fn prepare(
+        &mut self,
+        problem: &MinEnergyProblem,
+        samples: usize,
+    ) -> Result<Setup, MinEnergyFailure> {
+        problem.validate().map_err(MinEnergyFailure::Invalid)?;
+        if problem.perf != self.perf {
+            self.perf = problem.perf;
+            self.table = SlopeTable::new(&problem.perf);
+        }
+        let (x, y, psi) = problem.start;
+        let length = problem.perf.min_radius;
+        Ok(Setup {
+            start: [x, y, psi],
+            tau_f: problem.tau_f,
+            steps: {
+                let intervals = samples.max(2) - 1;
+                Self::steps_for(problem).div_ceil(intervals) * intervals
+            },
+            length,
+            position: libm::hypot(x, y).max(length),
+            max_curvature: problem.perf.max_curvature(),
+        })
+    }
+
+    /// Right-hand side of the augmented system.
+    #[inline]
+    fn derivative(&self, a: &Augmented, c: &[f64; 3], max_curvature: f64) -> Augmented {
+        let (x, y, psi) = (a[0], a[1], a[2]);
+        let raw = -(c[0] * x + c[1] * y + c[2]);
+        let inside = raw > -max_curvature && raw < max_curvature;
+        let kappa = raw.clamp(-max_curvature, max_curvature);
+        let (k, dk) = self.table.eval(kappa);
+        let g = 1.0 / k;
+        let dg = -dk * g * g;
+        let dh = g + kappa * dg;
+        let (sn, cs) = libm::sincos(psi);
+        let mut d = [0.0; 13];
+        d[0] = cs * g;
+        d[1] = sn * g;
+        d[2] = kappa * g;
+        // w_j = ∂κ/∂c_j along the trajectory = −(c1 ∂x/∂c_j + c2 ∂y/∂c_j + e_j), e = (x, y, 1).
+        for j in 0..3 {
+            let w = if inside {
+                let e = [x, y, 1.0][j];
+                -(c[0] * a[3 + j] + c[1] * a[6 + j] + e)
+            } else {
+                0.0
+            };
+            let s_psi = a[9 + j];
+            d[3 + j] = -sn * g * s_psi + cs * dg * w;
+            d[6 + j] = cs * g * s_psi + sn * dg * w;
+            d[9 + j] = dh * w;
+        }
+        d[12] = 0.5 * kappa * kappa * g;
+        d
+    }
+
+    #[inline]
+    fn rk4_step(&self, a: &Augmented, c: &[f64; 3], h: f64, kmax: f64) -> Augmented {
+        let k1 = self.derivative(a, c, kmax);
+        let mut t = [0.0; 13];
+        for i in 0..13 {
+            t[i] = a[i] + 0.5 * h * k1[i];
+        }
+        let k2 = self.derivative(&t, c, kmax);
+        for i in 0..13 {
+            t[i] = a[i] + 0.5 * h * k2[i];
+        }
+        let k3 = self.derivative(&t, c, kmax);
+        for i in 0..13 {
+            t[i] = a[i] + h * k3[i];
+        }
+        let k4 = self.derivative(&t, c, kmax);
+        let mut out = [0.0; 13];
+        for i in 0..13 {
+            out[i] = a[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        out
+    }
+
+    fn integrate(&self, setup: &Setup, c: &[f64; 3], steps: usize) -> EndPoint {
+        let mut a: Augmented = [0.0; 13];
+        a[0] = setup.start[0];
+        a[1] = setup.start[1];
+        a[2] = setup.start[2];
+        let h = setup.tau_f / steps as f64;
+        for _ in 0..steps {
+            a = self.rk4_step(&a, c, h, setup.max_curvature);
+        }
+        EndPoint {
+            state: [a[0], a[1], a[2]],
+            sensitivity: [[a[3], a[4], a[5]], [a[6], a[7], a[8]], [a[9], a[10], a[11]]],
+            energy: a[12],
+        }
+    }
+
+    /// End point (x, y, ψ) of the law with `coefficients` integrated with `steps` RK4 steps (for
+    /// convergence studies; the solver uses [`MinEnergySolver::steps_for`]).
+    pub fn endpoint(
+        &mut self,
+        problem: &MinEnergyProblem,
+        coefficients: &Coefficients,
+        steps: usize,
+    ) -> Result<(f64, f64, f64), MinEnergyFailure> {
+        let setup = self.prepare(problem, 2)?;
+        let c = [coefficients.c1, coefficients.c2, coefficients.c3];
+        let e = self.integrate(&setup, &c, steps.clamp(1, MAX_STEPS * 16));
+        Ok((e.state[0], e.state[1], e.state[2]))
+    }
+
+    /// Scaled residual vector for winding `m`.
+    #[inline]
+    fn residual(setup: &Setup, e: &EndPoint, m: i32) -> [f64; 3] {
+        [
+            e.state[0],
+            e.state[1],
+            setup.length * (e.state[2] - TWO_PI * m as f64),
+        ]
+    }
+
+    /// Jacobian of the scaled residual with respect to the scaled unknowns.
+    #[inline]
+    fn jacobian(setup: &Setup, e: &EndPoint) -> [[f64; 3]; 3] {
+        let s12 = 1.0 / (setup.length * setup.position);
+        let col = [s12, s12, 1.0 / setup.length];
+        let row = [1.0, 1.0, setup.length];
+        let mut j = [[0.0; 3]; 3];
+        for (r, jr) in j.iter_mut().enumerate() {
+            for (cidx, v) in jr.iter_mut().enumerate() {
+                *v = e.sensitivity[r][cidx] * col[cidx] * row[r];
+            }
+        }
+        j
+    }
+
+    /// Levenberg–Marquardt from scaled unknowns `a0` towards winding `m`, falling back to a
+    /// Newton homotopy when it stalls: the residual r(a) − (1 − λ) r(a0) is driven to zero for
+    /// λ increasing from 0 to 1 in adaptive steps, each solved from the previous stage.
+    fn levenberg_marquardt(&self, setup: &Setup, a0: [f64; 3], m: i32) -> Attempt {
+        let direct = self.lm_stage(
+            setup,
+            a0,
+            m,
+            [0.0; 3],
+            MAX_ITERATIONS_PER_START / 2,
+            RESIDUAL_TOLERANCE,
+        );
+        if direct.converged {
+            return direct;
+        }
+        let e0 = self.integrate(setup, &setup.coefficients(&a0), setup.steps);
+        let r0 = Self::residual(setup, &e0, m);
+        let mut iterations = direct.iterations;
+        let mut best = direct;
+        let (mut lambda, mut step) = (0.0f64, 0.25f64);
+        let mut a = a0;
+        let stage_tolerance = 1e-3 * setup.length;
+        while iterations < 4 * MAX_ITERATIONS_PER_START {
+            let target = (lambda + step).min(1.0);
+            let last = target >= 1.0;
+            let offset = [
+                (1.0 - target) * r0[0],
+                (1.0 - target) * r0[1],
+                (1.0 - target) * r0[2],
+            ];
+            let tol = if last {
+                RESIDUAL_TOLERANCE
+            } else {
+                stage_tolerance
+            };
+            let att = self.lm_stage(setup, a, m, offset, 12, tol);
+            iterations += att.iterations.max(1);
+            if att.converged {
+                a = att.scaled;
+                lambda = target;
+                if last {
+                    return Attempt { iterations, ..att };
+                }
+                step = (step * 2.0).min(1.0);
+            } else {
+                step *= 0.5;
+                if step < 1.0 / 128.0 {
+                    break;
+                }
+            }
+        }
+        // Report the best plain residual reached.
+        let e = self.integrate(setup, &setup.coefficients(&a), setup.steps);
+        let norm = norm3(&Self::residual(setup, &e, m));
+        if norm < best.residual {
+            best = Attempt {
+                scaled: a,
+                residual: norm,
+                energy: e.energy,
+                iterations,
+                converged: false,
+            };
+        }
+        Attempt { iterations, ..best }
+    }
+
+    /// One Levenberg–Marquardt solve of r(a) − `offset` = 0 to `tolerance`.
+    fn lm_stage(
+        &self,
+        setup: &Setup,
+        a0: [f64; 3],
+        m: i32,
+        offset: [f64; 3],
+        max_iterations: usize,
+        tolerance: f64,
+    ) -> Attempt {
+        let shifted = |e: &EndPoint| {
+            let r = Self::residual(setup, e, m);
+            [r[0] - offset[0], r[1] - offset[1], r[2] - offset[2]]
+        };
+        let mut a = a0;
+        let mut e = self.integrate(setup, &setup.coefficients(&a), setup.steps);
+        let mut r = shifted(&e);
+        let mut norm = norm3(&r);
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        while iterations < max_iterations {
+            if norm < tolerance {
+                break;
+            }
+            iterations += 1;
+            let j = Self::jacobian(setup, &e);
+            // Normal equations JᵀJ δ = −Jᵀ r with Marquardt's diagonal scaling.
+            let mut jtj = [[0.0; 3]; 3];
+            let mut jtr = [0.0; 3];
+            for p in 0..3 {
+                for q in 0..3 {
+                    jtj[p][q] = (0..3).map(|k| j[k][p] * j[k][q]).sum();
+                }
+                jtr[p] = (0..3).map(|k| j[k][p] * r[k]).sum();
+            }
+            let trace = (jtj[0][0] + jtj[1][1] + jtj[2][2]).max(1e-300);
+            let mut accepted = false;
+            for _ in 0..12 {
+                let mut m_mat = jtj;
+                for (p, row) in m_mat.iter_mut().enumerate() {
+                    row[p] += lambda * (jtj[p][p] + 1e-9 * trace);
+                }
+                let Some(mut delta) = solve3(&m_mat, &[-jtr[0], -jtr[1], -jtr[2]]) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                // Trust region in scaled units: at most a curvature change of ~κ_max scale.
+                let dn = norm3(&delta);
+                let limit = 2.0;
+                if dn > limit {
+                    for d in delta.iter_mut() {
+                        *d *= limit / dn;
+                    }
+                }
+                let trial = [a[0] + delta[0], a[1] + delta[1], a[2] + delta[2]];
+                let et = self.integrate(setup, &setup.coefficients(&trial), setup.steps);
+                let rt = shifted(&et);
+                let nt = norm3(&rt);
+                if nt.is_finite() && nt < norm {
+                    a = trial;
+                    e = et;
+                    r = rt;
+                    norm = nt;
+                    lambda = (lambda * 0.2).max(1e-12);
+                    accepted = true;
+                    break;
+                }
+                lambda *= 8.0;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        Attempt {
+            scaled: a,
+            residual: norm,
+            energy: e.energy,
+            iterations,
+            converged: norm < tolerance,
+        }
+    }
+
+    /// Levenberg–Marquardt from `guess` alone, towards `guess.winding` (no multi-start): for
+    /// callers that prefer a fast failure to a cold solve.
+    pub fn refine(
+        &mut self,
+        problem: &MinEnergyProblem,
+        guess: &Coefficients,
+        samples: usize,
+        out: &mut Vec<PathSample>,
+    ) -> Result<MinEnergyPath, MinEnergyFailure> {
+        if samples < 2 {
+            return Err(MinEnergyFailure::TooFewSamples(samples));
+        }
+        let setup = self.prepare(problem, samples)?;
+        let c = [guess.c1, guess.c2, guess.c3];
+        if !c.iter().all(|v| v.is_finite()) {
+            return Err(MinEnergyFailure::Invalid(invalid(
+                "min_energy.guess",
+                format!("coefficients must be finite, got {c:?}"),
+            )));
+        }
+        let att = self.levenberg_marquardt(&setup, setup.scaled(&c), guess.winding);
+        if att.converged {
+            let path = self.finish(&setup, &att, guess.winding, att.iterations, true);
+            self.sample(&setup, &path.coefficients, samples, out);
+            Ok(path)
+        } else {
+            let c = setup.coefficients(&att.scaled);
+            Err(MinEnergyFailure::NoConvergence {
+                best_residual: att.residual,
+                best: Coefficients {
+                    c1: c[0],
+                    c2: c[1],
+                    c3: c[2],
+                    winding: guess.winding,
+                },
+                iterations: att.iterations,
+            })
+        }
+    }
+
+    /// Solves `problem` and writes `samples` evenly spaced samples (τ = 0 … τ_f) into `out`
+    /// (cleared first; its capacity is reused).
+    ///
+    /// A `warm_start` (typically the previous solution of a nearby problem) is tried first with its
+    /// own winding. If it is absent or fails, a deterministic set of initial guesses is tried:
+    /// zero law, constant-curvature arcs that close the heading, and switching lines through the
+    /// start and along the final-approach axis at several scales (see the module docs for the
+    /// winding rule). The least-energy converged solution is returned.
+    pub fn solve(
+        &mut self,
+        problem: &MinEnergyProblem,
+        warm_start: Option<&Coefficients>,
+        samples: usize,
+        out: &mut Vec<PathSample>,
+    ) -> Result<MinEnergyPath, MinEnergyFailure> {
+        if samples < 2 {
+            return Err(MinEnergyFailure::TooFewSamples(samples));
+        }
+        let setup = self.prepare(problem, samples)?;
+        let mut total_iterations = 0;
+        let mut best_failure: Option<(f64, [f64; 3], i32)> = None;
+        let note_failure = |att: &Attempt, m: i32, best: &mut Option<(f64, [f64; 3], i32)>| {
+            if best.map_or(true, |(r, _, _)| att.residual < r) {
+                *best = Some((att.residual, att.scaled, m));
+            }
+        };
+
+        if let Some(w) = warm_start {
+            if [w.c1, w.c2, w.c3].iter().all(|v| v.is_finite()) {
+                let a0 = setup.scaled(&[w.c1, w.c2, w.c3]);
+                let att = self.levenberg_marquardt(&setup, a0, w.winding);
+                total_iterations += att.iterations;
+                if att.converged {
+                    let path = self.finish(&setup, &att, w.winding, total_iterations, true);
+                    self.sample(&setup, &path.coefficients, samples, out);
+                    return Ok(path);
+                }
+                note_failure(&att, w.winding, &mut best_failure);
+            }
+        }
+
+        let mut best: Option<(Attempt, i32)> = None;
+        // 1. The guidance law fitted to each feasible CSC reference path whose turn radius makes
+        //    it use exactly τ_f (Sec. III.F's idea); its winding is the reference's. All are tried
+        //    and the least-energy converged solution is kept.
+        for word in CSC_WORDS {
+            let Some((a0, m)) = self.reference_guess(&setup, word) else {
+                continue;
+            };
+            let att = self.levenberg_marquardt(&setup, a0, m);
+            if DEBUG { let e0 = self.integrate(&setup, &setup.coefficients(&a0), setup.steps); eprintln!("word {word:?} m {m} a0 {a0:?} free end {:?} -> res {} conv {} a {:?} it {}", e0.state, att.residual, att.converged, att.scaled, att.iterations); }
+            total_iterations += att.iterations;
+            if att.converged {
+                if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
+                    best = Some((att, m));
+                }
+            } else {
+                note_failure(&att, m, &mut best_failure);
+            }
+        }
+        // 2. Fallback: generic guesses, winding from each guess's free end-point heading (the
+        //    nearest multiple of 2π first, then its neighbours); stop at the first success.
+        if best.is_none() {
+            for a0 in initial_guesses(&setup).iter() {
+                let free = self.integrate(&setup, &setup.coefficients(a0), setup.steps);
+                let m0 = libm::round(free.state[2] / TWO_PI) as i32;
+                for dm in [0, 1, -1] {
+                    let m = m0 + dm;
+                    let att = self.levenberg_marquardt(&setup, *a0, m);
+                    total_iterations += att.iterations;
+                    if att.converged {
+                        best = Some((att, m));
+                        break;
+                    }
+                    note_failure(&att, m, &mut best_failure);
+                }
+                if best.is_some() {
+                    break;
+                }
+            }
+        }
+        match best {
+            Some((att, m)) => {
+                let path = self.finish(&setup, &att, m, total_iterations, false);
+                self.sample(&setup, &path.coefficients, samples, out);
+                Ok(path)
+            }
+            None => {
+                let (r, a, m) = best_failure.unwrap_or((f64::INFINITY, [0.0; 3], 0));
+                let c = setup.coefficients(&a);
+                Err(MinEnergyFailure::NoConvergence {
+                    best_residual: r,
+                    best: Coefficients {
+                        c1: c[0],
+                        c2: c[1],
+                        c3: c[2],
+                        winding: m,
+                    },
+                    iterations: total_iterations,
+                })
+            }
+        }
+    }
+
+    fn finish(
+        &self,
+        setup: &Setup,
+        att: &Attempt,
+        m: i32,
+        iterations: usize,
+        warm: bool,
+    ) -> MinEnergyPath {
+        let c = setup.coefficients(&att.scaled);
+        MinEnergyPath {
+            coefficients: Coefficients {
+                c1: c[0],
+                c2: c[1],
+                c3: c[2],
+                winding: m,
+            },
+            iterations,
+            residual: att.residual,
+            control_energy: att.energy,
+            steps: setup.steps,
+            warm_started: warm,
+        }
+    }
+
+    /// Integrates the solution once more and records `samples` evenly spaced samples.
+    fn sample(
+        &self,
+        setup: &Setup,
+        coefficients: &Coefficients,
+        samples: usize,
+        out: &mut Vec<PathSample>,
+    ) {
+        out.clear();
+        let c = [coefficients.c1, coefficients.c2, coefficients.c3];
+        let intervals = samples - 1;
+        let sub = setup.steps / intervals;
+        let h = setup.tau_f / setup.steps as f64;
+        let mut a: Augmented = [0.0; 13];
+        a[0] = setup.start[0];
+        a[1] = setup.start[1];
+        a[2] = setup.start[2];
+        let kmax = setup.max_curvature;
+        for i in 0..samples {
+            let kappa = (-(c[0] * a[0] + c[1] * a[1] + c[2])).clamp(-kmax, kmax);
+            out.push(PathSample {
+                tau: setup.tau_f * i as f64 / intervals as f64,
+                x: a[0],
+                y: a[1],
+                psi: a[2],
+                curvature: kappa,
+                bank: self.perf.bank_for_curvature(kappa),
+            });
+            if i < intervals {
+                for _ in 0..sub {
+                    a = self.rk4_step(&a, &c, h, kmax);
+                }
+            }
+        }
+    }
+}
+
+/// The four CSC words as (first turn, second turn) directions, +1 = right (ψ increasing).
+const DEBUG: bool = false;
+const CSC_WORDS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
+
+/// Points along a reference path used to fit the guidance law.
+const REFERENCE_POINTS: usize = 48;
+
+/// W(a): wrap to [0, 2π), values within 5e-7 of 2π taken as 0 (no spurious full turns).
+#[inline]
+fn wrap_turn(a: f64) -> f64 {
+    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+    if w > TWO_PI - 5e-7 {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Segment lengths (t, p, q) of the CSC word `word` from `start` to (0, 0, 0) at radius `r`:
+/// first-turn angle, straight length, second-turn angle (corrected eqs. 85–90; shared notes).
+fn csc_segments(start: [f64; 3], r: f64, word: (f64, f64)) -> Option<(f64, f64, f64)> {
+    let (dx, dy) = (-start[0], -start[1]);
+    let d = libm::hypot(dx, dy);
+    let gamma = if d > 0.0 { libm::atan2(dy, dx) } else { 0.0 };
+    let l = wrap_turn(start[2] - gamma);
+    let m = wrap_turn(-gamma);
+    let (sl, cl) = libm::sincos(l);
+    let (sm, cm) = libm::sincos(m);
+    let c = libm::cos(l - m);
+    match word {
+        (1.0, 1.0) => {
+            let p2 = 2.0 * r * r + d * d - 2.0 * r * r * c + 2.0 * r * d * (sl - sm);
+            let th = libm::atan2(r * cm - r * cl, d + r * sl - r * sm);
+            (p2 >= 0.0).then(|| (wrap_turn(th - l), libm::sqrt(p2), wrap_turn(m - th)))
+        }
+        (-1.0, -1.0) => {
+            let p2 = 2.0 * r * r + d * d - 2.0 * r * r * c + 2.0 * r * d * (sm - sl);
+            let th = libm::atan2(r * cl - r * cm, d - r * sl + r * sm);
+            (p2 >= 0.0).then(|| (wrap_turn(l - th), libm::sqrt(p2), wrap_turn(th - m)))
+        }
+        (1.0, -1.0) => {
+            let p2 = d * d - 2.0 * r * r + 2.0 * r * r * c + 2.0 * r * d * (sl + sm);
+            if p2 < 0.0 {
+                return None;
+            }
+            let p = libm::sqrt(p2);
+            let th = libm::atan2(-r * cl - r * cm, d + r * sl + r * sm) + libm::atan2(2.0 * r, p);
+            Some((wrap_turn(th - l), p, wrap_turn(th - m)))
+        }
+        _ => {
+            let p2 = d * d - 2.0 * r * r + 2.0 * r * r * c - 2.0 * r * d * (sl + sm);
+            if p2 < 0.0 {
+                return None;
+            }
+            let p = libm::sqrt(p2);
+            let th = libm::atan2(r * cl + r * cm, d - r * sl - r * sm) - libm::atan2(2.0 * r, p);
+            Some((wrap_turn(l - th), p, wrap_turn(m - th)))
+        }
+    }
+}
+
+impl MinEnergySolver {
+    /// Altitude cost of a CSC word at radius `r`: turns at k(1/r), the straight at k_G.
+    fn csc_cost(&self, setup: &Setup, r: f64, word: (f64, f64)) -> Option<(f64, f64, f64, f64)> {
+        let (t, p, q) = csc_segments(setup.start, r, word)?;
+        let (k_turn, _) = self.table.eval(1.0 / r);
+        Some((r * k_turn * (t + q) + self.perf.glide_slope * p, t, p, q))
+    }
+
+    /// Initial guess from the CSC word `word` whose radius (≥ r_min) makes it cost exactly τ_f:
+    /// the law's constants are the least-squares fit of −(c1 x + c2 y + c3) to the reference
+    /// path's curvature at [`REFERENCE_POINTS`] points evenly spaced along it. Returns the scaled
+    /// unknowns and the reference's winding.
+    fn reference_guess(&self, setup: &Setup, word: (f64, f64)) -> Option<([f64; 3], i32)> {
+        let r_min = setup.length;
+        let tau_f = setup.tau_f;
+        let (cost0, ..) = self.csc_cost(setup, r_min, word)?;
+        if !(cost0 <= tau_f) {
+            return None;
+        }
+        // Bracket on a geometric grid, then bisect in log r.
+        let (mut lo, mut hi) = (r_min, r_min);
+        let mut bracketed = false;
+        for _ in 0..60 {
+            hi = lo * 1.5;
+            match self.csc_cost(setup, hi, word) {
+                Some((c, ..)) if c >= tau_f => {
+                    bracketed = true;
+                    break;
+                }
+                Some(_) => lo = hi,
+                None => break,
+            }
+        }
+        if !bracketed {
+            return None;
+        }
+        for _ in 0..40 {
+            let mid = libm::sqrt(lo * hi);
+            match self.csc_cost(setup, mid, word) {
+                Some((c, ..)) if c < tau_f => lo = mid,
+                _ => hi = mid,
+            }
+        }
+        let r = lo;
+        let (_, t, p, q) = self.csc_cost(setup, r, word)?;
+        // Walk the reference and accumulate the normal equations of κ_i = −(c1 x + c2 y + c3).
+        let total = r * (t + q) + p;
+        if !(total > 0.0) {
+            return None;
+        }
+        let [mut x, mut y, mut psi] = setup.start;
+        let mut ata = [[0.0; 3]; 3];
+        let mut atb = [0.0; 3];
+        let ds = total / REFERENCE_POINTS as f64;
+        // Segment boundaries in arc length.
+        let (b1, b2) = (r * t, r * t + p);
+        let mut s = 0.0;
+        for _ in 0..REFERENCE_POINTS {
+            // Advance by ds through the segments (exact arc and line geometry).
+            let mut remaining = ds;
+            while remaining > 0.0 {
+                let (limit, kappa) = if s < b1 {
+                    (b1, word.0 / r)
+                } else if s < b2 {
+                    (b2, 0.0)
+                } else {
+                    (total, word.1 / r)
+                };
+                let step = remaining.min(limit - s).max(0.0);
+                let step = if step <= 0.0 { remaining } else { step };
+                if kappa == 0.0 {
+                    let (sn, cs) = libm::sincos(psi);
+                    x += step * cs;
+                    y += step * sn;
+                } else {
+                    let next = psi + kappa * step;
+                    let (s0, c0) = libm::sincos(psi);
+                    let (s1, c1) = libm::sincos(next);
+                    x += (s1 - s0) / kappa;
+                    y -= (c1 - c0) / kappa;
+                    psi = next;
+                }
+                s += step;
+                remaining -= step;
+            }
+            let kappa = if s - 0.5 * ds < b1 {
+                word.0 / r
+            } else if s - 0.5 * ds < b2 {
+                0.0
+            } else {
+                word.1 / r
+            };
+            let row = [x, y, 1.0];
+            for i in 0..3 {
+                for j in 0..3 {
+                    ata[i][j] += row[i] * row[j];
+                }
+                atb[i] -= row[i] * kappa;
+            }
+        }
+        let c = solve3(&ata, &atb)?;
+        let turned = setup.start[2] + word.0 * t + word.1 * q;
+        let m = libm::round(turned / TWO_PI) as i32;
+        Some((setup.scaled(&c), m))
+    }
+}
+
+/// Deterministic initial guesses in scaled unknowns (each component a curvature × r_min).
+fn initial_guesses(setup: &Setup) -> [[f64; 3]; 9] {
+    let [x0, y0, psi0] = setup.start;
+    let d = libm::hypot(x0, y0);
+    // Horizontal path length ≈ τ_f / k_G is not known here; the heading to close over the
+    // typical path is what a constant-curvature guess needs: use κ r_min ≈ Δψ r_min / (d + π r).
+    let r = setup.length;
+    let closing = wrap_pi(-psi0);
+    let arc = closing * r / (d + core::f64::consts::PI * r);
+    // Unit normal of the line through the start and the target, in scaled units: c1 x + c2 y with
+    // (c1, c2) ∝ (−y0, x0)/d vanishes on that line.
+    let (nx, ny) = if d > 1e-9 {
+        (-y0 / d, x0 / d)
+    } else {
+        (0.0, 1.0)
+    };
+    // With c = (a1, a2)/(r P) and P = max(d, r), the command c·x at the start is a·(x0, y0)/r /P.
+    [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, -arc],
+        // Approach-axis law κ = −c2 y: steer towards the x axis.
+        [0.0, 0.5, 0.0],
+        [0.0, 2.0, 0.0],
+        [0.5 * nx, 0.5 * ny, 0.0],
+        [-0.5 * nx, -0.5 * ny, 0.0],
+        [0.0, 0.5, -arc],
+        [0.0, -0.5, 0.0],
+        [0.0, 0.0, 0.5 * closing.signum()],
+    ]
+}
+
+#[inline]
+fn norm3(v: &[f64; 3]) -> f64 {
+    libm::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+}
+
+/// Solves the 3×3 system `m x = b` by Cramer's rule; `None` when singular.
+fn solve3(m: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(m);
+    if !(d.is_finite() && libm::fabs(d) > 1e-300) {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (col, xi) in x.iter_mut().enumerate() {
+        let mut a = *m;
+        for row in 0..3 {
+            a[row][col] = b[row];
+        }
+        *xi = det(&a) / d;
+    }
+    if x.iter().all(|v| v.is_finite()) {
+        Some(x)
+    } else {
+        None
+    }
+}
+
+/// Solves `problem` with a fresh solver (convenience; a guidance loop should keep a
+/// [`MinEnergySolver`] and pass warm starts).
+pub fn solve(
+    problem: &MinEnergyProblem,
+    samples: usize,
+    out: &mut Vec<PathSample>,
+) -> Result<MinEnergyPath, MinEnergyFailure> {
+    MinEnergySolver::new(problem.perf).solve(problem, None, samples, out)
+}
+
+/// Where a replay of sampled curvatures ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplayCheck {
+    /// Final (x, y, ψ) of the replay; ψ continuous.
+    pub end: (f64, f64, f64),
+    /// Distance of the end from the target, metres.
+    pub position_error: f64,
+    /// |ψ_end| wrapped to (−π, π], radians.
+    pub heading_error: f64,
+}
+
+impl ReplayCheck {
+    /// Whether the replay ends within [`REPLAY_POSITION_TOLERANCE`] and
+    /// [`REPLAY_HEADING_TOLERANCE`] of the target (0, 0, 0 mod 2π).
+    pub fn reaches_target(&self) -> bool {
+        self.position_error <= REPLAY_POSITION_TOLERANCE
+            && self.heading_error <= REPLAY_HEADING_TOLERANCE
+    }
+}
+
+/// Re-integrates the sampled curvature sequence independently of the solver: κ linear in τ
+/// between samples, k(κ) from [`Performance::slope_for_curvature`] directly (no table), RK4 with
+/// four sub-steps per sample interval. Starts at `start` and runs over the samples' τ.
+pub fn replay(
+    perf: &Performance,
+    start: (f64, f64, f64),
+    samples: &[PathSample],
+) -> crate::Result<ReplayCheck> {
+    if samples.len() < 2 {
+        return Err(invalid(
+            "min_energy.samples",
+            format!("replay needs at least 2 samples, got {}", samples.len()),
+        ));
+    }
+    for (i, s) in samples.iter().enumerate() {
+        if !(s.tau.is_finite() && s.curvature.is_finite()) {
+            return Err(invalid(
+                "min_energy.samples",
+                format!("sample {i} has a non-finite τ or curvature"),
+            ));
+        }
+    }
+    let rhs = |psi: f64, kappa: f64| {
+        let k = perf.slope_for_curvature(kappa);
+        let (sn, cs) = libm::sincos(psi);
+        [cs / k, sn / k, kappa / k]
+    };
+    let (mut x, mut y, mut psi) = start;
+    const SUB: usize = 4;
+    for w in samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let h = (b.tau - a.tau) / SUB as f64;
+        let kappa_at = |f: f64| a.curvature + (b.curvature - a.curvature) * f;
+        for j in 0..SUB {
+            let f0 = j as f64 / SUB as f64;
+            let fm = (j as f64 + 0.5) / SUB as f64;
+            let f1 = (j as f64 + 1.0) / SUB as f64;
+            let k1 = rhs(psi, kappa_at(f0));
+            let k2 = rhs(psi + 0.5 * h * k1[2], kappa_at(fm));
+            let k3 = rhs(psi + 0.5 * h * k2[2], kappa_at(fm));
+            let k4 = rhs(psi + h * k3[2], kappa_at(f1));
+            x += h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]);
+            y += h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]);
+            psi += h / 6.0 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2]);
+        }
+    }
+    Ok(ReplayCheck {
+        end: (x, y, psi),
+        position_error: libm::hypot(x, y),
+        heading_error: libm::fabs(wrap_pi(psi)),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::canopy::Preset;
+
+    #[test]
+    fn slope_table_matches_newton_inversion() {
+        for p in Preset::ALL {
+            let c = p.canopy();
+            let perf = c.performance(1.0);
+            let t = SlopeTable::new(&perf);
+            for i in 0..=1000 {
+                let kappa = perf.max_curvature()
+                    * (i as f64 / 1000.0)
+                    * if i % 2 == 0 { 1.0 } else { -1.0 };
+                let exact = perf.slope_for_curvature(kappa);
+                let (k, _) = t.eval(kappa);
+                assert!(
+                    (k / exact - 1.0).abs() < 1e-9,
+                    "{p:?} κ {kappa}: {k} vs {exact}"
+                );
+            }
+            // Derivative against a central difference of the exact k.
+            let kappa = 0.6 * perf.max_curvature();
+            let h = 1e-7 * perf.max_curvature();
+            let fd = (perf.slope_for_curvature(kappa + h) - perf.slope_for_curvature(kappa - h))
+                / (2.0 * h);
+            let (_, dk) = t.eval(kappa);
+            assert!((dk - fd).abs() < 1e-5 * fd.abs().max(1e-9), "{dk} vs {fd}");
+        }
+    }
+
+    #[test]
+    fn variational_jacobian_matches_finite_differences() {
+        let perf = Preset::Parafoil1.canopy().performance(1.225);
+        let problem = MinEnergyProblem {
+            start: (-300.0, 200.0, 1.0),
+            tau_f: 500.0,
+            perf,
+        };
+        let mut solver = MinEnergySolver::new(perf);
+        let setup = solver.prepare(&problem, 2).unwrap();
+        let a = [0.1, 0.3, -0.2];
+        let e = solver.integrate(&setup, &setup.coefficients(&a), setup.steps);
+        let j = MinEnergySolver::jacobian(&setup, &e);
+        for col in 0..3 {
+            let h = 1e-6;
+            let mut ap = a;
+            ap[col] += h;
+            let mut am = a;
+            am[col] -= h;
+            let ep = solver.integrate(&setup, &setup.coefficients(&ap), setup.steps);
+            let em = solver.integrate(&setup, &setup.coefficients(&am), setup.steps);
+            let rp = MinEnergySolver::residual(&setup, &ep, 0);
+            let rm = MinEnergySolver::residual(&setup, &em, 0);
+            for row in 0..3 {
+                let fd = (rp[row] - rm[row]) / (2.0 * h);
+                assert!(
+                    (j[row][col] - fd).abs() < 1e-4 * (1.0 + fd.abs()),
+                    "J[{row}][{col}] {} vs {fd}",
+                    j[row][col]
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,362 @@
+//! Minimum-control-energy paths (paper Sec. III.D–E): the paper's Fig. 4–6 style cases, RK4 step
+//! convergence, control limits, altitude bookkeeping and the convergence rate on random cases.
+
+use parafoil_planner::model::canopy::{Performance, Preset};
+use parafoil_planner::planning::min_energy::{
+    replay, Coefficients, MinEnergyFailure, MinEnergyProblem, MinEnergySolver, PathSample,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const TWO_PI: f64 = core::f64::consts::TAU;
+
+fn parafoil1() -> Performance {
+    Preset::Parafoil1.canopy().performance(1.225)
+}
+
+/// W(a) of the Dubins notes: wrap to [0, 2π), with values within 5e-7 of 2π taken as 0.
+fn wrap(a: f64) -> f64 {
+    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+    if w > TWO_PI - 5e-7 {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Conservative τ_min for the test's altitude margin: the cheapest CSC Dubins word (RSR, LSL,
+/// RSL, LSR; corrected formulas of shared/notes/dubins.md) from `start` to (0, 0, 0) at
+/// r = r_min, turns at k_T = k_G / cos σ_max and straights at k_G. Omitting the CCC words can only
+/// over-estimate τ_min, so the true margin is at least the one the test uses.
+fn tau_min_csc(perf: &Performance, start: (f64, f64, f64)) -> f64 {
+    let r = perf.min_radius;
+    let k_t = perf.turn_slope(perf.max_bank);
+    let k_g = perf.glide_slope;
+    let (x0, y0, psi0) = start;
+    let (dx, dy) = (-x0, -y0);
+    let d = libm::hypot(dx, dy);
+    let gamma = if d > 0.0 { libm::atan2(dy, dx) } else { 0.0 };
+    let l = wrap(psi0 - gamma);
+    let m = wrap(-gamma);
+    let (sl, cl, sm, cm) = (libm::sin(l), libm::cos(l), libm::sin(m), libm::cos(m));
+    let cost = |t: f64, p: f64, q: f64| r * k_t * (t + q) + k_g * p;
+    let mut best = f64::INFINITY;
+    // RSR
+    let p2 = 2.0 * r * r + d * d - 2.0 * r * r * libm::cos(l - m) + 2.0 * r * d * (sl - sm);
+    if p2 >= 0.0 {
+        let th = libm::atan2(r * cm - r * cl, d + r * sl - r * sm);
+        best = best.min(cost(wrap(th - l), libm::sqrt(p2), wrap(m - th)));
+    }
+    // LSL
+    let p2 = 2.0 * r * r + d * d - 2.0 * r * r * libm::cos(l - m) + 2.0 * r * d * (sm - sl);
+    if p2 >= 0.0 {
+        let th = libm::atan2(r * cl - r * cm, d - r * sl + r * sm);
+        best = best.min(cost(wrap(l - th), libm::sqrt(p2), wrap(th - m)));
+    }
+    // RSL
+    let p2 = d * d - 2.0 * r * r + 2.0 * r * r * libm::cos(l - m) + 2.0 * r * d * (sl + sm);
+    if p2 >= 0.0 {
+        let p = libm::sqrt(p2);
+        let th = libm::atan2(-r * cl - r * cm, d + r * sl + r * sm) + libm::atan2(2.0 * r, p);
+        best = best.min(cost(wrap(th - l), p, wrap(th - m)));
+    }
+    // LSR
+    let p2 = d * d - 2.0 * r * r + 2.0 * r * r * libm::cos(l - m) - 2.0 * r * d * (sl + sm);
+    if p2 >= 0.0 {
+        let p = libm::sqrt(p2);
+        let th = libm::atan2(r * cl + r * cm, d - r * sl - r * sm) - libm::atan2(2.0 * r, p);
+        best = best.min(cost(wrap(l - th), p, wrap(m - th)));
+    }
+    best
+}
+
+fn problem_with_margin(perf: Performance, start: (f64, f64, f64), eta: f64) -> MinEnergyProblem {
+    MinEnergyProblem {
+        start,
+        tau_f: tau_min_csc(&perf, start) + eta * perf.tau_360(),
+        perf,
+    }
+}
+
+/// Properties every solution must have.
+fn check_solution(problem: &MinEnergyProblem, c: &Coefficients, samples: &[PathSample]) {
+    let perf = &problem.perf;
+    let last = samples.last().unwrap();
+    assert!((last.tau - problem.tau_f).abs() < 1e-9);
+    assert!(libm::hypot(last.x, last.y) < 1e-3, "end {:?}", last);
+    assert!(
+        (last.psi - TWO_PI * c.winding as f64).abs() < 1e-4,
+        "end {:?}",
+        last
+    );
+    for s in samples {
+        assert!(
+            s.curvature.abs() <= perf.max_curvature() * (1.0 + 1e-12),
+            "{s:?}"
+        );
+        assert!(s.bank.abs() <= perf.max_bank + 1e-9, "{s:?}");
+    }
+    let check = replay(perf, problem.start, samples).unwrap();
+    assert!(check.reaches_target(), "replay {check:?}");
+}
+
+#[test]
+fn fig4_same_start_different_headings_margin_three() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let mut energies = Vec::new();
+    for deg in [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0] {
+        let start = (-400.0, -250.0, f64::to_radians(deg));
+        let problem = problem_with_margin(perf, start, 3.0);
+        let path = solver
+            .solve(&problem, None, 401, &mut samples)
+            .unwrap_or_else(|e| panic!("heading {deg}: {e}"));
+        check_solution(&problem, &path.coefficients, &samples);
+        assert_eq!(samples.len(), 401);
+        assert!(samples[0].x == start.0 && samples[0].y == start.1);
+        energies.push(path.control_energy);
+    }
+    // Different headings give different paths.
+    assert!(energies.iter().any(|e| (e - energies[0]).abs() > 1e-6));
+}
+
+#[test]
+fn fig6_directly_above_target_opposite_heading_is_symmetric() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let start = (0.0, 0.0, core::f64::consts::PI);
+    let problem = problem_with_margin(perf, start, 10.0);
+    let path = solver.solve(&problem, None, 801, &mut samples).unwrap();
+    check_solution(&problem, &path.coefficients, &samples);
+    let c = path.coefficients;
+    // c2 ≈ 0: the command depends on the downrange coordinate only.
+    let scale = c.c1.abs() * 1000.0 + c.c3.abs();
+    assert!(c.c2.abs() * 1000.0 < 1e-6 * scale, "{c:?}");
+    // The path is symmetric about the downrange (x) axis.
+    let ymax = samples.iter().map(|s| s.y).fold(f64::MIN, f64::max);
+    let ymin = samples.iter().map(|s| s.y).fold(f64::MAX, f64::min);
+    assert!(ymax > 10.0, "path should leave the axis");
+    assert!((ymax + ymin).abs() < 1e-3 * ymax, "y range {ymin}..{ymax}");
+}
+
+#[test]
+fn rk4_end_point_converges_with_step_count() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    for start in [
+        (-400.0, -250.0, 2.0),
+        (800.0, 600.0, -1.0),
+        (-1500.0, 200.0, 0.5),
+    ] {
+        let problem = problem_with_margin(perf, start, 2.5);
+        let path = solver.solve(&problem, None, 101, &mut samples).unwrap();
+        let n = path.steps;
+        assert!(n >= MinEnergySolver::steps_for(&problem));
+        let c = path.coefficients;
+        let fine = solver.endpoint(&problem, &c, 16 * n).unwrap();
+        let mut err = |steps: usize| {
+            let e = solver.endpoint(&problem, &c, steps).unwrap();
+            libm::hypot(e.0 - fine.0, e.1 - fine.1) + perf.min_radius * (e.2 - fine.2).abs()
+        };
+        let (e_half, e_n, e_2n) = (err(n / 2), err(n), err(2 * n));
+        assert!(e_n < 1e-3, "{start:?}: error at {n} steps {e_n} m");
+        assert!(e_2n < e_n && e_n < e_half, "{e_half} {e_n} {e_2n}");
+        // At least second order overall (saturation kinks cost RK4 some of its order).
+        assert!(e_half / e_2n > 10.0, "{e_half} {e_n} {e_2n}");
+    }
+}
+
+#[test]
+fn tau_spacing_matches_glide_ratio_of_commanded_curvature() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let problem = problem_with_margin(perf, (-600.0, 300.0, 2.5), 1.5);
+    solver.solve(&problem, None, 4001, &mut samples).unwrap();
+    let (mut worst, mut turning_excess) = (0.0f64, 0.0f64);
+    for w in samples.windows(2) {
+        let chord = libm::hypot(w[1].x - w[0].x, w[1].y - w[0].y);
+        let kappa = 0.5 * (w[0].curvature + w[1].curvature);
+        let dtau = w[1].tau - w[0].tau;
+        let k = perf.slope_for_curvature(kappa);
+        worst = worst.max((dtau / (chord * k) - 1.0).abs());
+        turning_excess = turning_excess.max(dtau / (chord * perf.glide_slope) - 1.0);
+    }
+    assert!(
+        worst < 2e-5,
+        "Δτ vs chord·k(κ): worst relative mismatch {worst}"
+    );
+    // The bookkeeping is not the straight-glide one: turns visibly steepen the glide.
+    let k_t = perf.turn_slope(perf.max_bank) / perf.glide_slope - 1.0;
+    assert!(turning_excess > 0.5 * k_t, "{turning_excess} vs {k_t}");
+}
+
+#[test]
+fn warm_start_from_perturbed_problem_converges_quickly() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let problem = problem_with_margin(perf, (-700.0, 400.0, 1.0), 3.0);
+    let cold = solver.solve(&problem, None, 201, &mut samples).unwrap();
+    // A few seconds later: moved ~20 m along, lost ~9 m.
+    let moved = MinEnergyProblem {
+        start: (
+            samples[4].x + 2.0,
+            samples[4].y - 1.0,
+            samples[4].psi + 0.02,
+        ),
+        tau_f: problem.tau_f - samples[4].tau,
+        perf,
+    };
+    let warm = solver
+        .solve(&moved, Some(&cold.coefficients), 201, &mut samples)
+        .unwrap();
+    assert!(warm.warm_started);
+    assert!(warm.iterations <= 6, "{} iterations", warm.iterations);
+    assert_eq!(warm.coefficients.winding, cold.coefficients.winding);
+    check_solution(&moved, &warm.coefficients, &samples);
+}
+
+#[test]
+fn invalid_input_names_the_field() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let mut p = problem_with_margin(perf, (-400.0, 0.0, 0.0), 2.0);
+    p.tau_f = f64::NAN;
+    let e = solver.solve(&p, None, 10, &mut samples).unwrap_err();
+    assert!(matches!(e, MinEnergyFailure::Invalid(_)));
+    assert!(e.to_string().contains("min_energy.tau_f"), "{e}");
+    p.tau_f = 300.0;
+    p.start.1 = f64::INFINITY;
+    let e = solver.solve(&p, None, 10, &mut samples).unwrap_err();
+    assert!(e.to_string().contains("min_energy.start.y"), "{e}");
+    p.start.1 = 0.0;
+    let e = solver.solve(&p, None, 1, &mut samples).unwrap_err();
+    assert!(e.to_string().contains("samples"), "{e}");
+    // Too little altitude to reach the target: a typed failure, not a panic.
+    p.tau_f = 0.5 * tau_min_csc(&perf, p.start);
+    let e = solver.solve(&p, None, 10, &mut samples).unwrap_err();
+    assert!(matches!(e, MinEnergyFailure::NoConvergence { .. }), "{e}");
+    let err: parafoil_planner::Error = e.into();
+    assert!(err.to_string().contains("did not converge"));
+}
+
+#[test]
+fn convergence_rate_on_random_cases() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(2009);
+    let cases: usize = std::env::var("MIN_ENERGY_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000);
+    let mut failures = Vec::new();
+    let mut iterations = 0;
+    for _ in 0..cases {
+        let start = (
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-core::f64::consts::PI..core::f64::consts::PI),
+        );
+        // η in (1, 5].
+        let eta = 5.0 - rng.random_range(0.0..4.0);
+        let problem = problem_with_margin(perf, start, eta);
+        match solver.solve(&problem, None, 101, &mut samples) {
+            Ok(path) => {
+                iterations += path.iterations;
+                let last = samples.last().unwrap();
+                assert!(libm::hypot(last.x, last.y) < 1e-3);
+                assert!(samples
+                    .iter()
+                    .all(|s| s.curvature.abs() <= perf.max_curvature() * (1.0 + 1e-12)));
+            }
+            Err(e) => failures.push((start, eta, e.to_string())),
+        }
+    }
+    let rate = 1.0 - failures.len() as f64 / cases as f64;
+    println!(
+        "converged {:.1} % of {cases} cases, mean {:.1} iterations",
+        100.0 * rate,
+        iterations as f64 / (cases - failures.len()).max(1) as f64
+    );
+    for (start, eta, e) in failures.iter().take(10) {
+        println!("  failed: start {start:?} η {eta:.2}: {e}");
+    }
+    assert!(rate >= 0.99, "convergence rate {rate}");
+}
+
+#[test]
+#[ignore]
+fn explore_guesses() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(2009);
+    let r = perf.min_radius;
+    let mut none = 0;
+    let mut found_by = vec![0usize; 200];
+    for case in 0..200 {
+        let start = (
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-core::f64::consts::PI..core::f64::consts::PI),
+        );
+        let eta = 5.0 - rng.random_range(0.0..4.0);
+        let problem = problem_with_margin(perf, start, eta);
+        let p = libm::hypot(start.0, start.1).max(r);
+        let mut sols: Vec<(usize, Coefficients, f64)> = Vec::new();
+        let mut gi = 0;
+        for a1 in [-1.0, -0.3, 0.0, 0.3, 1.0] {
+            for a2 in [-1.0, -0.3, 0.0, 0.3, 1.0] {
+                for a3 in [-0.5, 0.0, 0.5] {
+                    let c = Coefficients {
+                        c1: a1 / (r * p),
+                        c2: a2 / (r * p),
+                        c3: a3 / r,
+                        winding: 0,
+                    };
+                    let e = solver.endpoint(&problem, &c, 400).unwrap();
+                    let m0 = libm::round(e.2 / TWO_PI) as i32;
+                    for m in [m0] {
+                        let g = Coefficients { winding: m, ..c };
+                        if let Ok(path) = solver.refine(&problem, &g, 11, &mut samples) {
+                            sols.push((gi, path.coefficients, path.control_energy));
+                        }
+                    }
+                    gi += 1;
+                }
+            }
+        }
+        if sols.is_empty() {
+            none += 1;
+            println!("case {case} {start:?} eta {eta:.2}: none");
+            continue;
+        }
+        sols.sort_by(|a, b| a.2.partial_cmp(&b.2).unwrap());
+        let best = sols[0];
+        found_by[best.0] += 1;
+        let c = best.1;
+        println!("case {case} d {:.0} psi {:.2} eta {eta:.2}: {} sols, best guess {} m {} a=({:.3},{:.3},{:.3}) E {:.4} windings {:?}",
+            p, start.2, sols.len(), best.0, c.winding, c.c1 * r * p, c.c2 * r * p, c.c3 * r, best.2,
+            sols.iter().map(|s| s.1.winding).collect::<std::collections::BTreeSet<_>>());
+    }
+    println!("none {none}");
+}
+
+#[test]
+#[ignore]
+fn debug_one() {
+    let perf = parafoil1();
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::new();
+    let start = (1737.5351529099225, 26.115893780897977, 1.3709385009412118);
+    let problem = problem_with_margin(perf, start, 3.0);
+    println!("tau_f {} tau_min {} r {}", problem.tau_f, tau_min_csc(&perf, start), perf.min_radius);
+    let r = solver.solve(&problem, None, 11, &mut samples);
+    println!("{r:?}");
+}
