@@ -356,7 +356,12 @@ fn debug_one() {
     let mut samples = Vec::new();
     let start = (1737.5351529099225, 26.115893780897977, 1.3709385009412118);
     let problem = problem_with_margin(perf, start, 3.0);
-    println!("tau_f {} tau_min {} r {}", problem.tau_f, tau_min_csc(&perf, start), perf.min_radius);
+    println!(
+        "tau_f {} tau_min {} r {}",
+        problem.tau_f,
+        tau_min_csc(&perf, start),
+        perf.min_radius
+    );
     let r = solver.solve(&problem, None, 11, &mut samples);
     println!("{r:?}");
 }

@@ -539,10 +539,10 @@ impl MinEnergySolver {
             a0,
             m,
             [0.0; 3],
-            MAX_ITERATIONS_PER_START / 2,
+            MAX_ITERATIONS_PER_START,
             RESIDUAL_TOLERANCE,
         );
-        if direct.converged {
+        if direct.converged || !HOMOTOPY {
             return direct;
         }
         let e0 = self.integrate(setup, &setup.coefficients(&a0), setup.steps);
@@ -622,23 +622,58 @@ impl MinEnergySolver {
             }
             iterations += 1;
             let j = Self::jacobian(setup, &e);
+            // Damped Newton first: J δ = −r (conditioning not squared), halving the step until
+            // the residual norm drops.
+            if let Some(newton) = solve3(&j, &[-r[0], -r[1], -r[2]]) {
+                let mut scale = 1.0;
+                let dn = norm3(&newton);
+                if dn > NEWTON_STEP_LIMIT {
+                    scale = NEWTON_STEP_LIMIT / dn;
+                }
+                let mut accepted = false;
+                for _ in 0..8 {
+                    let trial = [
+                        a[0] + scale * newton[0],
+                        a[1] + scale * newton[1],
+                        a[2] + scale * newton[2],
+                    ];
+                    let et = self.integrate(setup, &setup.coefficients(&trial), setup.steps);
+                    let rt = shifted(&et);
+                    let nt = norm3(&rt);
+                    if nt.is_finite() && nt < norm {
+                        a = trial;
+                        e = et;
+                        r = rt;
+                        norm = nt;
+                        accepted = true;
+                        break;
+                    }
+                    scale *= 0.5;
+                }
+                if accepted {
+                    continue;
+                }
+            }
             // Normal equations JᵀJ δ = −Jᵀ r with Marquardt's diagonal scaling.
             let mut jtj = [[0.0; 3]; 3];
-            let mut jtr = [0.0; 3];
             for p in 0..3 {
                 for q in 0..3 {
                     jtj[p][q] = (0..3).map(|k| j[k][p] * j[k][q]).sum();
                 }
-                jtr[p] = (0..3).map(|k| j[k][p] * r[k]).sum();
             }
             let trace = (jtj[0][0] + jtj[1][1] + jtj[2][2]).max(1e-300);
             let mut accepted = false;
             for _ in 0..12 {
-                let mut m_mat = jtj;
-                for (p, row) in m_mat.iter_mut().enumerate() {
-                    row[p] += lambda * (jtj[p][p] + 1e-9 * trace);
+                // Augmented least squares [J; √λ D] δ ≈ [−r; 0] by QR (JᵀJ's squared
+                // conditioning would lose the step on stiff long paths).
+                let mut aug = [[0.0; 3]; 6];
+                let mut rhs = [0.0; 6];
+                for p in 0..3 {
+                    aug[p] = j[p];
+                    rhs[p] = -r[p];
+                    aug[3 + p][p] = libm::sqrt(lambda * (jtj[p][p] + 1e-9 * trace));
                 }
-                let Some(mut delta) = solve3(&m_mat, &[-jtr[0], -jtr[1], -jtr[2]]) else {
+                let Some(mut delta) = least_squares_6x3(aug, rhs) else {
                     lambda *= 10.0;
                     continue;
                 };
@@ -759,46 +794,20 @@ impl MinEnergySolver {
             }
         }
 
-        let mut best: Option<(Attempt, i32)> = None;
-        // 1. The guidance law fitted to each feasible CSC reference path whose turn radius makes
-        //    it use exactly τ_f (Sec. III.F's idea); its winding is the reference's. All are tried
-        //    and the least-energy converged solution is kept.
-        for word in CSC_WORDS {
-            let Some((a0, m)) = self.reference_guess(&setup, word) else {
-                continue;
-            };
-            let att = self.levenberg_marquardt(&setup, a0, m);
-            if DEBUG { let e0 = self.integrate(&setup, &setup.coefficients(&a0), setup.steps); eprintln!("word {word:?} m {m} a0 {a0:?} free end {:?} -> res {} conv {} a {:?} it {}", e0.state, att.residual, att.converged, att.scaled, att.iterations); }
-            total_iterations += att.iterations;
-            if att.converged {
-                if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
-                    best = Some((att, m));
-                }
-            } else {
-                note_failure(&att, m, &mut best_failure);
-            }
+        let (mut best, iterations, failure) = self.multistart(&setup);
+        total_iterations += iterations;
+        if let Some((att, m)) = failure {
+            note_failure(&att, m, &mut best_failure);
         }
-        // 2. Fallback: generic guesses, winding from each guess's free end-point heading (the
-        //    nearest multiple of 2π first, then its neighbours); stop at the first success.
+        let mut final_setup = setup;
         if best.is_none() {
-            for a0 in initial_guesses(&setup).iter() {
-                let free = self.integrate(&setup, &setup.coefficients(a0), setup.steps);
-                let m0 = libm::round(free.state[2] / TWO_PI) as i32;
-                for dm in [0, 1, -1] {
-                    let m = m0 + dm;
-                    let att = self.levenberg_marquardt(&setup, *a0, m);
-                    total_iterations += att.iterations;
-                    if att.converged {
-                        best = Some((att, m));
-                        break;
-                    }
-                    note_failure(&att, m, &mut best_failure);
-                }
-                if best.is_some() {
-                    break;
-                }
+            if let Some((att, m, s, iterations)) = self.distance_continuation(problem, samples) {
+                total_iterations += iterations;
+                best = Some((att, m));
+                final_setup = s;
             }
         }
+        let setup = final_setup;
         match best {
             Some((att, m)) => {
                 let path = self.finish(&setup, &att, m, total_iterations, false);
@@ -820,6 +829,130 @@ impl MinEnergySolver {
                 })
             }
         }
+    }
+
+    /// Screened multi-start from the fixed candidate set; returns the converged attempt (if
+    /// any), the iterations spent and the best failed attempt.
+    #[allow(clippy::type_complexity)]
+    fn multistart(&self, setup: &Setup) -> (Option<(Attempt, i32)>, usize, Option<(Attempt, i32)>) {
+        let setup = *setup;
+        let mut iterations = 0;
+        let mut worst: Option<(Attempt, i32)> = None;
+        let mut best: Option<(Attempt, i32)> = None;
+        // Candidates: the law fitted to each CSC reference path that uses exactly τ_f (winding from
+        // the reference), and a fixed grid of scaled constants (winding: nearest multiple of 2π to
+        // the candidate's free end-point heading). Each is screened with one coarse integration
+        // and Levenberg–Marquardt runs from the [`SCREENED_STARTS`] smallest screened residuals,
+        // in that order, until one converges.
+        let mut candidates = [([0.0; 3], 0i32, f64::INFINITY); CANDIDATES];
+        let mut count = 0;
+        let coarse = Setup {
+            steps: (setup.steps / 4).max(MIN_STEPS / 2),
+            ..setup
+        };
+        let mut push = |a: [f64; 3], m: Option<i32>, count: &mut usize| {
+            let e = self.integrate(&coarse, &coarse.coefficients(&a), coarse.steps);
+            let m = m.unwrap_or_else(|| libm::round(e.state[2] / TWO_PI) as i32);
+            let r = norm3(&Self::residual(&coarse, &e, m));
+            candidates[*count] = (a, m, if r.is_finite() { r } else { f64::INFINITY });
+            *count += 1;
+        };
+        for word in CSC_WORDS {
+            if let Some((a0, m)) = self.reference_guess(&setup, word) {
+                push(a0, Some(m), &mut count);
+            }
+        }
+        for a0 in grid_guesses() {
+            push(a0, None, &mut count);
+        }
+        let list = &mut candidates[..count];
+        list.sort_by(|p, q| p.2.total_cmp(&q.2));
+        for &(a0, m, _) in list.iter().take(SCREENED_STARTS) {
+            let att = self.levenberg_marquardt(&setup, a0, m);
+            iterations += att.iterations;
+            if att.converged {
+                best = Some((att, m));
+                break;
+            }
+            if worst
+                .as_ref()
+                .map_or(true, |(w, _): &(Attempt, i32)| att.residual < w.residual)
+            {
+                worst = Some((att, m));
+            }
+        }
+        (best, iterations, worst)
+    }
+
+    /// Continuation in the offset: the start position is scaled by λ (heading and altitude
+    /// margin η kept) from a short problem that the multi-start solves up to the real one, each
+    /// stage warm-started from the previous (the family deforms continuously as the offset
+    /// grows, while the screened guesses lose their basin at large offsets).
+    fn distance_continuation(
+        &mut self,
+        problem: &MinEnergyProblem,
+        samples: usize,
+    ) -> Option<(Attempt, i32, Setup, usize)> {
+        let tau_360 = problem.perf.tau_360();
+        let full = self.prepare(problem, samples).ok()?;
+        let margin = (problem.tau_f - self.tau_min_csc(&full)?) / tau_360;
+        if !(margin > 0.0) {
+            return None;
+        }
+        let at = |solver: &mut MinEnergySolver, lambda: f64| -> Option<Setup> {
+            let mut p = *problem;
+            p.start.0 *= lambda;
+            p.start.1 *= lambda;
+            let mut s = solver.prepare(&p, samples).ok()?;
+            s.tau_f = solver.tau_min_csc(&s)? + margin * tau_360;
+            if lambda >= 1.0 {
+                s.tau_f = problem.tau_f;
+            }
+            Some(s)
+        };
+        let mut iterations = 0;
+        let mut lambda = 0.0;
+        let mut current: Option<(Attempt, i32, Setup)> = None;
+        for first in [0.4, 0.25, 0.12] {
+            let s = at(self, first)?;
+            let (found, it, _) = self.multistart(&s);
+            iterations += it;
+            if DEBUG {
+                eprintln!("first {first}: {:?}", found.map(|f| f.1));
+            }
+            if let Some((att, m)) = found {
+                current = Some((att, m, s));
+                lambda = first;
+                break;
+            }
+        }
+        let (mut att, m, mut s) = current?;
+        let mut step = 0.15;
+        while lambda < 1.0 {
+            let next = (lambda + step).min(1.0);
+            let ns = at(self, next)?;
+            let c = s.coefficients(&att.scaled);
+            let trial = self.levenberg_marquardt(&ns, ns.scaled(&c), m);
+            iterations += trial.iterations;
+            if DEBUG {
+                eprintln!(
+                    "lambda {lambda} -> {next}: res {} conv {} it {}",
+                    trial.residual, trial.converged, trial.iterations
+                );
+            }
+            if trial.converged {
+                att = trial;
+                s = ns;
+                lambda = next;
+                step = (step * 1.5).min(0.5);
+            } else {
+                step *= 0.5;
+                if step < 0.01 {
+                    return None;
+                }
+            }
+        }
+        Some((att, m, s, iterations))
     }
 
     fn finish(
@@ -885,6 +1018,9 @@ impl MinEnergySolver {
 
 /// The four CSC words as (first turn, second turn) directions, +1 = right (ψ increasing).
 const DEBUG: bool = false;
+const HOMOTOPY: bool = false;
+/// Largest damped-Newton step in scaled unknowns.
+const NEWTON_STEP_LIMIT: f64 = 1.0;
 const CSC_WORDS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
 
 /// Points along a reference path used to fit the guidance law.
@@ -950,6 +1086,15 @@ impl MinEnergySolver {
         let (t, p, q) = csc_segments(setup.start, r, word)?;
         let (k_turn, _) = self.table.eval(1.0 / r);
         Some((r * k_turn * (t + q) + self.perf.glide_slope * p, t, p, q))
+    }
+
+    /// Least CSC cost at r_min (an upper bound of the Dubins τ_min; enough to hold the altitude
+    /// margin fixed during continuation).
+    fn tau_min_csc(&self, setup: &Setup) -> Option<f64> {
+        CSC_WORDS
+            .iter()
+            .filter_map(|w| self.csc_cost(setup, setup.length, *w).map(|c| c.0))
+            .reduce(f64::min)
     }
 
     /// Initial guess from the CSC word `word` whose radius (≥ r_min) makes it cost exactly τ_f:
@@ -1051,6 +1196,24 @@ impl MinEnergySolver {
     }
 }
 
+/// Number of screened candidates: 4 CSC fits and the grid.
+const CANDIDATES: usize = 4 + GRID_A12.len() * GRID_A12.len() * GRID_A3.len();
+
+/// Candidates refined by Levenberg–Marquardt (best screened first).
+pub const SCREENED_STARTS: usize = 8;
+
+const GRID_A12: [f64; 5] = [-0.6, -0.2, 0.0, 0.2, 0.6];
+const GRID_A3: [f64; 3] = [-0.3, 0.0, 0.3];
+
+/// The fixed grid of scaled constants (each a curvature × r_min at the offset distance).
+fn grid_guesses() -> impl Iterator<Item = [f64; 3]> {
+    GRID_A12.into_iter().flat_map(|a1| {
+        GRID_A12
+            .into_iter()
+            .flat_map(move |a2| GRID_A3.into_iter().map(move |a3| [a1, a2, a3]))
+    })
+}
+
 /// Deterministic initial guesses in scaled unknowns (each component a curvature × r_min).
 fn initial_guesses(setup: &Setup) -> [[f64; 3]; 9] {
     let [x0, y0, psi0] = setup.start;
@@ -1085,6 +1248,50 @@ fn initial_guesses(setup: &Setup) -> [[f64; 3]; 9] {
 #[inline]
 fn norm3(v: &[f64; 3]) -> f64 {
     libm::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+}
+
+/// Least-squares solution of the 6×3 system `a x ≈ b` by Householder QR; `None` when rank
+/// deficient.
+fn least_squares_6x3(mut a: [[f64; 3]; 6], mut b: [f64; 6]) -> Option<[f64; 3]> {
+    for k in 0..3 {
+        let norm = libm::sqrt((k..6).map(|i| a[i][k] * a[i][k]).sum::<f64>());
+        if !(norm > 1e-300) {
+            return None;
+        }
+        let alpha = if a[k][k] > 0.0 { -norm } else { norm };
+        let mut v = [0.0; 6];
+        for i in k..6 {
+            v[i] = a[i][k];
+        }
+        v[k] -= alpha;
+        let vv: f64 = (k..6).map(|i| v[i] * v[i]).sum();
+        if vv > 0.0 {
+            for col in k..3 {
+                let dot: f64 = (k..6).map(|i| v[i] * a[i][col]).sum();
+                let f = 2.0 * dot / vv;
+                for i in k..6 {
+                    a[i][col] -= f * v[i];
+                }
+            }
+            let dot: f64 = (k..6).map(|i| v[i] * b[i]).sum();
+            let f = 2.0 * dot / vv;
+            for i in k..6 {
+                b[i] -= f * v[i];
+            }
+        }
+    }
+    let mut x = [0.0; 3];
+    for k in (0..3).rev() {
+        let mut sum = b[k];
+        for col in k + 1..3 {
+            sum -= a[k][col] * x[col];
+        }
+        if !(libm::fabs(a[k][k]) > 1e-300) {
+            return None;
+        }
+        x[k] = sum / a[k][k];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// Solves the 3×3 system `m x = b` by Cramer's rule; `None` when singular.

@@ -1,0 +1,56 @@
+//! Minimum-control-energy solve (Sec. III.E) for Parafoil 1 from ~600 m with η ≈ 3: cold
+//! (multi-start) and warm-started from the solution of a slightly perturbed problem.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use parafoil_planner::model::canopy::Preset;
+use parafoil_planner::planning::min_energy::{MinEnergyProblem, MinEnergySolver};
+
+fn bench(c: &mut Criterion) {
+    let perf = Preset::Parafoil1.canopy().performance(1.225);
+    // ~600 m of altitude: start 700 m from the target, heading across the final approach;
+    // τ_min for this geometry is ≈ 408 m and τ_360 ≈ 66 m, so τ_f = 600 m is η ≈ 2.9.
+    let problem = MinEnergyProblem {
+        start: (-500.0, 490.0, 1.2),
+        tau_f: 600.0,
+        perf,
+    };
+    let mut solver = MinEnergySolver::new(perf);
+    let mut samples = Vec::with_capacity(201);
+    let solution = solver
+        .solve(&problem, None, 201, &mut samples)
+        .expect("benchmark problem converges");
+    // The same flight a few seconds later: 20 m further along and 10 m lower, slightly off.
+    let perturbed = MinEnergyProblem {
+        start: (
+            samples[5].x + 3.0,
+            samples[5].y - 2.0,
+            samples[5].psi + 0.03,
+        ),
+        tau_f: problem.tau_f - samples[5].tau,
+        perf,
+    };
+    let mut group = c.benchmark_group("min_energy");
+    group.bench_function("cold_parafoil1_600m_eta3", |b| {
+        b.iter(|| {
+            solver
+                .solve(black_box(&problem), None, 201, &mut samples)
+                .map(|p| p.iterations)
+        })
+    });
+    group.bench_function("warm_parafoil1_600m_eta3", |b| {
+        b.iter(|| {
+            solver
+                .solve(
+                    black_box(&perturbed),
+                    Some(&solution.coefficients),
+                    201,
+                    &mut samples,
+                )
+                .map(|p| p.iterations)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
