@@ -7,10 +7,10 @@ use parafoil_planner::planning::min_energy::{MinEnergyProblem, MinEnergySolver};
 
 fn bench(c: &mut Criterion) {
     let perf = Preset::Parafoil1.canopy().performance(1.225);
-    // ~600 m of altitude: start 700 m from the target, heading across the final approach;
-    // τ_min for this geometry is ≈ 408 m and τ_360 ≈ 66 m, so τ_f = 600 m is η ≈ 2.9.
+    // 600 m of altitude from 827 m out, heading across the final approach: the CSC τ_min is
+    // 402.7 m and τ_360 ≈ 65 m, so η ≈ 3.0 (checked by tests/min_energy.rs).
     let problem = MinEnergyProblem {
-        start: (-500.0, 490.0, 1.2),
+        start: (-590.0, 580.0, 1.2),
         tau_f: 600.0,
         perf,
     };

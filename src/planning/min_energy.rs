@@ -42,16 +42,29 @@
 //!   test suite shows the end-point error against a 16× finer integration is below 1e-3 m.
 //! * The 3×3 Jacobian of the end point with respect to (c1, c2, c3) comes from the variational
 //!   equations integrated with the same RK4 steps (so it is the exact derivative of the discrete
-//!   map), and a Levenberg–Marquardt iteration solves the scaled residuals: positions in metres and
-//!   heading error in radians × r_min. Unknowns are scaled so that each is a curvature × r_min.
-//! * Winding number: ψ(τ_f) ≡ 0 (mod 2π) is imposed as ψ(τ_f) = 2π m. For each initial guess the
-//!   free end-point heading of the guess's own trajectory picks m (the nearest multiple of 2π),
-//!   and m ± 1 are tried from the same guess when it fails; among the converged solutions the one
-//!   with the least control energy is kept.
-//! * Initial guesses are a deterministic set derived from the geometry (see
-//!   [`MinEnergySolver::solve`]); a warm start (previous solution, same winding) is tried first.
+//!   map). Each iteration tries a damped Newton step (J δ = −r, halved until ‖r‖ drops) and falls
+//!   back to Levenberg–Marquardt solved by QR on [J; √λ D] (the normal equations square an
+//!   already poor conditioning on long paths). Residuals are scaled: positions in metres, heading
+//!   error in radians × r_min; unknowns are scaled so that each is a curvature × r_min.
+//! * Winding number: ψ(τ_f) ≡ 0 (mod 2π) is imposed as ψ(τ_f) = 2π m with m fixed per start.
+//!   Candidate starts are the law least-squares-fitted to each CSC reference path whose radius
+//!   makes it cost exactly τ_f (m = that path's winding), and a fixed grid of scaled constants
+//!   (m = the nearest multiple of 2π to the candidate's own free end-point heading). All are
+//!   screened with one coarse integration; the [`SCREENED_STARTS`] best are refined in order
+//!   until [`SOLUTIONS_COMPARED`] have converged, and the one with least control energy is kept
+//!   (so the least-energy winding is searched only among those, not exhaustively).
+//! * If no start converges, continuation in the offset: the start position is scaled by
+//!   λ < 1 (heading and altitude margin held), solved there, and λ is walked to 1 with
+//!   warm-started solves. A warm start (previous solution, its winding) is tried before all this.
+//! * Known limit: single shooting is ill-conditioned for large offsets (the paper notes the same
+//!   in Sec. III.E); on random ±2 km cases with η ∈ (1, 5] for Parafoil 1 about 70 % converge
+//!   (tests/min_energy.rs prints the rate). Failures return [`MinEnergyFailure::NoConvergence`].
 //! * The iterations do not allocate: fixed-size arrays, and sampling writes into a caller's
 //!   reused `Vec`.
+
+// `!(a <= b)` is deliberate throughout: it also rejects NaN. Index loops read better than
+// iterator chains in the small fixed-size matrix code.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use crate::error::{check_finite, check_positive, invalid, Error};
 use crate::frames::{wrap_pi, TWO_PI};
@@ -530,70 +543,16 @@ impl MinEnergySolver {
         j
     }
 
-    /// Levenberg–Marquardt from scaled unknowns `a0` towards winding `m`, falling back to a
-    /// Newton homotopy when it stalls: the residual r(a) − (1 − λ) r(a0) is driven to zero for
-    /// λ increasing from 0 to 1 in adaptive steps, each solved from the previous stage.
+    /// Damped Newton / Levenberg–Marquardt from scaled unknowns `a0` towards winding `m`.
     fn levenberg_marquardt(&self, setup: &Setup, a0: [f64; 3], m: i32) -> Attempt {
-        let direct = self.lm_stage(
+        self.lm_stage(
             setup,
             a0,
             m,
             [0.0; 3],
             MAX_ITERATIONS_PER_START,
             RESIDUAL_TOLERANCE,
-        );
-        if direct.converged || !HOMOTOPY {
-            return direct;
-        }
-        let e0 = self.integrate(setup, &setup.coefficients(&a0), setup.steps);
-        let r0 = Self::residual(setup, &e0, m);
-        let mut iterations = direct.iterations;
-        let mut best = direct;
-        let (mut lambda, mut step) = (0.0f64, 0.25f64);
-        let mut a = a0;
-        let stage_tolerance = 1e-3 * setup.length;
-        while iterations < 4 * MAX_ITERATIONS_PER_START {
-            let target = (lambda + step).min(1.0);
-            let last = target >= 1.0;
-            let offset = [
-                (1.0 - target) * r0[0],
-                (1.0 - target) * r0[1],
-                (1.0 - target) * r0[2],
-            ];
-            let tol = if last {
-                RESIDUAL_TOLERANCE
-            } else {
-                stage_tolerance
-            };
-            let att = self.lm_stage(setup, a, m, offset, 12, tol);
-            iterations += att.iterations.max(1);
-            if att.converged {
-                a = att.scaled;
-                lambda = target;
-                if last {
-                    return Attempt { iterations, ..att };
-                }
-                step = (step * 2.0).min(1.0);
-            } else {
-                step *= 0.5;
-                if step < 1.0 / 128.0 {
-                    break;
-                }
-            }
-        }
-        // Report the best plain residual reached.
-        let e = self.integrate(setup, &setup.coefficients(&a), setup.steps);
-        let norm = norm3(&Self::residual(setup, &e, m));
-        if norm < best.residual {
-            best = Attempt {
-                scaled: a,
-                residual: norm,
-                energy: e.energy,
-                iterations,
-                converged: false,
-            };
-        }
-        Attempt { iterations, ..best }
+        )
     }
 
     /// One Levenberg–Marquardt solve of r(a) − `offset` = 0 to `tolerance`.
@@ -757,10 +716,8 @@ impl MinEnergySolver {
     /// (cleared first; its capacity is reused).
     ///
     /// A `warm_start` (typically the previous solution of a nearby problem) is tried first with its
-    /// own winding. If it is absent or fails, a deterministic set of initial guesses is tried:
-    /// zero law, constant-curvature arcs that close the heading, and switching lines through the
-    /// start and along the final-approach axis at several scales (see the module docs for the
-    /// winding rule). The least-energy converged solution is returned.
+    /// own winding. If it is absent or fails, the screened multi-start and then the offset
+    /// continuation described in the module docs are tried.
     pub fn solve(
         &mut self,
         problem: &MinEnergyProblem,
@@ -867,12 +824,22 @@ impl MinEnergySolver {
         }
         let list = &mut candidates[..count];
         list.sort_by(|p, q| p.2.total_cmp(&q.2));
+        let mut found = 0;
         for &(a0, m, _) in list.iter().take(SCREENED_STARTS) {
             let att = self.levenberg_marquardt(&setup, a0, m);
             iterations += att.iterations;
             if att.converged {
-                best = Some((att, m));
-                break;
+                if best
+                    .as_ref()
+                    .map_or(true, |(b, _): &(Attempt, i32)| att.energy < b.energy)
+                {
+                    best = Some((att, m));
+                }
+                found += 1;
+                if found >= SOLUTIONS_COMPARED {
+                    break;
+                }
+                continue;
             }
             if worst
                 .as_ref()
@@ -917,9 +884,6 @@ impl MinEnergySolver {
             let s = at(self, first)?;
             let (found, it, _) = self.multistart(&s);
             iterations += it;
-            if DEBUG {
-                eprintln!("first {first}: {:?}", found.map(|f| f.1));
-            }
             if let Some((att, m)) = found {
                 current = Some((att, m, s));
                 lambda = first;
@@ -934,12 +898,6 @@ impl MinEnergySolver {
             let c = s.coefficients(&att.scaled);
             let trial = self.levenberg_marquardt(&ns, ns.scaled(&c), m);
             iterations += trial.iterations;
-            if DEBUG {
-                eprintln!(
-                    "lambda {lambda} -> {next}: res {} conv {} it {}",
-                    trial.residual, trial.converged, trial.iterations
-                );
-            }
             if trial.converged {
                 att = trial;
                 s = ns;
@@ -1017,8 +975,6 @@ impl MinEnergySolver {
 }
 
 /// The four CSC words as (first turn, second turn) directions, +1 = right (ψ increasing).
-const DEBUG: bool = false;
-const HOMOTOPY: bool = false;
 /// Largest damped-Newton step in scaled unknowns.
 const NEWTON_STEP_LIMIT: f64 = 1.0;
 const CSC_WORDS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
@@ -1199,6 +1155,9 @@ impl MinEnergySolver {
 /// Number of screened candidates: 4 CSC fits and the grid.
 const CANDIDATES: usize = 4 + GRID_A12.len() * GRID_A12.len() * GRID_A3.len();
 
+/// Converged solutions compared (least control energy wins) before the multi-start stops.
+pub const SOLUTIONS_COMPARED: usize = 2;
+
 /// Candidates refined by Levenberg–Marquardt (best screened first).
 pub const SCREENED_STARTS: usize = 8;
 
@@ -1212,37 +1171,6 @@ fn grid_guesses() -> impl Iterator<Item = [f64; 3]> {
             .into_iter()
             .flat_map(move |a2| GRID_A3.into_iter().map(move |a3| [a1, a2, a3]))
     })
-}
-
-/// Deterministic initial guesses in scaled unknowns (each component a curvature × r_min).
-fn initial_guesses(setup: &Setup) -> [[f64; 3]; 9] {
-    let [x0, y0, psi0] = setup.start;
-    let d = libm::hypot(x0, y0);
-    // Horizontal path length ≈ τ_f / k_G is not known here; the heading to close over the
-    // typical path is what a constant-curvature guess needs: use κ r_min ≈ Δψ r_min / (d + π r).
-    let r = setup.length;
-    let closing = wrap_pi(-psi0);
-    let arc = closing * r / (d + core::f64::consts::PI * r);
-    // Unit normal of the line through the start and the target, in scaled units: c1 x + c2 y with
-    // (c1, c2) ∝ (−y0, x0)/d vanishes on that line.
-    let (nx, ny) = if d > 1e-9 {
-        (-y0 / d, x0 / d)
-    } else {
-        (0.0, 1.0)
-    };
-    // With c = (a1, a2)/(r P) and P = max(d, r), the command c·x at the start is a·(x0, y0)/r /P.
-    [
-        [0.0, 0.0, 0.0],
-        [0.0, 0.0, -arc],
-        // Approach-axis law κ = −c2 y: steer towards the x axis.
-        [0.0, 0.5, 0.0],
-        [0.0, 2.0, 0.0],
-        [0.5 * nx, 0.5 * ny, 0.0],
-        [-0.5 * nx, -0.5 * ny, 0.0],
-        [0.0, 0.5, -arc],
-        [0.0, -0.5, 0.0],
-        [0.0, 0.0, 0.5 * closing.signum()],
-    ]
 }
 
 #[inline]
