@@ -46,6 +46,31 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+/// W(a) for the bounded differences of angles inside the synthesis (|a| < 6π): the same value as
+/// [`wrap_angle`] up to rounding, without `floor` (a software routine on baseline x86-64).
+#[inline]
+fn wrap_near(a: f64) -> f64 {
+    let mut w = a;
+    if w < 0.0 {
+        w += TWO_PI;
+        if w < 0.0 {
+            w += TWO_PI;
+        }
+    } else if w >= TWO_PI {
+        w -= TWO_PI;
+        if w >= TWO_PI {
+            w -= TWO_PI;
+        }
+    }
+    if w.is_nan() || (0.0..=TWO_PI - WRAP_SNAP).contains(&w) {
+        w
+    } else if (0.0..TWO_PI).contains(&w) {
+        0.0 // the snap below 2π
+    } else {
+        wrap_angle(a) // out of the bounded range
+    }
+}
+
 /// One of the six Dubins words (Sec. III.B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Word {
@@ -200,9 +225,12 @@ impl Config {
 
     /// Checks that all three numbers are finite; `field` names the configuration in the error.
     pub fn validate(&self, field: &str) -> Result<()> {
-        check_finite(&format!("{field}.x"), self.x)?;
-        check_finite(&format!("{field}.y"), self.y)?;
-        check_finite(&format!("{field}.psi"), self.psi)?;
+        // Names are formatted only on failure: this runs in every synthesis call.
+        for (name, value) in [("x", self.x), ("y", self.y), ("psi", self.psi)] {
+            if !value.is_finite() {
+                check_finite(&format!("{field}.{name}"), value)?;
+            }
+        }
         Ok(())
     }
 
@@ -392,30 +420,36 @@ impl Setup {
     #[inline]
     fn rsr(&self, r: f64) -> Segments {
         let (a, b) = self.right_centres(r);
-        let p = libm::sqrt(a * a + b * b);
-        let theta = libm::atan2(a, b);
+        self.rsr_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r)
+    }
+
+    /// RSR from the right-centre distance p and direction θ.
+    #[inline]
+    fn rsr_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
-            t: wrap_angle(theta - self.lambda),
+            t: wrap_near(theta - self.lambda),
             p,
-            q: wrap_angle(self.mu - theta),
+            q: wrap_near(self.mu - theta),
         };
-        let arc = wrap_angle(self.mu - self.lambda);
-        on_circle(general, arc, r)
+        on_circle(general, || wrap_near(self.mu - self.lambda), r)
     }
 
     /// LSL (eq. 92): always exists.
     #[inline]
     fn lsl(&self, r: f64) -> Segments {
         let (a, b) = self.left_centres(r);
-        let p = libm::sqrt(a * a + b * b);
-        let theta = libm::atan2(a, b);
+        self.lsl_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r)
+    }
+
+    /// LSL from the left-centre distance p and direction θ.
+    #[inline]
+    fn lsl_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
-            t: wrap_angle(self.lambda - theta),
+            t: wrap_near(self.lambda - theta),
             p,
-            q: wrap_angle(theta - self.mu),
+            q: wrap_near(theta - self.mu),
         };
-        let arc = wrap_angle(self.lambda - self.mu);
-        on_circle(general, arc, r)
+        on_circle(general, || wrap_near(self.lambda - self.mu), r)
     }
 
     /// RSL (eq. 86, erratum E3): exists while the centres are at least 2r apart.
@@ -432,9 +466,9 @@ impl Setup {
         // |(b, a)| ≥ 2r > 0 here, so the product never vanishes.
         let theta = libm::atan2(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
         Some(Segments {
-            t: wrap_angle(theta - self.lambda),
+            t: wrap_near(theta - self.lambda),
             p,
-            q: wrap_angle(theta - self.mu),
+            q: wrap_near(theta - self.mu),
         })
     }
 
@@ -451,9 +485,9 @@ impl Setup {
         // θ = atan2(a, b) − atan2(2r, p) = arg((b + ia)(p − i2r)).
         let theta = libm::atan2(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
         Some(Segments {
-            t: wrap_angle(self.lambda - theta),
+            t: wrap_near(self.lambda - theta),
             p,
-            q: wrap_angle(self.mu - theta),
+            q: wrap_near(self.mu - theta),
         })
     }
 
@@ -467,7 +501,7 @@ impl Setup {
             return None;
         }
         let alpha = libm::acos(c.max(-1.0));
-        Some(wrap_angle(if long { TWO_PI - alpha } else { alpha }))
+        Some(wrap_near(if long { TWO_PI - alpha } else { alpha }))
     }
 
     /// LRL (eq. 94, erratum E8): exists while the left centres are at most 4r apart.
@@ -475,13 +509,18 @@ impl Setup {
     fn lrl(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.left_centres(r);
         let p = Setup::ccc_middle(a * a + b * b, r, long)?;
-        let theta = libm::atan2(a, b);
-        let t = wrap_angle(self.lambda + 0.5 * p - theta);
-        Some(Segments {
+        Some(self.lrl_from(p, libm::atan2(a, b)))
+    }
+
+    /// LRL from its middle angle p and the left-centre direction θ.
+    #[inline]
+    fn lrl_from(&self, p: f64, theta: f64) -> Segments {
+        let t = wrap_near(self.lambda + 0.5 * p - theta);
+        Segments {
             t,
             p,
-            q: wrap_angle(self.lambda - t + p - self.mu),
-        })
+            q: wrap_near(self.lambda - t + p - self.mu),
+        }
     }
 
     /// RLR (eq. 96, errata E8–E10).
@@ -489,13 +528,18 @@ impl Setup {
     fn rlr(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.right_centres(r);
         let p = Setup::ccc_middle(a * a + b * b, r, long)?;
-        let theta = libm::atan2(a, b);
-        let t = wrap_angle(-self.lambda + 0.5 * p + theta);
-        Some(Segments {
+        Some(self.rlr_from(p, libm::atan2(a, b)))
+    }
+
+    /// RLR from its middle angle p and the right-centre direction θ.
+    #[inline]
+    fn rlr_from(&self, p: f64, theta: f64) -> Segments {
+        let t = wrap_near(-self.lambda + 0.5 * p + theta);
+        Segments {
             t,
             p,
-            q: wrap_angle(self.mu - self.lambda - t + p),
-        })
+            q: wrap_near(self.mu - self.lambda - t + p),
+        }
     }
 
     /// The other CCC branch, with the middle circle on the other side of the line of centres and
@@ -535,7 +579,34 @@ impl Setup {
     /// All six words on radius `r`, indexed by [`Word::index`].
     #[inline]
     pub fn all_words(&self, r: f64, turn_slope: f64, glide_slope: f64) -> [Option<WordPath>; 6] {
-        Word::ALL.map(|w| self.word_path(w, r, turn_slope, glide_slope))
+        // RSR and RLR share the right-centre vector and its direction, LSL and LRL the left one:
+        // one atan2 per pair.
+        let (ar, br) = self.right_centres(r);
+        let (al, bl) = self.left_centres(r);
+        let (d2r, d2l) = (ar * ar + br * br, al * al + bl * bl);
+        let (thr, thl) = (libm::atan2(ar, br), libm::atan2(al, bl));
+        let segments = [
+            Some(self.rsr_from(libm::sqrt(d2r), thr, r)),
+            Some(self.lsl_from(libm::sqrt(d2l), thl, r)),
+            self.rsl(r),
+            self.lsr(r),
+            Setup::ccc_middle(d2r, r, true).map(|p| self.rlr_from(p, thr)),
+            Setup::ccc_middle(d2l, r, true).map(|p| self.lrl_from(p, thl)),
+        ];
+        let mut out = [None; 6];
+        for (i, s) in segments.into_iter().enumerate() {
+            let word = Word::ALL[i];
+            out[i] = s.map(|segments| WordPath {
+                word,
+                start: self.start,
+                segments,
+                radius: r,
+                turn_slope,
+                glide_slope,
+                tau: segments.tau(word, r, turn_slope, glide_slope),
+            });
+        }
+        out
     }
 }
 
@@ -557,16 +628,18 @@ fn tangent_length(p2: f64, r: f64) -> f64 {
 /// 2π (a spurious full loop); then, and only for p < [`ON_CIRCLE_TOLERANCE`]·r, the single arc
 /// (`arc`, 0, 0) replaces it (it misses the goal by at most p).
 #[inline]
-fn on_circle(general: Segments, arc: f64, r: f64) -> Segments {
-    if general.p < ON_CIRCLE_TOLERANCE * r && general.t + general.q > arc + core::f64::consts::PI {
-        Segments {
-            t: arc,
-            p: 0.0,
-            q: 0.0,
+fn on_circle(general: Segments, arc: impl Fn() -> f64, r: f64) -> Segments {
+    if general.p < ON_CIRCLE_TOLERANCE * r {
+        let arc = arc();
+        if general.t + general.q > arc + core::f64::consts::PI {
+            return Segments {
+                t: arc,
+                p: 0.0,
+                q: 0.0,
+            };
         }
-    } else {
-        general
     }
+    general
 }
 
 /// One Dubins word joining a start to a goal, with its radius and slopes: everything needed to
@@ -976,6 +1049,26 @@ mod tests {
         assert!((wrap_angle(-0.5) - (TWO_PI - 0.5)).abs() < 1e-15);
         assert!((wrap_angle(3.0 * TWO_PI + 1.0) - 1.0).abs() < 1e-12);
         assert!(wrap_angle(f64::NAN).is_nan());
+    }
+
+    /// The shared-pieces `all_words` and the one-word path agree exactly.
+    #[test]
+    fn all_words_matches_single_words() {
+        for i in 0..3000 {
+            let a = i as f64 * 0.754_877_666_2;
+            let start = Config::new(
+                90.0 * libm::sin(3.1 * a),
+                70.0 * libm::cos(1.7 * a),
+                7.0 * a,
+            );
+            let goal = Config::new(5.0 * libm::cos(a), -4.0 * libm::sin(2.3 * a), -3.0 * a);
+            let r = 5.0 + 40.0 * (0.5 + 0.5 * libm::sin(0.37 * a));
+            let setup = Setup::new(start, goal).unwrap();
+            let all = setup.all_words(r, K_T, K_G);
+            for w in Word::ALL {
+                assert_eq!(all[w.index()], setup.word_path(w, r, K_T, K_G), "{w}");
+            }
+        }
     }
 
     #[test]
