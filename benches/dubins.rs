@@ -118,7 +118,8 @@ fn bench_modified(c: &mut Criterion) {
     let mut g = c.benchmark_group("modified Dubins");
     g.bench_function("one solve (eta 0.5, 8 r out)", |b| {
         b.iter(|| {
-            modified_dubins_to_target(&perf, black_box(start), black_box(tau_f)).map(|s| s.bank)
+            modified_dubins_to_target(&perf, black_box(start), black_box(tau_f))
+                .map_or(f64::NAN, |s| s.bank)
         })
     });
     // Mean over 64 random starts (3 r to 30 r out) with η uniform in [0, 1], failures included.
