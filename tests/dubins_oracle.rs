@@ -278,9 +278,29 @@ fn check_constructed(
     words
 }
 
+/// Our shortest is never longer than the oracle's; returns whether the oracle's is longer.
+fn oracle_worse(
+    start: Config,
+    word: Word,
+    amounts: [f64; 3],
+    r: f64,
+    ours: &[Option<WordPath>; 6],
+) -> bool {
+    let goal = construct(start, word, amounts, r);
+    let lib =
+        DubinsPath::shortest_from(pos(start), pos(goal), r).map_or(f64::INFINITY, |p| p.length());
+    let mine = least_length(ours).unwrap().length();
+    assert!(
+        mine <= lib + 1e-9 * r,
+        "ours {mine} longer than the oracle's {lib}"
+    );
+    lib > mine + 1e-6 * r
+}
+
 #[test]
 fn goal_on_the_start_circle_is_a_single_arc() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut worse = 0;
     for k in 0..400 {
         let r = rng.random_range(2.0..150.0);
         let start = random_config(&mut rng, 500.0);
@@ -300,13 +320,16 @@ fn goal_on_the_start_circle_is_a_single_arc() {
                 p.segments
             );
             assert!((p.length() - r * nu).abs() <= 1e-9 * r);
+            worse += usize::from(oracle_worse(start, word, [nu, 0.0, 0.0], r, &words));
         }
     }
+    println!("goal on the start circle: dubins_paths longer (loop or worse word) in {worse}/800");
 }
 
 #[test]
 fn tangent_csc_words_exist_and_are_not_looped() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut worse = 0;
     for _ in 0..400 {
         let r = rng.random_range(2.0..150.0);
         let start = random_config(&mut rng, 500.0);
@@ -314,6 +337,7 @@ fn tangent_csc_words_exist_and_are_not_looped() {
         let q = rng.random_range(0.01..TWO_PI - 0.01);
         for word in [Word::Rsl, Word::Lsr] {
             let words = check_constructed(start, word, [t, 0.0, q], r);
+            worse += usize::from(oracle_worse(start, word, [t, 0.0, q], r, &words));
             let p = words[word.index()].unwrap();
             assert!(
                 p.segments.p <= 1e-6 * r,
@@ -333,6 +357,7 @@ fn tangent_csc_words_exist_and_are_not_looped() {
             check_constructed(start, word, [t, mid, q], r);
         }
     }
+    println!("tangent CSC: dubins_paths longer (or missing) in {worse}/800");
 }
 
 #[test]
