@@ -1,5 +1,6 @@
-//! One full closed-loop drop of Parafoil 1 from 600 m with the direct-homing law (the paper's
-//! guidance is benchmarked separately), plus the truth simulation alone (open loop, no guidance).
+//! One full closed-loop drop of Parafoil 1 from 600 m with the direct-homing law, wind error and
+//! navigation errors (the paper's guidance is benchmarked separately), plus the truth simulation
+//! alone (zero commands, no error draws).
 //! Targets: full closed loop ≤ 5 ms; the truth simulation well below 1 ms.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -67,8 +68,13 @@ fn bench(c: &mut Criterion) {
             black_box(fly(black_box(&s), &mut law, &mut record).expect("flies"))
         })
     });
-    c.bench_function("truth_only_p1_600m_straight", |b| {
-        b.iter(|| black_box(fly(black_box(&s), &mut Hold, &mut record).expect("flies")))
+    // The truth simulation alone: same drop, a law that holds zero commands, no navigation or
+    // wind-error draws (RK4 + touchdown + record only).
+    let mut bare = s.clone();
+    bare.wind_error = WindErrorConfig::none();
+    bare.navigation = NavigationErrorConfig::none();
+    c.bench_function("truth_only_p1_600m", |b| {
+        b.iter(|| black_box(fly(black_box(&bare), &mut Hold, &mut record).expect("flies")))
     });
 }
 

@@ -283,7 +283,7 @@ pub fn fly(
         bound,
         &mut Gaussian::new(wind_rng),
     )?;
-    let env = TruthWind::new(setup.wind.clone(), error, setup.release_height)?;
+    let env = calm.with_error(error);
     let mut navigation = NavigationModel::new(&setup.navigation, nav_rng)?;
     record.clear();
     record.reserve(libm::ceil(bound * setup.guidance_rate_hz) as usize + 2);

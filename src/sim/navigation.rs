@@ -193,7 +193,8 @@ impl GaussMarkov {
             return;
         }
         // The guidance rate is fixed, so the discretisation is computed once.
-        if dt != self.last_dt {
+        // (within rounding: successive k·period differences differ in the last bits).
+        if self.last_dt.is_nan() || (dt - self.last_dt).abs() > 1e-9 * dt {
             self.last_dt = dt;
             self.decay = libm::exp(-dt / self.correlation_time);
             self.drive = self.sigma * libm::sqrt(1.0 - self.decay * self.decay);

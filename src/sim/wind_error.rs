@@ -311,6 +311,12 @@ impl TruthWind {
         })
     }
 
+    /// The same environment with the wind error replaced (keeps the density table).
+    pub fn with_error(mut self, error: WindError) -> Self {
+        self.error = error;
+        self
+    }
+
     /// The a priori profile W_ap(h).
     pub fn profile(&self) -> &WindProfile {
         &self.profile
