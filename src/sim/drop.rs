@@ -8,6 +8,11 @@
 //! held (the step is also kept at or below a quarter of the shortest of τ_σ, τ_ε). Touchdown is located inside the step where h crosses 0 (cubic Hermite, see
 //! [`TruthModel::touchdown`]) and written as the final record row.
 //!
+//! Sizing: the wind error is drawn, and the record reserved, over an upper bound on the flight
+//! time (1.5 × release height / least straight-glide sink in the brake range, + 10 s, capped by the
+//! guard). A flight that outlasts it still works: the wind error is held at its last knot and the
+//! record grows.
+//!
 //! Randomness: one seed; the wind error draws from ChaCha8 stream 1 and the navigation errors from
 //! stream 2 of that seed, so switching one on or off leaves the other unchanged.
 
