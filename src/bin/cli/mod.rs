@@ -9,6 +9,14 @@ use clap::{Parser, Subcommand};
 use parafoil_planner::frames::rad_to_deg;
 use parafoil_planner::model::canopy::Preset;
 
+/// `println!` that ignores a closed pipe (`parafoil plan S.json | head` must not panic).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
 mod plan;
 mod sim;
 mod wind;
@@ -199,20 +207,20 @@ pub fn run() -> ExitCode {
 fn canopies(json: bool) -> Result<(), parafoil_planner::Error> {
     if json {
         let specs: Vec<_> = Preset::ALL.iter().map(|p| p.spec()).collect();
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&specs).unwrap_or_default()
         );
         return Ok(());
     }
-    println!(
+    outln!(
         "{:<12} {:>6} {:>8} {:>9} {:>10} {:>10}",
         "preset", "L/D", "V0 m/s", "γ_G deg", "r_min m", "τ_360 m"
     );
     for p in Preset::ALL {
         let c = p.canopy();
         let perf = c.performance(c.reference_density);
-        println!(
+        outln!(
             "{:<12} {:>6.3} {:>8.2} {:>9.2} {:>10.1} {:>10.1}",
             p.id(),
             c.glide_ratio,

@@ -19,14 +19,14 @@ pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
                 obj.insert(name.to_string(), serde_json::json!(series));
             }
         }
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&value).unwrap_or_default()
         );
         return Ok(());
     }
     print_wind_line(&prepared);
-    println!(
+    outln!(
         "plan: {}  altitude margin η = {:.3}  ({})",
         out.kind,
         out.altitude_margin,
@@ -36,7 +36,7 @@ pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
             "target UNREACHABLE: homing to minimise the miss"
         }
     );
-    println!(
+    outln!(
         "τ_f = {:.1} m   τ_min = {:.1} m ({})   τ_360 = {:.1} m   final heading {:.1}°",
         out.tau_f_m,
         out.tau_min_m,
@@ -44,18 +44,18 @@ pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
         out.tau_360_m,
         out.final_heading_deg
     );
-    println!(
+    outln!(
         "turn radius: {:.1} m planning limit, {:.1} m at full turn rate",
         out.planning_turn_radius_m, out.min_turn_radius_m
     );
-    println!(
+    outln!(
         "{:>8} {:>9} {:>9} {:>8} {:>8} {:>7}",
         "τ m", "north m", "east m", "h AGL m", "hdg °", "bank °"
     );
     let n = out.tau_m.len();
     let stride = (n / 20).max(1);
     for i in (0..n).step_by(stride).chain(std::iter::once(n - 1)) {
-        println!(
+        outln!(
             "{:>8.1} {:>9.1} {:>9.1} {:>8.1} {:>8.1} {:>7.1}",
             out.tau_m[i],
             out.north_m[i],
@@ -70,7 +70,7 @@ pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
 
 fn print_wind_line(prepared: &Prepared) {
     let (from, speed) = prepared.wind.wind_from_at(0.0);
-    println!(
+    outln!(
         "canopy: {}   surface wind from {:.0}° at {:.1} m/s   release {:.0} m AGL",
         prepared.canopy.name, from, speed, prepared.scenario.release.altitude_agl_m
     );
@@ -96,14 +96,14 @@ pub fn margin_map(
         if let Some(obj) = value.as_object_mut() {
             obj.insert("eta".into(), serde_json::json!(out.eta));
         }
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&value).unwrap_or_default()
         );
         return Ok(());
     }
     print_wind_line(&prepared);
-    println!(
+    outln!(
         "margin map {}×{} over ±{:.0} m, release heading {:.0}°: {:.1} % feasible (η ≥ 0), {:.1} ms",
         resolution,
         resolution,
@@ -127,8 +127,8 @@ pub fn margin_map(
                 }
             })
             .collect();
-        println!("{row}");
+        outln!("{row}");
     }
-    println!("legend: . unreachable  d modified Dubins (η ≤ 1)  m minimum control energy (η ≤ 5)  E energy management");
+    outln!("legend: . unreachable  d modified Dubins (η ≤ 1)  m minimum control energy (η ≤ 5)  E energy management");
     Ok(())
 }

@@ -34,20 +34,20 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
             }
             obj.insert("phase".into(), serde_json::json!(out.phase));
         }
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&value).unwrap_or_default()
         );
         return Ok(());
     }
-    println!(
+    outln!(
         "guidance: {}   flight time {:.1} s   ({:.2} ms to simulate)",
         out.guidance,
         out.flight_time_s,
         elapsed.as_secs_f64() * 1e3
     );
     if let Some(p) = &out.initial_plan {
-        println!(
+        outln!(
             "initial plan: {}  η = {:.2}  ({})",
             p.kind,
             p.altitude_margin,
@@ -58,22 +58,22 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
             }
         );
     }
-    println!(
+    outln!(
         "landing: {:.1} m north, {:.1} m east   miss {:.2} m",
         out.landing_north_m, out.landing_east_m, out.miss_m
     );
-    println!(
+    outln!(
         "final heading {:.1}° (required {:.1}°, error {:.1}°)   touchdown {:.2} m/s horizontal, {:.2} m/s vertical",
         out.final_heading_deg, out.required_heading_deg, out.heading_error_deg, out.touchdown_horizontal_ms, out.touchdown_vertical_ms
     );
-    println!("plans made in flight: {}", out.plans.len());
+    outln!("plans made in flight: {}", out.plans.len());
     for p in out.plans.iter().take(30) {
-        println!(
+        outln!(
             "  t = {:6.1} s  {:<24} η = {:.2}",
             p.time_s, p.kind, p.altitude_margin
         );
     }
-    println!("flight hash {}", out.hash);
+    outln!("flight hash {}", out.hash);
     Ok(())
 }
 
@@ -107,11 +107,11 @@ pub fn campaign_report(
 }
 
 fn print_stats(s: &Statistics) {
-    println!(
+    outln!(
         "runs {}  miss mean {:.2} m  median {:.2}  p90 {:.2}  max {:.2}  CEP50 {:.2}  CEP90 {:.2}",
         s.runs, s.miss_mean_m, s.miss_median_m, s.miss_p90_m, s.miss_max_m, s.cep50_m, s.cep90_m
     );
-    println!(
+    outln!(
         "within R_min ({:.1} m) {:.0} %  within 2 R_min {:.0} %  heading error mean {:.1}° max {:.1}°  touchdown {:.2} / {:.2} m/s  failed {}  unreachable at release {}",
         s.rmin_m,
         100.0 * s.within_rmin,
@@ -150,7 +150,7 @@ pub fn montecarlo(
     let elapsed = start.elapsed();
     let stats = campaign.statistics();
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&campaign_report(&stats, &campaign)?).unwrap_or_default()
         );
@@ -220,7 +220,7 @@ pub fn paper(
         for c in &cells {
             map.insert(c.key.clone(), to_json(c)?);
         }
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
         );
@@ -237,8 +237,8 @@ pub fn paper(
 }
 
 fn print_table(cells: &[CellReport], winds: usize, runs: usize) {
-    println!("Paper experiment: {runs} drops per cell, winds drawn from {winds} profiles (capped at 30 m/s)");
-    println!(
+    outln!("Paper experiment: {runs} drops per cell, winds drawn from {winds} profiles (capped at 30 m/s)");
+    outln!(
         "{:<14} {:<21} {:<11} {:>8} {:>8} {:>7} {:>7} {:>14}",
         "case", "mode", "guidance", "mean m", "max m", "<Rmin", "<2Rmin", "paper mean/max"
     );
@@ -248,7 +248,7 @@ fn print_table(cells: &[CellReport], winds: usize, runs: usize) {
             (Some(a), Some(b)) => format!("{a}/{b}"),
             _ => String::new(),
         };
-        println!(
+        outln!(
             "{:<14} {:<21} {:<11} {:>8.2} {:>8.1} {:>6.0}% {:>6.0}% {:>14}",
             c.case,
             c.mode,
