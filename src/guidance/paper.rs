@@ -202,7 +202,18 @@ impl GuidanceLaw for PaperGuidance {
         };
         let perf = &self.planner.performance;
         let speed = perf.airspeed(reference.bank) * libm::cos(perf.glide_angle(reference.bank));
-        self.errors = tracking_errors(DVec2::new(start.x, start.y), start.psi, &reference, speed);
+        // Wind-fixed velocity: measured ground velocity less the a priori wind (d/dt of eq. 30).
+        let velocity = (nav.ground_velocity != DVec2::ZERO).then(|| {
+            self.frame
+                .to_planning(nav.ground_velocity - self.wind.wind(h))
+        });
+        self.errors = tracking_errors(
+            DVec2::new(start.x, start.y),
+            start.psi,
+            &reference,
+            speed,
+            velocity,
+        );
         let bank = bank_command(&self.gains, reference.bank, &self.errors, self.max_bank);
         let longitudinal = if self.longitudinal_control {
             longitudinal_command(

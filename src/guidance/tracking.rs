@@ -6,13 +6,14 @@
 //! ë_x ≈ g σ — independent of V. With σ = σ* + k_p e_x + k_d ė_x (sign as eq. 103 with the paper's
 //! e_xtrack) the loop is ë + g k_d ė + g k_p e = 0: natural frequency ω² = g k_p, damping
 //! 2ζω = g k_d. The bank lag τ_σ (eq. 7) and the bank-rate limit bound how fast that loop may be:
-//! we place ω = 1 / (3 τ_σ + 2 σ_ref/σ̇max) with ζ = 0.8, where σ_ref is the planning bank — the
-//! time to reach it at the rate limit. Parafoil 1: ω ≈ 0.28 rad/s; Parafoil 2: ω ≈ 0.1 rad/s.
+//! we place ω = 1 / (2 τ_σ + σ_ref/σ̇max) with ζ = 0.8, where σ_ref is the planning bank and
+//! σ_ref/σ̇max the time to reach it at the rate limit. Parafoil 1: ω ≈ 0.36 rad/s; Parafoil 2:
+//! ω ≈ 0.14 rad/s.
 //!
 //! Along track, ε changes the glide ratio by dL/D/dε (the nominal brake curve's slope at trim):
 //! the along-track error grows by ΔL/D metres per metre of height lost. Closing an error over a
-//! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 2 (half the height of a full
-//! planning turn), so faster-sinking, slower-turning canopies correct over more height. Positive ε
+//! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 6 (a sixth of the height of
+//! a full planning turn), so faster-sinking, slower-turning canopies correct over more height. Positive ε
 //! is more brake, which in our calibration *raises* L/D (see `model::aero`), so a canopy ahead of
 //! its reference (e_a > 0, excess energy) gets less brake: ε = −k_a e_a. The paper writes
 //! ε_com = k_p,lon e_atrack with its own sign of ε.
@@ -40,13 +41,13 @@ impl TrackingGains {
     pub fn for_canopy(canopy: &Canopy, perf: &Performance) -> Self {
         let damping = 0.8;
         let rate_time = perf.max_bank / canopy.max_bank_rate;
-        let omega = 1.0 / (3.0 * canopy.bank_time_constant + 2.0 * rate_time);
+        let omega = 1.0 / (2.0 * canopy.bank_time_constant + rate_time);
         let aero = Aerodynamics::for_canopy(canopy);
         let h = 1e-3;
         let ld_slope = (aero.lift_to_drag(canopy.trim_brake + h)
             - aero.lift_to_drag(canopy.trim_brake - h))
             / (2.0 * h);
-        let correction_height = 0.5 * perf.tau_360();
+        let correction_height = perf.tau_360() / 6.0;
         Self {
             cross_track: omega * omega / GRAVITY,
             cross_track_rate: 2.0 * damping * omega / GRAVITY,
@@ -81,11 +82,17 @@ impl TrackingErrors {
 
 /// Errors of the wind-fixed position `position` and heading `psi` against `reference`, with the
 /// equilibrium-glide horizontal speed `horizontal_speed` = V_T cos γ_T (eq. 102).
+///
+/// When `velocity` (the wind-fixed velocity: measured ground velocity minus the a priori wind) is
+/// known, the cross-track rate comes from eq. 101 with it — that is what the canopy really does,
+/// wind error included, so a steady unknown crosswind leaves no steady cross-track offset. With no
+/// velocity measurement (`None`) it falls back to the paper's equilibrium estimate, eq. 102.
 pub fn tracking_errors(
     position: DVec2,
     psi: f64,
     reference: &ReferencePoint,
     horizontal_speed: f64,
+    velocity: Option<DVec2>,
 ) -> TrackingErrors {
     let e1 = position.x - reference.x;
     let e2 = position.y - reference.y;
@@ -94,10 +101,15 @@ pub fn tracking_errors(
     let along = e1 * c + e2 * s;
     let cross = e1 * s - e2 * c;
     let psi_rate = reference.curvature * horizontal_speed;
+    let rate = match velocity {
+        // Eq. 101: (ẋ − ẋ*) sin ψ* − (ẏ − ẏ*) cos ψ*, where the reference's own term vanishes.
+        Some(v) => v.x * s - v.y * c,
+        None => -horizontal_speed * libm::sin(e3),
+    };
     TrackingErrors {
         along_track: along,
         cross_track: cross,
-        cross_track_rate: -horizontal_speed * libm::sin(e3) + along * psi_rate,
+        cross_track_rate: rate + along * psi_rate,
         heading: e3,
     }
 }
@@ -134,17 +146,26 @@ mod tests {
             ..Default::default()
         };
         // 5 m right of a northbound track (y is to the right): cross-track negative → bank left.
-        let e = tracking_errors(DVec2::new(0.0, 5.0), 0.0, &reference, 9.0);
+        let e = tracking_errors(DVec2::new(0.0, 5.0), 0.0, &reference, 9.0, None);
         assert!(e.cross_track < 0.0);
         let c = Preset::Parafoil1.canopy();
         let perf = c.performance(1.2);
         let g = TrackingGains::for_canopy(&c, &perf);
         assert!(bank_command(&g, 0.0, &e, 0.5) < 0.0);
         // Heading right of the reference: the rate term banks left too.
-        let e = tracking_errors(DVec2::ZERO, 0.2, &reference, 9.0);
+        let e = tracking_errors(DVec2::ZERO, 0.2, &reference, 9.0, None);
+        assert!(bank_command(&g, 0.0, &e, 0.5) < 0.0);
+        // Drifting right (measured velocity): bank left as well.
+        let e = tracking_errors(
+            DVec2::ZERO,
+            0.0,
+            &reference,
+            9.0,
+            Some(DVec2::new(9.0, 1.0)),
+        );
         assert!(bank_command(&g, 0.0, &e, 0.5) < 0.0);
         // Ahead of the reference: less brake.
-        let e = tracking_errors(DVec2::new(10.0, 0.0), 0.0, &reference, 9.0);
+        let e = tracking_errors(DVec2::new(10.0, 0.0), 0.0, &reference, 9.0, None);
         assert!(e.along_track > 0.0 && longitudinal_command(&g, &e, -0.2, 0.2) < 0.0);
     }
 

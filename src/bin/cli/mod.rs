@@ -215,7 +215,12 @@ fn canopies(json: bool) -> Result<(), parafoil_planner::Error> {
     }
     outln!(
         "{:<12} {:>6} {:>8} {:>9} {:>10} {:>10}",
-        "preset", "L/D", "V0 m/s", "γ_G deg", "r_min m", "τ_360 m"
+        "preset",
+        "L/D",
+        "V0 m/s",
+        "γ_G deg",
+        "r_min m",
+        "τ_360 m"
     );
     for p in Preset::ALL {
         let c = p.canopy();

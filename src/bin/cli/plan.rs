@@ -46,11 +46,17 @@ pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
     );
     outln!(
         "turn radius: {:.1} m planning limit, {:.1} m at full turn rate",
-        out.planning_turn_radius_m, out.min_turn_radius_m
+        out.planning_turn_radius_m,
+        out.min_turn_radius_m
     );
     outln!(
         "{:>8} {:>9} {:>9} {:>8} {:>8} {:>7}",
-        "τ m", "north m", "east m", "h AGL m", "hdg °", "bank °"
+        "τ m",
+        "north m",
+        "east m",
+        "h AGL m",
+        "hdg °",
+        "bank °"
     );
     let n = out.tau_m.len();
     let stride = (n / 20).max(1);
@@ -72,7 +78,10 @@ fn print_wind_line(prepared: &Prepared) {
     let (from, speed) = prepared.wind.wind_from_at(0.0);
     outln!(
         "canopy: {}   surface wind from {:.0}° at {:.1} m/s   release {:.0} m AGL",
-        prepared.canopy.name, from, speed, prepared.scenario.release.altitude_agl_m
+        prepared.canopy.name,
+        from,
+        speed,
+        prepared.scenario.release.altitude_agl_m
     );
 }
 

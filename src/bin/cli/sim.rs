@@ -60,7 +60,9 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
     }
     outln!(
         "landing: {:.1} m north, {:.1} m east   miss {:.2} m",
-        out.landing_north_m, out.landing_east_m, out.miss_m
+        out.landing_north_m,
+        out.landing_east_m,
+        out.miss_m
     );
     outln!(
         "final heading {:.1}° (required {:.1}°, error {:.1}°)   touchdown {:.2} m/s horizontal, {:.2} m/s vertical",
@@ -70,7 +72,9 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
     for p in out.plans.iter().take(30) {
         outln!(
             "  t = {:6.1} s  {:<24} η = {:.2}",
-            p.time_s, p.kind, p.altitude_margin
+            p.time_s,
+            p.kind,
+            p.altitude_margin
         );
     }
     outln!("flight hash {}", out.hash);
@@ -109,7 +113,13 @@ pub fn campaign_report(
 fn print_stats(s: &Statistics) {
     outln!(
         "runs {}  miss mean {:.2} m  median {:.2}  p90 {:.2}  max {:.2}  CEP50 {:.2}  CEP90 {:.2}",
-        s.runs, s.miss_mean_m, s.miss_median_m, s.miss_p90_m, s.miss_max_m, s.cep50_m, s.cep90_m
+        s.runs,
+        s.miss_mean_m,
+        s.miss_median_m,
+        s.miss_p90_m,
+        s.miss_max_m,
+        s.cep50_m,
+        s.cep90_m
     );
     outln!(
         "within R_min ({:.1} m) {:.0} %  within 2 R_min {:.0} %  heading error mean {:.1}° max {:.1}°  touchdown {:.2} / {:.2} m/s  failed {}  unreachable at release {}",
@@ -240,7 +250,14 @@ fn print_table(cells: &[CellReport], winds: usize, runs: usize) {
     outln!("Paper experiment: {runs} drops per cell, winds drawn from {winds} profiles (capped at 30 m/s)");
     outln!(
         "{:<14} {:<21} {:<11} {:>8} {:>8} {:>7} {:>7} {:>14}",
-        "case", "mode", "guidance", "mean m", "max m", "<Rmin", "<2Rmin", "paper mean/max"
+        "case",
+        "mode",
+        "guidance",
+        "mean m",
+        "max m",
+        "<Rmin",
+        "<2Rmin",
+        "paper mean/max"
     );
     for c in cells {
         let s = &c.statistics;
