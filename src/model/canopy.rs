@@ -435,12 +435,15 @@ impl Performance {
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
     /// The paper's Parafoil 1.
+    #[serde(rename = "parafoil-1")]
     Parafoil1,
     /// The paper's Parafoil 2.
+    #[serde(rename = "parafoil-2")]
     Parafoil2,
     /// Snowflake-class micro parafoil.
     Snowflake,
     /// X-38-class large parafoil.
+    #[serde(rename = "x-38")]
     X38,
 }
 

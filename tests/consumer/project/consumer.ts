@@ -1,12 +1,78 @@
 // TypeScript consumer, type-checked with `tsc --strict --noEmit` against the installed package.
-import { canopyPreset, glidePerformance, type CanopySpec, type GlidePerformance } from 'parafoil-planner';
+// It calls every exported function and class, so a change in any signature breaks this check.
+import {
+  version,
+  canopyPreset,
+  canopyPresets,
+  glidePerformance,
+  parseWind,
+  plan,
+  simulate,
+  marginMap,
+  bestRelease,
+  MonteCarlo,
+  Guidance,
+  type CanopySpec,
+  type GlidePerformance,
+  type Scenario,
+  type Plan,
+  type Flight,
+  type MarginMap,
+  type ReleasePoint,
+  type WindReport,
+  type Progress,
+  type Statistics,
+  type GuidanceCommand,
+} from 'parafoil-planner';
 import initWeb, * as web from 'parafoil-planner/web';
 
+const v: string = version();
 const spec: CanopySpec = canopyPreset('parafoil-1');
+const all: { id: string; spec: CanopySpec }[] = canopyPresets();
 const perf: GlidePerformance = glidePerformance(spec);
 const angle: number = perf.glide_angle_deg;
 const radius: number = perf.min_turn_radius_m;
 const name: string | undefined = spec.name;
+
+const report: WindReport = parseWind('height_m_agl,from_deg,speed_ms\n0,270,5\n1000,280,12\n');
+const levels: number = report.wind_level_count;
+
+const scenario: Scenario = {
+  canopy: { preset: 'parafoil-1', overrides: { mass_kg: 130 } },
+  wind: { kind: 'constant', from_deg: 270, speed_ms: 5 },
+  release: { north_m: -300, east_m: -200, altitude_agl_m: 600, heading_deg: 45 },
+  guidance: 'paper',
+  errors: { navigation: true },
+};
+const p: Plan = plan(scenario);
+const north: Float64Array = p.north_m;
+const f: Flight = simulate(scenario);
+const phases: Uint8Array = f.phase;
+const miss: number = f.miss_m;
+const map: MarginMap = marginMap(scenario, { half_width_m: 1000, resolution: 20 });
+const eta: Float64Array = map.eta;
+const best: ReleasePoint | null = bestRelease(
+  scenario,
+  { through_north_m: -1000, through_east_m: 0, heading_deg: 90, half_length_m: 2000 },
+  2,
+);
+
+const mc = new MonteCarlo(scenario, { runs: 4, seed: 3 });
+const progress: Progress = mc.step(2);
+const stats: Statistics = mc.result();
+const replay: Scenario = mc.runScenario(1);
+mc.free();
+
+const g = new Guidance(scenario);
+const command: GuidanceCommand = g.update({
+  time_s: 0,
+  north_m: -300,
+  east_m: -200,
+  height_agl_m: 600,
+  heading_deg: 45,
+});
+const bank: number = command.bank_deg;
+g.free();
 
 // The web build exposes an async initialiser taking the module or its bytes.
 const ready: Promise<unknown> = initWeb({ module_or_path: new Uint8Array(0) });
@@ -14,5 +80,9 @@ const webPerf: GlidePerformance = web.glidePerformance(web.canopyPreset('x-38'))
 
 // @ts-expect-error: glidePerformance needs a CanopySpec, not a number.
 glidePerformance(42);
+// @ts-expect-error: a scenario needs a wind.
+plan({ release: scenario.release });
 
-export { angle, radius, name, ready, webPerf };
+export {
+  v, all, angle, radius, name, levels, north, phases, miss, eta, best, progress, stats, replay, bank, ready, webPerf,
+};
