@@ -974,66 +974,32 @@ impl MinEnergySolver {
     }
 }
 
-/// The four CSC words as (first turn, second turn) directions, +1 = right (ψ increasing).
 /// Largest damped-Newton step in scaled unknowns.
 const NEWTON_STEP_LIMIT: f64 = 1.0;
+/// The four CSC words as (first turn, second turn) directions, +1 = right (ψ increasing).
 const CSC_WORDS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)];
 
 /// Points along a reference path used to fit the guidance law.
 const REFERENCE_POINTS: usize = 48;
 
-/// W(a): wrap to [0, 2π), values within 5e-7 of 2π taken as 0 (no spurious full turns).
-#[inline]
-fn wrap_turn(a: f64) -> f64 {
-    let w = a - TWO_PI * libm::floor(a / TWO_PI);
-    if w > TWO_PI - 5e-7 {
-        0.0
-    } else {
-        w
-    }
-}
-
-/// Segment lengths (t, p, q) of the CSC word `word` from `start` to (0, 0, 0) at radius `r`:
-/// first-turn angle, straight length, second-turn angle (corrected eqs. 85–90; shared notes).
+/// Segment lengths (t, p, q) of the CSC word `word` (turn signs: +1 right, −1 left) from `start`
+/// to (0, 0, 0) at radius `r`, from the Dubins synthesis (corrected eqs. 85–90).
 fn csc_segments(start: [f64; 3], r: f64, word: (f64, f64)) -> Option<(f64, f64, f64)> {
-    let (dx, dy) = (-start[0], -start[1]);
-    let d = libm::hypot(dx, dy);
-    let gamma = if d > 0.0 { libm::atan2(dy, dx) } else { 0.0 };
-    let l = wrap_turn(start[2] - gamma);
-    let m = wrap_turn(-gamma);
-    let (sl, cl) = libm::sincos(l);
-    let (sm, cm) = libm::sincos(m);
-    let c = libm::cos(l - m);
-    match word {
-        (1.0, 1.0) => {
-            let p2 = 2.0 * r * r + d * d - 2.0 * r * r * c + 2.0 * r * d * (sl - sm);
-            let th = libm::atan2(r * cm - r * cl, d + r * sl - r * sm);
-            (p2 >= 0.0).then(|| (wrap_turn(th - l), libm::sqrt(p2), wrap_turn(m - th)))
-        }
-        (-1.0, -1.0) => {
-            let p2 = 2.0 * r * r + d * d - 2.0 * r * r * c + 2.0 * r * d * (sm - sl);
-            let th = libm::atan2(r * cl - r * cm, d - r * sl + r * sm);
-            (p2 >= 0.0).then(|| (wrap_turn(l - th), libm::sqrt(p2), wrap_turn(th - m)))
-        }
-        (1.0, -1.0) => {
-            let p2 = d * d - 2.0 * r * r + 2.0 * r * r * c + 2.0 * r * d * (sl + sm);
-            if p2 < 0.0 {
-                return None;
-            }
-            let p = libm::sqrt(p2);
-            let th = libm::atan2(-r * cl - r * cm, d + r * sl + r * sm) + libm::atan2(2.0 * r, p);
-            Some((wrap_turn(th - l), p, wrap_turn(th - m)))
-        }
-        _ => {
-            let p2 = d * d - 2.0 * r * r + 2.0 * r * r * c - 2.0 * r * d * (sl + sm);
-            if p2 < 0.0 {
-                return None;
-            }
-            let p = libm::sqrt(p2);
-            let th = libm::atan2(r * cl + r * cm, d - r * sl - r * sm) - libm::atan2(2.0 * r, p);
-            Some((wrap_turn(l - th), p, wrap_turn(m - th)))
-        }
-    }
+    use crate::planning::dubins::{Config, Setup, Word};
+    let w = match word {
+        (a, b) if a > 0.0 && b > 0.0 => Word::Rsr,
+        (a, b) if a < 0.0 && b < 0.0 => Word::Lsl,
+        (a, _) if a > 0.0 => Word::Rsl,
+        _ => Word::Lsr,
+    };
+    let from = Config {
+        x: start[0],
+        y: start[1],
+        psi: start[2],
+    };
+    Setup::new_unchecked(from, Config::ORIGIN)
+        .segments(w, r)
+        .map(|s| (s.t, s.p, s.q))
 }
 
 impl MinEnergySolver {
