@@ -261,7 +261,7 @@ impl Campaign {
             heading_deg,
             dispersions,
             wind_index,
-            truth_seed: rng.next_u64(),
+            truth_seed: rng.next_u64() & crate::random::SEED_MASK,
         }
     }
 

@@ -16,10 +16,13 @@ pub fn splitmix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Seeds are kept below 2^53 so that JavaScript numbers (and JSON read by JS) hold them exactly.
+pub const SEED_MASK: u64 = (1 << 53) - 1;
+
 /// The seed of run `run` of a campaign seeded `campaign`: every run is reproducible on its own.
 #[inline]
 pub fn run_seed(campaign: u64, run: u64) -> u64 {
-    splitmix64(campaign ^ splitmix64(run.wrapping_add(0x5EED)))
+    splitmix64(campaign ^ splitmix64(run.wrapping_add(0x5EED))) & SEED_MASK
 }
 
 /// Uniform in [0, 1) with 53 random bits.

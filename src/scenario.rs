@@ -369,6 +369,15 @@ impl Scenario {
         }
         self.options.validate()?;
         self.errors.validate()?;
+        if self.seed > crate::random::SEED_MASK {
+            return Err(Error::InvalidParameter {
+                field: "seed".into(),
+                message: format!(
+                    "must be below 2^53 (JavaScript numbers hold it exactly), got {}",
+                    self.seed
+                ),
+            });
+        }
         if let Some(c) = &self.campaign {
             c.validate()?;
         }

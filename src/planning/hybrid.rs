@@ -22,6 +22,10 @@ use crate::planning::modified_dubins;
 use crate::planning::reference::{Reference, ReferencePoint};
 use crate::planning::sampling::push_word_path;
 
+/// Screened starts the planner lets the minimum-control-energy solver refine (it falls back on
+/// the modified Dubins path when none converges, so a small budget keeps a plan cheap).
+const PLANNING_STARTS: usize = 4;
+
 /// What kind of trajectory a plan is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -133,7 +137,12 @@ impl Planner {
             thresholds,
             samples,
             warm_start: None,
-            solver: MinEnergySolver::new(performance),
+            solver: {
+                let mut solver = MinEnergySolver::new(performance);
+                solver.set_continuation(false);
+                solver.set_budget(PLANNING_STARTS, 1);
+                solver
+            },
             buffer: Vec::with_capacity(samples),
         }
     }
@@ -157,6 +166,8 @@ impl Planner {
     ) -> Result<(), String> {
         if *self.solver.performance() != self.performance {
             self.solver = MinEnergySolver::new(self.performance);
+            self.solver.set_continuation(false);
+            self.solver.set_budget(PLANNING_STARTS, 1);
         }
         let problem = MinEnergyProblem {
             start: (start.x, start.y, start.psi),

@@ -338,6 +338,9 @@ struct EndPoint {
 pub struct MinEnergySolver {
     perf: Performance,
     table: SlopeTable,
+    continuation: bool,
+    screened_starts: usize,
+    solutions_compared: usize,
 }
 
 /// Per-solve constants: scales and integration grid.
@@ -384,6 +387,9 @@ impl MinEnergySolver {
         MinEnergySolver {
             perf,
             table: SlopeTable::new(&perf),
+            continuation: true,
+            screened_starts: SCREENED_STARTS,
+            solutions_compared: SOLUTIONS_COMPARED,
         }
     }
 
@@ -712,6 +718,21 @@ impl MinEnergySolver {
         }
     }
 
+    /// Whether [`MinEnergySolver::solve`] falls back to the (costly) offset continuation when the
+    /// multi-start fails (default on). The hybrid planner turns it off: it has the modified Dubins
+    /// path to fall back on, and a guidance cycle should not spend tens of milliseconds here.
+    pub fn set_continuation(&mut self, on: bool) {
+        self.continuation = on;
+    }
+
+    /// Sets the multi-start budget: Levenberg–Marquardt runs from at most `screened_starts` of
+    /// the screened guesses, stopping after `solutions_compared` converge (the least-energy one is
+    /// kept). Defaults: [`SCREENED_STARTS`], [`SOLUTIONS_COMPARED`].
+    pub fn set_budget(&mut self, screened_starts: usize, solutions_compared: usize) {
+        self.screened_starts = screened_starts.max(1);
+        self.solutions_compared = solutions_compared.max(1);
+    }
+
     /// Solves `problem` and writes `samples` evenly spaced samples (τ = 0 … τ_f) into `out`
     /// (cleared first; its capacity is reused).
     ///
@@ -757,7 +778,7 @@ impl MinEnergySolver {
             note_failure(&att, m, &mut best_failure);
         }
         let mut final_setup = setup;
-        if best.is_none() {
+        if best.is_none() && self.continuation {
             if let Some((att, m, s, iterations)) = self.distance_continuation(problem, samples) {
                 total_iterations += iterations;
                 best = Some((att, m));
@@ -825,7 +846,7 @@ impl MinEnergySolver {
         let list = &mut candidates[..count];
         list.sort_by(|p, q| p.2.total_cmp(&q.2));
         let mut found = 0;
-        for &(a0, m, _) in list.iter().take(SCREENED_STARTS) {
+        for &(a0, m, _) in list.iter().take(self.screened_starts) {
             let att = self.levenberg_marquardt(&setup, a0, m);
             iterations += att.iterations;
             if att.converged {
@@ -836,7 +857,7 @@ impl MinEnergySolver {
                     best = Some((att, m));
                 }
                 found += 1;
-                if found >= SOLUTIONS_COMPARED {
+                if found >= self.solutions_compared {
                     break;
                 }
                 continue;
