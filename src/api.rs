@@ -574,13 +574,27 @@ pub fn parse_wind(
     text: &str,
     pick: Option<usize>,
     ground_elevation_m: Option<f64>,
-) -> Result<ParseReport> {
+) -> Result<WindParse> {
     let source = crate::wind::source::WindSource::Sounding {
         text: text.to_string(),
         pick,
         ground_elevation_m,
     };
-    source.build().map(|(_, report)| report)
+    let (_, report) = source.build()?;
+    Ok(WindParse {
+        report,
+        soundings: crate::wind::sounding::list_soundings(text).unwrap_or_default(),
+    })
+}
+
+/// What [`parse_wind`] understood, plus the list of soundings of a multi-sounding input.
+#[derive(Debug, Clone, Serialize)]
+pub struct WindParse {
+    /// The report of the chosen sounding.
+    #[serde(flatten)]
+    pub report: ParseReport,
+    /// Every sounding of the input (one entry for single-sounding inputs).
+    pub soundings: Vec<crate::wind::sounding::SoundingSummary>,
 }
 
 /// A navigation fix as the JS API and hardware-in-the-loop rigs send it (edge units).
