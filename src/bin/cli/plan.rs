@@ -129,7 +129,7 @@ pub fn margin_map(
             .map(|j| {
                 let e = out.eta[i * resolution + j];
                 match e {
-                    e if !(e >= 0.0) => '.',
+                    e if e.is_nan() || e < 0.0 => '.',
                     e if e <= 1.0 => 'd',
                     e if e <= 5.0 => 'm',
                     _ => 'E',
