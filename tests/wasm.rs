@@ -118,3 +118,55 @@ fn malformed_input_is_an_error_not_a_panic() {
     // Note: serde-wasm-bindgen reads only the struct's known properties, so an unknown extra
     // property is silently ignored here despite `deny_unknown_fields` (JSON input rejects it).
 }
+
+// ---- Determinism: the same numbers natively and in wasm ----------------------------------------
+// The golden constants below are also asserted natively by tests/closed_loop.rs
+// (`GOLDEN_FLIGHT_HASH`) and tests/montecarlo_acceptance.rs (`GOLDEN_CAMPAIGN_DIGEST`), on the
+// same scenarios, so both platforms are held to one value.
+
+/// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
+const GOLDEN_FLIGHT_HASH: &str = "95c66b588ea35272";
+/// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5681_37c5_e9b8_3c41;
+
+const GOLDEN_SCENARIO: &str = r#"{
+  "canopy": { "preset": "parafoil-1" },
+  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
+  "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
+  "errors": { "navigation": true, "wind_error_fraction": 0.2 },
+  "seed": 7
+}"#;
+
+const GOLDEN_CAMPAIGN: &str = r#"{
+  "canopy": { "preset": "parafoil-1" },
+  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
+  "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
+  "campaign": { "runs": 5, "seed": 1 }
+}"#;
+
+#[wasm_bindgen_test]
+fn golden_flight_hash_matches_native() {
+    use parafoil_planner::api::{simulate, Prepared};
+    let out = simulate(&Prepared::from_json(GOLDEN_SCENARIO).expect("scenario")).expect("flight");
+    assert_eq!(out.hash, GOLDEN_FLIGHT_HASH);
+}
+
+#[wasm_bindgen_test]
+fn golden_campaign_digest_matches_native() {
+    use parafoil_planner::api::Prepared;
+    use parafoil_planner::montecarlo::Campaign;
+    let p = Prepared::from_json(GOLDEN_CAMPAIGN).expect("scenario");
+    let spec = p.scenario.campaign.expect("campaign block");
+    let mut c = Campaign::new(p, spec).expect("campaign");
+    c.step(spec.runs);
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for r in c.results() {
+        for v in [r.north_m, r.east_m] {
+            for b in v.to_bits().to_le_bytes() {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+    }
+    assert_eq!(h, GOLDEN_CAMPAIGN_DIGEST);
+}
