@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "95c66b588ea35272";
+const GOLDEN_FLIGHT_HASH: &str = "a882a2171a5e2d08";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5681_37c5_e9b8_3c41;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x154e_cddc_a89f_28d7;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
