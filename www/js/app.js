@@ -1,0 +1,845 @@
+// The page: state, persistence (localStorage + URL hash), wiring of inputs, views, exports and the
+// Monte Carlo panel to the wasm package.
+
+import { h, $, replaceChildren, fmt } from './dom.js';
+import { loadPackage } from './pkg.js';
+import { Plot } from './plot.js';
+import * as units from './units.js';
+import { showLength, showSpeed, unitLabel } from './units.js';
+import {
+  buildForms, refreshInputs, invalidFields, showCoreError, clearCoreErrors, clearError,
+} from './inputs.js';
+import {
+  MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, defaultState, sanitizeState, toScenario, fromScenario,
+  encodeHash, decodeHash, saveLocal, loadLocal, clearLocal,
+} from './state.js';
+import {
+  trackLayers, altitudeLayers, controlLayers, marginLayers, windLayers, releaseMapLayers, windLevels,
+} from './views.js';
+import { download, geojson, kml, csv, landingsCsv, canvasPng, compositePng, toLatLon } from './export.js';
+import { MonteCarloPanel } from './mc.js';
+
+let pp = null;
+const presets = new Map();
+let state = null;
+let report = null; // wind parse report of the current sounding
+let windError = null;
+let plan = null;
+let flight = null;
+let replay = null; // { run } when the flight shown is a Monte Carlo replay
+let releaseMap = null;
+let plots = {};
+let mc = null;
+let mapWorker = null;
+let mapId = 0;
+
+const timers = {};
+function debounce(name, ms, fn) {
+  clearTimeout(timers[name]);
+  timers[name] = setTimeout(fn, ms);
+}
+
+function status(text, isError = false) {
+  const el = $('status');
+  el.textContent = text;
+  el.classList.toggle('error', isError);
+}
+
+function keepStatus(text, isError = false) {
+  const el = $('keep-status');
+  el.textContent = text;
+  el.classList.toggle('error', isError);
+}
+
+const describe = (e) => (e && e.message ? e.message : String(e));
+
+// ---- start-up -----------------------------------------------------------------------------------
+
+async function main() {
+  try {
+    pp = await loadPackage();
+  } catch (e) {
+    status(describe(e), true);
+    document.body.dataset.ready = 'error';
+    return;
+  }
+  loadPresets();
+  state = await restoreState();
+  units.setUnits(state.units);
+  buildPresetSelect();
+  buildForms(() => state, changed);
+  makePlots();
+  wire();
+  mc = new MonteCarloPanel({
+    getScenario: scenarioOrThrow,
+    getCampaign: () => ({ ...state.campaign }),
+    onReplay: showReplay,
+  });
+  mapWorker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
+  mapWorker.onmessage = (e) => mapMessage(e.data);
+  refreshAll();
+  parseWindNow();
+  planNow();
+  $('version').textContent = `Planner ${pp.version()}.`;
+  status(`Ready. Planner ${pp.version()}.`);
+  document.body.dataset.ready = 'true';
+}
+
+function loadPresets() {
+  const list = typeof pp.canopyPresets === 'function' ? pp.canopyPresets() : ['parafoil-1', 'parafoil-2', 'snowflake', 'x-38'].map((id) => ({ id, spec: pp.canopyPreset(id) }));
+  for (const { id, spec } of list) presets.set(id, spec);
+}
+
+async function restoreState() {
+  let raw = null;
+  let from = '';
+  if (location.hash) {
+    try {
+      raw = await decodeHash(location.hash);
+      from = 'the link';
+    } catch (e) {
+      keepStatus(`The link's scenario could not be read (${describe(e)}); using the saved one.`, true);
+    }
+  }
+  if (!raw) {
+    raw = loadLocal();
+    if (raw) from = 'this browser';
+  }
+  const s = sanitizeState(raw, presets);
+  if (raw && from) keepStatus(`Scenario restored from ${from}.`);
+  return s;
+}
+
+function buildPresetSelect() {
+  const sel = $('canopy-preset');
+  replaceChildren(
+    sel,
+    [...presets.entries()].map(([id, spec]) => h('option', { value: id, text: spec.name ? `${spec.name}` : id })),
+    h('option', { value: 'custom', text: 'Custom (every field)' }),
+  );
+}
+
+function makePlots() {
+  plots.track = new Plot($('view-track'), { equalAspect: true, zoom: true, scaleBar: 'm', title: 'Ground track (north up)' });
+  plots.altitude = new Plot($('view-altitude'), { zoom: true, title: 'Altitude' });
+  plots.controls = new Plot($('view-controls'), { zoom: true, title: 'Bank and brake' });
+  plots.margin = new Plot($('view-margin'), { zoom: true, title: 'Altitude margin η' });
+  plots.wind = new Plot($('view-wind'), { zoom: true, title: 'Wind profile' });
+  plots.release = new Plot($('view-release'), {
+    equalAspect: true,
+    zoom: true,
+    scaleBar: 'm',
+    title: 'Release map (η over release points)',
+    onClick: ({ x, y }) => setRelease(units.fromDisplay('length', y), units.fromDisplay('length', x)),
+  });
+}
+
+// ---- wiring -----------------------------------------------------------------------------------
+
+function radios(name) {
+  return [...document.querySelectorAll(`input[name="${name}"]`)];
+}
+
+function wire() {
+  for (const r of radios('unit-length')) r.addEventListener('change', () => setUnits({ length: r.value }));
+  for (const r of radios('unit-speed')) r.addEventListener('change', () => setUnits({ speed: r.value }));
+
+  $('canopy-preset').addEventListener('change', (e) => {
+    const id = e.target.value;
+    state.canopy.preset = id;
+    if (presets.has(id)) state.canopy.spec = { ...presets.get(id) };
+    refreshInputs(state);
+    changed('canopy');
+  });
+
+  for (const r of radios('wind-kind')) {
+    r.addEventListener('change', () => {
+      state.wind.kind = r.value;
+      showWindPanels();
+      parseWindNow();
+      changed('wind.kind');
+    });
+  }
+  $('wind-text').addEventListener('input', (e) => {
+    const text = e.target.value;
+    if (text.length > MAX_TEXT_CHARS) {
+      setWindError(`The sounding is longer than ${MAX_TEXT_CHARS} characters.`);
+      return;
+    }
+    state.wind.text = text;
+    state.wind.pick = 0;
+    debounce('parse', 250, () => {
+      parseWindNow();
+      changed('wind.text');
+    });
+  });
+  $('wind-file').addEventListener('change', async (e) => {
+    const file = e.target.files?.[0];
+    if (!file) return;
+    if (file.size > MAX_TEXT_CHARS) {
+      setWindError(`${file.name}: larger than ${MAX_TEXT_CHARS} bytes.`);
+      return;
+    }
+    const text = await file.text();
+    $('wind-text').value = text;
+    state.wind.text = text;
+    state.wind.pick = 0;
+    state.wind.kind = 'sounding';
+    refreshRadios();
+    showWindPanels();
+    parseWindNow();
+    changed('wind.text');
+  });
+  $('wind-pick').addEventListener('change', (e) => {
+    state.wind.pick = Number(e.target.value) || 0;
+    parseWindNow();
+    changed('wind.pick');
+  });
+  $('wind-table-text').addEventListener('input', (e) => {
+    const levels = parseTable(e.target.value);
+    if (levels) {
+      state.wind.levels = levels;
+      changed('wind.levels');
+    }
+  });
+
+  for (const r of radios('target-mode')) {
+    r.addEventListener('change', () => {
+      state.target.mode = r.value;
+      showTargetFields();
+      changed('target.mode');
+    });
+  }
+  for (const r of radios('control-mode')) {
+    r.addEventListener('change', () => {
+      state.longitudinal_control = r.value === 'both';
+      changed('longitudinal_control');
+    });
+  }
+  $('guidance').addEventListener('change', (e) => {
+    state.guidance = e.target.value;
+    changed('guidance');
+  });
+
+  $('btn-plan').addEventListener('click', () => planNow(true));
+  $('btn-simulate').addEventListener('click', () => simulateNow());
+  $('scenario-form').addEventListener('submit', (e) => e.preventDefault());
+
+  $('track-wind-fixed').addEventListener('change', (e) => {
+    state.view.windFixed = e.target.checked;
+    drawTrack();
+    persistSoon();
+  });
+  $('altitude-axis').addEventListener('change', (e) => {
+    state.view.altitudeAxis = e.target.value;
+    drawAltitude();
+    persistSoon();
+  });
+  $('wind-view').addEventListener('change', (e) => {
+    state.view.windView = e.target.value;
+    drawWind();
+    persistSoon();
+  });
+  for (const b of document.querySelectorAll('[data-zoom]')) {
+    b.addEventListener('click', () => {
+      const z = b.dataset.zoom;
+      if (z === 'in') plots.track.zoom(1.25);
+      else if (z === 'out') plots.track.zoom(0.8);
+      else plots.track.resetView();
+    });
+  }
+  for (const b of document.querySelectorAll('[data-png]')) {
+    b.addEventListener('click', () => exportPng(b.dataset.png));
+  }
+  $('map-res').addEventListener('change', (e) => {
+    state.map.resolution = Number(e.target.value);
+    persistSoon();
+  });
+  $('btn-map').addEventListener('click', () => computeMap());
+
+  $('btn-save-scenario').addEventListener('click', saveScenarioFile);
+  $('file-load-scenario').addEventListener('change', loadScenarioFile);
+  $('btn-copy-link').addEventListener('click', copyLink);
+  $('btn-reset').addEventListener('click', resetAll);
+  $('btn-export-geojson').addEventListener('click', () => exportGeo('geojson'));
+  $('btn-export-kml').addEventListener('click', () => exportGeo('kml'));
+  $('btn-export-csv').addEventListener('click', exportCsv);
+  $('btn-export-png').addEventListener('click', exportAllPng);
+  $('btn-mc-csv').addEventListener('click', () => {
+    if (mc.stats) download(new Blob([landingsCsv(mc.stats)], { type: 'text/csv' }), 'parafoil-landings.csv');
+  });
+  window.addEventListener('hashchange', async () => {
+    if (!location.hash || location.hash === lastHash) return;
+    try {
+      const raw = await decodeHash(location.hash);
+      if (raw) {
+        state = sanitizeState(raw, presets);
+        units.setUnits(state.units);
+        refreshAll();
+        parseWindNow();
+        planNow();
+      }
+    } catch (e) {
+      keepStatus(`The link's scenario could not be read: ${describe(e)}`, true);
+    }
+  });
+}
+
+function setUnits(u) {
+  state.units = { ...state.units, ...u };
+  units.setUnits(state.units);
+  refreshInputs(state);
+  plots.track.opts.scaleBar = unitLabel('length');
+  plots.release.opts.scaleBar = unitLabel('length');
+  drawAll();
+  renderSummaries();
+  renderReport();
+  mc.draw();
+  mc.table();
+  persistSoon();
+}
+
+function refreshRadios() {
+  for (const r of radios('unit-length')) r.checked = r.value === state.units.length;
+  for (const r of radios('unit-speed')) r.checked = r.value === state.units.speed;
+  for (const r of radios('wind-kind')) r.checked = r.value === state.wind.kind;
+  for (const r of radios('target-mode')) r.checked = r.value === state.target.mode;
+  for (const r of radios('control-mode')) r.checked = (r.value === 'both') === state.longitudinal_control;
+}
+
+function refreshAll() {
+  refreshRadios();
+  $('canopy-preset').value = presets.has(state.canopy.preset) ? state.canopy.preset : 'custom';
+  $('guidance').value = state.guidance;
+  $('wind-text').value = state.wind.text;
+  $('wind-table-text').value = state.wind.levels.map((l) => `${l.height_agl_m} ${l.from_deg} ${l.speed_ms}`).join('\n');
+  $('track-wind-fixed').checked = state.view.windFixed;
+  $('altitude-axis').value = state.view.altitudeAxis;
+  $('wind-view').value = state.view.windView;
+  $('map-res').value = String(state.map.resolution);
+  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '41';
+  refreshInputs(state);
+  showWindPanels();
+  showTargetFields();
+  plots.track.opts.scaleBar = unitLabel('length');
+  plots.release.opts.scaleBar = unitLabel('length');
+}
+
+function showWindPanels() {
+  $('wind-sounding').hidden = state.wind.kind !== 'sounding';
+  $('wind-constant').hidden = state.wind.kind !== 'constant';
+  $('wind-table').hidden = state.wind.kind !== 'table';
+}
+
+function showTargetFields() {
+  for (const el of document.querySelectorAll('.field.geo')) el.hidden = state.target.mode !== 'geo';
+  $('final-heading').disabled = state.final_heading.auto;
+  renderReleaseGeo();
+}
+
+function renderReleaseGeo() {
+  const t = state.target;
+  const el = $('release-geo');
+  if (t.mode === 'geo' && Number.isFinite(t.latitude_deg) && Number.isFinite(t.longitude_deg)) {
+    const [lat, lon] = toLatLon(state.release.north_m, state.release.east_m, t.latitude_deg, t.longitude_deg);
+    const ground = groundElevation();
+    const msl = Number.isFinite(ground) ? ` (${showLength(ground + state.release.altitude_agl_m)} MSL)` : '';
+    el.textContent = `Release at ${lat.toFixed(5)}°, ${lon.toFixed(5)}°, ${showLength(state.release.altitude_agl_m)} AGL${msl}.`;
+  } else {
+    el.textContent = `Release ${showLength(state.release.altitude_agl_m)} AGL, local frame (target at the origin, north/east).`;
+  }
+}
+
+function groundElevation() {
+  if (Number.isFinite(state.target.elevation_m)) return state.target.elevation_m;
+  if (state.wind.kind === 'sounding' && report && Number.isFinite(report.ground_elevation_m)) return report.ground_elevation_m;
+  return null;
+}
+
+/** After every valid edit of a scenario input. */
+function changed(path) {
+  persistSoon();
+  if (path.startsWith('campaign') || path.startsWith('map')) return;
+  clearCoreErrors();
+  if (path === 'final_heading.auto') $('final-heading').disabled = state.final_heading.auto;
+  if (path.startsWith('canopy')) checkCanopy();
+  if (state.wind.kind === 'sounding' && (path === 'target.elevation_m')) parseWindNow();
+  renderReleaseGeo();
+  if (path.startsWith('wind') || path === 'target.elevation_m' || path === 'wind_speed_cap_ms' || path === 'release.altitude_agl_m') drawWind();
+  debounce('plan', 250, () => planNow());
+}
+
+function checkCanopy() {
+  const el = $('canopy-performance');
+  try {
+    const p = pp.glidePerformance(state.canopy.spec);
+    el.textContent = `Glide angle ${p.glide_angle_deg.toFixed(1)}°, sink rate ${showSpeed(p.sink_rate_ms, 2)}, R_min ${showLength(p.min_turn_radius_m, 1)}, planning radius ${showLength(p.planning_turn_radius_m, 1)}, ${showLength(p.altitude_per_turn_m)} per full turn.`;
+    return true;
+  } catch (e) {
+    if (!showCoreError(describe(e))) el.textContent = describe(e);
+    else el.textContent = '';
+    return false;
+  }
+}
+
+// ---- wind ---------------------------------------------------------------------------------------
+
+function setWindError(message) {
+  windError = message;
+  $('wind-error').textContent = message || '';
+  const ta = $('wind-text');
+  if (message) ta.setAttribute('aria-invalid', 'true');
+  else ta.removeAttribute('aria-invalid');
+}
+
+function parseWindNow() {
+  report = null;
+  setWindError(null);
+  if (state.wind.kind === 'sounding') {
+    if (!state.wind.text.trim()) {
+      setWindError('Paste a sounding or open a file (or choose a constant wind).');
+    } else {
+      try {
+        const elev = state.target.elevation_m;
+        report = pp.parseWind(state.wind.text, state.wind.pick, Number.isFinite(elev) ? elev : undefined);
+      } catch (e) {
+        setWindError(`Sounding: ${describe(e)}`);
+      }
+    }
+  }
+  renderReport();
+  drawWind();
+  renderReleaseGeo();
+}
+
+function parseTable(text) {
+  const levels = [];
+  const lines = text.split('\n');
+  for (let i = 0; i < lines.length; i++) {
+    const line = lines[i].trim();
+    if (!line || line.startsWith('#')) continue;
+    const parts = line.split(/[\s,;]+/).map(Number);
+    if (parts.length !== 3 || parts.some((v) => !Number.isFinite(v))) {
+      setWindError(`Table line ${i + 1}: expected height (m AGL), from (°), speed (m/s)`);
+      $('wind-table-text').setAttribute('aria-invalid', 'true');
+      return null;
+    }
+    levels.push({ height_agl_m: parts[0], from_deg: parts[1], speed_ms: parts[2] });
+  }
+  if (levels.length > 5000) {
+    setWindError('Table: at most 5000 levels');
+    return null;
+  }
+  setWindError(null);
+  $('wind-table-text').removeAttribute('aria-invalid');
+  return levels;
+}
+
+function renderReport() {
+  const box = $('wind-report');
+  const pickRow = $('wind-pick-row');
+  if (!report) {
+    box.replaceChildren();
+    pickRow.hidden = true;
+    return;
+  }
+  const r = report;
+  const st = r.station || {};
+  const stationText = [st.identifier, st.number, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ') || 'unknown';
+  const loc = [
+    Number.isFinite(st.latitude_deg) ? `${st.latitude_deg.toFixed(2)}°` : null,
+    Number.isFinite(st.longitude_deg) ? `${st.longitude_deg.toFixed(2)}°` : null,
+    Number.isFinite(st.elevation_m) ? `${showLength(st.elevation_m)} MSL` : null,
+  ].filter(Boolean).join(', ');
+  const windHeights = (r.levels || []).map((l) => l.height_agl_m).filter(Number.isFinite);
+  const rows = [
+    ['Format', r.format],
+    ['Station', stationText],
+    ['Location', loc || '–'],
+    ['Time', r.time || '–'],
+    ['Wind units', r.wind_units || '–'],
+    ['Ground', Number.isFinite(r.ground_elevation_m) ? `${showLength(r.ground_elevation_m)} MSL` : '–'],
+    ['Levels', `${r.level_count} (${r.wind_level_count} with wind, ${r.density_level_count} with density)`],
+    ['Wind from', windHeights.length ? `${showLength(Math.min(...windHeights))} to ${showLength(Math.max(...windHeights))} AGL` : '–'],
+  ];
+  const dl = h('dl', {}, rows.map(([k, v]) => [h('dt', { text: k }), h('dd', { text: v ?? '–', dataset: { field: k.toLowerCase().replace(/ /g, '-') } })]));
+  const children = [h('h4', { text: 'Parse report' }), dl];
+  if (r.warnings?.length) {
+    children.push(h('p', { class: 'note', text: `${r.warnings.length} warning${r.warnings.length > 1 ? 's' : ''}:` }));
+    children.push(h('ul', {}, r.warnings.slice(0, 50).map((w) => h('li', { text: w.line ? `line ${w.line}: ${w.message}` : w.message }))));
+  }
+  replaceChildren(box, children);
+  const many = (r.soundings || []).length > 1;
+  pickRow.hidden = !many;
+  if (many) {
+    const sel = $('wind-pick');
+    replaceChildren(
+      sel,
+      r.soundings.map((s) => {
+        const name = [s.station?.identifier, s.station?.number, s.station?.name].filter(Boolean).join(' ');
+        return h('option', { value: String(s.index), text: `${s.index + 1}: ${name} ${s.time || ''} (${s.level_count} levels)` });
+      }),
+    );
+    sel.value = String(state.wind.pick);
+  }
+}
+
+// ---- plan and simulate ------------------------------------------------------------------------
+
+/** The scenario document, or an Error saying which inputs to fix. */
+function scenarioOrThrow() {
+  const bad = invalidFields();
+  if (bad.length) throw new Error(`Fix the highlighted fields first: ${bad.join(', ')}.`);
+  if (state.wind.kind === 'sounding' && windError) throw new Error(windError);
+  return toScenario(state, presets);
+}
+
+function runError(e) {
+  const message = describe(e);
+  const shown = showCoreError(message);
+  $('run-error').textContent = shown ? `${message}` : message;
+}
+
+function planNow(userAsked = false) {
+  $('run-error').textContent = '';
+  clearCoreErrors();
+  let scenario;
+  try {
+    scenario = scenarioOrThrow();
+  } catch (e) {
+    plan = null;
+    flight = null;
+    if (userAsked || !windError) $('run-error').textContent = describe(e);
+    renderSummaries();
+    drawAll();
+    return false;
+  }
+  try {
+    plan = pp.plan(scenario);
+    flight = null;
+    replay = null;
+    checkCanopy();
+  } catch (e) {
+    plan = null;
+    flight = null;
+    runError(e);
+  }
+  renderSummaries();
+  drawAll();
+  return Boolean(plan);
+}
+
+function simulateNow() {
+  $('run-error').textContent = '';
+  let scenario;
+  try {
+    scenario = scenarioOrThrow();
+  } catch (e) {
+    $('run-error').textContent = describe(e);
+    return;
+  }
+  try {
+    const t0 = performance.now();
+    flight = pp.simulate(scenario);
+    plan = flight.initial_plan || plan;
+    replay = null;
+    status(`Simulated in ${((performance.now() - t0) / 1000).toFixed(2)} s.`);
+  } catch (e) {
+    flight = null;
+    runError(e);
+  }
+  renderSummaries();
+  drawAll();
+  $('panel-track').dataset.flight = flight ? 'true' : 'false';
+}
+
+function showReplay(scenario, run) {
+  try {
+    flight = pp.simulate(scenario);
+    plan = flight.initial_plan || plan;
+    replay = { run, release: scenario.release };
+    status(`Showing Monte Carlo run ${run + 1}. Plan or simulate to return to the scenario.`);
+  } catch (e) {
+    $('mc-error').textContent = `Run ${run + 1}: ${describe(e)}`;
+    return;
+  }
+  renderSummaries();
+  drawAll();
+  $('panel-track').dataset.flight = 'true';
+}
+
+function summaryRows(el, rows) {
+  replaceChildren(el, rows.filter(Boolean).map(([k, v]) => [h('dt', { text: k }), h('dd', { text: v })]));
+}
+
+function renderSummaries() {
+  const p = flight?.initial_plan || plan;
+  if (p) {
+    summaryRows($('plan-summary'), [
+      ['Plan', `${p.kind.replace(/-/g, ' ')}${p.reachable === false ? ' (target out of reach)' : ''}`],
+      ['Altitude margin η', fmt(p.altitude_margin, 2)],
+      p.word ? ['Dubins path', p.word] : null,
+      ['Altitude to lose τ_f', showLength(p.tau_f_m)],
+      ['Shortest path needs τ_min', showLength(p.tau_min_m)],
+      ['One turn costs τ_360', showLength(p.tau_360_m)],
+      ['Final heading', `${fmt(p.final_heading_deg, 0)}° true${state.final_heading.auto ? ' (into the surface wind)' : ''}`],
+      ['Surface wind', `from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_ms)}`],
+      ['R_min / planning radius', `${showLength(p.min_turn_radius_m, 1)} / ${showLength(p.planning_turn_radius_m, 1)}`],
+    ]);
+  } else replaceChildren($('plan-summary'));
+  if (flight) {
+    summaryRows($('flight-summary'), [
+      replay ? ['Showing', `Monte Carlo run ${replay.run + 1}`] : null,
+      ['Miss distance', showLength(flight.miss_m, 1)],
+      ['Landing', `${showLength(flight.landing_north_m, 1)} north, ${showLength(flight.landing_east_m, 1)} east`],
+      ['Heading error', `${fmt(flight.heading_error_deg, 1)}° (final ${fmt(flight.final_heading_deg, 0)}°)`],
+      ['Touchdown', `${showSpeed(flight.touchdown_horizontal_ms)} horizontal, ${showSpeed(flight.touchdown_vertical_ms)} vertical`],
+      ['Flight time', `${fmt(flight.flight_time_s, 1)} s`],
+    ]);
+  } else replaceChildren($('flight-summary'));
+}
+
+// ---- views --------------------------------------------------------------------------------------
+
+function levels() {
+  return windLevels(state, report);
+}
+
+function drawTrack() {
+  const layers = trackLayers({ state, plan, flight, levels: levels(), windFixed: state.view.windFixed });
+  const u = unitLabel('length');
+  const frame = state.view.windFixed ? 'wind-fixed frame, coincides with the ground at touchdown' : 'ground frame';
+  plots.track.set(layers, {
+    xLabel: `east of target (${u}) · ${frame}`,
+    yLabel: `north of target (${u})`,
+    title: state.view.windFixed ? 'Air-relative path (wind-fixed frame)' : 'Ground track (north up)',
+    empty: 'Plan to see the ground track',
+    keepView: false,
+  });
+}
+
+function drawAltitude() {
+  const v = altitudeLayers({ plan, flight, axis: state.view.altitudeAxis });
+  plots.altitude.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Plan or simulate to see the altitude', include: [[0, 0]] });
+}
+
+function drawControls() {
+  const v = controlLayers({ flight });
+  plots.controls.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Simulate to see the commands' });
+}
+
+function drawMargin() {
+  const v = marginLayers({ flight, plan, state });
+  plots.margin.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Simulate to see η over the flight' });
+}
+
+function drawWind() {
+  if (!plots.wind) return;
+  const v = windLayers({ levels: levels(), mode: state.view.windView, state, groundMsl: groundElevation() });
+  plots.wind.opts.equalAspect = Boolean(v.equal);
+  plots.wind.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, bounds: v.bounds, include: v.include, empty: 'No wind profile (the sounding did not parse)' });
+}
+
+function drawRelease() {
+  const v = releaseMapLayers({ map: releaseMap, state, plan });
+  const u = unitLabel('length');
+  plots.release.set(v.layers, { xLabel: `release east of target (${u})`, yLabel: `release north of target (${u})`, keepView: true });
+}
+
+function drawAll() {
+  if (!plots.track) return;
+  drawTrack();
+  drawAltitude();
+  drawControls();
+  drawMargin();
+  drawWind();
+  drawRelease();
+}
+
+function setRelease(north, east) {
+  if (!Number.isFinite(north) || !Number.isFinite(east)) return;
+  state.release.north_m = Math.round(north);
+  state.release.east_m = Math.round(east);
+  for (const id of ['release-north', 'release-east']) clearError($(id));
+  refreshInputs(state);
+  $('map-status').textContent = `Release point set to ${showLength(state.release.north_m)} north, ${showLength(state.release.east_m)} east.`;
+  changed('release');
+  drawRelease();
+}
+
+function computeMap() {
+  let scenario;
+  try {
+    scenario = scenarioOrThrow();
+  } catch (e) {
+    $('map-status').textContent = describe(e);
+    return;
+  }
+  const id = ++mapId;
+  $('btn-map').disabled = true;
+  $('map-status').textContent = `Computing ${state.map.resolution} × ${state.map.resolution} release points…`;
+  mapWorker.postMessage({ type: 'map', id, scenario, params: { half_width_m: state.map.half_width_m, resolution: state.map.resolution } });
+}
+
+function mapMessage(msg) {
+  if (msg.type === 'ready') return;
+  if (msg.id !== mapId && msg.id !== null) return;
+  $('btn-map').disabled = false;
+  if (msg.type === 'error') {
+    $('map-status').textContent = `Release map: ${msg.message}`;
+    return;
+  }
+  if (msg.type === 'map') {
+    releaseMap = msg.map;
+    const feasible = Array.from(releaseMap.eta).filter((v) => v >= 0).length;
+    $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(msg.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
+    $('panel-release').dataset.map = 'true';
+    plots.release.window = null;
+    drawRelease();
+  }
+}
+
+// ---- keeping work ------------------------------------------------------------------------------
+
+let lastHash = '';
+function persistSoon() {
+  debounce('persist', 300, persistNow);
+}
+
+function compactLevels() {
+  return (report?.levels || [])
+    .filter((l) => Number.isFinite(l.height_agl_m) && Number.isFinite(l.from_deg) && Number.isFinite(l.speed_ms))
+    .map((l) => ({ height_agl_m: l.height_agl_m, from_deg: l.from_deg, speed_ms: l.speed_ms }));
+}
+
+async function persistNow() {
+  const levelsNow = compactLevels();
+  if (!saveLocal(state, levelsNow)) keepStatus('This browser did not let the page save the scenario.', true);
+  try {
+    const hash = await encodeHash(state, levelsNow);
+    if (hash) {
+      lastHash = hash;
+      history.replaceState(null, '', hash);
+    }
+  } catch (e) {
+    keepStatus(`The link could not be updated: ${describe(e)}`, true);
+  }
+}
+
+function saveScenarioFile() {
+  try {
+    const doc = toScenario(state, presets);
+    download(new Blob([JSON.stringify(doc, null, 2) + '\n'], { type: 'application/json' }), 'parafoil-scenario.json');
+    keepStatus('Scenario saved as parafoil-scenario.json.');
+  } catch (e) {
+    keepStatus(describe(e), true);
+  }
+}
+
+async function loadScenarioFile(e) {
+  const input = e.target;
+  const file = input.files?.[0];
+  input.value = '';
+  if (!file) return;
+  if (file.size > MAX_SCENARIO_FILE_BYTES) {
+    keepStatus(`${file.name}: larger than ${MAX_SCENARIO_FILE_BYTES} bytes.`, true);
+    return;
+  }
+  try {
+    const doc = JSON.parse(await file.text());
+    state = fromScenario(doc, state, presets);
+    units.setUnits(state.units);
+    refreshAll();
+    parseWindNow();
+    checkCanopy();
+    planNow();
+    persistSoon();
+    keepStatus(`Loaded ${file.name}.`);
+  } catch (err) {
+    keepStatus(`${file.name}: ${describe(err)}`, true);
+  }
+}
+
+async function copyLink() {
+  await persistNow();
+  try {
+    await navigator.clipboard.writeText(location.href);
+    keepStatus('Link copied: it restores this scenario.');
+  } catch {
+    keepStatus('The address bar holds the link to this scenario (the clipboard was not available).');
+  }
+}
+
+function resetAll() {
+  clearLocal();
+  state = defaultState(presets.get('parafoil-1'));
+  units.setUnits(state.units);
+  releaseMap = null;
+  refreshAll();
+  parseWindNow();
+  planNow();
+  persistSoon();
+  keepStatus('Scenario reset to the defaults.');
+}
+
+function geoReference() {
+  const t = state.target;
+  if (t.mode !== 'geo' || !Number.isFinite(t.latitude_deg) || !Number.isFinite(t.longitude_deg)) return null;
+  return { latitude_deg: t.latitude_deg, longitude_deg: t.longitude_deg, elevation_m: groundElevation() ?? 0 };
+}
+
+function exportName() {
+  const station = report?.station?.identifier || report?.station?.name || '';
+  return [state.canopy.spec.name, station].filter(Boolean).join(' · ') || 'parafoil drop';
+}
+
+function exportGeo(kind) {
+  const geo = geoReference();
+  if (!geo) {
+    keepStatus('Set the target latitude and longitude (Drop) to export GeoJSON or KML.', true);
+    return;
+  }
+  if (!plan && !flight) {
+    keepStatus('Plan or simulate first.', true);
+    return;
+  }
+  const input = {
+    plan, flight, release: state.release, geo, name: exportName(),
+    landings: mc?.stats ? { north: mc.stats.landings_north_m, east: mc.stats.landings_east_m } : null,
+  };
+  if (kind === 'geojson') download(new Blob([geojson(input)], { type: 'application/geo+json' }), 'parafoil.geojson');
+  else download(new Blob([kml(input)], { type: 'application/vnd.google-earth.kml+xml' }), 'parafoil.kml');
+  keepStatus(`Exported ${kind === 'geojson' ? 'parafoil.geojson' : 'parafoil.kml'}.`);
+}
+
+function exportCsv() {
+  if (!plan && !flight) {
+    keepStatus('Plan or simulate first.', true);
+    return;
+  }
+  download(new Blob([csv({ plan, flight, geo: geoReference() })], { type: 'text/csv' }), 'parafoil-plan-flight.csv');
+  keepStatus('Exported parafoil-plan-flight.csv (series "plan" and "flight").');
+}
+
+async function exportPng(canvasId) {
+  try {
+    download(await canvasPng($(canvasId)), `parafoil-${canvasId.replace(/^view-/, '')}.png`);
+  } catch (e) {
+    keepStatus(describe(e), true);
+  }
+}
+
+async function exportAllPng() {
+  try {
+    const ids = ['view-track', 'view-altitude', 'view-controls', 'view-margin', 'view-wind', 'view-release', 'view-scatter'];
+    download(await compositePng(ids.map((id) => $(id))), 'parafoil-views.png');
+    keepStatus('Exported parafoil-views.png.');
+  } catch (e) {
+    keepStatus(describe(e), true);
+  }
+}
+
+main().catch((e) => {
+  status(`The page failed to start: ${describe(e)}`, true);
+  document.body.dataset.ready = 'error';
+});

@@ -1,0 +1,54 @@
+// Safe DOM helpers: every piece of text goes in through textContent or a text node, never as HTML.
+
+/**
+ * Creates an element. `props` may hold `class`, `text`, `attrs` (set with setAttribute), `dataset`,
+ * `on` (event listeners) and any plain DOM property (id, type, value, checked…).
+ * Children may be nodes, strings (become text nodes), numbers, null/false (skipped) or arrays.
+ */
+export function h(tag, props = {}, ...children) {
+  const el = document.createElement(tag);
+  for (const [key, value] of Object.entries(props || {})) {
+    if (value === undefined || value === null) continue;
+    if (key === 'class') el.className = value;
+    else if (key === 'text') el.textContent = String(value);
+    else if (key === 'attrs') for (const [a, v] of Object.entries(value)) el.setAttribute(a, String(v));
+    else if (key === 'dataset') Object.assign(el.dataset, value);
+    else if (key === 'on') for (const [ev, fn] of Object.entries(value)) el.addEventListener(ev, fn);
+    else el[key] = value;
+  }
+  append(el, children);
+  return el;
+}
+
+function append(el, children) {
+  for (const c of children) {
+    if (c === null || c === undefined || c === false) continue;
+    if (Array.isArray(c)) append(el, c);
+    else if (c instanceof Node) el.appendChild(c);
+    else el.appendChild(document.createTextNode(String(c)));
+  }
+}
+
+/** Replaces all children of `el`. */
+export function replaceChildren(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+}
+
+/** `document.getElementById` that fails loudly when the page and the code disagree. */
+export function $(id) {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`page element #${id} is missing`);
+  return el;
+}
+
+/** Escapes text for XML (KML export). */
+export function xmlEscape(s) {
+  return String(s).replace(/[<>&'"]/g, (c) => ({ '<': '&lt;', '>': '&gt;', '&': '&amp;', "'": '&apos;', '"': '&quot;' })[c]);
+}
+
+/** Formats a number with a fixed number of decimals, or an en dash for missing values. */
+export function fmt(value, decimals = 1) {
+  if (value === null || value === undefined || !Number.isFinite(value)) return '–';
+  return value.toFixed(decimals);
+}

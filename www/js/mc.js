@@ -1,0 +1,248 @@
+// The Monte Carlo panel: runs a campaign in a Web Worker with progress and cancel, draws the
+// landing scatter (R_min, 2 R_min, CEP50, CEP90, covariance ellipse), fills the statistics table,
+// and replays a run when its landing is clicked.
+
+import { h, $, replaceChildren } from './dom.js';
+import { Plot } from './plot.js';
+import { factor, unitLabel } from './units.js';
+
+/** Mean and covariance ellipse (95 %: χ²₂ = 5.991) of finite points, in the points' units. */
+export function covarianceEllipse(xs, ys, chi2 = 5.991) {
+  let n = 0;
+  let mx = 0;
+  let my = 0;
+  for (let i = 0; i < xs.length; i++) {
+    if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) continue;
+    n++;
+    mx += xs[i];
+    my += ys[i];
+  }
+  if (n < 3) return null;
+  mx /= n;
+  my /= n;
+  let sxx = 0;
+  let syy = 0;
+  let sxy = 0;
+  for (let i = 0; i < xs.length; i++) {
+    if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) continue;
+    const dx = xs[i] - mx;
+    const dy = ys[i] - my;
+    sxx += dx * dx;
+    syy += dy * dy;
+    sxy += dx * dy;
+  }
+  sxx /= n - 1;
+  syy /= n - 1;
+  sxy /= n - 1;
+  const mid = (sxx + syy) / 2;
+  const d = Math.sqrt(((sxx - syy) / 2) ** 2 + sxy ** 2);
+  const l1 = mid + d;
+  const l2 = Math.max(mid - d, 0);
+  const angle = 0.5 * Math.atan2(2 * sxy, sxx - syy);
+  const k = Math.sqrt(chi2);
+  return { cx: mx, cy: my, rx: k * Math.sqrt(l1), ry: k * Math.sqrt(l2), angle };
+}
+
+export class MonteCarloPanel {
+  /**
+   * @param {object} deps getScenario() → scenario (throws when inputs are invalid), getCampaign(),
+   *   onReplay(scenario, run) to simulate and show one run, status(message, isError).
+   */
+  constructor(deps) {
+    this.deps = deps;
+    this.id = 0;
+    this.running = null;
+    this.stats = null;
+    this.selected = null;
+    this.ready = false;
+    this.pendingReplay = new Map();
+    this.plot = new Plot($('view-scatter'), {
+      equalAspect: true,
+      zoom: true,
+      scaleBar: unitLabel('length'),
+      title: 'Landings around the target',
+      onPick: ({ layer, index }) => {
+        if (layer.runs) this.replay(layer.runs[index]);
+      },
+    });
+    this.plot.set([], { empty: 'Run a Monte Carlo campaign to see the landings' });
+    this.worker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
+    this.worker.onmessage = (e) => this.#message(e.data);
+    this.worker.onerror = (e) => this.#fail(`the Monte Carlo worker failed: ${e.message || 'unknown error'}`);
+    $('btn-mc-run').addEventListener('click', () => this.run());
+    $('btn-mc-cancel').addEventListener('click', () => this.cancel());
+  }
+
+  run() {
+    $('mc-error').textContent = '';
+    let scenario;
+    let campaign;
+    try {
+      scenario = this.deps.getScenario();
+      campaign = this.deps.getCampaign();
+    } catch (e) {
+      this.#fail(e.message);
+      return;
+    }
+    const id = ++this.id;
+    this.running = { id, t0: performance.now(), total: campaign.runs };
+    this.stats = null;
+    this.selected = null;
+    $('btn-mc-run').disabled = true;
+    $('btn-mc-cancel').disabled = false;
+    $('btn-mc-csv').disabled = true;
+    const bar = $('mc-progress');
+    bar.max = campaign.runs;
+    bar.value = 0;
+    this.#status(`Running 0 of ${campaign.runs}…`);
+    $('panel-mc').dataset.state = 'running';
+    this.worker.postMessage({ type: 'run', id, scenario, campaign });
+  }
+
+  cancel() {
+    if (!this.running) return;
+    this.worker.postMessage({ type: 'cancel', id: this.running.id });
+    $('btn-mc-cancel').disabled = true;
+    this.#status('Cancelling…');
+  }
+
+  replay(run) {
+    if (!Number.isInteger(run)) return;
+    this.selected = run;
+    this.draw();
+    const id = ++this.id;
+    this.pendingReplay.set(id, run);
+    this.worker.postMessage({ type: 'runScenario', id, run });
+  }
+
+  #status(text) {
+    $('mc-status').textContent = text;
+  }
+
+  #fail(message) {
+    $('mc-error').textContent = message;
+    this.#finish();
+    $('panel-mc').dataset.state = 'error';
+  }
+
+  #finish() {
+    this.running = null;
+    $('btn-mc-run').disabled = false;
+    $('btn-mc-cancel').disabled = true;
+  }
+
+  #message(msg) {
+    if (msg.type === 'ready') {
+      this.ready = true;
+      return;
+    }
+    if (msg.type === 'scenario') {
+      const run = this.pendingReplay.get(msg.id);
+      this.pendingReplay.delete(msg.id);
+      this.deps.onReplay(msg.scenario, run);
+      return;
+    }
+    if (msg.type === 'error') {
+      if (this.pendingReplay.has(msg.id)) {
+        this.pendingReplay.delete(msg.id);
+        $('mc-error').textContent = msg.message;
+        return;
+      }
+      if (msg.id === null || msg.id === this.running?.id) this.#fail(msg.message);
+      return;
+    }
+    if (!this.running || msg.id !== this.running.id) return;
+    if (msg.type === 'progress') {
+      $('mc-progress').max = msg.total;
+      $('mc-progress').value = msg.done;
+      this.#status(`Running ${msg.done} of ${msg.total}…`);
+    } else if (msg.type === 'cancelled') {
+      this.#finish();
+      this.#status(`Cancelled after ${msg.done} of ${msg.total} runs.`);
+      $('panel-mc').dataset.state = 'cancelled';
+    } else if (msg.type === 'done') {
+      const elapsed = performance.now() - this.running.t0;
+      this.#finish();
+      this.stats = msg.stats;
+      $('mc-progress').value = $('mc-progress').max;
+      const failed = msg.stats.failed?.length || 0;
+      this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
+      $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
+      $('panel-mc').dataset.state = 'done';
+      $('btn-mc-csv').disabled = false;
+      this.draw();
+      this.table();
+    }
+  }
+
+  /** Redraws the scatter (after a result, a selection or a unit change). */
+  draw() {
+    const s = this.stats;
+    this.plot.opts.scaleBar = unitLabel('length');
+    if (!s) {
+      this.plot.set([], { empty: 'Run a Monte Carlo campaign to see the landings', xLabel: '', yLabel: '' });
+      return;
+    }
+    const L = factor('length');
+    const xs = [];
+    const ys = [];
+    const runs = [];
+    const failed = new Set(s.failed || []);
+    for (let i = 0; i < s.landings_north_m.length; i++) {
+      if (failed.has(i)) continue;
+      xs.push(s.landings_east_m[i] * L);
+      ys.push(s.landings_north_m[i] * L);
+      runs.push(i);
+    }
+    const u = unitLabel('length');
+    const layers = [
+      { type: 'circle', cx: 0, cy: 0, r: s.rmin_m * L, color: '#555', dash: [4, 3], width: 1, label: `R_min ${(s.rmin_m * L).toFixed(0)} ${u}` },
+      { type: 'circle', cx: 0, cy: 0, r: 2 * s.rmin_m * L, color: '#999', dash: [8, 4], width: 1, label: `2 R_min` },
+      { type: 'circle', cx: 0, cy: 0, r: s.cep50_m * L, color: '#1e9e50', width: 2, label: `CEP50 ${(s.cep50_m * L).toFixed(1)} ${u}` },
+      { type: 'circle', cx: 0, cy: 0, r: s.cep90_m * L, color: '#d35400', width: 2, label: `CEP90 ${(s.cep90_m * L).toFixed(1)} ${u}` },
+    ];
+    const ell = covarianceEllipse(xs, ys);
+    if (ell) layers.push({ type: 'ellipse', ...ell, color: '#8e44ad', width: 1.5, dash: [6, 3], label: '95 % covariance ellipse' });
+    const sel = this.selected === null ? null : runs.indexOf(this.selected);
+    layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', alpha: 0.8, hit: true, runs, highlight: sel >= 0 ? sel : null, label: `landings (${xs.length})` });
+    layers.push({ type: 'points', x: [0], y: [0], r: 5, shape: 'target', color: '#b3261e', width: 2, label: 'target' });
+    this.plot.set(layers, { xLabel: `east of target (${u})`, yLabel: `north of target (${u})`, keepView: false });
+  }
+
+  /** Fills the statistics table. */
+  table() {
+    const s = this.stats;
+    const body = $('mc-stats').tBodies[0];
+    if (!s) {
+      body.replaceChildren();
+      return;
+    }
+    const L = factor('length');
+    const u = unitLabel('length');
+    const len = (v) => (Number.isFinite(v) ? `${(v * L).toFixed(1)} ${u}` : '–');
+    const frac = (v) => {
+      if (!Number.isFinite(v)) return '–';
+      return v <= 1 ? `${(v * 100).toFixed(0)} %` : String(v);
+    };
+    const degs = (v) => (Number.isFinite(v) ? `${v.toFixed(1)}°` : '–');
+    const rows = [
+      ['Runs', String(s.runs)],
+      ['Failed', String(s.failed?.length ?? 0)],
+      ['Miss distance, mean', len(s.miss_mean_m)],
+      ['Miss distance, median', len(s.miss_median_m)],
+      ['Miss distance, 90th percentile', len(s.miss_p90_m)],
+      ['Miss distance, max', len(s.miss_max_m)],
+      ['CEP50', len(s.cep50_m)],
+      ['CEP90', len(s.cep90_m)],
+      ['Within R_min', frac(s.within_rmin)],
+      ['Within 2 R_min', frac(s.within_2rmin)],
+      ['Heading error, mean', degs(s.heading_error_mean_deg)],
+      ['Heading error, max', degs(s.heading_error_max_deg)],
+      ['R_min', len(s.rmin_m)],
+    ];
+    replaceChildren(
+      body,
+      rows.map(([k, v]) => h('tr', {}, h('th', { scope: 'row', text: k }), h('td', { text: v }))),
+    );
+  }
+}

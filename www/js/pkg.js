@@ -1,0 +1,15 @@
+// Where the wasm package is served: pkg/web/ next to the page (scripts/build-pkg.sh builds it).
+
+export const PKG_URL = new URL('../pkg/web/parafoil_planner.js', import.meta.url).href;
+
+/** Imports and initialises the package; the error says what to do when it is missing. */
+export async function loadPackage() {
+  let mod;
+  try {
+    mod = await import(PKG_URL);
+  } catch (e) {
+    throw new Error(`the planner package could not be loaded from ${PKG_URL} (build it with scripts/build-pkg.sh): ${e.message}`);
+  }
+  await mod.default();
+  return mod;
+}

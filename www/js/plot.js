@@ -1,0 +1,704 @@
+// A small canvas plotting module: axes with nice ticks and unit labels, optional equal aspect,
+// zoom (wheel, buttons, + / - keys) and pan (drag, arrow keys), layers of lines, points, circles,
+// ellipses, arrows, text and heat maps, hit-testing of points for clicks. devicePixelRatio-aware.
+//
+// Data are given in display units; the plot never converts. x grows to the right, y upwards.
+
+const FONT = '12px system-ui, sans-serif';
+const SMALL_FONT = '11px system-ui, sans-serif';
+const MARGIN = { left: 58, right: 14, top: 26, bottom: 42 };
+
+/** A "nice" step (1, 2 or 5 × 10^k) giving about `count` intervals over `range`. */
+export function niceStep(range, count = 6) {
+  if (!(range > 0) || !Number.isFinite(range)) return 1;
+  const raw = range / count;
+  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
+  const r = raw / mag;
+  const m = r < 1.5 ? 1 : r < 3.5 ? 2 : r < 7.5 ? 5 : 10;
+  return m * mag;
+}
+
+/** Tick positions covering [min, max] at a nice step. */
+export function niceTicks(min, max, count = 6) {
+  const step = niceStep(max - min, count);
+  const ticks = [];
+  const first = Math.ceil(min / step - 1e-9) * step;
+  for (let v = first; v <= max + step * 1e-9 && ticks.length < 200; v += step) {
+    ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  }
+  return { ticks, step };
+}
+
+function tickLabel(v, step) {
+  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  return v.toFixed(Math.min(decimals, 6));
+}
+
+/** Linear RGB interpolation through colour stops [[t, [r,g,b]], …] with t ascending in [0, 1]. */
+export function rampColor(stops, t) {
+  const x = Math.min(1, Math.max(0, t));
+  for (let i = 1; i < stops.length; i++) {
+    if (x <= stops[i][0]) {
+      const [t0, c0] = stops[i - 1];
+      const [t1, c1] = stops[i];
+      const f = t1 > t0 ? (x - t0) / (t1 - t0) : 0;
+      return [0, 1, 2].map((k) => Math.round(c0[k] + (c1[k] - c0[k]) * f));
+    }
+  }
+  return stops[stops.length - 1][1];
+}
+
+export class Plot {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {object} opts title, xLabel, yLabel, equalAspect, zoom (interactive zoom/pan),
+   *   onPick({layer, index}) for clicks near a `hit` point, onClick({x, y}) for other clicks,
+   *   scaleBar (unit string) to draw a scale bar, height (CSS px, default from CSS).
+   */
+  constructor(canvas, opts = {}) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.opts = { xLabel: '', yLabel: '', title: '', equalAspect: false, zoom: false, ...opts };
+    this.layers = [];
+    this.bounds = null; // data bounds {x0, x1, y0, y1}
+    this.window = null; // visible window in data units, before aspect correction
+    this.empty = 'No data yet';
+    this.cssWidth = 0;
+    this.cssHeight = 0;
+    this.frame = null;
+    this.#listen();
+    const ro = new ResizeObserver(() => this.draw());
+    ro.observe(canvas);
+  }
+
+  /** Replaces the layers. `options.bounds` overrides the computed data bounds. */
+  set(layers, options = {}) {
+    this.layers = layers.filter(Boolean);
+    if (options.xLabel !== undefined) this.opts.xLabel = options.xLabel;
+    if (options.yLabel !== undefined) this.opts.yLabel = options.yLabel;
+    if (options.title !== undefined) this.opts.title = options.title;
+    if (options.empty !== undefined) this.empty = options.empty;
+    const b = options.bounds || dataBounds(this.layers, options.include);
+    this.bounds = b ? padBounds(b, options.pad ?? 0.06, this.opts.equalAspect) : null;
+    if (!options.keepView || !this.window) this.window = this.bounds ? { ...this.bounds } : null;
+    this.draw();
+  }
+
+  resetView() {
+    this.window = this.bounds ? { ...this.bounds } : null;
+    this.draw();
+  }
+
+  /** Zooms by `f` (> 1 zooms in) around data point (cx, cy), default the window centre. */
+  zoom(f, cx, cy) {
+    const w = this.frame?.win || this.window;
+    if (!w) return;
+    const x = cx ?? (w.x0 + w.x1) / 2;
+    const y = cy ?? (w.y0 + w.y1) / 2;
+    this.window = {
+      x0: x - (x - w.x0) / f,
+      x1: x + (w.x1 - x) / f,
+      y0: y - (y - w.y0) / f,
+      y1: y + (w.y1 - y) / f,
+    };
+    this.draw();
+  }
+
+  /** Pans by a fraction of the visible window. */
+  pan(fx, fy) {
+    const w = this.frame?.win || this.window;
+    if (!w) return;
+    const dx = (w.x1 - w.x0) * fx;
+    const dy = (w.y1 - w.y0) * fy;
+    this.window = { x0: w.x0 + dx, x1: w.x1 + dx, y0: w.y0 + dy, y1: w.y1 + dy };
+    this.draw();
+  }
+
+  #listen() {
+    const c = this.canvas;
+    let drag = null;
+    c.addEventListener('pointerdown', (e) => {
+      if (e.button !== 0) return;
+      drag = { x: e.offsetX, y: e.offsetY, moved: false, win: this.frame?.win };
+      c.setPointerCapture(e.pointerId);
+    });
+    c.addEventListener('pointermove', (e) => {
+      if (!drag || !this.frame) return;
+      const dx = e.offsetX - drag.x;
+      const dy = e.offsetY - drag.y;
+      if (!drag.moved && Math.hypot(dx, dy) < 4) return;
+      if (!this.opts.zoom || !drag.win) return;
+      drag.moved = true;
+      const { sx, sy } = this.frame;
+      const w = drag.win;
+      this.window = { x0: w.x0 - dx / sx, x1: w.x1 - dx / sx, y0: w.y0 + dy / sy, y1: w.y1 + dy / sy };
+      this.draw();
+    });
+    c.addEventListener('pointerup', (e) => {
+      const d = drag;
+      drag = null;
+      if (!d || d.moved || !this.frame) return;
+      this.#click(e.offsetX, e.offsetY);
+    });
+    c.addEventListener('pointercancel', () => (drag = null));
+    c.addEventListener(
+      'wheel',
+      (e) => {
+        if (!this.opts.zoom || !this.frame) return;
+        e.preventDefault();
+        const [x, y] = this.toData(e.offsetX, e.offsetY);
+        this.zoom(e.deltaY < 0 ? 1.2 : 1 / 1.2, x, y);
+      },
+      { passive: false },
+    );
+    c.addEventListener('keydown', (e) => {
+      if (!this.opts.zoom) return;
+      const k = e.key;
+      if (k === '+' || k === '=') this.zoom(1.25);
+      else if (k === '-' || k === '_') this.zoom(0.8);
+      else if (k === '0' || k === 'Home') this.resetView();
+      else if (k === 'ArrowLeft') this.pan(-0.1, 0);
+      else if (k === 'ArrowRight') this.pan(0.1, 0);
+      else if (k === 'ArrowUp') this.pan(0, 0.1);
+      else if (k === 'ArrowDown') this.pan(0, -0.1);
+      else return;
+      e.preventDefault();
+    });
+  }
+
+  #click(px, py) {
+    const f = this.frame;
+    let best = null;
+    for (const layer of this.layers) {
+      if (layer.type !== 'points' || !layer.hit) continue;
+      for (let i = 0; i < layer.x.length; i++) {
+        const [qx, qy] = this.toPixel(layer.x[i], layer.y[i]);
+        const d = Math.hypot(qx - px, qy - py);
+        if (d <= 10 && (!best || d < best.d)) best = { layer, index: i, d };
+      }
+    }
+    if (best && this.opts.onPick) {
+      this.opts.onPick({ layer: best.layer, index: best.index });
+      return;
+    }
+    if (this.opts.onClick && px >= f.left && px <= f.right && py >= f.top && py <= f.bottom) {
+      const [x, y] = this.toData(px, py);
+      this.opts.onClick({ x, y });
+    }
+  }
+
+  /** Data → CSS pixel. */
+  toPixel(x, y) {
+    const f = this.frame;
+    return [f.left + (x - f.win.x0) * f.sx, f.bottom - (y - f.win.y0) * f.sy];
+  }
+
+  /** CSS pixel → data. */
+  toData(px, py) {
+    const f = this.frame;
+    return [f.win.x0 + (px - f.left) / f.sx, f.win.y0 + (f.bottom - py) / f.sy];
+  }
+
+  draw() {
+    const c = this.canvas;
+    const cssW = c.clientWidth || 600;
+    const cssH = c.clientHeight || 360;
+    const dpr = window.devicePixelRatio || 1;
+    if (c.width !== Math.round(cssW * dpr) || c.height !== Math.round(cssH * dpr)) {
+      c.width = Math.round(cssW * dpr);
+      c.height = Math.round(cssH * dpr);
+    }
+    const ctx = this.ctx;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, cssW, cssH);
+    const left = MARGIN.left;
+    const right = cssW - MARGIN.right;
+    const top = MARGIN.top;
+    const bottom = cssH - MARGIN.bottom;
+    ctx.font = FONT;
+    ctx.fillStyle = '#222';
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'alphabetic';
+    if (this.opts.title) ctx.fillText(this.opts.title, 8, 16);
+    if (!this.window || right - left < 20 || bottom - top < 20) {
+      this.frame = null;
+      ctx.fillStyle = '#666';
+      ctx.textAlign = 'center';
+      ctx.fillText(this.empty, cssW / 2, cssH / 2);
+      return;
+    }
+    let win = { ...this.window };
+    let sx = (right - left) / (win.x1 - win.x0);
+    let sy = (bottom - top) / (win.y1 - win.y0);
+    if (this.opts.equalAspect) {
+      const s = Math.min(sx, sy);
+      const cx = (win.x0 + win.x1) / 2;
+      const cy = (win.y0 + win.y1) / 2;
+      const hw = (right - left) / s / 2;
+      const hh = (bottom - top) / s / 2;
+      win = { x0: cx - hw, x1: cx + hw, y0: cy - hh, y1: cy + hh };
+      sx = sy = s;
+    }
+    this.frame = { left, right, top, bottom, win, sx, sy, width: cssW, height: cssH };
+    this.#axes();
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(left, top, right - left, bottom - top);
+    ctx.clip();
+    for (const layer of this.layers) this.#layer(layer);
+    ctx.restore();
+    ctx.strokeStyle = '#444';
+    ctx.lineWidth = 1;
+    ctx.strokeRect(left + 0.5, top + 0.5, right - left - 1, bottom - top - 1);
+    if (this.opts.scaleBar) this.#scaleBar();
+    this.#legend();
+  }
+
+  #axes() {
+    const ctx = this.ctx;
+    const { left, right, top, bottom, win } = this.frame;
+    const nx = Math.max(2, Math.round((right - left) / 90));
+    const ny = Math.max(2, Math.round((bottom - top) / 60));
+    const xt = niceTicks(win.x0, win.x1, nx);
+    const yt = niceTicks(win.y0, win.y1, ny);
+    ctx.lineWidth = 1;
+    ctx.font = SMALL_FONT;
+    ctx.fillStyle = '#333';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (const v of xt.ticks) {
+      const [px] = this.toPixel(v, 0);
+      ctx.strokeStyle = '#e4e4e4';
+      ctx.beginPath();
+      ctx.moveTo(Math.round(px) + 0.5, top);
+      ctx.lineTo(Math.round(px) + 0.5, bottom);
+      ctx.stroke();
+      ctx.fillText(tickLabel(v, xt.step), px, bottom + 4);
+    }
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'middle';
+    for (const v of yt.ticks) {
+      const [, py] = this.toPixel(0, v);
+      ctx.strokeStyle = '#e4e4e4';
+      ctx.beginPath();
+      ctx.moveTo(left, Math.round(py) + 0.5);
+      ctx.lineTo(right, Math.round(py) + 0.5);
+      ctx.stroke();
+      ctx.fillText(tickLabel(v, yt.step), left - 4, py);
+    }
+    ctx.font = FONT;
+    ctx.fillStyle = '#222';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(this.opts.xLabel, (left + right) / 2, this.frame.height - 4);
+    ctx.save();
+    ctx.translate(13, (top + bottom) / 2);
+    ctx.rotate(-Math.PI / 2);
+    ctx.textBaseline = 'middle';
+    ctx.fillText(this.opts.yLabel, 0, 0);
+    ctx.restore();
+  }
+
+  #scaleBar() {
+    const ctx = this.ctx;
+    const { left, right, bottom, sx } = this.frame;
+    const target = (right - left) / 5 / sx;
+    const step = niceStep(target, 1);
+    const len = step * sx;
+    const x = left + 12;
+    const y = bottom - 14;
+    ctx.fillStyle = 'rgba(255,255,255,0.8)';
+    ctx.fillRect(x - 4, y - 16, len + 8, 22);
+    ctx.strokeStyle = '#111';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x, y - 4);
+    ctx.lineTo(x, y);
+    ctx.lineTo(x + len, y);
+    ctx.lineTo(x + len, y - 4);
+    ctx.stroke();
+    ctx.fillStyle = '#111';
+    ctx.font = SMALL_FONT;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(`${tickLabel(step, step)} ${this.opts.scaleBar}`, x + len / 2, y - 3);
+  }
+
+  #legend() {
+    const items = [];
+    for (const l of this.layers) {
+      if (l.type === 'legend') items.push(...l.items);
+      else if (l.label) items.push({ label: l.label, color: l.color || '#000', dash: l.dash, kind: l.type });
+    }
+    if (!items.length) return;
+    const ctx = this.ctx;
+    ctx.font = SMALL_FONT;
+    const w = Math.max(...items.map((i) => ctx.measureText(i.label).width)) + 34;
+    const lh = 15;
+    const { right, top } = this.frame;
+    const x = right - w - 6;
+    const y = top + 6;
+    ctx.fillStyle = 'rgba(255,255,255,0.85)';
+    ctx.fillRect(x, y, w, items.length * lh + 6);
+    ctx.strokeStyle = '#bbb';
+    ctx.lineWidth = 1;
+    ctx.strokeRect(x + 0.5, y + 0.5, w - 1, items.length * lh + 5);
+    items.forEach((it, i) => {
+      const yy = y + 3 + i * lh + lh / 2;
+      ctx.strokeStyle = it.color;
+      ctx.fillStyle = it.color;
+      ctx.lineWidth = 2;
+      ctx.setLineDash(it.dash || []);
+      if (it.kind === 'points') {
+        ctx.beginPath();
+        ctx.arc(x + 13, yy, 3.5, 0, 2 * Math.PI);
+        ctx.fill();
+      } else {
+        ctx.beginPath();
+        ctx.moveTo(x + 4, yy);
+        ctx.lineTo(x + 22, yy);
+        ctx.stroke();
+      }
+      ctx.setLineDash([]);
+      ctx.fillStyle = '#222';
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'middle';
+      ctx.fillText(it.label, x + 28, yy);
+    });
+  }
+
+  #layer(l) {
+    const ctx = this.ctx;
+    ctx.save();
+    ctx.globalAlpha = l.alpha ?? 1;
+    ctx.strokeStyle = l.color || '#000';
+    ctx.fillStyle = l.fill || l.color || '#000';
+    ctx.lineWidth = l.width || 1.5;
+    ctx.setLineDash(l.dash || []);
+    ctx.lineJoin = 'round';
+    switch (l.type) {
+      case 'line':
+        this.#polyline(l.x, l.y, 0, l.x.length);
+        break;
+      case 'colorline': {
+        // Runs of equal code drawn in that code's colour; consecutive runs share their end point.
+        let start = 0;
+        for (let i = 1; i <= l.x.length; i++) {
+          if (i === l.x.length || l.codes[i] !== l.codes[start]) {
+            ctx.strokeStyle = l.colorOf(l.codes[start]);
+            this.#polyline(l.x, l.y, start, Math.min(i + 1, l.x.length));
+            start = i;
+          }
+        }
+        break;
+      }
+      case 'segments': {
+        ctx.beginPath();
+        const s = l.segments;
+        for (let i = 0; i + 3 < s.length; i += 4) {
+          const [ax, ay] = this.toPixel(s[i], s[i + 1]);
+          const [bx, by] = this.toPixel(s[i + 2], s[i + 3]);
+          ctx.moveTo(ax, ay);
+          ctx.lineTo(bx, by);
+        }
+        ctx.stroke();
+        break;
+      }
+      case 'points': {
+        const r = l.r || 3;
+        for (let i = 0; i < l.x.length; i++) {
+          if (!Number.isFinite(l.x[i]) || !Number.isFinite(l.y[i])) continue;
+          const [px, py] = this.toPixel(l.x[i], l.y[i]);
+          if (l.colors) ctx.fillStyle = ctx.strokeStyle = l.colors[i];
+          marker(ctx, l.shape || 'circle', px, py, r);
+        }
+        if (l.highlight !== undefined && l.highlight !== null && l.highlight < l.x.length) {
+          const [px, py] = this.toPixel(l.x[l.highlight], l.y[l.highlight]);
+          ctx.globalAlpha = 1;
+          ctx.strokeStyle = '#000';
+          ctx.lineWidth = 2;
+          ctx.beginPath();
+          ctx.arc(px, py, r + 4, 0, 2 * Math.PI);
+          ctx.stroke();
+        }
+        break;
+      }
+      case 'circle':
+      case 'ellipse': {
+        const rx = l.type === 'circle' ? l.r : l.rx;
+        const ry = l.type === 'circle' ? l.r : l.ry;
+        const [px, py] = this.toPixel(l.cx, l.cy);
+        ctx.beginPath();
+        // Canvas y points down: a data angle a (from +x toward +y) is −a on screen.
+        ctx.ellipse(px, py, Math.abs(rx * this.frame.sx), Math.abs(ry * this.frame.sy), -(l.angle || 0), 0, 2 * Math.PI);
+        if (l.fill) ctx.fill();
+        ctx.stroke();
+        break;
+      }
+      case 'arrow': {
+        const [px, py] = this.toPixel(l.x, l.y);
+        let qx;
+        let qy;
+        if (l.lengthPx) {
+          const n = Math.hypot(l.dx, l.dy) || 1;
+          qx = px + (l.dx / n) * l.lengthPx;
+          qy = py - (l.dy / n) * l.lengthPx;
+        } else {
+          [qx, qy] = this.toPixel(l.x + l.dx, l.y + l.dy);
+        }
+        arrow(ctx, px, py, qx, qy, l.head || 8);
+        if (l.text) {
+          ctx.font = SMALL_FONT;
+          ctx.fillStyle = l.textColor || l.color || '#000';
+          ctx.textAlign = 'left';
+          ctx.textBaseline = 'middle';
+          ctx.fillText(l.text, qx + 4, qy);
+        }
+        break;
+      }
+      case 'text': {
+        const [px, py] = this.toPixel(l.x, l.y);
+        ctx.font = l.font || SMALL_FONT;
+        ctx.textAlign = l.align || 'left';
+        ctx.textBaseline = l.baseline || 'middle';
+        ctx.fillText(l.text, px + (l.dx || 0), py + (l.dy || 0));
+        break;
+      }
+      case 'hline':
+      case 'vline': {
+        const { left, right, top, bottom } = this.frame;
+        ctx.beginPath();
+        if (l.type === 'hline') {
+          const [, py] = this.toPixel(0, l.y);
+          ctx.moveTo(left, py);
+          ctx.lineTo(right, py);
+        } else {
+          const [px] = this.toPixel(l.x, 0);
+          ctx.moveTo(px, top);
+          ctx.lineTo(px, bottom);
+        }
+        ctx.stroke();
+        break;
+      }
+      case 'heatmap':
+        this.#heatmap(l);
+        break;
+      case 'windArrows': {
+        // Screen-anchored inset (top-left): one arrow per item, pointing where the wind blows.
+        if (!l.items.length) break;
+        const { left, top } = this.frame;
+        ctx.font = SMALL_FONT;
+        const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width));
+        const rowH = 18;
+        const w = 52 + tw;
+        const boxH = 18 + l.items.length * rowH;
+        ctx.globalAlpha = 1;
+        ctx.fillStyle = 'rgba(255,255,255,0.85)';
+        ctx.fillRect(left + 6, top + 6, w, boxH);
+        ctx.strokeStyle = '#bbb';
+        ctx.lineWidth = 1;
+        ctx.strokeRect(left + 6.5, top + 6.5, w - 1, boxH - 1);
+        ctx.fillStyle = '#222';
+        ctx.textAlign = 'left';
+        ctx.textBaseline = 'middle';
+        ctx.fillText(l.title || 'wind', left + 12, top + 15);
+        l.items.forEach((it, i) => {
+          const cx = left + 28;
+          const cy = top + 24 + rowH * i + rowH / 2;
+          const n = Math.hypot(it.east, it.north) || 1;
+          const len = Math.min(it.lengthPx, 36) / 2;
+          const ux = it.east / n;
+          const uy = -it.north / n;
+          ctx.strokeStyle = ctx.fillStyle = it.color;
+          ctx.lineWidth = 1.5;
+          arrow(ctx, cx - ux * len, cy - uy * len, cx + ux * len, cy + uy * len, 6);
+          ctx.fillStyle = '#222';
+          ctx.fillText(it.text, left + 50, cy);
+        });
+        break;
+      }
+      case 'legend':
+        break;
+      default:
+        break;
+    }
+    ctx.restore();
+  }
+
+  #polyline(xs, ys, from, to) {
+    const ctx = this.ctx;
+    ctx.beginPath();
+    let pen = false;
+    for (let i = from; i < to; i++) {
+      if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) {
+        pen = false;
+        continue;
+      }
+      const [px, py] = this.toPixel(xs[i], ys[i]);
+      if (pen) ctx.lineTo(px, py);
+      else ctx.moveTo(px, py);
+      pen = true;
+    }
+    ctx.stroke();
+  }
+
+  #heatmap(l) {
+    // values[j * nx + i]: i along x (from x0 to x1), j along y (from y0 to y1), cell-centred.
+    const img = document.createElement('canvas');
+    img.width = l.nx;
+    img.height = l.ny;
+    const ictx = img.getContext('2d');
+    const data = ictx.createImageData(l.nx, l.ny);
+    for (let j = 0; j < l.ny; j++) {
+      for (let i = 0; i < l.nx; i++) {
+        const v = l.values[j * l.nx + i];
+        const [r, g, b, a] = l.colormap(v);
+        const o = ((l.ny - 1 - j) * l.nx + i) * 4;
+        data.data[o] = r;
+        data.data[o + 1] = g;
+        data.data[o + 2] = b;
+        data.data[o + 3] = a ?? 255;
+      }
+    }
+    ictx.putImageData(data, 0, 0);
+    const [ax, ay] = this.toPixel(l.x0, l.y1);
+    const [bx, by] = this.toPixel(l.x1, l.y0);
+    this.ctx.imageSmoothingEnabled = false;
+    this.ctx.drawImage(img, ax, ay, bx - ax, by - ay);
+  }
+}
+
+function marker(ctx, shape, x, y, r) {
+  ctx.beginPath();
+  if (shape === 'cross') {
+    ctx.moveTo(x - r, y - r);
+    ctx.lineTo(x + r, y + r);
+    ctx.moveTo(x - r, y + r);
+    ctx.lineTo(x + r, y - r);
+    ctx.stroke();
+  } else if (shape === 'square') {
+    ctx.rect(x - r, y - r, 2 * r, 2 * r);
+    ctx.fill();
+    ctx.stroke();
+  } else if (shape === 'ring') {
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.stroke();
+  } else if (shape === 'target') {
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.moveTo(x - r - 3, y);
+    ctx.lineTo(x + r + 3, y);
+    ctx.moveTo(x, y - r - 3);
+    ctx.lineTo(x, y + r + 3);
+    ctx.stroke();
+  } else {
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+}
+
+function arrow(ctx, x0, y0, x1, y1, head) {
+  const a = Math.atan2(y1 - y0, x1 - x0);
+  ctx.beginPath();
+  ctx.moveTo(x0, y0);
+  ctx.lineTo(x1, y1);
+  ctx.stroke();
+  ctx.beginPath();
+  ctx.moveTo(x1, y1);
+  ctx.lineTo(x1 - head * Math.cos(a - 0.4), y1 - head * Math.sin(a - 0.4));
+  ctx.lineTo(x1 - head * Math.cos(a + 0.4), y1 - head * Math.sin(a + 0.4));
+  ctx.closePath();
+  ctx.fill();
+}
+
+function extend(b, x, y) {
+  if (!Number.isFinite(x) || !Number.isFinite(y)) return;
+  b.x0 = Math.min(b.x0, x);
+  b.x1 = Math.max(b.x1, x);
+  b.y0 = Math.min(b.y0, y);
+  b.y1 = Math.max(b.y1, y);
+}
+
+/** Bounds of all layers that carry data (arrows with pixel length and lines across don't). */
+export function dataBounds(layers, include) {
+  const b = { x0: Infinity, x1: -Infinity, y0: Infinity, y1: -Infinity };
+  for (const l of layers) {
+    if (l.noBounds) continue;
+    if (l.type === 'line' || l.type === 'colorline' || l.type === 'points') {
+      for (let i = 0; i < l.x.length; i++) extend(b, l.x[i], l.y[i]);
+    } else if (l.type === 'circle') {
+      extend(b, l.cx - l.r, l.cy - l.r);
+      extend(b, l.cx + l.r, l.cy + l.r);
+    } else if (l.type === 'ellipse') {
+      const r = Math.max(Math.abs(l.rx), Math.abs(l.ry));
+      extend(b, l.cx - r, l.cy - r);
+      extend(b, l.cx + r, l.cy + r);
+    } else if (l.type === 'heatmap') {
+      extend(b, l.x0, l.y0);
+      extend(b, l.x1, l.y1);
+    } else if (l.type === 'arrow' && !l.lengthPx) {
+      extend(b, l.x, l.y);
+      extend(b, l.x + l.dx, l.y + l.dy);
+    } else if (l.type === 'text' || (l.type === 'arrow' && l.lengthPx)) {
+      extend(b, l.x, l.y);
+    }
+  }
+  if (include) for (const [x, y] of include) extend(b, x, y);
+  if (!Number.isFinite(b.x0) || !Number.isFinite(b.y0)) return null;
+  return b;
+}
+
+function padBounds(b, pad, equal) {
+  let { x0, x1, y0, y1 } = b;
+  if (x1 - x0 < 1e-9) {
+    const d = Math.max(Math.abs(x0) * 0.1, equal ? (y1 - y0) / 2 : 0, 1);
+    x0 -= d;
+    x1 += d;
+  }
+  if (y1 - y0 < 1e-9) {
+    const d = Math.max(Math.abs(y0) * 0.1, equal ? (x1 - x0) / 2 : 0, 1);
+    y0 -= d;
+    y1 += d;
+  }
+  const px = (x1 - x0) * pad;
+  const py = (y1 - y0) * pad;
+  return { x0: x0 - px, x1: x1 + px, y0: y0 - py, y1: y1 + py };
+}
+
+/**
+ * Marching squares: the segments where a cell-centred grid (values[j * nx + i], cell centres at
+ * x0 + (i + 0.5) dx, y0 + (j + 0.5) dy) crosses `level`. Returns [ax, ay, bx, by, …].
+ */
+export function contourSegments(values, nx, ny, x0, y0, dx, dy, level = 0) {
+  const out = [];
+  const cx = (i) => x0 + (i + 0.5) * dx;
+  const cy = (j) => y0 + (j + 0.5) * dy;
+  for (let j = 0; j + 1 < ny; j++) {
+    for (let i = 0; i + 1 < nx; i++) {
+      const v = [values[j * nx + i], values[j * nx + i + 1], values[(j + 1) * nx + i + 1], values[(j + 1) * nx + i]];
+      if (v.some((a) => !Number.isFinite(a))) continue;
+      const corners = [
+        [cx(i), cy(j)],
+        [cx(i + 1), cy(j)],
+        [cx(i + 1), cy(j + 1)],
+        [cx(i), cy(j + 1)],
+      ];
+      const pts = [];
+      for (let e = 0; e < 4; e++) {
+        const a = v[e] - level;
+        const b = v[(e + 1) % 4] - level;
+        if ((a < 0) !== (b < 0)) {
+          const t = a / (a - b);
+          const [ax, ay] = corners[e];
+          const [bx, by] = corners[(e + 1) % 4];
+          pts.push([ax + (bx - ax) * t, ay + (by - ay) * t]);
+        }
+      }
+      if (pts.length === 2) out.push(pts[0][0], pts[0][1], pts[1][0], pts[1][1]);
+      else if (pts.length === 4) out.push(...pts[0], ...pts[1], ...pts[2], ...pts[3]);
+    }
+  }
+  return out;
+}

@@ -1,0 +1,355 @@
+// The page state (always SI), its conversion to and from the scenario document the wasm package
+// and the CLI read, and its persistence in localStorage and the URL hash (versioned, size-bounded).
+
+export const STATE_VERSION = 1;
+/** Most characters of sounding text the page accepts (the core's scenario limit is 8 MiB). */
+export const MAX_TEXT_CHARS = 8 * 1024 * 1024;
+/** Most bytes of a scenario JSON file. */
+export const MAX_SCENARIO_FILE_BYTES = 16 * 1024 * 1024;
+/** Most characters of a URL hash the page decodes, and most it writes. */
+const MAX_HASH_READ = 4 * 1024 * 1024;
+const MAX_HASH_WRITE = 256 * 1024;
+/** Most characters stored in localStorage. */
+const MAX_STORAGE_CHARS = 4 * 1024 * 1024;
+const STORAGE_KEY = 'parafoil-planner.state';
+const HASH_PREFIX = '#v1.';
+
+export const DEFAULT_OPTIONS = {
+  energy_management_margin: 5,
+  min_control_energy_margin: 1,
+  replan_threshold_m: 10,
+  replan_rate_hz: 0.2,
+  replan_every_cycle: false,
+  guidance_rate_hz: 10,
+  reference_samples: 400,
+};
+export const DEFAULT_ERRORS = {
+  navigation: false,
+  wind_error_fraction: 0,
+  gust_ms: 0,
+  mass_factor: 1,
+  lift_factor: 1,
+  drag_factor: 1,
+};
+export const DEFAULT_CAMPAIGN = {
+  runs: 100,
+  seed: 1,
+  position_square_m: 800,
+  random_heading: true,
+  mass_sigma: 0.1,
+  lift_sigma: 0.05,
+  drag_sigma: 0.05,
+  wind_error_fraction: 0.2,
+  navigation: true,
+};
+
+export function defaultState(presetSpec) {
+  return {
+    v: STATE_VERSION,
+    units: { length: 'm', speed: 'ms' },
+    canopy: { preset: 'parafoil-1', spec: presetSpec ? { ...presetSpec } : null },
+    wind: { kind: 'constant', text: '', pick: 0, from_deg: 270, speed_ms: 5, levels: [] },
+    wind_speed_cap_ms: 30,
+    target: { mode: 'local', latitude_deg: null, longitude_deg: null, elevation_m: null },
+    final_heading: { auto: true, deg: 90 },
+    release: { north_m: -300, east_m: -200, altitude_agl_m: 600, heading_deg: 0 },
+    guidance: 'paper',
+    longitudinal_control: true,
+    options: { ...DEFAULT_OPTIONS },
+    errors: { ...DEFAULT_ERRORS },
+    seed: 1,
+    campaign: { ...DEFAULT_CAMPAIGN },
+    view: { windFixed: false, altitudeAxis: 'distance', windView: 'speed' },
+    map: { half_width_m: 1500, resolution: 41 },
+  };
+}
+
+const isNum = (v) => typeof v === 'number' && Number.isFinite(v);
+const isObj = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+
+/** Copies into `base` only the keys it has, and only values of the same type (numbers finite). */
+function mergeTyped(base, src, nullable = new Set()) {
+  if (!isObj(src)) return base;
+  for (const key of Object.keys(base)) {
+    if (!(key in src)) continue;
+    const b = base[key];
+    const v = src[key];
+    if (v === null && (nullable.has(key) || b === null)) base[key] = null;
+    else if (typeof b === 'number' || (b === null && nullable.has(key))) {
+      if (isNum(v)) base[key] = v;
+    } else if (typeof b === 'boolean') {
+      if (typeof v === 'boolean') base[key] = v;
+    } else if (typeof b === 'string') {
+      if (typeof v === 'string') base[key] = v;
+    }
+  }
+  return base;
+}
+
+/**
+ * A state from untrusted JSON (localStorage, URL, file): starts from the defaults and takes only
+ * known keys with the right types, so a damaged or hostile document cannot inject anything.
+ */
+export function sanitizeState(raw, presetSpecs) {
+  const firstSpec = presetSpecs.get('parafoil-1') || presetSpecs.values().next().value;
+  const s = defaultState(firstSpec);
+  if (!isObj(raw) || raw.v !== STATE_VERSION) return s;
+  if (isObj(raw.units)) {
+    s.units.length = raw.units.length === 'ft' ? 'ft' : 'm';
+    s.units.speed = raw.units.speed === 'kt' ? 'kt' : 'ms';
+  }
+  if (isObj(raw.canopy)) {
+    const id = typeof raw.canopy.preset === 'string' ? raw.canopy.preset : 'parafoil-1';
+    const base = presetSpecs.get(id) || firstSpec;
+    s.canopy.preset = presetSpecs.has(id) || id === 'custom' ? id : 'parafoil-1';
+    s.canopy.spec = mergeTyped({ ...base }, raw.canopy.spec);
+    if (typeof s.canopy.spec.name === 'string') s.canopy.spec.name = s.canopy.spec.name.slice(0, 200);
+  }
+  if (isObj(raw.wind)) {
+    const w = raw.wind;
+    if (['sounding', 'constant', 'table'].includes(w.kind)) s.wind.kind = w.kind;
+    if (typeof w.text === 'string') s.wind.text = w.text.slice(0, MAX_TEXT_CHARS);
+    if (Number.isInteger(w.pick) && w.pick >= 0) s.wind.pick = w.pick;
+    if (isNum(w.from_deg)) s.wind.from_deg = w.from_deg;
+    if (isNum(w.speed_ms)) s.wind.speed_ms = w.speed_ms;
+    s.wind.levels = sanitizeLevels(w.levels);
+  }
+  if (raw.wind_speed_cap_ms === null || isNum(raw.wind_speed_cap_ms)) s.wind_speed_cap_ms = raw.wind_speed_cap_ms;
+  if (isObj(raw.target)) {
+    s.target.mode = raw.target.mode === 'geo' ? 'geo' : 'local';
+    mergeTyped(s.target, raw.target, new Set(['latitude_deg', 'longitude_deg', 'elevation_m']));
+  }
+  if (isObj(raw.final_heading)) mergeTyped(s.final_heading, raw.final_heading);
+  mergeTyped(s.release, raw.release);
+  if (['paper', 'homing', 't-approach'].includes(raw.guidance)) s.guidance = raw.guidance;
+  if (typeof raw.longitudinal_control === 'boolean') s.longitudinal_control = raw.longitudinal_control;
+  mergeTyped(s.options, raw.options);
+  mergeTyped(s.errors, raw.errors);
+  if (Number.isInteger(raw.seed) && raw.seed >= 0) s.seed = raw.seed;
+  mergeTyped(s.campaign, raw.campaign);
+  if (isObj(raw.view)) {
+    if (typeof raw.view.windFixed === 'boolean') s.view.windFixed = raw.view.windFixed;
+    if (['distance', 'time'].includes(raw.view.altitudeAxis)) s.view.altitudeAxis = raw.view.altitudeAxis;
+    if (['speed', 'direction', 'hodograph'].includes(raw.view.windView)) s.view.windView = raw.view.windView;
+  }
+  mergeTyped(s.map, raw.map);
+  return s;
+}
+
+function sanitizeLevels(levels) {
+  if (!Array.isArray(levels)) return [];
+  const out = [];
+  for (const l of levels.slice(0, 5000)) {
+    if (isObj(l) && isNum(l.height_agl_m) && isNum(l.from_deg) && isNum(l.speed_ms)) {
+      out.push({ height_agl_m: l.height_agl_m, from_deg: l.from_deg, speed_ms: l.speed_ms });
+    }
+  }
+  return out;
+}
+
+/** The scenario document (the JSON the CLI reads and the wasm functions take). */
+export function toScenario(state, presetSpecs) {
+  const c = state.canopy;
+  let canopy;
+  const base = presetSpecs.get(c.preset);
+  if (base) {
+    const overrides = {};
+    for (const [k, v] of Object.entries(c.spec)) if (base[k] !== v) overrides[k] = v;
+    canopy = { preset: c.preset, overrides };
+  } else {
+    canopy = { ...c.spec };
+  }
+  const w = state.wind;
+  const elevation = state.target.elevation_m;
+  let wind;
+  if (w.kind === 'sounding') wind = { kind: 'sounding', text: w.text, pick: w.pick, ground_elevation_m: elevation ?? null };
+  else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })) };
+  else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms };
+  const doc = { canopy, wind };
+  if (state.wind_speed_cap_ms !== null) doc.wind_speed_cap_ms = state.wind_speed_cap_ms;
+  if (state.target.mode === 'geo' && isNum(state.target.latitude_deg) && isNum(state.target.longitude_deg)) {
+    doc.target = { latitude_deg: state.target.latitude_deg, longitude_deg: state.target.longitude_deg, elevation_m: elevation ?? null };
+  }
+  doc.final_heading_deg = state.final_heading.auto ? null : state.final_heading.deg;
+  doc.release = { ...state.release };
+  doc.guidance = state.guidance;
+  doc.longitudinal_control = state.longitudinal_control;
+  doc.options = { ...state.options };
+  doc.errors = { ...state.errors };
+  doc.seed = state.seed;
+  return doc;
+}
+
+/**
+ * A state from a scenario document (a loaded file). Keeps the page-only parts (units, campaign,
+ * views) of `current`. Throws an Error naming the path at fault for wrong shapes; values are then
+ * validated by the wasm core like any input.
+ */
+export function fromScenario(doc, current, presetSpecs) {
+  if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
+  const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
+  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed'];
+  for (const k of Object.keys(doc)) if (!known.includes(k)) throw new Error(`scenario.${k}: unknown field`);
+  if (doc.canopy !== undefined) {
+    if (!isObj(doc.canopy)) throw new Error('scenario.canopy: expected an object');
+    if (typeof doc.canopy.preset === 'string') {
+      const base = presetSpecs.get(doc.canopy.preset);
+      if (!base) throw new Error(`scenario.canopy.preset: unknown preset ${JSON.stringify(doc.canopy.preset.slice(0, 40))}`);
+      const overrides = isObj(doc.canopy.overrides) ? doc.canopy.overrides : {};
+      for (const k of Object.keys(overrides)) if (!(k in base)) throw new Error(`scenario.canopy.overrides.${k}: unknown canopy field`);
+      s.canopy = { preset: doc.canopy.preset, spec: mergeTyped({ ...base }, overrides) };
+    } else {
+      const base = presetSpecs.get('parafoil-1');
+      for (const k of Object.keys(doc.canopy)) if (!(k in base)) throw new Error(`scenario.canopy.${k}: unknown canopy field`);
+      s.canopy = { preset: 'custom', spec: mergeTyped({ ...base }, doc.canopy) };
+    }
+  }
+  if (doc.wind !== undefined) {
+    const w = doc.wind;
+    if (!isObj(w)) throw new Error('scenario.wind: expected an object');
+    if (w.kind === 'sounding') {
+      if (typeof w.text !== 'string') throw new Error('scenario.wind.text: expected the sounding text');
+      if (w.text.length > MAX_TEXT_CHARS) throw new Error(`scenario.wind.text: longer than ${MAX_TEXT_CHARS} characters`);
+      s.wind.kind = 'sounding';
+      s.wind.text = w.text;
+      s.wind.pick = Number.isInteger(w.pick) && w.pick >= 0 ? w.pick : 0;
+      if (isNum(w.ground_elevation_m)) s.target.elevation_m = w.ground_elevation_m;
+    } else if (w.kind === 'constant') {
+      s.wind.kind = 'constant';
+      if (!isNum(w.from_deg)) throw new Error('scenario.wind.from_deg: expected a number');
+      if (!isNum(w.speed_ms)) throw new Error('scenario.wind.speed_ms: expected a number');
+      s.wind.from_deg = w.from_deg;
+      s.wind.speed_ms = w.speed_ms;
+    } else if (w.kind === 'table') {
+      s.wind.kind = 'table';
+      s.wind.levels = sanitizeLevels(w.levels);
+      if (!s.wind.levels.length) throw new Error('scenario.wind.levels: expected levels with height_agl_m, from_deg, speed_ms');
+    } else {
+      throw new Error('scenario.wind.kind: expected "sounding", "constant" or "table"');
+    }
+  }
+  if (doc.wind_speed_cap_ms !== undefined) s.wind_speed_cap_ms = isNum(doc.wind_speed_cap_ms) ? doc.wind_speed_cap_ms : null;
+  if (doc.target !== undefined && doc.target !== null) {
+    if (!isObj(doc.target)) throw new Error('scenario.target: expected an object');
+    s.target.mode = 'geo';
+    mergeTyped(s.target, doc.target, new Set(['latitude_deg', 'longitude_deg', 'elevation_m']));
+  } else if (doc.target === null) s.target.mode = 'local';
+  if (doc.final_heading_deg !== undefined) {
+    if (doc.final_heading_deg === null) s.final_heading.auto = true;
+    else if (isNum(doc.final_heading_deg)) s.final_heading = { auto: false, deg: doc.final_heading_deg };
+    else throw new Error('scenario.final_heading_deg: expected a number or null');
+  }
+  if (doc.release !== undefined) {
+    if (!isObj(doc.release)) throw new Error('scenario.release: expected an object');
+    for (const k of Object.keys(doc.release)) if (!(k in s.release)) throw new Error(`scenario.release.${k}: unknown field`);
+    mergeTyped(s.release, doc.release);
+  }
+  if (doc.guidance !== undefined) {
+    if (!['paper', 'homing', 't-approach'].includes(doc.guidance)) throw new Error('scenario.guidance: expected paper, homing or t-approach');
+    s.guidance = doc.guidance;
+  }
+  if (typeof doc.longitudinal_control === 'boolean') s.longitudinal_control = doc.longitudinal_control;
+  if (doc.options !== undefined) mergeTyped(s.options, doc.options);
+  if (doc.errors !== undefined) mergeTyped(s.errors, doc.errors);
+  if (Number.isInteger(doc.seed) && doc.seed >= 0) s.seed = doc.seed;
+  return s;
+}
+
+// ---- persistence ----------------------------------------------------------------------------
+
+function toBase64Url(bytes) {
+  let bin = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+function fromBase64Url(s) {
+  const b = atob(s.replace(/-/g, '+').replace(/_/g, '/'));
+  const out = new Uint8Array(b.length);
+  for (let i = 0; i < b.length; i++) out[i] = b.charCodeAt(i);
+  return out;
+}
+
+async function deflate(text) {
+  const stream = new Blob([text]).stream().pipeThrough(new CompressionStream('deflate-raw'));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+async function inflate(bytes, limit) {
+  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate-raw'));
+  const reader = stream.getReader();
+  const chunks = [];
+  let size = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    size += value.length;
+    if (size > limit) {
+      await reader.cancel();
+      throw new Error('the link holds more data than the page accepts');
+    }
+    chunks.push(value);
+  }
+  return new TextDecoder().decode(await new Blob(chunks).arrayBuffer());
+}
+
+/** The state for sharing: a sounding too big for a link becomes the table of its parsed levels. */
+function compactState(state, reportLevels) {
+  const s = structuredClone(state);
+  if (s.wind.kind === 'sounding' && reportLevels && reportLevels.length) {
+    s.wind = { ...s.wind, kind: 'table', text: '', levels: reportLevels };
+  } else if (s.wind.kind !== 'sounding') {
+    s.wind.text = '';
+  }
+  return s;
+}
+
+export async function encodeHash(state, reportLevels) {
+  let s = state.wind.kind === 'sounding' ? state : { ...state, wind: { ...state.wind, text: '' } };
+  let hash = HASH_PREFIX + toBase64Url(await deflate(JSON.stringify(s)));
+  if (hash.length > MAX_HASH_WRITE) {
+    s = compactState(state, reportLevels);
+    hash = HASH_PREFIX + toBase64Url(await deflate(JSON.stringify(s)));
+  }
+  return hash.length <= MAX_HASH_WRITE ? hash : null;
+}
+
+export async function decodeHash(hash) {
+  if (!hash || !hash.startsWith(HASH_PREFIX)) return null;
+  if (hash.length > MAX_HASH_READ) throw new Error('the link is too long');
+  const text = await inflate(fromBase64Url(hash.slice(HASH_PREFIX.length)), MAX_TEXT_CHARS * 2);
+  return JSON.parse(text);
+}
+
+export function saveLocal(state, reportLevels) {
+  let text = JSON.stringify(state);
+  if (text.length > MAX_STORAGE_CHARS) text = JSON.stringify(compactState(state, reportLevels));
+  try {
+    localStorage.setItem(STORAGE_KEY, text);
+    return true;
+  } catch {
+    try {
+      localStorage.setItem(STORAGE_KEY, JSON.stringify(compactState(state, reportLevels)));
+      return true;
+    } catch {
+      return false;
+    }
+  }
+}
+
+export function loadLocal() {
+  try {
+    const text = localStorage.getItem(STORAGE_KEY);
+    if (!text || text.length > MAX_STORAGE_CHARS * 2) return null;
+    return JSON.parse(text);
+  } catch {
+    return null;
+  }
+}
+
+export function clearLocal() {
+  try {
+    localStorage.removeItem(STORAGE_KEY);
+  } catch {
+    /* storage may be disabled: nothing to clear */
+  }
+}

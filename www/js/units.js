@@ -1,0 +1,59 @@
+// Display units. The state and the wasm API are always SI (m, m/s); only what people read and type
+// is converted.
+
+export const FT_PER_M = 1 / 0.3048;
+export const KT_PER_MS = 3600 / 1852;
+
+let length = 'm';
+let speed = 'ms';
+const listeners = new Set();
+
+export function setUnits(units) {
+  length = units.length === 'ft' ? 'ft' : 'm';
+  speed = units.speed === 'kt' ? 'kt' : 'ms';
+  for (const fn of listeners) fn();
+}
+export function getUnits() {
+  return { length, speed };
+}
+export function onUnitsChange(fn) {
+  listeners.add(fn);
+}
+
+/** Unit label for a quantity kind: 'length', 'speed', or anything else (returned unchanged). */
+export function unitLabel(kind) {
+  if (kind === 'length') return length;
+  if (kind === 'speed') return speed === 'kt' ? 'kt' : 'm/s';
+  return '';
+}
+
+/** SI → display. */
+export function toDisplay(kind, si) {
+  if (si === null || si === undefined || !Number.isFinite(si)) return si;
+  if (kind === 'length' && length === 'ft') return si * FT_PER_M;
+  if (kind === 'speed' && speed === 'kt') return si * KT_PER_MS;
+  return si;
+}
+
+/** Display → SI. */
+export function fromDisplay(kind, value) {
+  if (value === null || value === undefined || !Number.isFinite(value)) return value;
+  if (kind === 'length' && length === 'ft') return value / FT_PER_M;
+  if (kind === 'speed' && speed === 'kt') return value / KT_PER_MS;
+  return value;
+}
+
+/** Factor from SI to display for a kind (for scaling whole arrays). */
+export function factor(kind) {
+  return toDisplay(kind, 1);
+}
+
+/** A length for reading: "123 m" / "404 ft". */
+export function showLength(si, decimals = 0) {
+  if (!Number.isFinite(si)) return '–';
+  return `${toDisplay('length', si).toFixed(decimals)} ${unitLabel('length')}`;
+}
+export function showSpeed(si, decimals = 1) {
+  if (!Number.isFinite(si)) return '–';
+  return `${toDisplay('speed', si).toFixed(decimals)} ${unitLabel('speed')}`;
+}
