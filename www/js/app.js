@@ -294,6 +294,8 @@ function setUnits(u) {
   drawAll();
   renderSummaries();
   renderReport();
+  renderReleaseGeo();
+  checkCanopy();
   mc.draw();
   mc.table();
   persistSoon();
@@ -637,7 +639,7 @@ function drawWind() {
   if (!plots.wind) return;
   const v = windLayers({ levels: levels(), mode: state.view.windView, state, groundMsl: groundElevation() });
   plots.wind.opts.equalAspect = Boolean(v.equal);
-  plots.wind.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, bounds: v.bounds, include: v.include, empty: 'No wind profile (the sounding did not parse)' });
+  plots.wind.set(v.layers, { title: v.title, xLabel: v.xLabel, yLabel: v.yLabel, bounds: v.bounds, include: v.include, empty: 'No wind profile (the sounding did not parse)' });
 }
 
 function drawRelease() {

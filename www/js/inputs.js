@@ -149,7 +149,9 @@ export function refreshInputs(state) {
     else if (spec.type === 'text') input.value = v ?? '';
     else {
       if (invalid.has(input.id) && document.activeElement === input) continue;
-      input.value = v === null || v === undefined ? '' : roundForDisplay(spec.kind ? toDisplay(spec.kind, v) : v);
+      const converted = spec.kind && toDisplay(spec.kind, 1) !== 1;
+      const shown = spec.kind ? toDisplay(spec.kind, v) : v;
+      input.value = v === null || v === undefined ? '' : converted ? String(Number(shown.toFixed(2))) : roundForDisplay(shown);
       clearError(input);
     }
   }

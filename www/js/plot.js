@@ -215,7 +215,29 @@ export class Plot {
     const left = MARGIN.left;
     const right = cssW - MARGIN.right;
     const top = MARGIN.top;
-    const bottom = cssH - MARGIN.bottom;
+    // Narrow plots get their legend in a band under the axes instead of over the data.
+    this.legendBand = null;
+    const items = this.#legendItems();
+    if (items.length && right - left < 520) {
+      ctx.font = SMALL_FONT;
+      const widths = items.map((it) => ctx.measureText(it.label).width + 34);
+      const rows = [];
+      let row = [];
+      let x = 0;
+      widths.forEach((w, i) => {
+        if (x + w > cssW - 16 && row.length) {
+          rows.push(row);
+          row = [];
+          x = 0;
+        }
+        row.push({ item: items[i], x });
+        x += w;
+      });
+      if (row.length) rows.push(row);
+      this.legendBand = rows;
+    }
+    const band = this.legendBand ? this.legendBand.length * 15 + 4 : 0;
+    const bottom = cssH - MARGIN.bottom - band;
     ctx.font = FONT;
     ctx.fillStyle = '#222';
     ctx.textAlign = 'left';
@@ -291,7 +313,7 @@ export class Plot {
     ctx.fillStyle = '#222';
     ctx.textAlign = 'center';
     ctx.textBaseline = 'bottom';
-    ctx.fillText(this.opts.xLabel, (left + right) / 2, this.frame.height - 4);
+    ctx.fillText(this.opts.xLabel, (left + right) / 2, bottom + MARGIN.bottom - 4);
     ctx.save();
     ctx.translate(13, (top + bottom) / 2);
     ctx.rotate(-Math.PI / 2);
@@ -325,14 +347,48 @@ export class Plot {
     ctx.fillText(`${tickLabel(step, step)} ${this.opts.scaleBar}`, x + len / 2, y - 3);
   }
 
-  #legend() {
+  #legendItems() {
     const items = [];
     for (const l of this.layers) {
       if (l.type === 'legend') items.push(...l.items);
       else if (l.label) items.push({ label: l.label, color: l.color || '#000', dash: l.dash, kind: l.type });
     }
+    return items;
+  }
+
+  #legendSwatch(it, x, yy) {
+    const ctx = this.ctx;
+    ctx.strokeStyle = it.color;
+    ctx.fillStyle = it.color;
+    ctx.lineWidth = 2;
+    ctx.setLineDash(it.dash || []);
+    if (it.kind === 'points') {
+      ctx.beginPath();
+      ctx.arc(x + 13, yy, 3.5, 0, 2 * Math.PI);
+      ctx.fill();
+    } else {
+      ctx.beginPath();
+      ctx.moveTo(x + 4, yy);
+      ctx.lineTo(x + 22, yy);
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+    ctx.fillStyle = '#222';
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(it.label, x + 28, yy);
+  }
+
+  #legend() {
+    const items = this.#legendItems();
     if (!items.length) return;
     const ctx = this.ctx;
+    ctx.font = SMALL_FONT;
+    if (this.legendBand) {
+      const y0 = this.frame.height - this.legendBand.length * 15 - 2;
+      this.legendBand.forEach((row, r) => row.forEach(({ item, x }) => this.#legendSwatch(item, 8 + x, y0 + r * 15 + 7)));
+      return;
+    }
     ctx.font = SMALL_FONT;
     const w = Math.max(...items.map((i) => ctx.measureText(i.label).width)) + 34;
     const lh = 15;
@@ -344,28 +400,7 @@ export class Plot {
     ctx.strokeStyle = '#bbb';
     ctx.lineWidth = 1;
     ctx.strokeRect(x + 0.5, y + 0.5, w - 1, items.length * lh + 5);
-    items.forEach((it, i) => {
-      const yy = y + 3 + i * lh + lh / 2;
-      ctx.strokeStyle = it.color;
-      ctx.fillStyle = it.color;
-      ctx.lineWidth = 2;
-      ctx.setLineDash(it.dash || []);
-      if (it.kind === 'points') {
-        ctx.beginPath();
-        ctx.arc(x + 13, yy, 3.5, 0, 2 * Math.PI);
-        ctx.fill();
-      } else {
-        ctx.beginPath();
-        ctx.moveTo(x + 4, yy);
-        ctx.lineTo(x + 22, yy);
-        ctx.stroke();
-      }
-      ctx.setLineDash([]);
-      ctx.fillStyle = '#222';
-      ctx.textAlign = 'left';
-      ctx.textBaseline = 'middle';
-      ctx.fillText(it.label, x + 28, yy);
-    });
+    items.forEach((it, i) => this.#legendSwatch(it, x, y + 3 + i * lh + lh / 2));
   }
 
   #layer(l) {
@@ -489,6 +524,8 @@ export class Plot {
         if (!l.items.length) break;
         const { left, top } = this.frame;
         ctx.font = SMALL_FONT;
+        const narrow = this.frame.right - left < 520;
+        for (const it of l.items) it.text = narrow ? it.short : it.long;
         const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width));
         const rowH = 18;
         const w = 52 + tw;

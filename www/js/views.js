@@ -133,7 +133,8 @@ function windArrowItems(levels, top, L, S) {
       north: n,
       east: e,
       lengthPx: 8 + (32 * sp) / maxSpeed,
-      text: `${(hh * L).toFixed(0)} ${unitLabel('length')} AGL: ${(sp * S).toFixed(1)} ${unitLabel('speed')}`,
+      long: `${(hh * L).toFixed(0)} ${unitLabel('length')} AGL: ${(sp * S).toFixed(1)} ${unitLabel('speed')}`,
+      short: `${(hh * L).toFixed(0)}: ${(sp * S).toFixed(1)}`,
       color: rampColor([[0, [40, 90, 160]], [1, [180, 40, 40]]], i / 4),
     };
   });
@@ -192,7 +193,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
   }
   if (legend.length) layers.push({ type: 'legend', items: legend });
   const top = state.release.altitude_agl_m;
-  layers.push({ type: 'windArrows', items: windArrowItems(levels, top, L, S), title: 'wind (toward)' });
+  layers.push({ type: 'windArrows', items: windArrowItems(levels, top, L, S), title: `wind toward · ${unitLabel('length')} AGL: ${unitLabel('speed')}` });
   return layers;
 }
 
@@ -263,7 +264,7 @@ export function windLayers({ levels, mode, state, groundMsl }) {
   const layers = [];
   const hs = levels.map((l) => l.h * L);
   const top = state.release.altitude_agl_m * L;
-  const msl = Number.isFinite(groundMsl) ? ` · ground ${(groundMsl * L).toFixed(0)} ${unitLabel('length')} MSL` : '';
+  const msl = Number.isFinite(groundMsl) ? ` · ground at ${(groundMsl * L).toFixed(0)} ${unitLabel('length')} MSL` : '';
   if (mode === 'hodograph') {
     const within = levels.filter((l) => l.h <= state.release.altitude_agl_m * 1.5 + 1);
     const use = within.length >= 2 ? within : levels;
@@ -274,7 +275,7 @@ export function windLayers({ levels, mode, state, groundMsl }) {
       if (i % step === 0 || i === use.length - 1) layers.push({ type: 'text', x: l.east * S, y: l.north * S, text: `${(l.h * L).toFixed(0)}`, dx: 5, dy: -6, color: '#444' });
     });
     layers.push({ type: 'points', x: [0], y: [0], r: 3, shape: 'cross', color: '#000', include: true });
-    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')}); labels: ${unitLabel('length')} AGL${msl}`, equal: true, include: [[0, 0]] };
+    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')})`, title: `Hodograph (labels: ${unitLabel('length')} AGL)${msl}`, equal: true, include: [[0, 0]] };
   }
   if (levels.length) {
     const x = mode === 'direction' ? levels.map((l) => ((l.from % 360) + 360) % 360) : levels.map((l) => l.speed * S);
@@ -286,7 +287,8 @@ export function windLayers({ levels, mode, state, groundMsl }) {
   return {
     layers,
     xLabel: mode === 'direction' ? 'wind from (° true)' : `wind speed (${unitLabel('speed')})`,
-    yLabel: `height (${unitLabel('length')} AGL)${msl}`,
+    yLabel: `height (${unitLabel('length')} AGL)`,
+    title: `Wind profile${msl}`,
     bounds,
   };
 }
