@@ -412,6 +412,8 @@ function parseWindNow() {
   renderReport();
   drawWind();
   renderReleaseGeo();
+  // What was parsed, for tests and assistive tools: the text length and the outcome.
+  $('wind-fieldset').dataset.parsed = `${state.wind.kind}:${state.wind.text.length}:${report ? 'ok' : 'error'}`;
 }
 
 function parseTable(text) {
@@ -503,6 +505,7 @@ function runError(e) {
 }
 
 function planNow(userAsked = false) {
+  clearTimeout(timers.plan);
   $('run-error').textContent = '';
   clearCoreErrors();
   let scenario;
@@ -528,10 +531,13 @@ function planNow(userAsked = false) {
   }
   renderSummaries();
   drawAll();
+  markFlight();
+  $('panel-track').dataset.plan = plan ? plan.kind : '';
   return Boolean(plan);
 }
 
 function simulateNow() {
+  clearTimeout(timers.plan);
   $('run-error').textContent = '';
   let scenario;
   try {
@@ -552,7 +558,21 @@ function simulateNow() {
   }
   renderSummaries();
   drawAll();
-  $('panel-track').dataset.flight = flight ? 'true' : 'false';
+  markFlight();
+}
+
+/** Facts about the shown flight as data attributes (read by the end-to-end tests). */
+function markFlight() {
+  const panel = $('panel-track');
+  panel.dataset.flight = flight ? 'true' : 'false';
+  if (flight) {
+    panel.dataset.missM = String(flight.miss_m);
+    panel.dataset.landingNorthM = String(flight.landing_north_m);
+    panel.dataset.landingEastM = String(flight.landing_east_m);
+    panel.dataset.replay = replay ? String(replay.run) : '';
+  } else {
+    for (const k of ['missM', 'landingNorthM', 'landingEastM', 'replay']) delete panel.dataset[k];
+  }
 }
 
 function showReplay(scenario, run) {
@@ -567,7 +587,7 @@ function showReplay(scenario, run) {
   }
   renderSummaries();
   drawAll();
-  $('panel-track').dataset.flight = 'true';
+  markFlight();
 }
 
 function summaryRows(el, rows) {

@@ -134,6 +134,7 @@ export class MonteCarloPanel {
   #message(msg) {
     if (msg.type === 'ready') {
       this.ready = true;
+      $('panel-mc').dataset.worker = 'ready';
       return;
     }
     if (msg.type === 'scenario') {
@@ -155,6 +156,7 @@ export class MonteCarloPanel {
     if (msg.type === 'progress') {
       $('mc-progress').max = msg.total;
       $('mc-progress').value = msg.done;
+      $('panel-mc').dataset.progress = `${msg.done}/${msg.total}`;
       this.#status(`Running ${msg.done} of ${msg.total}…`);
     } else if (msg.type === 'cancelled') {
       this.#finish();
@@ -204,6 +206,7 @@ export class MonteCarloPanel {
     const ell = covarianceEllipse(xs, ys);
     if (ell) layers.push({ type: 'ellipse', ...ell, color: '#8e44ad', width: 1.5, dash: [6, 3], label: '95 % covariance ellipse' });
     const sel = this.selected === null ? null : runs.indexOf(this.selected);
+    $('view-scatter').dataset.landings = String(xs.length);
     layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', alpha: 0.8, hit: true, runs, highlight: sel >= 0 ? sel : null, label: `landings (${xs.length})` });
     layers.push({ type: 'points', x: [0], y: [0], r: 5, shape: 'target', color: '#b3261e', width: 2, label: 'target' });
     this.plot.set(layers, { xLabel: `east of target (${u})`, yLabel: `north of target (${u})`, keepView: false });

@@ -1,0 +1,375 @@
+// End-to-end tests of the page (www/) in Debian Chromium through playwright-core: real soundings
+// from ../shared/data/soundings, plan, simulate, Monte Carlo in the worker (progress, cancel,
+// scatter, statistics, replay), malformed input, persistence across reloads, text-only rendering of
+// hostile station names, exports, units. Every test fails on any console error. Screenshots of
+// every view go to test-output/ (git-ignored).
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { startServer, launchBrowser, collectConsoleErrors } from './helpers.mjs';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const OUT = path.join(ROOT, 'test-output', 'page');
+
+/** shared/ sits next to the repository (CI), or two levels up from a worktree. */
+function sharedDir() {
+  for (const candidate of [path.join(ROOT, '..', 'shared'), path.join(ROOT, '..', '..', 'shared')]) {
+    if (fs.existsSync(path.join(candidate, 'data', 'soundings'))) return candidate;
+  }
+  throw new Error(`shared/data/soundings not found next to ${ROOT}`);
+}
+const SOUNDINGS = path.join(sharedDir(), 'data', 'soundings');
+const sounding = (name) => fs.readFileSync(path.join(SOUNDINGS, name), 'utf8');
+
+let server;
+let browser;
+
+before(async () => {
+  fs.mkdirSync(OUT, { recursive: true });
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+/** A fresh context and page on the app, ready; `errors` collects console errors. */
+async function openPage({ width = 1280, height = 800, url = server.url, context = null } = {}) {
+  const ctx = context || (await browser.newContext({ viewport: { width, height }, acceptDownloads: true }));
+  const page = await ctx.newPage();
+  const errors = collectConsoleErrors(page);
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 30_000 });
+  return { ctx, page, errors };
+}
+
+async function done({ ctx, errors }, keepContext = false) {
+  assert.deepEqual(errors, [], `console errors: ${errors.join('\n')}`);
+  if (!keepContext) await ctx.close();
+}
+
+async function pasteSounding(page, text) {
+  await page.check('#wind-kind-sounding');
+  await page.fill('#wind-text', text);
+  // Parsing is debounced; the report (or the error) follows.
+  await page.waitForFunction((n) => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith(`sounding:${n}:`), text.length);
+}
+
+async function downloadBytes(page, selector) {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  const file = await download.path();
+  return fs.readFileSync(file);
+}
+const downloadText = async (page, selector) => (await downloadBytes(page, selector)).toString('utf8');
+
+const shot = (locator, name) => locator.screenshot({ path: path.join(OUT, `${name}.png`) });
+
+async function waitForHashUpdate(page, previous) {
+  await page.waitForFunction((prev) => location.hash.startsWith('#v1.') && location.hash !== prev, previous, { timeout: 5_000 });
+}
+
+test('a real sounding: parse report shows its station; plan; simulate; the flown path ends near the target', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await pasteSounding(page, sounding('uwyo-otx-2021021112.html'));
+  const station = await page.textContent('#wind-report dd[data-field="station"]');
+  assert.match(station, /OTX/);
+  assert.match(await page.textContent('#wind-report dd[data-field="time"]'), /2021|210211/);
+  assert.equal((await page.textContent('#wind-error')).trim(), '');
+  await page.click('#btn-plan');
+  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.plan);
+  assert.match(await page.textContent('#plan-summary'), /Altitude margin/);
+  await page.click('#btn-simulate');
+  await page.waitForSelector('#panel-track[data-flight="true"]');
+  const miss = Number(await page.getAttribute('#panel-track', 'data-miss-m'));
+  const rmin = await page.evaluate(() => Number(/R_min ([\d.]+)/.exec(document.querySelector('#canopy-performance').textContent)?.[1]));
+  assert.ok(Number.isFinite(miss), 'miss distance shown');
+  assert.ok(miss < 2 * rmin, `flown path ends ${miss} m from the target (2 R_min = ${2 * rmin} m)`);
+  assert.match(await page.textContent('#flight-summary'), /Miss distance/);
+
+  // Screenshots of every view.
+  await page.click('#btn-map');
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
+  await shot(page.locator('#panel-track'), 'ground-track');
+  await page.check('#track-wind-fixed');
+  await shot(page.locator('#panel-track'), 'ground-track-wind-fixed');
+  await page.uncheck('#track-wind-fixed');
+  await shot(page.locator('#panel-altitude'), 'altitude-vs-distance');
+  await page.selectOption('#altitude-axis', 'time');
+  await shot(page.locator('#panel-altitude'), 'altitude-vs-time');
+  await shot(page.locator('#panel-controls'), 'bank-brake');
+  await shot(page.locator('#panel-margin'), 'altitude-margin');
+  for (const mode of ['speed', 'direction', 'hodograph']) {
+    await page.selectOption('#wind-view', mode);
+    await shot(page.locator('#panel-wind'), `wind-${mode}`);
+  }
+  await shot(page.locator('#panel-release'), 'release-map');
+  await shot(page.locator('#wind-fieldset'), 'wind-report');
+  await page.screenshot({ path: path.join(OUT, 'page-1280x800.png') });
+  await done(s);
+});
+
+test('Monte Carlo of 50 runs: progress, then the scatter and the statistics; a landing replays', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.fill('#mc-runs', '50');
+  await page.evaluate(() => {
+    window.__progress = [];
+    new MutationObserver(() => window.__progress.push(document.querySelector('#panel-mc').dataset.progress)).observe(document.querySelector('#panel-mc'), { attributes: true, attributeFilter: ['data-progress'] });
+  });
+  await page.click('#btn-mc-run');
+  await page.waitForSelector('#panel-mc[data-state="done"]', { timeout: 60_000 });
+  const progress = await page.evaluate(() => window.__progress);
+  assert.ok(progress.length >= 2, `progress reported: ${progress}`);
+  assert.ok(progress.some((p) => Number(p.split('/')[0]) < 50), `intermediate progress: ${progress}`);
+  assert.equal(progress.at(-1), '50/50');
+  assert.equal(await page.getAttribute('#mc-progress', 'value'), '50');
+  const rows = await page.$$eval('#mc-stats tr', (trs) => Object.fromEntries(trs.map((tr) => [tr.cells[0].textContent, tr.cells[1].textContent])));
+  assert.equal(rows.Runs, '50');
+  for (const key of ['CEP50', 'CEP90', 'Miss distance, mean', 'Within 2 R_min']) assert.ok(rows[key] && rows[key] !== '–', `${key}: ${rows[key]}`);
+  const landings = Number(await page.getAttribute('#view-scatter', 'data-landings'));
+  assert.ok(landings > 40, `landings drawn: ${landings}`);
+  await shot(page.locator('#panel-mc'), 'monte-carlo');
+
+  // Click the landing nearest the target's pixel: the run is replayed in the views.
+  const box = await page.locator('#view-scatter').boundingBox();
+  const target = await page.evaluate(() => {
+    const c = document.querySelector('#view-scatter');
+    return { w: c.clientWidth, h: c.clientHeight };
+  });
+  assert.ok(target.w > 0);
+  const hit = await findLandingPixel(page);
+  await page.mouse.click(box.x + hit.x, box.y + hit.y);
+  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.replay !== undefined && document.querySelector('#panel-track').dataset.replay !== '', null, { timeout: 20_000 });
+  assert.match(await page.textContent('#flight-summary'), /Monte Carlo run/);
+  await shot(page.locator('#panel-track'), 'monte-carlo-replay');
+  await done(s);
+});
+
+/** Scans the scatter canvas for a landing marker's colour (#1f6fd1) and returns its CSS pixel. */
+async function findLandingPixel(page) {
+  return page.evaluate(() => {
+    const c = document.querySelector('#view-scatter');
+    const ctx = c.getContext('2d');
+    const { width, height } = c;
+    const data = ctx.getImageData(0, 0, width, height).data;
+    const dpr = width / c.clientWidth;
+    // Plot interior only (skip the legend box in the top right).
+    for (let y = Math.round(40 * dpr); y < height - 50 * dpr; y += 1) {
+      for (let x = Math.round(70 * dpr); x < width * 0.6; x += 1) {
+        const o = (y * width + x) * 4;
+        if (Math.abs(data[o] - 0x1f) < 40 && Math.abs(data[o + 1] - 0x6f) < 40 && data[o + 2] > 170) return { x: x / dpr, y: y / dpr };
+      }
+    }
+    throw new Error('no landing marker found on the scatter');
+  });
+}
+
+test('Monte Carlo cancel stops the campaign and the panel stays usable', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.fill('#mc-runs', '5000');
+  await page.click('#btn-mc-run');
+  await page.waitForFunction(() => Number((document.querySelector('#panel-mc').dataset.progress || '0/1').split('/')[0]) > 0, null, { timeout: 30_000 });
+  assert.equal(await page.isEnabled('#btn-mc-cancel'), true);
+  await page.click('#btn-mc-cancel');
+  await page.waitForSelector('#panel-mc[data-state="cancelled"]', { timeout: 10_000 });
+  const text = await page.textContent('#mc-status');
+  const m = /Cancelled after (\d+) of 5000/.exec(text);
+  assert.ok(m, text);
+  assert.ok(Number(m[1]) < 5000);
+  assert.equal(await page.isEnabled('#btn-mc-run'), true);
+  assert.equal(await page.isEnabled('#btn-mc-cancel'), false);
+  // The worker still runs a new campaign.
+  await page.fill('#mc-runs', '5');
+  await page.click('#btn-mc-run');
+  await page.waitForSelector('#panel-mc[data-state="done"]', { timeout: 30_000 });
+  assert.equal(await page.getAttribute('#panel-mc', 'data-progress'), '5/5');
+  await done(s);
+});
+
+test('a malformed sounding shows an error naming the line and keeps every other input', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.fill('#release-alt', '750');
+  await page.fill('#release-north', '-420');
+  await page.selectOption('#guidance', 'homing');
+  await page.fill('#canopy-mass-kg', '131');
+  await page.check('#control-lateral');
+  await page.check('#wind-kind-sounding');
+  const before = await formValues(page);
+  await pasteSounding(page, MALFORMED);
+  const message = await page.textContent('#wind-error');
+  assert.match(message, /line \d+/i, message);
+  assert.equal(await page.getAttribute('#wind-text', 'aria-invalid'), 'true');
+  assert.deepEqual(await formValues(page), before);
+  assert.equal(await page.inputValue('#wind-text'), MALFORMED);
+  // Planning names the wind problem instead of running with a stale wind.
+  await page.click('#btn-plan');
+  assert.match(await page.textContent('#run-error'), /line \d+/i);
+  await shot(page.locator('#wind-fieldset'), 'malformed-sounding');
+  await done(s);
+});
+
+/** Every scenario input's value (for "nothing else changed"). */
+function formValues(page) {
+  return page.$$eval('#scenario-form input, #scenario-form select', (els) =>
+    Object.fromEntries(els.filter((e) => e.id && e.type !== 'file' && e.id !== 'wind-pick').map((e) => [e.id, e.type === 'checkbox' || e.type === 'radio' ? e.checked : e.value])),
+  );
+}
+
+test('reload restores the scenario (localStorage), and the link alone restores it elsewhere', async () => {
+  const s = await openPage();
+  const { page, ctx } = s;
+  const hash0 = await page.evaluate(() => location.hash);
+  await pasteSounding(page, sounding('uwyo-csv-wyoming_sounding.csv'));
+  await page.fill('#release-alt', '812');
+  await page.fill('#release-heading', '45');
+  await page.selectOption('#guidance', 't-approach');
+  await page.uncheck('#final-auto');
+  await page.fill('#final-heading', '200');
+  await page.selectOption('#canopy-preset', 'parafoil-2');
+  await page.check('input[name="unit-length"][value="ft"]');
+  await waitForHashUpdate(page, hash0);
+  await page.waitForTimeout(400);
+  const before = await formValues(page);
+  const text = await page.inputValue('#wind-text');
+  const report = await page.textContent('#wind-report');
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual(await formValues(page), before);
+  assert.equal(await page.inputValue('#wind-text'), text);
+  assert.equal(await page.textContent('#wind-report'), report);
+  // A fresh browser profile (no localStorage) opening the shared link gets the same scenario.
+  const link = page.url();
+  await done(s, true);
+  await ctx.close();
+  const other = await openPage({ url: link });
+  assert.deepEqual(await formValues(other.page), before);
+  assert.equal(await other.page.textContent('#wind-report'), report);
+  await done(other);
+});
+
+test('a station name holding <img src=x onerror=…> renders as text', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.evaluate(() => (window.__xss = 0));
+  await pasteSounding(page, HOSTILE);
+  const station = await page.textContent('#wind-report dd[data-field="station"]');
+  assert.match(station, /<img src=x onerror=/);
+  assert.equal(await page.locator('#wind-report img').count(), 0);
+  assert.equal(await page.locator('img').count(), 0);
+  await page.waitForTimeout(300);
+  assert.equal(await page.evaluate(() => window.__xss), 0);
+  await shot(page.locator('#wind-fieldset'), 'hostile-station-name');
+  await done(s);
+});
+
+test('Monte Carlo: 100 drops of Parafoil 1 from 600 m finish in the page in under 3 s', async () => {
+  const s = await openPage();
+  const { page } = s;
+  assert.equal(await page.inputValue('#canopy-preset'), 'parafoil-1');
+  assert.equal(await page.inputValue('#release-alt'), '600');
+  await page.fill('#mc-runs', '100');
+  // Let the worker finish loading the package first: the figure is the campaign's.
+  await page.waitForSelector('#panel-mc[data-worker="ready"]', { state: 'attached', timeout: 30_000 });
+  const t0 = Date.now();
+  await page.click('#btn-mc-run');
+  await page.waitForSelector('#panel-mc[data-state="done"]', { timeout: 60_000 });
+  const wall = Date.now() - t0;
+  const inPage = Number(await page.getAttribute('#mc-status', 'data-elapsed-ms'));
+  console.log(`# Monte Carlo, 100 drops of parafoil-1 from 600 m: ${inPage} ms in the page (${wall} ms as the test saw it)`);
+  assert.ok(inPage < 3000, `${inPage} ms`);
+  await done(s);
+});
+
+test('release map click sets the release point; exports download; units convert', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.click('#btn-map');
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
+  const box = await page.locator('#view-release').boundingBox();
+  const north0 = await page.inputValue('#release-north');
+  await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);
+  await page.waitForFunction((n) => document.querySelector('#release-north').value !== n, north0);
+  assert.ok(Number(await page.inputValue('#release-north')) > 0, 'clicked above the target: release north > 0');
+  assert.ok(Number(await page.inputValue('#release-east')) > 0, 'clicked right of the target: release east > 0');
+
+  await page.click('#btn-simulate');
+  await page.waitForSelector('#panel-track[data-flight="true"]');
+  const csvText = await downloadText(page, '#btn-export-csv');
+  assert.match(csvText.split('\n')[0], /^series,t_s,/);
+  assert.ok(csvText.includes('\nflight,'));
+  // GeoJSON and KML need the target's position.
+  await page.check('#target-mode-geo');
+  await page.fill('#target-lat', '47.68');
+  await page.fill('#target-lon', '-117.63');
+  await page.fill('#ground-elev', '728');
+  await page.click('#btn-simulate');
+  const geo = JSON.parse(await downloadText(page, '#btn-export-geojson'));
+  assert.equal(geo.type, 'FeatureCollection');
+  const flown = geo.features.find((f) => f.properties.kind === 'flight');
+  const [lon, lat] = flown.geometry.coordinates.at(-1);
+  assert.ok(Math.abs(lat - 47.68) < 0.01 && Math.abs(lon + 117.63) < 0.01, `landing at ${lat}, ${lon}`);
+  const kmlText = await downloadText(page, '#btn-export-kml');
+  assert.match(kmlText, /<kml xmlns="http:\/\/www.opengis.net\/kml\/2.2">/);
+  const png = await downloadBytes(page, 'button[data-png="view-track"]');
+  assert.deepEqual([...png.subarray(0, 4)], [0x89, 0x50, 0x4e, 0x47]);
+
+  // Units: 600 m shows as 1968.5 ft and back.
+  await page.fill('#release-alt', '600');
+  await page.check('input[name="unit-length"][value="ft"]');
+  assert.equal(await page.inputValue('#release-alt'), '1968.5');
+  await page.check('input[name="unit-speed"][value="kt"]');
+  assert.match(await page.textContent('label[for="wind-speed"]'), /kt/);
+  await page.check('input[name="unit-length"][value="m"]');
+  assert.equal(await page.inputValue('#release-alt'), '600');
+
+  // Inline validation: a bad value is flagged on its field and blocks planning.
+  await page.fill('#canopy-glide-ratio', '-3');
+  assert.equal(await page.getAttribute('#canopy-glide-ratio', 'aria-invalid'), 'true');
+  assert.match(await page.textContent('#canopy-glide-ratio-err'), /at least/);
+  await page.click('#btn-plan');
+  assert.match(await page.textContent('#run-error'), /Fix the highlighted fields/);
+  await done(s);
+});
+
+test('keyboard: zoom and pan the ground track; phone-width layout has no horizontal scroll', async () => {
+  const s = await openPage({ width: 390, height: 844 });
+  const { page } = s;
+  const scroll = await page.evaluate(() => document.documentElement.scrollWidth);
+  assert.ok(scroll <= 390, `page is ${scroll} px wide`);
+  await page.click('#btn-simulate');
+  await page.waitForSelector('#panel-track[data-flight="true"]');
+  const before = await page.locator('#view-track').screenshot();
+  await page.focus('#view-track');
+  await page.keyboard.press('+');
+  await page.keyboard.press('ArrowLeft');
+  const after = await page.locator('#view-track').screenshot();
+  assert.notDeepEqual(before, after, 'the view changed');
+  await page.keyboard.press('0');
+  await shot(page.locator('#panel-track'), 'ground-track-390px');
+  await page.screenshot({ path: path.join(OUT, 'page-390px.png'), fullPage: true });
+  await done(s);
+});
+
+// A UWYO text sounding with a damaged data row (letters in the height column).
+const MALFORMED = `Sounding for TEST
+
+-----------------------------------------------------------------------------
+   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV
+    hPa     m      C      C      %    g/kg    deg   knot     K      K      K 
+-----------------------------------------------------------------------------
+ 1005.0     88   14.6   11.6     82   8.60    280     17  287.3  311.6  288.8
+ 1002.0    113   13.4    9.8     79   7.64    276     20  286.4  307.9  287.7
+ 1000.0   1x3O   13.2   10.2     82   7.87    273     22  286.4  308.5  287.7
+  994.0    181   12.6   10.3     86   7.96    265     28  286.2  308.6  287.6
+`;
+
+// The OTX page with a hostile station name in its title.
+const HOSTILE = sounding('uwyo-otx-2021021112.html').replace(/<H2>[^<]*<\/H2>/i, '<H2>72786 OTX &lt;img src=x onerror=window.__xss=1&gt; Observations at 12Z 11 Feb 2021</H2>');
