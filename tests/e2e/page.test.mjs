@@ -358,6 +358,51 @@ test('keyboard: zoom and pan the ground track; phone-width layout has no horizon
   await done(s);
 });
 
+test('open a multi-sounding page as a file and pick one; save and load the scenario JSON', async () => {
+  const s = await openPage();
+  const { page } = s;
+  const file = path.join(SOUNDINGS, 'uwyo-tfx-multi-2021-02.html');
+  await page.setInputFiles('#wind-file', file);
+  await page.waitForFunction(() => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith('sounding:'));
+  assert.equal(await page.isChecked('#wind-kind-sounding'), true);
+  assert.equal(await page.isVisible('#wind-pick'), true);
+  const options = await page.$$eval('#wind-pick option', (os) => os.map((o) => o.value));
+  assert.ok(options.length > 1, `soundings offered: ${options.length}`);
+  const time0 = await page.textContent('#wind-report dd[data-field="time"]');
+  await page.selectOption('#wind-pick', options[1]);
+  await page.waitForFunction((t) => document.querySelector('#wind-report dd[data-field="time"]')?.textContent !== t, time0);
+  assert.equal(await page.inputValue('#wind-pick'), options[1]);
+
+  // Save the scenario, change the page, load the file back.
+  await page.fill('#release-alt', '900');
+  const saved = JSON.parse(await downloadText(page, '#btn-save-scenario'));
+  assert.equal(saved.release.altitude_agl_m, 900);
+  assert.equal(saved.wind.kind, 'sounding');
+  assert.equal(saved.wind.pick, Number(options[1]));
+  saved.canopy = { preset: 'parafoil-1', overrides: { name: '<img src=x onerror=window.__xss=1>', mass_kg: 140 } };
+  saved.release.heading_deg = 123;
+  await page.click('#btn-reset');
+  assert.equal(await page.inputValue('#release-alt'), '600');
+  const tmp = path.join(OUT, 'loaded-scenario.json');
+  fs.writeFileSync(tmp, JSON.stringify(saved));
+  await page.evaluate(() => (window.__xss = 0));
+  await page.setInputFiles('#file-load-scenario', tmp);
+  await page.waitForFunction(() => /Loaded/.test(document.querySelector('#keep-status').textContent));
+  assert.equal(await page.inputValue('#release-alt'), '900');
+  assert.equal(await page.inputValue('#release-heading'), '123');
+  assert.equal(await page.inputValue('#canopy-mass-kg'), '140');
+  assert.equal(await page.inputValue('#canopy-name'), '<img src=x onerror=window.__xss=1>');
+  assert.equal(await page.inputValue('#wind-pick'), options[1]);
+  assert.equal(await page.locator('img').count(), 0);
+  assert.equal(await page.evaluate(() => window.__xss), 0);
+  // A broken scenario file is refused with the path at fault, leaving the inputs alone.
+  fs.writeFileSync(tmp, JSON.stringify({ ...saved, release: { ...saved.release, altitude: 5 } }));
+  await page.setInputFiles('#file-load-scenario', tmp);
+  await page.waitForFunction(() => /release\.altitude/.test(document.querySelector('#keep-status').textContent));
+  assert.equal(await page.inputValue('#release-alt'), '900');
+  await done(s);
+});
+
 // A UWYO text sounding with a damaged data row (letters in the height column).
 const MALFORMED = `Sounding for TEST
 

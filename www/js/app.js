@@ -335,8 +335,18 @@ function showWindPanels() {
 
 function showTargetFields() {
   for (const el of document.querySelectorAll('.field.geo')) el.hidden = state.target.mode !== 'geo';
-  $('final-heading').disabled = state.final_heading.auto;
+  syncFinalHeading();
   renderReleaseGeo();
+}
+
+/** With "into the surface wind" ticked, the disabled field shows the heading the planner chose. */
+function syncFinalHeading() {
+  const input = $('final-heading');
+  input.disabled = state.final_heading.auto;
+  if (state.final_heading.auto) {
+    const p = flight?.initial_plan || plan;
+    input.value = p && Number.isFinite(p.final_heading_deg) ? String(Math.round(p.final_heading_deg)) : '';
+  }
 }
 
 function renderReleaseGeo() {
@@ -363,7 +373,18 @@ function changed(path) {
   persistSoon();
   if (path.startsWith('campaign') || path.startsWith('map')) return;
   clearCoreErrors();
-  if (path === 'final_heading.auto') $('final-heading').disabled = state.final_heading.auto;
+  if (path === 'final_heading.auto') {
+    // Unticking starts from the heading the planner chose (into the surface wind).
+    const p = flight?.initial_plan || plan;
+    if (!state.final_heading.auto && p && Number.isFinite(p.final_heading_deg)) {
+      state.final_heading.deg = Math.round(p.final_heading_deg);
+      refreshInputs(state);
+    }
+    syncFinalHeading();
+  }
+  if (releaseMap && !path.startsWith('release.north') && !path.startsWith('release.east') && path !== 'release') {
+    $('map-status').textContent = 'The scenario changed since the map was computed: compute it again.';
+  }
   if (path.startsWith('canopy')) checkCanopy();
   if (state.wind.kind === 'sounding' && (path === 'target.elevation_m')) parseWindNow();
   renderReleaseGeo();
@@ -619,6 +640,7 @@ function renderSummaries() {
       ['Flight time', `${fmt(flight.flight_time_s, 1)} s`],
     ]);
   } else replaceChildren($('flight-summary'));
+  syncFinalHeading();
 }
 
 // ---- views --------------------------------------------------------------------------------------

@@ -527,7 +527,7 @@ export class Plot {
         const narrow = this.frame.right - left < 520;
         for (const it of l.items) it.text = narrow ? it.short : it.long;
         const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width));
-        const rowH = 18;
+        const rowH = 22;
         const w = 52 + tw;
         const boxH = 18 + l.items.length * rowH;
         ctx.globalAlpha = 1;
@@ -544,7 +544,7 @@ export class Plot {
           const cx = left + 28;
           const cy = top + 24 + rowH * i + rowH / 2;
           const n = Math.hypot(it.east, it.north) || 1;
-          const len = Math.min(it.lengthPx, 36) / 2;
+          const len = Math.min(it.lengthPx, 20) / 2;
           const ux = it.east / n;
           const uy = -it.north / n;
           ctx.strokeStyle = ctx.fillStyle = it.color;

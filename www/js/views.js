@@ -132,7 +132,7 @@ function windArrowItems(levels, top, L, S) {
       h: hh,
       north: n,
       east: e,
-      lengthPx: 8 + (32 * sp) / maxSpeed,
+      lengthPx: 6 + (14 * sp) / maxSpeed,
       long: `${(hh * L).toFixed(0)} ${unitLabel('length')} AGL: ${(sp * S).toFixed(1)} ${unitLabel('speed')}`,
       short: `${(hh * L).toFixed(0)}: ${(sp * S).toFixed(1)}`,
       color: rampColor([[0, [40, 90, 160]], [1, [180, 40, 40]]], i / 4),
