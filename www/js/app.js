@@ -345,7 +345,8 @@ function syncFinalHeading() {
   input.disabled = state.final_heading.auto;
   if (state.final_heading.auto) {
     const p = flight?.initial_plan || plan;
-    input.value = p && Number.isFinite(p.final_heading_deg) ? String(Math.round(p.final_heading_deg)) : '';
+    // Without a plan (an input to fix) the last heading stays shown.
+    if (p && Number.isFinite(p.final_heading_deg)) input.value = String(Math.round(p.final_heading_deg));
   }
 }
 
