@@ -9,10 +9,10 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { startServer, launchBrowser, collectConsoleErrors } from './helpers.mjs';
+import { serve, launchBrowser, openPage as openHelperPage, OUTPUT_DIR } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const OUT = path.join(ROOT, 'test-output', 'page');
+const OUT = path.join(OUTPUT_DIR, 'page');
 
 /** shared/ sits next to the repository (CI), or two levels up from a worktree. */
 function sharedDir() {
@@ -29,7 +29,7 @@ let browser;
 
 before(async () => {
   fs.mkdirSync(OUT, { recursive: true });
-  server = await startServer();
+  server = await serve();
   browser = await launchBrowser();
 });
 
@@ -38,19 +38,27 @@ after(async () => {
   await server?.close();
 });
 
-/** A fresh context and page on the app, ready; `errors` collects console errors. */
-async function openPage({ width = 1280, height = 800, url = server.url, context = null } = {}) {
-  const ctx = context || (await browser.newContext({ viewport: { width, height }, acceptDownloads: true }));
-  const page = await ctx.newPage();
-  const errors = collectConsoleErrors(page);
+/**
+ * A page on the app, ready, with the saved scenario cleared first (unless `keep`); `problems()`
+ * lists console errors, page errors and failed requests.
+ */
+async function openPage({ width = 1280, height = 800, url = server.url, into = browser, keep = false } = {}) {
+  const { page, problems } = await openHelperPage(into);
+  await page.setViewportSize({ width, height });
+  if (!keep) {
+    // Tests share one browser profile: forget what an earlier test saved.
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Storage.clearDataForOrigin', { origin: new URL(server.url).origin, storageTypes: 'local_storage' });
+    await cdp.detach();
+  }
   await page.goto(url);
-  await page.waitForSelector('body[data-ready="true"]', { timeout: 30_000 });
-  return { ctx, page, errors };
+  await page.waitForSelector('body[data-ready="true"]');
+  return { page, problems };
 }
 
-async function done({ ctx, errors }, keepContext = false) {
-  assert.deepEqual(errors, [], `console errors: ${errors.join('\n')}`);
-  if (!keepContext) await ctx.close();
+async function done({ page, problems }) {
+  assert.deepEqual(problems(), [], `problems: ${problems().join('\n')}`);
+  await page.close();
 }
 
 async function pasteSounding(page, text) {
@@ -225,7 +233,7 @@ function formValues(page) {
 
 test('reload restores the scenario (localStorage), and the link alone restores it elsewhere', async () => {
   const s = await openPage();
-  const { page, ctx } = s;
+  const { page } = s;
   const hash0 = await page.evaluate(() => location.hash);
   await pasteSounding(page, sounding('uwyo-csv-wyoming_sounding.csv'));
   await page.fill('#release-alt', '812');
@@ -237,6 +245,8 @@ test('reload restores the scenario (localStorage), and the link alone restores i
   await page.check('input[name="unit-length"][value="ft"]');
   await waitForHashUpdate(page, hash0);
   await page.waitForTimeout(400);
+  const link = page.url();
+  assert.match(link, /#v1\./);
   const before = await formValues(page);
   const text = await page.inputValue('#wind-text');
   const report = await page.textContent('#wind-report');
@@ -245,14 +255,21 @@ test('reload restores the scenario (localStorage), and the link alone restores i
   assert.deepEqual(await formValues(page), before);
   assert.equal(await page.inputValue('#wind-text'), text);
   assert.equal(await page.textContent('#wind-report'), report);
+  // Back to the bare address: localStorage alone restores it.
+  await page.goto(server.url);
+  await page.waitForSelector('body[data-ready="true"]');
+  assert.deepEqual(await formValues(page), before);
   // A fresh browser profile (no localStorage) opening the shared link gets the same scenario.
-  const link = page.url();
-  await done(s, true);
-  await ctx.close();
-  const other = await openPage({ url: link });
-  assert.deepEqual(await formValues(other.page), before);
-  assert.equal(await other.page.textContent('#wind-report'), report);
-  await done(other);
+  await done(s);
+  const fresh = await launchBrowser();
+  try {
+    const other = await openPage({ url: link, into: fresh });
+    assert.deepEqual(await formValues(other.page), before);
+    assert.equal(await other.page.textContent('#wind-report'), report);
+    await done(other);
+  } finally {
+    await fresh.close();
+  }
 });
 
 test('a station name holding <img src=x onerror=…> renders as text', async () => {
@@ -402,6 +419,32 @@ test('open a multi-sounding page as a file and pick one; save and load the scena
   assert.equal(await page.inputValue('#release-alt'), '900');
   await done(s);
 });
+
+test('the server sends wasm as application/wasm and refuses traversal', async () => {
+  const wasm = await fetch(new URL('pkg/web/parafoil_planner_bg.wasm', server.url));
+  assert.equal(wasm.status, 200);
+  assert.equal(wasm.headers.get('content-type'), 'application/wasm');
+  const js = await fetch(new URL('js/app.js', server.url));
+  assert.match(js.headers.get('content-type'), /^text\/javascript/);
+  for (const p of ['/../Cargo.toml', '/pkg/..%2f..%2fCargo.toml', '/%2e%2e/Cargo.toml']) {
+    const status = await rawStatus(server.url, p);
+    assert.ok(status === 400 || status === 404, `${p} → ${status}`);
+  }
+});
+
+/** Status of a GET with the raw path (fetch would normalise `..`). */
+async function rawStatus(base, rawPath) {
+  const { request } = await import('node:http');
+  const { hostname, port } = new URL(base);
+  return new Promise((resolve, reject) => {
+    const req = request({ hostname, port, path: rawPath, method: 'GET' }, (res) => {
+      res.resume();
+      resolve(res.statusCode);
+    });
+    req.on('error', reject);
+    req.end();
+  });
+}
 
 // A UWYO text sounding with a damaged data row (letters in the height column).
 const MALFORMED = `Sounding for TEST

@@ -80,6 +80,8 @@ async function main() {
   refreshAll();
   parseWindNow();
   planNow();
+  // A scenario restored from this browser gets its link in the address bar too.
+  if (!location.hash && loadLocal()) persistSoon();
   $('version').textContent = `Planner ${pp.version()}.`;
   status(`Ready. Planner ${pp.version()}.`);
   document.body.dataset.ready = 'true';
