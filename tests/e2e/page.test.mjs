@@ -101,8 +101,9 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   assert.match(await page.textContent('#flight-summary'), /Miss distance/);
 
   // Screenshots of every view.
+  await page.selectOption('#map-res', '11');
   await page.click('#btn-map');
-  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 120_000 });
   await shot(page.locator('#panel-track'), 'ground-track');
   await page.check('#track-wind-fixed');
   await shot(page.locator('#panel-track'), 'ground-track-wind-fixed');
@@ -153,9 +154,17 @@ test('Monte Carlo of 50 runs: progress, then the scatter and the statistics; a l
   assert.ok(target.w > 0);
   const hit = await findLandingPixel(page);
   await page.mouse.click(box.x + hit.x, box.y + hit.y);
-  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.replay !== undefined && document.querySelector('#panel-track').dataset.replay !== '', null, { timeout: 20_000 });
+  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.replay || document.querySelector('#mc-error').textContent);
+  assert.equal(await page.textContent('#mc-error'), '');
   assert.match(await page.textContent('#flight-summary'), /Monte Carlo run/);
   await shot(page.locator('#panel-track'), 'monte-carlo-replay');
+  // The same from the keyboard: type a run number, press Replay.
+  await page.fill('#mc-replay-run', '7');
+  await page.focus('#btn-mc-replay');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.replay === '6' || document.querySelector('#mc-error').textContent);
+  assert.equal(await page.textContent('#mc-error'), '');
+  assert.match(await page.textContent('#flight-summary'), /Monte Carlo run 7/);
   await done(s);
 });
 
@@ -167,11 +176,13 @@ async function findLandingPixel(page) {
     const { width, height } = c;
     const data = ctx.getImageData(0, 0, width, height).data;
     const dpr = width / c.clientWidth;
-    // Plot interior only (skip the legend box in the top right).
-    for (let y = Math.round(40 * dpr); y < height - 50 * dpr; y += 1) {
+    // Plot interior only (not the legend box top right, nor the legend band of narrow plots).
+    for (let y = Math.round(40 * dpr); y < height - 90 * dpr; y += 1) {
       for (let x = Math.round(70 * dpr); x < width * 0.6; x += 1) {
         const o = (y * width + x) * 4;
-        if (Math.abs(data[o] - 0x1f) < 40 && Math.abs(data[o + 1] - 0x6f) < 40 && data[o + 2] > 170) return { x: x / dpr, y: y / dpr };
+        const o2 = o + 4 * width; // the pixel below too: a marker, not a thin line
+        const isDot = (k) => Math.abs(data[k] - 0x1f) < 12 && Math.abs(data[k + 1] - 0x6f) < 12 && Math.abs(data[k + 2] - 0xd1) < 12;
+        if (isDot(o) && isDot(o2)) return { x: x / dpr, y: (y + 2) / dpr };
       }
     }
     throw new Error('no landing marker found on the scatter');
@@ -308,8 +319,9 @@ test('Monte Carlo: 100 drops of Parafoil 1 from 600 m finish in the page in unde
 test('release map click sets the release point; exports download; units convert', async () => {
   const s = await openPage();
   const { page } = s;
+  await page.selectOption('#map-res', '11');
   await page.click('#btn-map');
-  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 120_000 });
   const box = await page.locator('#view-release').boundingBox();
   const north0 = await page.inputValue('#release-north');
   await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);

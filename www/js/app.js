@@ -321,7 +321,7 @@ function refreshAll() {
   $('altitude-axis').value = state.view.altitudeAxis;
   $('wind-view').value = state.view.windView;
   $('map-res').value = String(state.map.resolution);
-  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '41';
+  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '21';
   refreshInputs(state);
   showWindPanels();
   showTargetFields();
@@ -463,6 +463,44 @@ function parseTable(text) {
   return levels;
 }
 
+/** "72786 · OTX · Spokane" from a station object (or a string). */
+function stationText(st) {
+  if (!st) return '';
+  if (typeof st === 'string') return st;
+  return [st.number, st.identifier, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ');
+}
+
+let soundingCache = { key: null, list: [] };
+
+/**
+ * The soundings of a multi-sounding input: from the report when it lists them, else by asking the
+ * parser (an out-of-range pick names the count) and parsing each once. Cached per text.
+ */
+function listSoundings(text) {
+  if (report?.soundings?.length) return report.soundings.map((x) => ({ index: x.index, station: stationText(x.station), time: x.time, level_count: x.level_count }));
+  if (soundingCache.key === text) return soundingCache.list;
+  let count = 1;
+  try {
+    pp.parseWind(text, 1_000_000, undefined);
+  } catch (e) {
+    const m = /holds (\d+) sounding/.exec(describe(e));
+    if (m) count = Number(m[1]);
+  }
+  const list = [];
+  if (count > 1) {
+    for (let i = 0; i < Math.min(count, 500); i++) {
+      try {
+        const r = pp.parseWind(text, i, undefined);
+        list.push({ index: i, station: stationText(r.station), time: r.time, level_count: r.level_count });
+      } catch (e) {
+        list.push({ index: i, station: '', time: `unreadable: ${describe(e)}`, level_count: 0 });
+      }
+    }
+  }
+  soundingCache = { key: text, list };
+  return list;
+}
+
 function renderReport() {
   const box = $('wind-report');
   const pickRow = $('wind-pick-row');
@@ -473,40 +511,39 @@ function renderReport() {
   }
   const r = report;
   const st = r.station || {};
-  const stationText = [st.identifier, st.number, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ') || 'unknown';
   const loc = [
     Number.isFinite(st.latitude_deg) ? `${st.latitude_deg.toFixed(2)}°` : null,
     Number.isFinite(st.longitude_deg) ? `${st.longitude_deg.toFixed(2)}°` : null,
     Number.isFinite(st.elevation_m) ? `${showLength(st.elevation_m)} MSL` : null,
   ].filter(Boolean).join(', ');
-  const windHeights = (r.levels || []).map((l) => l.height_agl_m).filter(Number.isFinite);
+  const windHeights = (r.levels || []).filter((l) => Number.isFinite(l.speed_ms)).map((l) => l.height_agl_m).filter(Number.isFinite);
+  const units = [r.wind_units, r.wind_units_header ? `(from “${r.wind_units_header}”)` : null].filter(Boolean).join(' ');
+  const ground = Number.isFinite(r.ground_elevation_m) ? `${showLength(r.ground_elevation_m)} MSL${r.ground_elevation_source ? ` (${r.ground_elevation_source})` : ''}` : '–';
   const rows = [
-    ['Format', r.format],
-    ['Station', stationText],
+    ['Format', r.format_label || r.format],
+    ['Station', stationText(st) || 'unknown'],
     ['Location', loc || '–'],
     ['Time', r.time || '–'],
-    ['Wind units', r.wind_units || '–'],
-    ['Ground', Number.isFinite(r.ground_elevation_m) ? `${showLength(r.ground_elevation_m)} MSL` : '–'],
-    ['Levels', `${r.level_count} (${r.wind_level_count} with wind, ${r.density_level_count} with density)`],
-    ['Wind from', windHeights.length ? `${showLength(Math.min(...windHeights))} to ${showLength(Math.max(...windHeights))} AGL` : '–'],
+    ['Wind units', units || '–'],
+    ['Ground', ground],
+    ['Levels', `${r.level_count} above ground (${r.wind_level_count} with wind, ${r.density_level_count} with density)`],
+    ['Winds', windHeights.length ? `${showLength(Math.min(...windHeights))} to ${showLength(Math.max(...windHeights))} AGL` : '–'],
   ];
   const dl = h('dl', {}, rows.map(([k, v]) => [h('dt', { text: k }), h('dd', { text: v ?? '–', dataset: { field: k.toLowerCase().replace(/ /g, '-') } })]));
   const children = [h('h4', { text: 'Parse report' }), dl];
   if (r.warnings?.length) {
     children.push(h('p', { class: 'note', text: `${r.warnings.length} warning${r.warnings.length > 1 ? 's' : ''}:` }));
     children.push(h('ul', {}, r.warnings.slice(0, 50).map((w) => h('li', { text: w.line ? `line ${w.line}: ${w.message}` : w.message }))));
+    if (r.warnings.length > 50) children.push(h('p', { class: 'note', text: `… and ${r.warnings.length - 50} more.` }));
   }
   replaceChildren(box, children);
-  const many = (r.soundings || []).length > 1;
-  pickRow.hidden = !many;
-  if (many) {
+  const list = state.wind.kind === 'sounding' ? listSoundings(state.wind.text) : [];
+  pickRow.hidden = list.length < 2;
+  if (list.length > 1) {
     const sel = $('wind-pick');
     replaceChildren(
       sel,
-      r.soundings.map((s) => {
-        const name = [s.station?.identifier, s.station?.number, s.station?.name].filter(Boolean).join(' ');
-        return h('option', { value: String(s.index), text: `${s.index + 1}: ${name} ${s.time || ''} (${s.level_count} levels)` });
-      }),
+      list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${x.station} ${x.time || ''} (${x.level_count} levels)` })),
     );
     sel.value = String(state.wind.pick);
   }
@@ -852,7 +889,7 @@ function exportGeo(kind) {
   }
   const input = {
     plan, flight, release: state.release, geo, name: exportName(),
-    landings: mc?.stats ? { north: mc.stats.landings_north_m, east: mc.stats.landings_east_m } : null,
+    landings: mc?.stats ? { north: mc.stats.north_m ?? mc.stats.landings_north_m, east: mc.stats.east_m ?? mc.stats.landings_east_m } : null,
   };
   if (kind === 'geojson') download(new Blob([geojson(input)], { type: 'application/geo+json' }), 'parafoil.geojson');
   else download(new Blob([kml(input)], { type: 'application/vnd.google-earth.kml+xml' }), 'parafoil.kml');

@@ -136,9 +136,12 @@ export function csv({ plan, flight, geo }) {
 
 /** Monte Carlo landings as CSV. */
 export function landingsCsv(stats) {
-  const rows = ['run,north_m,east_m,miss_m,heading_error_deg'];
-  for (let i = 0; i < stats.landings_north_m.length; i++) {
-    rows.push([i, stats.landings_north_m[i], stats.landings_east_m[i], stats.miss_m?.[i], stats.heading_error_deg?.[i]].map(csvCell).join(','));
+  const rows = ['run,north_m,east_m,miss_m,heading_error_deg,failed'];
+  const north = stats.north_m ?? stats.landings_north_m;
+  const east = stats.east_m ?? stats.landings_east_m;
+  for (let i = 0; i < north.length; i++) {
+    const failed = stats.failed instanceof Uint8Array && stats.failed.length === north.length ? stats.failed[i] : '';
+    rows.push([stats.run ? stats.run[i] : i, north[i], east[i], stats.miss_m?.[i], stats.heading_error_deg?.[i], failed].map(csvCell).join(','));
   }
   return rows.join('\n') + '\n';
 }

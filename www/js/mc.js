@@ -43,6 +43,29 @@ export function covarianceEllipse(xs, ys, chi2 = 5.991) {
   return { cx: mx, cy: my, rx: k * Math.sqrt(l1), ry: k * Math.sqrt(l2), angle };
 }
 
+/**
+ * The per-run columns of a Statistics object: landing north/east (m), the run number of each row
+ * and whether a row failed (flags per row, or a list of failed run numbers).
+ */
+export function landings(s) {
+  const north = s.north_m ?? s.landings_north_m ?? [];
+  const east = s.east_m ?? s.landings_east_m ?? [];
+  const runOf = (i) => (s.run ? s.run[i] : i);
+  let failed;
+  if (s.failed instanceof Uint8Array && s.failed.length === north.length) failed = (i) => s.failed[i] !== 0;
+  else {
+    const set = new Set(Array.from(s.failed || []));
+    failed = (i) => set.has(runOf(i));
+  }
+  return { north, east, runOf, failed };
+}
+
+export function failedCount(s) {
+  if (Number.isFinite(s.failed_runs)) return s.failed_runs;
+  if (s.failed instanceof Uint8Array) return s.failed.reduce((a, b) => a + (b ? 1 : 0), 0);
+  return s.failed?.length ?? 0;
+}
+
 export class MonteCarloPanel {
   /**
    * @param {object} deps getScenario() → scenario (throws when inputs are invalid), getCampaign(),
@@ -71,6 +94,15 @@ export class MonteCarloPanel {
     this.worker.onerror = (e) => this.#fail(`the Monte Carlo worker failed: ${e.message || 'unknown error'}`);
     $('btn-mc-run').addEventListener('click', () => this.run());
     $('btn-mc-cancel').addEventListener('click', () => this.cancel());
+    $('btn-mc-replay').addEventListener('click', () => {
+      const n = Number($('mc-replay-run').value);
+      if (!this.stats || !Number.isInteger(n) || n < 1 || n > this.stats.runs) {
+        $('mc-error').textContent = this.stats ? `Replay: choose a run from 1 to ${this.stats.runs}.` : 'Replay: run a campaign first.';
+        return;
+      }
+      $('mc-error').textContent = '';
+      this.replay(n - 1);
+    });
   }
 
   run() {
@@ -91,6 +123,7 @@ export class MonteCarloPanel {
     $('btn-mc-run').disabled = true;
     $('btn-mc-cancel').disabled = false;
     $('btn-mc-csv').disabled = true;
+    $('btn-mc-replay').disabled = true;
     const bar = $('mc-progress');
     bar.max = campaign.runs;
     bar.value = 0;
@@ -167,11 +200,13 @@ export class MonteCarloPanel {
       this.#finish();
       this.stats = msg.stats;
       $('mc-progress').value = $('mc-progress').max;
-      const failed = msg.stats.failed?.length || 0;
+      const failed = failedCount(msg.stats);
       this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
       $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
       $('panel-mc').dataset.state = 'done';
       $('btn-mc-csv').disabled = false;
+      $('btn-mc-replay').disabled = false;
+      $('mc-replay-run').max = String(msg.stats.runs);
       this.draw();
       this.table();
     }
@@ -189,12 +224,12 @@ export class MonteCarloPanel {
     const xs = [];
     const ys = [];
     const runs = [];
-    const failed = new Set(s.failed || []);
-    for (let i = 0; i < s.landings_north_m.length; i++) {
-      if (failed.has(i)) continue;
-      xs.push(s.landings_east_m[i] * L);
-      ys.push(s.landings_north_m[i] * L);
-      runs.push(i);
+    const { north, east, runOf, failed } = landings(s);
+    for (let i = 0; i < north.length; i++) {
+      if (failed(i) || !Number.isFinite(north[i]) || !Number.isFinite(east[i])) continue;
+      xs.push(east[i] * L);
+      ys.push(north[i] * L);
+      runs.push(runOf(i));
     }
     const u = unitLabel('length');
     const layers = [
@@ -207,7 +242,7 @@ export class MonteCarloPanel {
     if (ell) layers.push({ type: 'ellipse', ...ell, color: '#8e44ad', width: 1.5, dash: [6, 3], label: '95 % covariance ellipse' });
     const sel = this.selected === null ? null : runs.indexOf(this.selected);
     $('view-scatter').dataset.landings = String(xs.length);
-    layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', alpha: 0.8, hit: true, runs, highlight: sel >= 0 ? sel : null, label: `landings (${xs.length})` });
+    layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', hit: true, runs, highlight: sel >= 0 ? sel : null, label: `landings (${xs.length})` });
     layers.push({ type: 'points', x: [0], y: [0], r: 5, shape: 'target', color: '#b3261e', width: 2, label: 'target' });
     this.plot.set(layers, { xLabel: `east of target (${u})`, yLabel: `north of target (${u})`, keepView: false });
   }
@@ -228,9 +263,11 @@ export class MonteCarloPanel {
       return v <= 1 ? `${(v * 100).toFixed(0)} %` : String(v);
     };
     const degs = (v) => (Number.isFinite(v) ? `${v.toFixed(1)}°` : '–');
+    const speed = (v) => (Number.isFinite(v) ? `${(v * factor('speed')).toFixed(2)} ${unitLabel('speed')}` : '–');
     const rows = [
       ['Runs', String(s.runs)],
-      ['Failed', String(s.failed?.length ?? 0)],
+      ['Failed', String(failedCount(s))],
+      Number.isFinite(s.unreachable_runs) ? ['Target out of reach at release', String(s.unreachable_runs)] : null,
       ['Miss distance, mean', len(s.miss_mean_m)],
       ['Miss distance, median', len(s.miss_median_m)],
       ['Miss distance, 90th percentile', len(s.miss_p90_m)],
@@ -242,10 +279,16 @@ export class MonteCarloPanel {
       ['Heading error, mean', degs(s.heading_error_mean_deg)],
       ['Heading error, max', degs(s.heading_error_max_deg)],
       ['R_min', len(s.rmin_m)],
-    ];
+      Number.isFinite(s.touchdown_horizontal_mean_ms) ? ['Touchdown horizontal, mean', speed(s.touchdown_horizontal_mean_ms)] : null,
+      Number.isFinite(s.touchdown_vertical_mean_ms) ? ['Touchdown vertical, mean', speed(s.touchdown_vertical_mean_ms)] : null,
+      Array.isArray(s.mean_landing_m) ? ['Mean landing (north, east)', `${len(s.mean_landing_m[0])}, ${len(s.mean_landing_m[1])}`] : null,
+    ].filter(Boolean);
     replaceChildren(
       body,
       rows.map(([k, v]) => h('tr', {}, h('th', { scope: 'row', text: k }), h('td', { text: v }))),
     );
+    if (s.failures?.length) {
+      body.appendChild(h('tr', {}, h('th', { scope: 'row', text: 'First failure' }), h('td', { text: `run ${s.failures[0].run + 1}: ${s.failures[0].error}` })));
+    }
   }
 }

@@ -60,7 +60,7 @@ export function defaultState(presetSpec) {
     seed: 1,
     campaign: { ...DEFAULT_CAMPAIGN },
     view: { windFixed: false, altitudeAxis: 'distance', windView: 'speed' },
-    map: { half_width_m: 1500, resolution: 41 },
+    map: { half_width_m: 1500, resolution: 21 },
   };
 }
 
