@@ -119,7 +119,9 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   }
   await shot(page.locator('#panel-release'), 'release-map');
   await shot(page.locator('#wind-fieldset'), 'wind-report');
+  await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(OUT, 'page-1280x800.png') });
+  await page.screenshot({ path: path.join(OUT, 'page-1280-full.png'), fullPage: true });
   await done(s);
 });
 

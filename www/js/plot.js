@@ -273,8 +273,11 @@ export class Plot {
     ctx.strokeStyle = '#444';
     ctx.lineWidth = 1;
     ctx.strokeRect(left + 0.5, top + 0.5, right - left - 1, bottom - top - 1);
+    this.placed = [];
+    this.pixels = null;
     if (this.opts.scaleBar) this.#scaleBar();
     this.#legend();
+    for (const l of this.layers) if (l.type === 'windArrows') this.#windInset(l);
   }
 
   #axes() {
@@ -328,9 +331,10 @@ export class Plot {
     const target = (right - left) / 5 / sx;
     const step = niceStep(target, 1);
     const len = step * sx;
-    const x = left + 12;
-    const y = bottom - 14;
-    ctx.fillStyle = 'rgba(255,255,255,0.8)';
+    const x = right - len - 14;
+    const y = bottom - 10;
+    this.placed.push({ x: x - 4, y: y - 16, w: len + 8, h: 22 });
+    ctx.fillStyle = 'rgba(255,255,255,0.6)';
     ctx.fillRect(x - 4, y - 16, len + 8, 22);
     ctx.strokeStyle = '#111';
     ctx.lineWidth = 2;
@@ -379,6 +383,44 @@ export class Plot {
     ctx.fillText(it.label, x + 28, yy);
   }
 
+  /** Pixels of the data (line vertices and points), sampled, for placing insets off the data. */
+  #dataPixels() {
+    const out = [];
+    for (const l of this.layers) {
+      if (!['line', 'colorline', 'points'].includes(l.type)) continue;
+      const step = Math.max(1, Math.floor(l.x.length / 1500));
+      for (let i = 0; i < l.x.length; i += step) if (Number.isFinite(l.x[i]) && Number.isFinite(l.y[i])) out.push(this.toPixel(l.x[i], l.y[i]));
+    }
+    return out;
+  }
+
+  /**
+   * Top-left corner for an inset of w × h px: the corner of the plot that covers the fewest data
+   * pixels and none of the boxes already placed.
+   */
+  #placeInset(w, h, prefer) {
+    const { left, right, top, bottom } = this.frame;
+    const m = 6;
+    const corners = {
+      tr: [right - w - m, top + m],
+      tl: [left + m, top + m],
+      br: [right - w - m, bottom - h - m],
+      bl: [left + m, bottom - h - m],
+    };
+    this.placed = this.placed || [];
+    this.pixels = this.pixels || this.#dataPixels();
+    let best = null;
+    for (const key of [prefer, 'tr', 'tl', 'br', 'bl']) {
+      const [x, y] = corners[key];
+      let cost = 0;
+      for (const [px, py] of this.pixels) if (px >= x && px <= x + w && py >= y && py <= y + h) cost++;
+      for (const b of this.placed) if (x < b.x + b.w && b.x < x + w && y < b.y + b.h && b.y < y + h) cost += 1e6;
+      if (!best || cost < best.cost) best = { x, y, cost };
+    }
+    this.placed.push({ x: best.x, y: best.y, w, h });
+    return best;
+  }
+
   #legend() {
     const items = this.#legendItems();
     if (!items.length) return;
@@ -392,9 +434,7 @@ export class Plot {
     ctx.font = SMALL_FONT;
     const w = Math.max(...items.map((i) => ctx.measureText(i.label).width)) + 34;
     const lh = 15;
-    const { right, top } = this.frame;
-    const x = right - w - 6;
-    const y = top + 6;
+    const { x, y } = this.#placeInset(w, items.length * lh + 6, 'tr');
     ctx.fillStyle = 'rgba(255,255,255,0.85)';
     ctx.fillRect(x, y, w, items.length * lh + 6);
     ctx.strokeStyle = '#bbb';
@@ -519,17 +559,33 @@ export class Plot {
       case 'heatmap':
         this.#heatmap(l);
         break;
-      case 'windArrows': {
-        // Screen-anchored inset (top-left): one arrow per item, pointing where the wind blows.
-        if (!l.items.length) break;
-        const { left, top } = this.frame;
+      case 'windArrows':
+        break;
+      case 'legend':
+        break;
+      default:
+        break;
+    }
+    ctx.restore();
+  }
+
+  /** Screen-anchored wind inset: one arrow per item, pointing where the wind blows. */
+  #windInset(l) {
+    const ctx = this.ctx;
+    ctx.save();
+    {
+      {
+        if (!l.items.length) return ctx.restore();
         ctx.font = SMALL_FONT;
-        const narrow = this.frame.right - left < 520;
+        const narrow = this.frame.right - this.frame.left < 520;
         for (const it of l.items) it.text = narrow ? it.short : it.long;
-        const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width));
+        const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width), ctx.measureText(l.title || 'wind').width - 40);
         const rowH = 22;
         const w = 52 + tw;
         const boxH = 18 + l.items.length * rowH;
+        const { x: bx, y: by } = this.#placeInset(w, boxH, 'tl');
+        const left = bx - 6;
+        const top = by - 6;
         ctx.globalAlpha = 1;
         ctx.fillStyle = 'rgba(255,255,255,0.85)';
         ctx.fillRect(left + 6, top + 6, w, boxH);
@@ -553,12 +609,7 @@ export class Plot {
           ctx.fillStyle = '#222';
           ctx.fillText(it.text, left + 50, cy);
         });
-        break;
       }
-      case 'legend':
-        break;
-      default:
-        break;
     }
     ctx.restore();
   }

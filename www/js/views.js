@@ -154,30 +154,34 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     layers.push({ type: 'circle', cx: 0, cy: 0, r: 2 * rmin * L, color: '#999', dash: [8, 4], width: 1, label: '2 R_min' });
   }
   if (windFixed) {
-    if (shownPlan?.wind_fixed_x_m?.length) {
+    const windFixedPlan = () => {
+      if (!shownPlan?.wind_fixed_x_m?.length) return;
       const p = planningToNorthEast(shownPlan.wind_fixed_x_m, shownPlan.wind_fixed_y_m, shownPlan.final_heading_deg);
-      layers.push({ type: 'line', x: scale(p.east, L), y: scale(p.north, L), color: phaseColor(shownPlan.kind), width: 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)}), air-relative` });
-    }
+      layers.push({ type: 'line', x: scale(p.east, L), y: scale(p.north, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)}), air-relative` });
+    };
+    if (!flight?.t_s?.length) windFixedPlan();
     if (flight?.t_s?.length) {
       const wf = windFixedFlight(flight, levels);
-      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 2.5 });
+      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
       layers.push({ type: 'line', x: scale(wf.targetEast, L), y: scale(wf.targetNorth, L), color: '#444', width: 1, dash: [2, 3], label: 'target in the air frame' });
-      const n = wf.north.length - 1;
       layers.push({ type: 'points', x: [wf.east[0] * L], y: [wf.north[0] * L], r: 5, shape: 'square', color: '#333', label: 'release' });
       addPhaseLegend(legend, flight);
-      void n;
+      windFixedPlan();
     }
   } else {
     for (const p of flight?.plans || []) {
       if (!p.north_m?.length) continue;
       layers.push({ type: 'line', x: scale(p.east_m, L), y: scale(p.north_m, L), color: phaseColor(p.kind), width: 1, alpha: 0.35, dash: [3, 3] });
     }
+    if (flight?.t_s?.length) {
+      // Flown path wide and light, the plan thin and dashed on top of it: both stay visible.
+      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
+      addPhaseLegend(legend, flight);
+    }
     if (shownPlan?.north_m?.length) {
-      layers.push({ type: 'line', x: scale(shownPlan.east_m, L), y: scale(shownPlan.north_m, L), color: phaseColor(shownPlan.kind), width: 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)})` });
+      layers.push({ type: 'line', x: scale(shownPlan.east_m, L), y: scale(shownPlan.north_m, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)})` });
     }
     if (flight?.t_s?.length) {
-      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 2.5 });
-      addPhaseLegend(legend, flight);
       layers.push({ type: 'points', x: [flight.landing_east_m * L], y: [flight.landing_north_m * L], r: 6, shape: 'cross', color: '#000', width: 2.5, label: `landing (miss ${(flight.miss_m * L).toFixed(1)} ${unitLabel('length')})` });
     }
     const r = state.release;
