@@ -597,7 +597,7 @@ function planNow(userAsked = false) {
   return Boolean(plan);
 }
 
-function simulateNow() {
+async function simulateNow() {
   clearTimeout(timers.plan);
   $('run-error').textContent = '';
   let scenario;
@@ -607,6 +607,12 @@ function simulateNow() {
     $('run-error').textContent = describe(e);
     return;
   }
+  // Let "Simulating…" paint before the (synchronous) simulation holds the thread.
+  const button = $('btn-simulate');
+  button.disabled = true;
+  status('Simulating…');
+  await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
+  button.disabled = false;
   try {
     const t0 = performance.now();
     flight = pp.simulate(scenario);
