@@ -88,8 +88,7 @@ async function main() {
 }
 
 function loadPresets() {
-  const list = typeof pp.canopyPresets === 'function' ? pp.canopyPresets() : ['parafoil-1', 'parafoil-2', 'snowflake', 'x-38'].map((id) => ({ id, spec: pp.canopyPreset(id) }));
-  for (const { id, spec } of list) presets.set(id, spec);
+  for (const { id, spec } of pp.canopyPresets()) presets.set(id, spec);
 }
 
 async function restoreState() {
@@ -895,7 +894,7 @@ function exportGeo(kind) {
   }
   const input = {
     plan, flight, release: state.release, geo, name: exportName(),
-    landings: mc?.stats ? { north: mc.stats.north_m ?? mc.stats.landings_north_m, east: mc.stats.east_m ?? mc.stats.landings_east_m } : null,
+    landings: mc?.stats ? { north: mc.stats.north_m, east: mc.stats.east_m, failed: mc.stats.failed } : null,
   };
   if (kind === 'geojson') download(new Blob([geojson(input)], { type: 'application/geo+json' }), 'parafoil.geojson');
   else download(new Blob([kml(input)], { type: 'application/vnd.google-earth.kml+xml' }), 'parafoil.kml');

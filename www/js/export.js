@@ -76,7 +76,7 @@ export function geojson(input) {
     for (let i = 0; i < input.landings.north.length; i++) {
       const n = input.landings.north[i];
       const e = input.landings.east[i];
-      if (!Number.isFinite(n) || !Number.isFinite(e)) continue;
+      if (input.landings.failed?.[i] || !Number.isFinite(n) || !Number.isFinite(e)) continue;
       const [lat, lon] = toLatLon(n, e, geo.latitude_deg, geo.longitude_deg);
       coords.push([round(lon, 7), round(lat, 7), round(geo.elevation_m, 1)]);
     }
@@ -137,11 +137,8 @@ export function csv({ plan, flight, geo }) {
 /** Monte Carlo landings as CSV. */
 export function landingsCsv(stats) {
   const rows = ['run,north_m,east_m,miss_m,heading_error_deg,failed'];
-  const north = stats.north_m ?? stats.landings_north_m;
-  const east = stats.east_m ?? stats.landings_east_m;
-  for (let i = 0; i < north.length; i++) {
-    const failed = stats.failed instanceof Uint8Array && stats.failed.length === north.length ? stats.failed[i] : '';
-    rows.push([stats.run ? stats.run[i] : i, north[i], east[i], stats.miss_m?.[i], stats.heading_error_deg?.[i], failed].map(csvCell).join(','));
+  for (let i = 0; i < stats.north_m.length; i++) {
+    rows.push([stats.run[i], stats.north_m[i], stats.east_m[i], stats.miss_m[i], stats.heading_error_deg[i], stats.failed[i]].map(csvCell).join(','));
   }
   return rows.join('\n') + '\n';
 }

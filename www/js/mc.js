@@ -45,25 +45,19 @@ export function covarianceEllipse(xs, ys, chi2 = 5.991) {
 
 /**
  * The per-run columns of a Statistics object: landing north/east (m), the run number of each row
- * and whether a row failed (flags per row, or a list of failed run numbers).
+ * and whether the row's drop failed.
  */
 export function landings(s) {
-  const north = s.north_m ?? s.landings_north_m ?? [];
-  const east = s.east_m ?? s.landings_east_m ?? [];
-  const runOf = (i) => (s.run ? s.run[i] : i);
-  let failed;
-  if (s.failed instanceof Uint8Array && s.failed.length === north.length) failed = (i) => s.failed[i] !== 0;
-  else {
-    const set = new Set(Array.from(s.failed || []));
-    failed = (i) => set.has(runOf(i));
-  }
-  return { north, east, runOf, failed };
+  return {
+    north: s.north_m,
+    east: s.east_m,
+    runOf: (i) => s.run[i],
+    failed: (i) => s.failed[i] !== 0,
+  };
 }
 
 export function failedCount(s) {
-  if (Number.isFinite(s.failed_runs)) return s.failed_runs;
-  if (s.failed instanceof Uint8Array) return s.failed.reduce((a, b) => a + (b ? 1 : 0), 0);
-  return s.failed?.length ?? 0;
+  return s.failed_runs;
 }
 
 export class MonteCarloPanel {
@@ -267,7 +261,7 @@ export class MonteCarloPanel {
     const rows = [
       ['Runs', String(s.runs)],
       ['Failed', String(failedCount(s))],
-      Number.isFinite(s.unreachable_runs) ? ['Target out of reach at release', String(s.unreachable_runs)] : null,
+      ['Target out of reach at release', String(s.unreachable_runs)],
       ['Miss distance, mean', len(s.miss_mean_m)],
       ['Miss distance, median', len(s.miss_median_m)],
       ['Miss distance, 90th percentile', len(s.miss_p90_m)],
@@ -279,10 +273,10 @@ export class MonteCarloPanel {
       ['Heading error, mean', degs(s.heading_error_mean_deg)],
       ['Heading error, max', degs(s.heading_error_max_deg)],
       ['R_min', len(s.rmin_m)],
-      Number.isFinite(s.touchdown_horizontal_mean_ms) ? ['Touchdown horizontal, mean', speed(s.touchdown_horizontal_mean_ms)] : null,
-      Number.isFinite(s.touchdown_vertical_mean_ms) ? ['Touchdown vertical, mean', speed(s.touchdown_vertical_mean_ms)] : null,
-      Array.isArray(s.mean_landing_m) ? ['Mean landing (north, east)', `${len(s.mean_landing_m[0])}, ${len(s.mean_landing_m[1])}`] : null,
-    ].filter(Boolean);
+      ['Touchdown horizontal, mean', speed(s.touchdown_horizontal_mean_ms)],
+      ['Touchdown vertical, mean', speed(s.touchdown_vertical_mean_ms)],
+      ['Mean landing (north, east)', `${len(s.mean_landing_m[0])}, ${len(s.mean_landing_m[1])}`],
+    ];
     replaceChildren(
       body,
       rows.map(([k, v]) => h('tr', {}, h('th', { scope: 'row', text: k }), h('td', { text: v }))),
