@@ -31,9 +31,12 @@ export function covarianceEllipse(xs, ys, chi2 = 5.991) {
     syy += dy * dy;
     sxy += dx * dy;
   }
-  sxx /= n - 1;
-  syy /= n - 1;
-  sxy /= n - 1;
+  return ellipseFromMoments(mx, my, sxx / (n - 1), syy / (n - 1), sxy / (n - 1), chi2);
+}
+
+/** The χ²-scaled ellipse of a 2-D covariance (x variance, y variance, covariance) about (mx, my). */
+export function ellipseFromMoments(mx, my, sxx, syy, sxy, chi2 = 5.991) {
+  if (![mx, my, sxx, syy, sxy].every(Number.isFinite)) return null;
   const mid = (sxx + syy) / 2;
   const d = Math.sqrt(((sxx - syy) / 2) ** 2 + sxy ** 2);
   const l1 = mid + d;
@@ -232,7 +235,10 @@ export class MonteCarloPanel {
       { type: 'circle', cx: 0, cy: 0, r: s.cep50_m * L, color: '#1e9e50', width: 2, label: `CEP50 ${(s.cep50_m * L).toFixed(1)} ${u}` },
       { type: 'circle', cx: 0, cy: 0, r: s.cep90_m * L, color: '#d35400', width: 2, label: `CEP90 ${(s.cep90_m * L).toFixed(1)} ${u}` },
     ];
-    const ell = covarianceEllipse(xs, ys);
+    // The campaign's own mean and covariance [nn, ne, ee] (x = east, y = north here).
+    const [mn, me] = s.mean_landing_m;
+    const [cnn, cne, cee] = s.landing_covariance_m2;
+    const ell = ellipseFromMoments(me * L, mn * L, cee * L * L, cnn * L * L, cne * L * L);
     if (ell) layers.push({ type: 'ellipse', ...ell, color: '#8e44ad', width: 1.5, dash: [6, 3], label: '95 % covariance ellipse' });
     const sel = this.selected === null ? null : runs.indexOf(this.selected);
     $('view-scatter').dataset.landings = String(xs.length);
