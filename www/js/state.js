@@ -163,8 +163,8 @@ export function toScenario(state, presetSpecs) {
   const elevation = state.target.elevation_m;
   let wind;
   if (w.kind === 'sounding') wind = { kind: 'sounding', text: w.text, pick: w.pick, ground_elevation_m: elevation ?? null };
-  else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })) };
-  else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms };
+  else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })), ground_elevation_m: elevation ?? null };
+  else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms, ground_elevation_m: elevation ?? null };
   const doc = { canopy, wind };
   if (state.wind_speed_cap_ms !== null) doc.wind_speed_cap_ms = state.wind_speed_cap_ms;
   if (state.target.mode === 'geo' && isNum(state.target.latitude_deg) && isNum(state.target.longitude_deg)) {
@@ -216,12 +216,14 @@ export function fromScenario(doc, current, presetSpecs) {
       if (isNum(w.ground_elevation_m)) s.target.elevation_m = w.ground_elevation_m;
     } else if (w.kind === 'constant') {
       s.wind.kind = 'constant';
+      if (isNum(w.ground_elevation_m)) s.target.elevation_m = w.ground_elevation_m;
       if (!isNum(w.from_deg)) throw new Error('scenario.wind.from_deg: expected a number');
       if (!isNum(w.speed_ms)) throw new Error('scenario.wind.speed_ms: expected a number');
       s.wind.from_deg = w.from_deg;
       s.wind.speed_ms = w.speed_ms;
     } else if (w.kind === 'table') {
       s.wind.kind = 'table';
+      if (isNum(w.ground_elevation_m)) s.target.elevation_m = w.ground_elevation_m;
       s.wind.levels = sanitizeLevels(w.levels);
       if (!s.wind.levels.length) throw new Error('scenario.wind.levels: expected levels with height_agl_m, from_deg, speed_ms');
     } else {

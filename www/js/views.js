@@ -237,9 +237,9 @@ export function controlLayers({ flight }) {
   if (flight?.t_s?.length) {
     layers.push({ type: 'hline', y: 0, color: '#999', width: 1 });
     layers.push({ type: 'line', x: flight.t_s, y: flight.bank_deg, color: '#1f6fd1', width: 1.5, label: 'bank (°)' });
-    if (flight.brake?.length) layers.push({ type: 'line', x: flight.t_s, y: scale(flight.brake, 100), color: '#d35400', width: 1.5, label: 'brake (%)' });
+    if (flight.brake?.length) layers.push({ type: 'line', x: flight.t_s, y: scale(flight.brake, 100), color: '#d35400', width: 1.5, label: 'brake ε, relative to trim (%)' });
   }
-  return { layers, xLabel: 'time since release (s)', yLabel: 'bank (°), brake (%)' };
+  return { layers, xLabel: 'time since release (s)', yLabel: 'bank σ (°), brake ε (%)' };
 }
 
 /** Altitude margin η over the flight, with the planner's thresholds. */
