@@ -101,9 +101,8 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   assert.match(await page.textContent('#flight-summary'), /Miss distance/);
 
   // Screenshots of every view.
-  await page.selectOption('#map-res', '11');
   await page.click('#btn-map');
-  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 120_000 });
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
   await shot(page.locator('#panel-track'), 'ground-track');
   await page.check('#track-wind-fixed');
   await shot(page.locator('#panel-track'), 'ground-track-wind-fixed');
@@ -321,9 +320,8 @@ test('Monte Carlo: 100 drops of Parafoil 1 from 600 m finish in the page in unde
 test('release map click sets the release point; exports download; units convert', async () => {
   const s = await openPage();
   const { page } = s;
-  await page.selectOption('#map-res', '11');
   await page.click('#btn-map');
-  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 120_000 });
+  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
   const box = await page.locator('#view-release').boundingBox();
   const north0 = await page.inputValue('#release-north');
   await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);

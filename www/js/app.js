@@ -320,7 +320,7 @@ function refreshAll() {
   $('altitude-axis').value = state.view.altitudeAxis;
   $('wind-view').value = state.view.windView;
   $('map-res').value = String(state.map.resolution);
-  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '21';
+  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '41';
   refreshInputs(state);
   showWindPanels();
   showTargetFields();

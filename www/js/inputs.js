@@ -35,21 +35,22 @@ export const OPTION_FIELDS = [
 
 export const ERROR_FIELDS = [
   { key: 'navigation', label: 'Navigation errors', type: 'checkbox' },
-  { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 5 },
-  { key: 'gust_ms', label: 'Gusts', kind: 'speed', min: 0, max: 50 },
-  { key: 'mass_factor', label: 'Mass factor', min: 0.1, max: 10 },
-  { key: 'lift_factor', label: 'Lift factor', min: 0.1, max: 10 },
-  { key: 'drag_factor', label: 'Drag factor', min: 0.1, max: 10 },
+  { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 2 },
+  { key: 'gust_ms', label: 'Gusts', kind: 'speed', min: 0, max: 30 },
+  { key: 'mass_factor', label: 'Mass factor', min: 0.2, max: 5 },
+  { key: 'lift_factor', label: 'Lift factor', min: 0.2, max: 5 },
+  { key: 'drag_factor', label: 'Drag factor', min: 0.2, max: 5 },
 ];
 
 export const CAMPAIGN_FIELDS = [
-  { key: 'runs', label: 'Runs', min: 1, max: 10000, integer: true },
+  { key: 'runs', label: 'Runs', min: 1, max: 100000, integer: true },
   { key: 'seed', label: 'Seed', min: 0, max: 2 ** 53 - 1, integer: true },
   { key: 'position_square_m', label: 'Release square side', kind: 'length', min: 0, max: 1e5 },
-  { key: 'mass_sigma', label: 'Mass σ (fraction)', min: 0, max: 1 },
-  { key: 'lift_sigma', label: 'Lift σ (fraction)', min: 0, max: 1 },
-  { key: 'drag_sigma', label: 'Drag σ (fraction)', min: 0, max: 1 },
-  { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 5 },
+  { key: 'mass_sigma', label: 'Mass σ (fraction)', min: 0, max: 0.5 },
+  { key: 'lift_sigma', label: 'Lift σ (fraction)', min: 0, max: 0.5 },
+  { key: 'drag_sigma', label: 'Drag σ (fraction)', min: 0, max: 0.5 },
+  { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 2 },
+  { key: 'gust_ms', label: 'Gusts', kind: 'speed', min: 0, max: 30 },
   { key: 'random_heading', label: 'Random release heading', type: 'checkbox' },
   { key: 'navigation', label: 'Navigation errors', type: 'checkbox' },
 ];
@@ -246,14 +247,14 @@ export function buildForms(getState, onChange) {
   const simple = [
     ['wind-from', { key: 'from_deg', min: -360, max: 720 }, 'wind.from_deg'],
     ['wind-speed', { key: 'speed_ms', kind: 'speed', min: 0, max: 150 }, 'wind.speed_ms'],
-    ['wind-cap', { key: 'cap', kind: 'speed', min: 0, exclusiveMin: true, max: 200, optional: true }, 'wind_speed_cap_ms'],
+    ['wind-cap', { key: 'cap', kind: 'speed', min: 0, max: 200, optional: true }, 'wind_speed_cap_ms'],
     ['target-lat', { key: 'lat', min: -90, max: 90, optional: true }, 'target.latitude_deg'],
     ['target-lon', { key: 'lon', min: -180, max: 180, optional: true }, 'target.longitude_deg'],
     ['ground-elev', { key: 'elev', kind: 'length', min: -500, max: 9000, optional: true }, 'target.elevation_m'],
     ['final-heading', { key: 'final', min: -360, max: 720 }, 'final_heading.deg'],
-    ['release-north', { key: 'north', kind: 'length', min: -1e6, max: 1e6 }, 'release.north_m'],
-    ['release-east', { key: 'east', kind: 'length', min: -1e6, max: 1e6 }, 'release.east_m'],
-    ['release-alt', { key: 'alt', kind: 'length', min: 1, max: 20000 }, 'release.altitude_agl_m'],
+    ['release-north', { key: 'north', kind: 'length', min: -200000, max: 200000 }, 'release.north_m'],
+    ['release-east', { key: 'east', kind: 'length', min: -200000, max: 200000 }, 'release.east_m'],
+    ['release-alt', { key: 'alt', kind: 'length', min: 1, max: 15000 }, 'release.altitude_agl_m'],
     ['release-heading', { key: 'heading', min: -360, max: 720 }, 'release.heading_deg'],
     ['map-half', { key: 'half', kind: 'length', min: 10, max: 1e5 }, 'map.half_width_m'],
   ];

@@ -41,6 +41,7 @@ export const DEFAULT_CAMPAIGN = {
   drag_sigma: 0.05,
   wind_error_fraction: 0.2,
   navigation: true,
+  gust_ms: 0,
 };
 
 export function defaultState(presetSpec) {
@@ -60,7 +61,7 @@ export function defaultState(presetSpec) {
     seed: 1,
     campaign: { ...DEFAULT_CAMPAIGN },
     view: { windFixed: false, altitudeAxis: 'distance', windView: 'speed' },
-    map: { half_width_m: 1500, resolution: 21 },
+    map: { half_width_m: 1500, resolution: 41 },
   };
 }
 
@@ -177,6 +178,7 @@ export function toScenario(state, presetSpecs) {
   doc.options = { ...state.options };
   doc.errors = { ...state.errors };
   doc.seed = state.seed;
+  doc.campaign = { ...state.campaign };
   return doc;
 }
 
@@ -188,7 +190,7 @@ export function toScenario(state, presetSpecs) {
 export function fromScenario(doc, current, presetSpecs) {
   if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
   const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
-  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed'];
+  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
   for (const k of Object.keys(doc)) if (!known.includes(k)) throw new Error(`scenario.${k}: unknown field`);
   if (doc.canopy !== undefined) {
     if (!isObj(doc.canopy)) throw new Error('scenario.canopy: expected an object');
@@ -254,6 +256,7 @@ export function fromScenario(doc, current, presetSpecs) {
   if (doc.options !== undefined) mergeTyped(s.options, doc.options);
   if (doc.errors !== undefined) mergeTyped(s.errors, doc.errors);
   if (Number.isInteger(doc.seed) && doc.seed >= 0) s.seed = doc.seed;
+  if (isObj(doc.campaign)) mergeTyped(s.campaign, doc.campaign);
   return s;
 }
 
