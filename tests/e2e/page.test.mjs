@@ -68,6 +68,12 @@ async function pasteSounding(page, text) {
   await page.waitForFunction((n) => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith(`sounding:${n}:`), text.length);
 }
 
+/** Clicks Simulate and waits for the flight (the simulation runs in a worker). */
+async function simulate(page) {
+  await page.click('#btn-simulate');
+  await page.waitForSelector('#panel-track[data-flight="true"]:not([data-busy])');
+}
+
 async function downloadBytes(page, selector) {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
   const file = await download.path();
@@ -90,10 +96,9 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   assert.match(await page.textContent('#wind-report dd[data-field="time"]'), /2021|210211/);
   assert.equal((await page.textContent('#wind-error')).trim(), '');
   await page.click('#btn-plan');
-  await page.waitForFunction(() => document.querySelector('#panel-track').dataset.plan);
+  await page.waitForSelector('#panel-track[data-plan]:not([data-plan=""]):not([data-busy])');
   assert.match(await page.textContent('#plan-summary'), /Altitude margin/);
-  await page.click('#btn-simulate');
-  await page.waitForSelector('#panel-track[data-flight="true"]');
+  await simulate(page);
   const miss = Number(await page.getAttribute('#panel-track', 'data-miss-m'));
   const rmin = await page.evaluate(() => Number(/R_min ([\d.]+)/.exec(document.querySelector('#canopy-performance').textContent)?.[1]));
   assert.ok(Number.isFinite(miss), 'miss distance shown');
@@ -329,8 +334,7 @@ test('release map click sets the release point; exports download; units convert'
   assert.ok(Number(await page.inputValue('#release-north')) > 0, 'clicked above the target: release north > 0');
   assert.ok(Number(await page.inputValue('#release-east')) > 0, 'clicked right of the target: release east > 0');
 
-  await page.click('#btn-simulate');
-  await page.waitForSelector('#panel-track[data-flight="true"]');
+  await simulate(page);
   const csvText = await downloadText(page, '#btn-export-csv');
   assert.match(csvText.split('\n')[0], /^series,t_s,/);
   assert.ok(csvText.includes('\nflight,'));
@@ -339,7 +343,7 @@ test('release map click sets the release point; exports download; units convert'
   await page.fill('#target-lat', '47.68');
   await page.fill('#target-lon', '-117.63');
   await page.fill('#ground-elev', '728');
-  await page.click('#btn-simulate');
+  await simulate(page);
   const geo = JSON.parse(await downloadText(page, '#btn-export-geojson'));
   assert.equal(geo.type, 'FeatureCollection');
   const flown = geo.features.find((f) => f.properties.kind === 'flight');
@@ -373,8 +377,7 @@ test('keyboard: zoom and pan the ground track; phone-width layout has no horizon
   const { page } = s;
   const scroll = await page.evaluate(() => document.documentElement.scrollWidth);
   assert.ok(scroll <= 390, `page is ${scroll} px wide`);
-  await page.click('#btn-simulate');
-  await page.waitForSelector('#panel-track[data-flight="true"]');
+  await simulate(page);
   const before = await page.locator('#view-track').screenshot();
   await page.focus('#view-track');
   await page.keyboard.press('+');

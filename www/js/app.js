@@ -30,8 +30,11 @@ let replay = null; // { run } when the flight shown is a Monte Carlo replay
 let releaseMap = null;
 let plots = {};
 let mc = null;
-let mapWorker = null;
+let computeWorker = null; // plan, simulate and release maps, off the page's thread
 let mapId = 0;
+let computeSeq = 0;
+const pendingCompute = new Map();
+let resultSeq = 0; // the latest plan/simulate request: older answers are dropped
 
 const timers = {};
 function debounce(name, ms, fn) {
@@ -75,8 +78,9 @@ async function main() {
     getCampaign: () => ({ ...state.campaign }),
     onReplay: showReplay,
   });
-  mapWorker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
-  mapWorker.onmessage = (e) => mapMessage(e.data);
+  computeWorker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
+  computeWorker.onmessage = (e) => computeMessage(e.data);
+  computeWorker.onerror = (e) => status(`The planner worker failed: ${e.message || 'unknown error'}`, true);
   refreshAll();
   parseWindNow();
   planNow();
@@ -564,8 +568,31 @@ function runError(e) {
   $('run-error').textContent = shown ? `${message}` : message;
 }
 
-function planNow(userAsked = false) {
+/** Sends a request to the compute worker; resolves with its answer, rejects with its error. */
+function compute(type, payload) {
+  const id = ++computeSeq;
+  return new Promise((resolve, reject) => {
+    pendingCompute.set(id, { resolve, reject });
+    computeWorker.postMessage({ type, id, ...payload });
+  });
+}
+
+function computeMessage(msg) {
+  if (msg.type === 'ready') return;
+  if (msg.id === null) {
+    status(msg.message, true);
+    return;
+  }
+  const p = pendingCompute.get(msg.id);
+  if (!p) return;
+  pendingCompute.delete(msg.id);
+  if (msg.type === 'error') p.reject(new Error(msg.message));
+  else p.resolve(msg);
+}
+
+async function planNow(userAsked = false) {
   clearTimeout(timers.plan);
+  const seq = ++resultSeq;
   $('run-error').textContent = '';
   clearCoreErrors();
   let scenario;
@@ -575,29 +602,38 @@ function planNow(userAsked = false) {
     plan = null;
     flight = null;
     if (userAsked || !windError) $('run-error').textContent = describe(e);
-    renderSummaries();
-    drawAll();
+    showResults();
     return false;
   }
+  $('panel-track').dataset.busy = 'plan';
   try {
-    plan = pp.plan(scenario);
+    const answer = await compute('plan', { scenario });
+    if (seq !== resultSeq) return false;
+    plan = answer.plan;
     flight = null;
     replay = null;
     checkCanopy();
   } catch (e) {
+    if (seq !== resultSeq) return false;
     plan = null;
     flight = null;
     runError(e);
   }
+  showResults();
+  return Boolean(plan);
+}
+
+function showResults() {
+  delete $('panel-track').dataset.busy;
   renderSummaries();
   drawAll();
   markFlight();
   $('panel-track').dataset.plan = plan ? plan.kind : '';
-  return Boolean(plan);
 }
 
 async function simulateNow() {
   clearTimeout(timers.plan);
+  const seq = ++resultSeq;
   $('run-error').textContent = '';
   let scenario;
   try {
@@ -606,25 +642,22 @@ async function simulateNow() {
     $('run-error').textContent = describe(e);
     return;
   }
-  // Let "Simulating…" paint before the (synchronous) simulation holds the thread.
-  const button = $('btn-simulate');
-  button.disabled = true;
   status('Simulating…');
-  await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
-  button.disabled = false;
+  $('panel-track').dataset.busy = 'simulate';
   try {
-    const t0 = performance.now();
-    flight = pp.simulate(scenario);
+    const answer = await compute('simulate', { scenario });
+    if (seq !== resultSeq) return;
+    flight = answer.flight;
     plan = flight.initial_plan || plan;
     replay = null;
-    status(`Simulated in ${((performance.now() - t0) / 1000).toFixed(2)} s.`);
+    status(`Simulated in ${(answer.elapsed_ms / 1000).toFixed(2)} s.`);
   } catch (e) {
+    if (seq !== resultSeq) return;
     flight = null;
+    status('The simulation stopped on an error.', true);
     runError(e);
   }
-  renderSummaries();
-  drawAll();
-  markFlight();
+  showResults();
 }
 
 /** Facts about the shown flight as data attributes (read by the end-to-end tests). */
@@ -641,19 +674,23 @@ function markFlight() {
   }
 }
 
-function showReplay(scenario, run) {
+async function showReplay(scenario, run) {
+  const seq = ++resultSeq;
+  status(`Simulating Monte Carlo run ${run + 1}…`);
   try {
-    flight = pp.simulate(scenario);
+    const answer = await compute('simulate', { scenario });
+    if (seq !== resultSeq) return;
+    flight = answer.flight;
     plan = flight.initial_plan || plan;
     replay = { run, release: scenario.release };
     status(`Showing Monte Carlo run ${run + 1}. Plan or simulate to return to the scenario.`);
   } catch (e) {
+    if (seq !== resultSeq) return;
     $('mc-error').textContent = `Run ${run + 1}: ${describe(e)}`;
+    status('');
     return;
   }
-  renderSummaries();
-  drawAll();
-  markFlight();
+  showResults();
 }
 
 function summaryRows(el, rows) {
@@ -756,7 +793,7 @@ function setRelease(north, east) {
   drawRelease();
 }
 
-function computeMap() {
+async function computeMap() {
   let scenario;
   try {
     scenario = scenarioOrThrow();
@@ -767,24 +804,19 @@ function computeMap() {
   const id = ++mapId;
   $('btn-map').disabled = true;
   $('map-status').textContent = `Computing ${state.map.resolution} × ${state.map.resolution} release points…`;
-  mapWorker.postMessage({ type: 'map', id, scenario, params: { half_width_m: state.map.half_width_m, resolution: state.map.resolution } });
-}
-
-function mapMessage(msg) {
-  if (msg.type === 'ready') return;
-  if (msg.id !== mapId && msg.id !== null) return;
-  $('btn-map').disabled = false;
-  if (msg.type === 'error') {
-    $('map-status').textContent = `Release map: ${msg.message}`;
-    return;
-  }
-  if (msg.type === 'map') {
-    releaseMap = msg.map;
+  try {
+    const answer = await compute('map', { scenario, params: { half_width_m: state.map.half_width_m, resolution: state.map.resolution } });
+    if (id !== mapId) return;
+    releaseMap = answer.map;
     const feasible = Array.from(releaseMap.eta).filter((v) => v >= 0).length;
-    $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(msg.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
+    $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(answer.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
     $('panel-release').dataset.map = 'true';
     plots.release.window = null;
     drawRelease();
+  } catch (e) {
+    if (id === mapId) $('map-status').textContent = `Release map: ${describe(e)}`;
+  } finally {
+    if (id === mapId) $('btn-map').disabled = false;
   }
 }
 

@@ -1,9 +1,13 @@
-// Web Worker: runs Monte Carlo campaigns (and release maps) off the page's thread.
+// Web Worker: runs the wasm package off the page's thread — Monte Carlo campaigns in chunks with
+// progress and cancel, and single plans, simulations and release maps. The page starts two: one
+// for campaigns, one for the rest, so a campaign never delays a plan.
 // Messages in:  {type:'run', id, scenario, campaign} | {type:'cancel', id} |
-//               {type:'runScenario', id, run} | {type:'map', id, scenario, params}
+//               {type:'runScenario', id, run} | {type:'plan' | 'simulate', id, scenario} |
+//               {type:'map', id, scenario, params}
 // Messages out: {type:'ready', version} | {type:'progress', id, done, total} |
 //               {type:'done', id, stats, elapsed_ms} | {type:'cancelled', id, done, total} |
-//               {type:'scenario', id, scenario} | {type:'map', id, map, elapsed_ms} |
+//               {type:'scenario', id, scenario} | {type:'plan', id, plan, elapsed_ms} |
+//               {type:'flight', id, flight, elapsed_ms} | {type:'map', id, map, elapsed_ms} |
 //               {type:'error', id, message}
 
 import { loadPackage } from './pkg.js';
@@ -68,6 +72,14 @@ onmessage = async (event) => {
     else if (msg.type === 'runScenario') {
       if (!campaign) throw new Error('no Monte Carlo campaign to replay');
       postMessage({ type: 'scenario', id: msg.id, scenario: campaign.runScenario(msg.run) });
+    } else if (msg.type === 'plan') {
+      const t0 = performance.now();
+      const plan = pp.plan(msg.scenario);
+      postMessage({ type: 'plan', id: msg.id, plan, elapsed_ms: performance.now() - t0 });
+    } else if (msg.type === 'simulate') {
+      const t0 = performance.now();
+      const flight = pp.simulate(msg.scenario);
+      postMessage({ type: 'flight', id: msg.id, flight, elapsed_ms: performance.now() - t0 });
     } else if (msg.type === 'map') {
       const t0 = performance.now();
       const map = pp.marginMap(msg.scenario, msg.params);
