@@ -32,6 +32,7 @@ let plots = {};
 let mc = null;
 let computeWorker = null; // plan, simulate and release maps, off the page's thread
 let mapId = 0;
+let shownMapHalf = null;
 let computeSeq = 0;
 const pendingCompute = new Map();
 let resultSeq = 0; // the latest plan/simulate request: older answers are dropped
@@ -259,6 +260,7 @@ function wire() {
   $('map-res').addEventListener('change', (e) => {
     state.map.resolution = Number(e.target.value);
     persistSoon();
+    computeMap();
   });
   $('btn-map').addEventListener('click', () => computeMap());
 
@@ -377,6 +379,7 @@ function groundElevation() {
 /** After every valid edit of a scenario input. */
 function changed(path) {
   persistSoon();
+  if (path.startsWith('map')) debounce('map', 300, computeMap);
   if (path.startsWith('campaign') || path.startsWith('map')) return;
   clearCoreErrors();
   if (path === 'final_heading.auto') {
@@ -389,7 +392,7 @@ function changed(path) {
     syncFinalHeading();
   }
   if (releaseMap && !path.startsWith('release.north') && !path.startsWith('release.east') && path !== 'release') {
-    $('map-status').textContent = 'The scenario changed since the map was computed: compute it again.';
+    $('map-status').textContent = 'The scenario changed: the map follows once the plan is made.';
   }
   if (path.startsWith('canopy')) checkCanopy();
   if (state.wind.kind === 'sounding' && (path === 'target.elevation_m')) parseWindNow();
@@ -613,6 +616,8 @@ async function planNow(userAsked = false) {
     flight = null;
     replay = null;
     checkCanopy();
+    // The release map is cheap (41 × 41 in milliseconds): keep it in step with the scenario.
+    computeMap();
   } catch (e) {
     if (seq !== resultSeq) return false;
     plan = null;
@@ -793,6 +798,20 @@ function setRelease(north, east) {
   drawRelease();
 }
 
+/**
+ * The map's half-width: the user's, or (blank) one that holds every reachable release point —
+ * still-air glide range plus the drift of the strongest wind over the descent, with a margin.
+ */
+function mapHalfWidth() {
+  if (Number.isFinite(state.map.half_width_m)) return state.map.half_width_m;
+  const spec = state.canopy.spec;
+  const alt = state.release.altitude_agl_m;
+  const sink = spec.airspeed_ms / Math.sqrt(1 + spec.glide_ratio ** 2);
+  const wind = Math.max(0, ...levels().filter((l) => l.h <= alt * 1.2).map((l) => l.speed));
+  const reach = alt * spec.glide_ratio + (wind * alt) / sink;
+  return Math.max(200, Math.ceil((reach * 1.08) / 100) * 100);
+}
+
 async function computeMap() {
   let scenario;
   try {
@@ -805,13 +824,14 @@ async function computeMap() {
   $('btn-map').disabled = true;
   $('map-status').textContent = `Computing ${state.map.resolution} × ${state.map.resolution} release points…`;
   try {
-    const answer = await compute('map', { scenario, params: { half_width_m: state.map.half_width_m, resolution: state.map.resolution } });
+    const answer = await compute('map', { scenario, params: { half_width_m: mapHalfWidth(), resolution: state.map.resolution } });
     if (id !== mapId) return;
     releaseMap = answer.map;
     const feasible = Array.from(releaseMap.eta).filter((v) => v >= 0).length;
     $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(answer.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
     $('panel-release').dataset.map = 'true';
-    plots.release.window = null;
+    if (releaseMap.half_width_m !== shownMapHalf) plots.release.window = null;
+    shownMapHalf = releaseMap.half_width_m;
     drawRelease();
   } catch (e) {
     if (id === mapId) $('map-status').textContent = `Release map: ${describe(e)}`;

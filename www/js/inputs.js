@@ -256,7 +256,7 @@ export function buildForms(getState, onChange) {
     ['release-east', { key: 'east', kind: 'length', min: -200000, max: 200000 }, 'release.east_m'],
     ['release-alt', { key: 'alt', kind: 'length', min: 1, max: 15000 }, 'release.altitude_agl_m'],
     ['release-heading', { key: 'heading', min: -360, max: 720 }, 'release.heading_deg'],
-    ['map-half', { key: 'half', kind: 'length', min: 10, max: 1e5 }, 'map.half_width_m'],
+    ['map-half', { key: 'half', kind: 'length', min: 10, max: 1e5, optional: true }, 'map.half_width_m'],
   ];
   for (const [id, spec, path] of simple) {
     const input = $(id);

@@ -61,7 +61,7 @@ export function defaultState(presetSpec) {
     seed: 1,
     campaign: { ...DEFAULT_CAMPAIGN },
     view: { windFixed: false, altitudeAxis: 'distance', windView: 'speed' },
-    map: { half_width_m: 1500, resolution: 41 },
+    map: { half_width_m: null, resolution: 41 },
   };
 }
 
@@ -133,7 +133,7 @@ export function sanitizeState(raw, presetSpecs) {
     if (['distance', 'time'].includes(raw.view.altitudeAxis)) s.view.altitudeAxis = raw.view.altitudeAxis;
     if (['speed', 'direction', 'hodograph'].includes(raw.view.windView)) s.view.windView = raw.view.windView;
   }
-  mergeTyped(s.map, raw.map);
+  mergeTyped(s.map, raw.map, new Set(['half_width_m']));
   return s;
 }
 
