@@ -435,6 +435,29 @@ test('open a multi-sounding page as a file and pick one; save and load the scena
   await done(s);
 });
 
+test('constant and table winds: typed in knots, plotted, planned', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.check('input[name="unit-speed"][value="kt"]');
+  await page.check('#wind-kind-constant');
+  await page.fill('#wind-from', '180');
+  await page.fill('#wind-speed', '10');
+  await page.waitForSelector('#panel-track[data-plan]:not([data-plan=""]):not([data-busy])');
+  // 10 kt from the south: the planner turns into it (final heading 180°).
+  await page.waitForFunction(() => /from 180° at 10\.0 kt/.test(document.querySelector('#plan-summary').textContent));
+  assert.match(await page.textContent('#plan-summary'), /180° true \(into the surface wind\)/);
+  await page.check('#wind-kind-table');
+  await page.fill('#wind-table-text', '0 270 3\n300 290 6\n800 300 9');
+  await page.waitForFunction(() => /from 270° at 5\.8 kt/.test(document.querySelector('#plan-summary').textContent));
+  await page.selectOption('#wind-view', 'direction');
+  await shot(page.locator('#panel-wind'), 'wind-table-direction');
+  await page.fill('#wind-table-text', '0 270 3\n300 west 6');
+  assert.match(await page.textContent('#wind-error'), /Table line 2/);
+  await page.click('#btn-plan');
+  assert.match(await page.textContent('#run-error'), /Table line 2/);
+  await done(s);
+});
+
 test('the server sends wasm as application/wasm and refuses traversal', async () => {
   const wasm = await fetch(new URL('pkg/web/parafoil_planner_bg.wasm', server.url));
   assert.equal(wasm.status, 200);

@@ -205,6 +205,7 @@ function wire() {
     const levels = parseTable(e.target.value);
     if (levels) {
       state.wind.levels = levels;
+      if (!levels.length) setWindError('Table: enter at least one level (height m AGL, from °, speed m/s).');
       changed('wind.levels');
     }
   });
@@ -427,6 +428,10 @@ function setWindError(message) {
 function parseWindNow() {
   report = null;
   setWindError(null);
+  if (state.wind.kind === 'table') {
+    parseTable($('wind-table-text').value);
+    if (!state.wind.levels.length && !windError) setWindError('Table: enter at least one level (height m AGL, from °, speed m/s).');
+  }
   if (state.wind.kind === 'sounding') {
     if (!state.wind.text.trim()) {
       setWindError('Paste a sounding or open a file (or choose a constant wind).');
@@ -561,14 +566,15 @@ function renderReport() {
 function scenarioOrThrow() {
   const bad = invalidFields();
   if (bad.length) throw new Error(`Fix the highlighted fields first: ${bad.join(', ')}.`);
-  if (state.wind.kind === 'sounding' && windError) throw new Error(windError);
+  if (state.wind.kind !== 'constant' && windError) throw new Error(windError);
   return toScenario(state, presets);
 }
 
+/** A core error: next to the input it names (when there is one) and in the run status. */
 function runError(e) {
   const message = describe(e);
-  const shown = showCoreError(message);
-  $('run-error').textContent = shown ? `${message}` : message;
+  showCoreError(message);
+  $('run-error').textContent = message;
 }
 
 /** Sends a request to the compute worker; resolves with its answer, rejects with its error. */
@@ -653,6 +659,8 @@ async function simulateNow() {
     const answer = await compute('simulate', { scenario });
     if (seq !== resultSeq) return;
     flight = answer.flight;
+    // Baseline guidance flies without a plan: the plan view then shows the paper planner's for
+    // comparison (the one the Plan button makes).
     plan = flight.initial_plan || plan;
     replay = null;
     status(`Simulated in ${(answer.elapsed_ms / 1000).toFixed(2)} s.`);
@@ -722,7 +730,7 @@ function renderSummaries() {
       replay ? ['Showing', `Monte Carlo run ${replay.run + 1}`] : null,
       ['Miss distance', showLength(flight.miss_m, 1)],
       ['Landing', `${showLength(flight.landing_north_m, 1)} north, ${showLength(flight.landing_east_m, 1)} east`],
-      ['Heading error', `${fmt(flight.heading_error_deg, 1)}° (final ${fmt(flight.final_heading_deg, 0)}°)`],
+      ['Heading error', `${fmt(flight.heading_error_deg, 1)}° (flown ${fmt(flight.final_heading_deg, 0)}°, required ${fmt(flight.required_heading_deg, 0)}°)`],
       ['Touchdown', `${showSpeed(flight.touchdown_horizontal_ms)} horizontal, ${showSpeed(flight.touchdown_vertical_ms)} vertical`],
       ['Flight time', `${fmt(flight.flight_time_s, 1)} s`],
     ]);

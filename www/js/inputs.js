@@ -194,19 +194,15 @@ export function invalidFields() {
  * names. Returns true when an input was found.
  */
 export function showCoreError(message) {
-  const m = /^([a-z_]+(?:\.[a-z_0-9]+)*)\s*[:,]/.exec(message);
+  // The core writes "invalid <path>: …" or "scenario <path>: …" (src/error.rs).
+  const m = /^(?:invalid |scenario )?([a-z_]+(?:\.[a-z_0-9]+)*)\s*:/.exec(message);
   if (!m) return false;
   const path = m[1].replace('.overrides.', '.');
-  const candidates = [path, path.replace(/^wind\./, 'wind.'), path.replace(/^canopy\./, 'canopy.')];
-  for (const p of candidates) {
-    const input = document.querySelector(`[data-path="${CSS.escape(p)}"]`);
-    if (input) {
-      showError(input, message.slice(m[0].length).trim() || message);
-      input.setAttribute('data-core-error', 'true');
-      return true;
-    }
-  }
-  return false;
+  const input = document.querySelector(`[data-path="${CSS.escape(path)}"]`);
+  if (!input) return false;
+  showError(input, message.slice(m[0].length).trim() || message);
+  input.setAttribute('data-core-error', 'true');
+  return true;
 }
 
 /** Builds the field groups into their containers and binds them. */

@@ -148,7 +148,8 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
   const legend = [];
   const shownPlan = flight?.initial_plan || plan;
   const rmin = shownPlan?.min_turn_radius_m ?? plan?.min_turn_radius_m;
-  const finalDeg = flight?.final_heading_deg ?? shownPlan?.final_heading_deg;
+  const finalDeg = flight?.required_heading_deg ?? shownPlan?.final_heading_deg;
+  const planLabel = (kind) => (state.guidance === 'paper' ? `planned (${phaseLabel(kind)})` : `paper planner's plan (${phaseLabel(kind)}), for comparison`);
   if (rmin > 0) {
     layers.push({ type: 'circle', cx: 0, cy: 0, r: rmin * L, color: '#555', dash: [4, 3], width: 1, label: 'R_min' });
     layers.push({ type: 'circle', cx: 0, cy: 0, r: 2 * rmin * L, color: '#999', dash: [8, 4], width: 1, label: '2 R_min' });
@@ -157,7 +158,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     const windFixedPlan = () => {
       if (!shownPlan?.wind_fixed_x_m?.length) return;
       const p = planningToNorthEast(shownPlan.wind_fixed_x_m, shownPlan.wind_fixed_y_m, shownPlan.final_heading_deg);
-      layers.push({ type: 'line', x: scale(p.east, L), y: scale(p.north, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)}), air-relative` });
+      layers.push({ type: 'line', x: scale(p.east, L), y: scale(p.north, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: `${planLabel(shownPlan.kind)}, air-relative` });
     };
     if (!flight?.t_s?.length) windFixedPlan();
     if (flight?.t_s?.length) {
@@ -179,7 +180,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
       addPhaseLegend(legend, flight);
     }
     if (shownPlan?.north_m?.length) {
-      layers.push({ type: 'line', x: scale(shownPlan.east_m, L), y: scale(shownPlan.north_m, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: `planned (${phaseLabel(shownPlan.kind)})` });
+      layers.push({ type: 'line', x: scale(shownPlan.east_m, L), y: scale(shownPlan.north_m, L), color: flight ? '#1b1f24' : phaseColor(shownPlan.kind), width: flight ? 1.2 : 2, dash: [6, 4], label: planLabel(shownPlan.kind) });
     }
     if (flight?.t_s?.length) {
       layers.push({ type: 'points', x: [flight.landing_east_m * L], y: [flight.landing_north_m * L], r: 6, shape: 'cross', color: '#000', width: 2.5, label: `landing (miss ${(flight.miss_m * L).toFixed(1)} ${unitLabel('length')})` });
@@ -193,7 +194,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     const len = 2 * rmin * L;
     const dx = Math.sin(finalDeg * deg);
     const dy = Math.cos(finalDeg * deg);
-    layers.push({ type: 'arrow', x: -dx * len, y: -dy * len, dx: dx * len * 0.92, dy: dy * len * 0.92, color: '#b3261e', width: 2.5, head: 10, noBounds: true, label: `final heading ${finalDeg.toFixed(0)}°` });
+    layers.push({ type: 'arrow', x: -dx * len, y: -dy * len, dx: dx * len * 0.92, dy: dy * len * 0.92, color: '#b3261e', width: 2.5, head: 10, noBounds: true, label: `required final heading ${finalDeg.toFixed(0)}°` });
   }
   if (legend.length) layers.push({ type: 'legend', items: legend });
   const top = state.release.altitude_agl_m;
