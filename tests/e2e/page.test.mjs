@@ -369,6 +369,11 @@ test('release map click sets the release point; exports download; units convert'
   assert.match(await page.textContent('#canopy-glide-ratio-err'), /at least/);
   await page.click('#btn-plan');
   assert.match(await page.textContent('#run-error'), /Fix the highlighted fields/);
+  await page.fill('#canopy-glide-ratio', '2.1');
+  // A cross-field rule only the core knows lands on the field it names.
+  await page.fill('#canopy-trim-brake', '0.95');
+  await page.waitForFunction(() => document.querySelector('#canopy-trim-brake').getAttribute('aria-invalid') === 'true');
+  assert.match(await page.textContent('#canopy-trim-brake-err'), /between min_brake/);
   await done(s);
 });
 
