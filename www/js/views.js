@@ -284,7 +284,18 @@ export function windLayers({ levels, mode, state, groundMsl }) {
   }
   if (levels.length) {
     const x = mode === 'direction' ? levels.map((l) => ((l.from % 360) + 360) % 360) : levels.map((l) => l.speed * S);
-    layers.push({ type: 'line', x, y: hs, color: mode === 'direction' ? '#8e44ad' : '#1f6fd1', width: 1.5, label: mode === 'direction' ? 'from (° true)' : 'speed' });
+    // Directions wrap at 360°: the line breaks there instead of sweeping across the plot.
+    const lx = [];
+    const ly = [];
+    x.forEach((v, i) => {
+      if (mode === 'direction' && i > 0 && Math.abs(v - x[i - 1]) > 180) {
+        lx.push(NaN);
+        ly.push(NaN);
+      }
+      lx.push(v);
+      ly.push(hs[i]);
+    });
+    layers.push({ type: 'line', x: lx, y: ly, color: mode === 'direction' ? '#8e44ad' : '#1f6fd1', width: 1.5, label: mode === 'direction' ? 'from (° true)' : 'speed' });
     layers.push({ type: 'points', x, y: hs, r: 2.5, color: mode === 'direction' ? '#8e44ad' : '#1f6fd1' });
     layers.push({ type: 'hline', y: top, color: '#d35400', dash: [5, 3], width: 1, label: 'release altitude' });
   }
