@@ -129,7 +129,7 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   await done(s);
 });
 
-test('Monte Carlo of 50 runs: progress, then the scatter and the statistics; a landing replays', async () => {
+test('Monte Carlo of 50 runs: progress, then the scatter and the statistics', async () => {
   const s = await openPage();
   const { page } = s;
   await page.fill('#mc-runs', '50');
@@ -151,13 +151,16 @@ test('Monte Carlo of 50 runs: progress, then the scatter and the statistics; a l
   assert.ok(landings > 40, `landings drawn: ${landings}`);
   await shot(page.locator('#panel-mc'), 'monte-carlo');
 
-  // Click the landing nearest the target's pixel: the run is replayed in the views.
+  await done(s);
+});
+
+test('Monte Carlo: clicking a landing (or typing its run number) replays that run', async () => {
+  const s = await openPage();
+  const { page } = s;
+  await page.fill('#mc-runs', '10');
+  await page.click('#btn-mc-run');
+  await page.waitForSelector('#panel-mc[data-state="done"]');
   const box = await page.locator('#view-scatter').boundingBox();
-  const target = await page.evaluate(() => {
-    const c = document.querySelector('#view-scatter');
-    return { w: c.clientWidth, h: c.clientHeight };
-  });
-  assert.ok(target.w > 0);
   const hit = await findLandingPixel(page);
   await page.mouse.click(box.x + hit.x, box.y + hit.y);
   await page.waitForFunction(() => document.querySelector('#panel-track').dataset.replay || document.querySelector('#mc-error').textContent);
