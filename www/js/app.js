@@ -364,7 +364,9 @@ function renderReleaseGeo() {
   if (t.mode === 'geo' && Number.isFinite(t.latitude_deg) && Number.isFinite(t.longitude_deg)) {
     const [lat, lon] = toLatLon(state.release.north_m, state.release.east_m, t.latitude_deg, t.longitude_deg);
     const ground = groundElevation();
-    const msl = Number.isFinite(ground) ? ` (${showLength(ground + state.release.altitude_agl_m)} MSL)` : '';
+    const msl = Number.isFinite(ground)
+      ? ` (${showLength(ground + state.release.altitude_agl_m)} MSL)`
+      : ' (ground elevation not set: exports take it as 0 MSL)';
     el.textContent = `Release at ${lat.toFixed(5)}°, ${lon.toFixed(5)}°, ${showLength(state.release.altitude_agl_m)} AGL${msl}.`;
   } else {
     el.textContent = `Release ${showLength(state.release.altitude_agl_m)} AGL, local frame (target at the origin, north/east).`;
