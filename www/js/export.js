@@ -13,13 +13,6 @@ export function toLatLon(north, east, lat0, lon0) {
   return [lat, lon];
 }
 
-/** Inverse of toLatLon. */
-export function toNorthEast(lat, lon, lat0, lon0) {
-  const north = ((lat - lat0) * Math.PI * EARTH_RADIUS_M) / 180;
-  const east = ((lon - lon0) * Math.PI * EARTH_RADIUS_M * Math.cos((lat0 * Math.PI) / 180)) / 180;
-  return [north, east];
-}
-
 /** Saves a blob under a file name. */
 export function download(blob, filename) {
   const url = URL.createObjectURL(blob);

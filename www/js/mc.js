@@ -6,34 +6,6 @@ import { h, $, replaceChildren } from './dom.js';
 import { Plot } from './plot.js';
 import { factor, unitLabel } from './units.js';
 
-/** Mean and covariance ellipse (95 %: χ²₂ = 5.991) of finite points, in the points' units. */
-export function covarianceEllipse(xs, ys, chi2 = 5.991) {
-  let n = 0;
-  let mx = 0;
-  let my = 0;
-  for (let i = 0; i < xs.length; i++) {
-    if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) continue;
-    n++;
-    mx += xs[i];
-    my += ys[i];
-  }
-  if (n < 3) return null;
-  mx /= n;
-  my /= n;
-  let sxx = 0;
-  let syy = 0;
-  let sxy = 0;
-  for (let i = 0; i < xs.length; i++) {
-    if (!Number.isFinite(xs[i]) || !Number.isFinite(ys[i])) continue;
-    const dx = xs[i] - mx;
-    const dy = ys[i] - my;
-    sxx += dx * dx;
-    syy += dy * dy;
-    sxy += dx * dy;
-  }
-  return ellipseFromMoments(mx, my, sxx / (n - 1), syy / (n - 1), sxy / (n - 1), chi2);
-}
-
 /** The χ²-scaled ellipse of a 2-D covariance (x variance, y variance, covariance) about (mx, my). */
 export function ellipseFromMoments(mx, my, sxx, syy, sxy, chi2 = 5.991) {
   if (![mx, my, sxx, syy, sxy].every(Number.isFinite)) return null;

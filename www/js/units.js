@@ -6,18 +6,10 @@ export const KT_PER_MS = 3600 / 1852;
 
 let length = 'm';
 let speed = 'ms';
-const listeners = new Set();
 
 export function setUnits(units) {
   length = units.length === 'ft' ? 'ft' : 'm';
   speed = units.speed === 'kt' ? 'kt' : 'ms';
-  for (const fn of listeners) fn();
-}
-export function getUnits() {
-  return { length, speed };
-}
-export function onUnitsChange(fn) {
-  listeners.add(fn);
 }
 
 /** Unit label for a quantity kind: 'length', 'speed', or anything else (returned unchanged). */
