@@ -72,7 +72,13 @@ export function collectProblems(page) {
     if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
   });
   page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} (${req.failure()?.errorText})`));
+  page.on('requestfailed', (req) => {
+    const why = req.failure()?.errorText;
+    // A reload or navigation cancels the loads still in flight (the page's own module, a
+    // worker's wasm): Chromium reports those as ERR_ABORTED. They are not failures of the page.
+    if (why === 'net::ERR_ABORTED') return;
+    problems.push(`request failed: ${req.url()} (${why})`);
+  });
   page.on('response', (res) => {
     if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
   });
