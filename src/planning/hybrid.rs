@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::canopy::Performance;
 use crate::planning::dubins::{self, Config};
 use crate::planning::energy_management;
-use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver, PathSample};
+use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver};
 use crate::planning::modified_dubins;
 use crate::planning::reference::{Reference, ReferencePoint};
 use crate::planning::sampling::push_word_path;
@@ -125,7 +125,6 @@ pub struct Planner {
     pub samples: usize,
     warm_start: Option<Coefficients>,
     solver: MinEnergySolver,
-    buffer: Vec<PathSample>,
 }
 
 impl Planner {
@@ -143,7 +142,6 @@ impl Planner {
                 solver.set_budget(PLANNING_STARTS, 1);
                 solver
             },
-            buffer: Vec::with_capacity(samples),
         }
     }
 
@@ -174,24 +172,15 @@ impl Planner {
             tau_f,
             perf: self.performance,
         };
+        // The solver writes the samples straight into the reference (only on success).
         match self.solver.solve(
             &problem,
             self.warm_start.as_ref(),
             self.samples,
-            &mut self.buffer,
+            &mut out.points,
         ) {
             Ok(path) => {
                 self.warm_start = Some(path.coefficients);
-                out.points.clear();
-                out.points
-                    .extend(self.buffer.iter().map(|p| ReferencePoint {
-                        tau: p.tau,
-                        x: p.x,
-                        y: p.y,
-                        psi: p.psi,
-                        curvature: p.curvature,
-                        bank: p.bank,
-                    }));
                 Ok(())
             }
             Err(e) => {

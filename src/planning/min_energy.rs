@@ -244,22 +244,9 @@ impl From<MinEnergyFailure> for Error {
     }
 }
 
-/// One sample of a planned path.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PathSample {
-    /// τ, altitude lost since the start, metres.
-    pub tau: f64,
-    /// x, metres (wind-fixed planning frame).
-    pub x: f64,
-    /// y, metres.
-    pub y: f64,
-    /// ψ, radians, continuous (not wrapped): ends at 2π · winding.
-    pub psi: f64,
-    /// Commanded horizontal curvature κ, 1/m (positive = right turn).
-    pub curvature: f64,
-    /// Bank σ that gives that curvature ([`Performance::bank_for_curvature`]), radians.
-    pub bank: f64,
-}
+/// One sample of a planned path: the reference point the tracking controller follows
+/// ([`crate::planning::reference::ReferencePoint`]; ψ is continuous and ends at 2π · winding).
+pub use crate::planning::reference::ReferencePoint as PathSample;
 
 /// k(κ) and dk/dκ from a cubic-Hermite table in u = |κ|/κ_max ∈ [0, 1].
 #[derive(Debug, Clone, Copy)]
