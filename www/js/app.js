@@ -483,37 +483,6 @@ function stationText(st) {
   return [st.number, st.identifier, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ');
 }
 
-let soundingCache = { key: null, list: [] };
-
-/**
- * The soundings of a multi-sounding input: from the report when it lists them, else by asking the
- * parser (an out-of-range pick names the count) and parsing each once. Cached per text.
- */
-function listSoundings(text) {
-  if (report?.soundings?.length) return report.soundings.map((x) => ({ index: x.index, station: stationText(x.station), time: x.time, level_count: x.level_count }));
-  if (soundingCache.key === text) return soundingCache.list;
-  let count = 1;
-  try {
-    pp.parseWind(text, 1_000_000, undefined);
-  } catch (e) {
-    const m = /holds (\d+) sounding/.exec(describe(e));
-    if (m) count = Number(m[1]);
-  }
-  const list = [];
-  if (count > 1) {
-    for (let i = 0; i < Math.min(count, 500); i++) {
-      try {
-        const r = pp.parseWind(text, i, undefined);
-        list.push({ index: i, station: stationText(r.station), time: r.time, level_count: r.level_count });
-      } catch (e) {
-        list.push({ index: i, station: '', time: `unreadable: ${describe(e)}`, level_count: 0 });
-      }
-    }
-  }
-  soundingCache = { key: text, list };
-  return list;
-}
-
 function renderReport() {
   const box = $('wind-report');
   const pickRow = $('wind-pick-row');
@@ -550,13 +519,13 @@ function renderReport() {
     if (r.warnings.length > 50) children.push(h('p', { class: 'note', text: `… and ${r.warnings.length - 50} more.` }));
   }
   replaceChildren(box, children);
-  const list = state.wind.kind === 'sounding' ? listSoundings(state.wind.text) : [];
+  const list = r.soundings || [];
   pickRow.hidden = list.length < 2;
   if (list.length > 1) {
     const sel = $('wind-pick');
     replaceChildren(
       sel,
-      list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${x.station} ${x.time || ''} (${x.level_count} levels)` })),
+      list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${stationText(x.station)} ${x.time || ''} (${x.level_count} levels)` })),
     );
     sel.value = String(state.wind.pick);
   }
