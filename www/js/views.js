@@ -185,7 +185,10 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     if (flight?.t_s?.length) {
       layers.push({ type: 'points', x: [flight.landing_east_m * L], y: [flight.landing_north_m * L], r: 6, shape: 'cross', color: '#000', width: 2.5, label: `landing (miss ${(flight.miss_m * L).toFixed(1)} ${unitLabel('length')})` });
     }
-    const r = state.release;
+    // The release of the flight shown (a Monte Carlo replay starts elsewhere), else the scenario's.
+    const r = flight?.t_s?.length
+      ? { north_m: flight.north_m[0], east_m: flight.east_m[0], heading_deg: flight.heading_deg[0] }
+      : state.release;
     layers.push({ type: 'points', x: [r.east_m * L], y: [r.north_m * L], r: 5, shape: 'square', color: '#333', label: 'release' });
     layers.push({ type: 'arrow', x: r.east_m * L, y: r.north_m * L, dx: Math.sin(r.heading_deg * deg), dy: Math.cos(r.heading_deg * deg), lengthPx: 26, color: '#333', width: 1.5, head: 7 });
   }
