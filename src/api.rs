@@ -483,29 +483,20 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
     let mut record = FlightRecord::new();
     let outcome = fly(&setup, &mut law, &mut record)?;
     let required = prepared.final_heading;
-    let mut plans = law.plans.into_iter();
-    let initial_plan = plans.next().map(|(_, p)| p);
-    let mut in_flight: Vec<InFlightPlan> = Vec::new();
-    if let Some(p) = &initial_plan {
-        in_flight.push(InFlightPlan {
-            time_s: 0.0,
-            kind: p.kind,
-            altitude_margin: p.altitude_margin,
-            north_m: p.north_m.clone(),
-            east_m: p.east_m.clone(),
-            height_agl_m: p.height_agl_m.clone(),
-        });
-    }
-    for (t, p) in plans {
-        in_flight.push(InFlightPlan {
+    // The first plan is made at release; keep it whole and list it with the in-flight ones.
+    let initial_plan = law.plans.first().map(|(_, p)| p.clone());
+    let in_flight: Vec<InFlightPlan> = law
+        .plans
+        .into_iter()
+        .map(|(t, p)| InFlightPlan {
             time_s: t,
             kind: p.kind,
             altitude_margin: p.altitude_margin,
             north_m: p.north_m,
             east_m: p.east_m,
             height_agl_m: p.height_agl_m,
-        });
-    }
+        })
+        .collect();
     Ok(FlightOutput {
         guidance: match prepared.scenario.guidance {
             crate::scenario::GuidanceKind::Paper => "paper",

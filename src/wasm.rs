@@ -331,7 +331,6 @@ impl MonteCarlo {
 #[wasm_bindgen]
 pub struct Guidance {
     inner: crate::guidance::select::Guidance,
-    final_heading: f64,
 }
 
 #[wasm_bindgen]
@@ -343,7 +342,6 @@ impl Guidance {
     ) -> Result<Guidance, JsError> {
         let p = prepared(&scenario)?;
         Ok(Self {
-            final_heading: p.final_heading,
             inner: crate::guidance::select::Guidance::new(api::guidance_config(&p))
                 .map_err(js_error)?,
         })
@@ -359,7 +357,6 @@ impl Guidance {
         let nav = input.to_navigation().map_err(js_error)?;
         let command = self.inner.update(&nav);
         let status = self.inner.status();
-        let _ = self.final_heading;
         to_js(&api::CommandOutput::new(command, status))
     }
 }
