@@ -312,10 +312,19 @@ test('release map click sets the release point; exports download; units convert'
   const { page } = s;
   await page.click('#btn-map');
   await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
-  const box = await page.locator('#view-release').boundingBox();
   const north0 = await page.inputValue('#release-north');
-  await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);
-  await page.waitForFunction((n) => document.querySelector('#release-north').value !== n, north0);
+  // The map re-draws itself after each plan; a click that lands mid-redraw is retried on the
+  // settled picture.
+  let moved = false;
+  for (let attempt = 0; attempt < 3 && !moved; attempt++) {
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const box = await page.locator('#view-release').boundingBox();
+    await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);
+    moved = await page
+      .waitForFunction((n) => document.querySelector('#release-north').value !== n, north0, { timeout: 15_000 })
+      .then(() => true, () => false);
+  }
+  assert.ok(moved, 'clicking the release map did not move the release point');
   assert.ok(Number(await page.inputValue('#release-north')) > 0, 'clicked above the target: release north > 0');
   assert.ok(Number(await page.inputValue('#release-east')) > 0, 'clicked right of the target: release east > 0');
 
