@@ -12,7 +12,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "a882a2171a5e2d08";
+pub const GOLDEN_FLIGHT_HASH: &str = "3afc9e9488e2081a";
 
 /// shared/ lives next to the repository (CI) or two levels up (a worktree under /work/wt).
 fn soundings_dir() -> PathBuf {
@@ -90,25 +90,22 @@ fn assert_finite(out: &FlightOutput) {
     }
 }
 
-/// The 1 m target holds for Parafoil 1 and Snowflake. It does NOT for the two large canopies:
-/// measured (calm / OTX sounding) Parafoil 2 1.96 / 2.30 m, X-38 1.39 / 1.69 m (radii of ~100 m
-/// and more, where the same relative tracking error is more metres). Those two are held to the
-/// measured figure plus margin so a regression shows; the shortfall is reported, not hidden.
-fn miss_bound(preset: Preset) -> f64 {
-    match preset {
-        Preset::Parafoil2 | Preset::X38 => 2.5,
-        _ => 1.0,
-    }
-}
+/// Issue 5: every preset lands within 1 m with under 5° of heading error. Measured (calm / OTX
+/// sounding, η = 3): Parafoil 1 0.02 / 0.05 m, Parafoil 2 0.07 / 0.23 m, Snowflake 0.04 / 0.24 m,
+/// X-38 0.06 / 0.20 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 in the sounding at η = 1.5.
+const MISS_BOUND_M: f64 = 1.0;
 
 fn nominal_drops(wind: impl Fn() -> WindSource, label: &str) -> Vec<(Preset, f64, f64, f64)> {
     let mut rows = Vec::new();
-    for preset in Preset::ALL {
+    for (preset, target_eta) in Preset::ALL
+        .into_iter()
+        .flat_map(|p| [1.5, 3.0, 4.5].map(|e| (p, e)))
+    {
         let p = place_release(
             scenario(preset, wind()),
             DVec2::new(-300.0, -200.0),
             45.0,
-            3.0,
+            target_eta,
         );
         let out = api::simulate(&p).unwrap();
         assert_finite(&out);
@@ -136,7 +133,7 @@ fn nominal_drop_of_each_preset_lands_on_target_in_calm_air() {
         ground_elevation_m: None,
     };
     for (preset, _, miss, head) in nominal_drops(calm, "calm") {
-        assert!(miss < miss_bound(preset), "{}: miss {miss} m", preset.id());
+        assert!(miss < MISS_BOUND_M, "{}: miss {miss} m", preset.id());
         assert!(head < 5.0, "{}: heading error {head}°", preset.id());
     }
 }
@@ -144,7 +141,7 @@ fn nominal_drop_of_each_preset_lands_on_target_in_calm_air() {
 #[test]
 fn nominal_drop_of_each_preset_lands_on_target_in_a_real_sounding() {
     for (preset, _, miss, head) in nominal_drops(otx_sounding, "OTX 2021-02-11 12Z") {
-        assert!(miss < miss_bound(preset), "{}: miss {miss} m", preset.id());
+        assert!(miss < MISS_BOUND_M, "{}: miss {miss} m", preset.id());
         assert!(head < 5.0, "{}: heading error {head}°", preset.id());
     }
 }

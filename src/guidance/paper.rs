@@ -151,12 +151,31 @@ impl PaperGuidance {
         }
     }
 
+    /// Energy height left, m: the height plus the kinetic energy the straight glide gives back
+    /// on the way down, h + (V_G(ρ(h))² − V_G(ρ(0))²) / 2g. The planning model flies L/D metres
+    /// per metre of height at a constant speed, but the canopy slows as the air thickens and
+    /// that kinetic energy buys extra glide (drag work: path length = L/D × energy height lost).
+    /// Planning and indexing the reference (τ) in energy height rather than height removes that
+    /// steady along-track push, which a P controller would otherwise leave as a residual.
+    pub fn energy_height(&self, h: f64) -> f64 {
+        let v = self.canopy.straight_airspeed(self.wind.density(h));
+        let v0 = self.canopy.straight_airspeed(self.wind.density(0.0));
+        h + (v * v - v0 * v0) / (2.0 * crate::frames::GRAVITY)
+    }
+
+    /// Altitude lost along the current plan's reference, m (its τ; energy height, see
+    /// [`PaperGuidance::energy_height`]).
+    fn tau_now(&self, h: f64) -> f64 {
+        self.plan.tau_f - self.energy_height(h)
+    }
+
     /// Plans from `nav` into the scratch plan and adopts it on success.
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
         // Plan with the density halfway down: the mean over what is left to fly.
         self.planner.performance = self.canopy.performance(self.wind.density(0.5 * h));
-        match self.planner.plan(start, h, h, &mut self.scratch) {
+        let tau_f = self.energy_height(h);
+        match self.planner.plan(start, h, tau_f, &mut self.scratch) {
             Ok(()) => {
                 core::mem::swap(&mut self.plan, &mut self.scratch);
                 self.has_plan = true;
@@ -179,10 +198,13 @@ impl GuidanceLaw for PaperGuidance {
         let start = self.wind_fixed_config(nav);
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.options.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
-        let eta = self.planner.margin(start, h).map_or(f64::NAN, |m| m.eta);
+        let eta = self
+            .planner
+            .margin(start, self.energy_height(h))
+            .map_or(f64::NAN, |m| m.eta);
         let mut want = !self.has_plan || self.options.replan_every_cycle;
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
-            let tau = self.plan.reference.start_height - h;
+            let tau = self.tau_now(h);
             // Tracking error above the threshold, the reference used up, or the end of energy
             // management (the first cycle with η ≤ 5, Sec. IV).
             want |= self.errors.magnitude() > self.options.replan_threshold_m
@@ -196,12 +218,29 @@ impl GuidanceLaw for PaperGuidance {
         if !self.has_plan {
             return Command::default();
         }
-        let tau = self.plan.reference.start_height - h;
+        let tau = self.tau_now(h);
         let Some(reference) = self.plan.reference.at_tau(tau) else {
             return Command::default();
         };
-        let perf = &self.planner.performance;
-        let speed = perf.airspeed(reference.bank) * libm::cos(perf.glide_angle(reference.bank));
+        // The reference is geometry (curvature per metre, eq. 77); the bank that flies it depends
+        // on the airspeed at the current density (κ ∝ ρ at a given σ), not at the planning
+        // density: feed the bank forward at the density the canopy is in now.
+        let mut perf = self.planner.performance;
+        perf.straight_airspeed = self.canopy.straight_airspeed(self.wind.density(h));
+        let bank_here = perf.bank_for_curvature(reference.curvature);
+        let (speed, sink) = {
+            let (v, gamma) = (perf.airspeed(bank_here), perf.glide_angle(bank_here));
+            (v * libm::cos(gamma), -v * libm::sin(gamma))
+        };
+        // The bank follows its command with the lag τ_σ (eq. 7): command now the curvature the
+        // reference asks for τ_σ seconds ahead (τ_σ × sink rate further down in τ), so the canopy's
+        // bank arrives on time (the inverse of a first-order lag to first order).
+        let lead = self.canopy.bank_time_constant * sink;
+        let reference_bank = self
+            .plan
+            .reference
+            .at_tau(tau + lead)
+            .map_or(bank_here, |r| perf.bank_for_curvature(r.curvature));
         // Wind-fixed velocity: measured ground velocity less the a priori wind (d/dt of eq. 30).
         let velocity = (nav.ground_velocity != DVec2::ZERO).then(|| {
             self.frame
@@ -214,7 +253,7 @@ impl GuidanceLaw for PaperGuidance {
             speed,
             velocity,
         );
-        let bank = bank_command(&self.gains, reference.bank, &self.errors, self.max_bank);
+        let bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
         let longitudinal = if self.longitudinal_control {
             longitudinal_command(
                 &self.gains,
