@@ -10,7 +10,7 @@ use glam::DVec2;
 use crate::error::Result;
 use crate::frames::PlanningFrame;
 use crate::guidance::tracking::{
-    bank_command, longitudinal_command, tracking_errors, TrackingErrors, TrackingGains,
+    bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::canopy::Canopy;
@@ -255,8 +255,12 @@ impl GuidanceLaw for PaperGuidance {
         );
         let bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
         let longitudinal = if self.longitudinal_control {
-            longitudinal_command(
-                &self.gains,
+            // The a priori wind along the reference heading sets how much distance brake buys.
+            let wind = self.frame.to_planning(self.wind.wind(h));
+            let along_wind = wind.x * libm::cos(reference.psi) + wind.y * libm::sin(reference.psi);
+            longitudinal_command_with_gain(
+                self.gains
+                    .along_track_gain(along_wind, self.wind.density(h), h),
                 &self.errors,
                 self.brake_limits.0,
                 self.brake_limits.1,

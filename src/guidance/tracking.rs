@@ -12,12 +12,25 @@
 //!
 //! Along track, ε changes the glide ratio by dL/D/dε (the nominal brake curve's slope at trim):
 //! the along-track error grows by ΔL/D metres per metre of height lost. Closing an error over a
-//! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 6 (a sixth of the height of
-//! a full planning turn), so faster-sinking, slower-turning canopies correct over more height. Positive ε
+//! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 12 (the height a 30° turn
+//! costs at the planning bank), so faster-sinking, slower-turning canopies correct over more
+//! height, and below H_c the height left instead: what is still off there must be closed by
+//! touchdown (the end game: the gain rises as the ground comes up, the brake saturates). Positive ε
 //! is more brake, which in our calibration *raises* L/D (see `model::aero`), so a canopy ahead of
 //! its reference (e_a > 0, excess energy) gets less brake: ε = −k_a e_a. The paper writes
 //! ε_com = k_p,lon e_atrack with its own sign of ε.
-
+//!
+//! **In wind** the wind-fixed position is the ground position less the drift D(h) of eq. 30,
+//! which assumes the nominal sink rate. Brake lowers the sink rate, so the canopy spends longer in
+//! the wind than D(h) books: per metre of height its wind-fixed position moves by
+//! V_h/ḣ + W (1/ḣ − 1/ḣ_nom). The along-track sensitivity to ε is therefore
+//! S = dL/D/dε + W_a · d(1/ḣ)/dε, with W_a the a priori wind along the reference heading
+//! (negative into a headwind): into a headwind of about the canopy's own speed, brake stops
+//! buying distance and beyond it loses distance. The gain is the regularised inverse
+//! k_a = S / (H_c (S² + S_0²)), S_0 = dL/D/dε / 4: ≈ 1/(H_c S) while the brake has authority,
+//! fading to zero (instead of reversing violently) where S crosses zero, and reversing sign only
+//! when the headwind really makes less brake the way to go further. d(1/ḣ)/dε scales with √ρ
+//! (ḣ ∝ 1/√ρ at a fixed brake).
 use glam::DVec2;
 
 use crate::frames::{wrap_pi, GRAVITY};
@@ -32,8 +45,16 @@ pub struct TrackingGains {
     pub cross_track: f64,
     /// k_d, rad of bank per m/s of cross-track error rate.
     pub cross_track_rate: f64,
-    /// k_p,lon, brake fraction per metre of along-track error.
+    /// k_p,lon in calm air, brake fraction per metre of along-track error (1 / (H_c dL/D/dε)).
     pub along_track: f64,
+    /// H_c, the height over which an along-track error is closed, m.
+    pub correction_height: f64,
+    /// dL/D/dε at trim (positive: brake raises L/D).
+    pub glide_ratio_slope: f64,
+    /// d(1/ḣ)/dε at trim and the reference density, s/m per unit brake.
+    pub inverse_sink_slope: f64,
+    /// The reference density of `inverse_sink_slope`, kg/m³.
+    pub reference_density: f64,
 }
 
 impl TrackingGains {
@@ -44,10 +65,15 @@ impl TrackingGains {
         let omega = 1.0 / (2.0 * canopy.bank_time_constant + rate_time);
         let aero = Aerodynamics::for_canopy(canopy);
         let h = 1e-3;
-        let ld_slope = (aero.lift_to_drag(canopy.trim_brake + h)
-            - aero.lift_to_drag(canopy.trim_brake - h))
-            / (2.0 * h);
-        let correction_height = perf.tau_360() / 6.0;
+        let (lo, hi) = (canopy.trim_brake - h, canopy.trim_brake + h);
+        let ld_slope = (aero.lift_to_drag(hi) - aero.lift_to_drag(lo)) / (2.0 * h);
+        let rho = canopy.reference_density;
+        let inverse_sink = |brake: f64| {
+            let (v, gamma) = aero.equilibrium_glide(brake, rho, canopy.mass, canopy.area);
+            1.0 / (-v * libm::sin(gamma))
+        };
+        let inverse_sink_slope = (inverse_sink(hi) - inverse_sink(lo)) / (2.0 * h);
+        let correction_height = perf.tau_360() / 12.0;
         Self {
             cross_track: omega * omega / GRAVITY,
             cross_track_rate: 2.0 * damping * omega / GRAVITY,
@@ -56,6 +82,29 @@ impl TrackingGains {
             } else {
                 0.0
             },
+            correction_height,
+            glide_ratio_slope: ld_slope.abs(),
+            inverse_sink_slope: if inverse_sink_slope.is_finite() {
+                inverse_sink_slope
+            } else {
+                0.0
+            },
+            reference_density: rho,
+        }
+    }
+
+    /// k_a in a wind of `along_wind` m/s along the reference heading (negative: headwind) at
+    /// density `rho` and height `height` AGL: the regularised inverse of the sensitivity S, over
+    /// the correction height H_c or the height left when that is less (module documentation).
+    pub fn along_track_gain(&self, along_wind: f64, rho: f64, height: f64) -> f64 {
+        let scale = libm::sqrt((rho / self.reference_density).max(0.0));
+        let s = self.glide_ratio_slope + along_wind * self.inverse_sink_slope * scale;
+        let s0 = 0.25 * self.glide_ratio_slope;
+        let d = self.correction_height.min(height.max(1.0)) * (s * s + s0 * s0);
+        if d > 0.0 && d.is_finite() {
+            s / d
+        } else {
+            0.0
         }
     }
 }
@@ -115,21 +164,37 @@ pub fn tracking_errors(
 }
 
 /// Bank command, eq. 103: σ_com = σ* + k_p e_xtrack + k_d ė_xtrack, limited to ±`max_bank`.
+///
+/// Heading capture: eq. 103 is a small-angle law. Beyond 90° of heading error the cross-track
+/// dynamics reverse (ė_x ≈ −V sin e_ψ: flying back along the track the rate term sees nothing,
+/// and the position term pushes the wrong way), which happens after a replan that asks for a
+/// reversal (homing, a new Dubins start). There the command is a full turn the short way toward
+/// the reference heading; at 90° the PD command is already near saturation, so the switch is mild.
 pub fn bank_command(
     gains: &TrackingGains,
     reference_bank: f64,
     e: &TrackingErrors,
     max_bank: f64,
 ) -> f64 {
+    if e.heading.abs() > core::f64::consts::FRAC_PI_2 {
+        return -max_bank.copysign(e.heading);
+    }
     let sigma = reference_bank
         + gains.cross_track * e.cross_track
         + gains.cross_track_rate * e.cross_track_rate;
     sigma.clamp(-max_bank, max_bank)
 }
 
-/// Longitudinal command, eq. 104 with our sign of ε (module docs), limited to `[lo, hi]`.
+/// Longitudinal command, eq. 104 with our sign of ε (module docs) and the calm-air gain, limited
+/// to `[lo, hi]`.
 pub fn longitudinal_command(gains: &TrackingGains, e: &TrackingErrors, lo: f64, hi: f64) -> f64 {
-    (-gains.along_track * e.along_track).clamp(lo, hi)
+    longitudinal_command_with_gain(gains.along_track, e, lo, hi)
+}
+
+/// Longitudinal command ε = −k_a e_a (eq. 104, our sign) with the gain `gain` (e.g. from
+/// [`TrackingGains::along_track_gain`]), limited to `[lo, hi]`.
+pub fn longitudinal_command_with_gain(gain: f64, e: &TrackingErrors, lo: f64, hi: f64) -> f64 {
+    (-gain * e.along_track).clamp(lo, hi)
 }
 
 #[cfg(test)]
@@ -177,5 +242,25 @@ mod tests {
         let g2 = TrackingGains::for_canopy(&p2, &p2.performance(1.2));
         assert!(g1.cross_track > g2.cross_track && g1.along_track > g2.along_track);
         assert!(g1.cross_track.is_finite() && g2.along_track > 0.0);
+    }
+
+    #[test]
+    fn a_headwind_takes_the_brake_authority_away() {
+        let c = Preset::Parafoil1.canopy();
+        let g = TrackingGains::for_canopy(&c, &c.performance(1.2));
+        let rho = c.reference_density;
+        // Brake lowers the sink rate.
+        assert!(g.inverse_sink_slope > 0.0);
+        // Calm: close to the plain inverse 1/(H_c dL/D/dε) (regularisation: factor 1/(1 + 1/16)).
+        let calm = g.along_track_gain(0.0, rho, 1e3);
+        assert!((calm * (1.0 + 1.0 / 16.0) - g.along_track).abs() < 1e-9 * g.along_track);
+        // A tailwind adds authority (smaller gain), a headwind removes it; where the sensitivity
+        // crosses zero the gain is zero, and beyond it changes sign.
+        assert!(g.along_track_gain(3.0, rho, 1e3) < calm);
+        let zero = -g.glide_ratio_slope / g.inverse_sink_slope;
+        assert!(g.along_track_gain(zero, rho, 1e3).abs() < 1e-12);
+        assert!(g.along_track_gain(zero - 5.0, rho, 1e3) < 0.0);
+        // Near the ground the error is closed over the height left: a larger gain.
+        assert!(g.along_track_gain(0.0, rho, 0.5 * g.correction_height) > 1.9 * calm);
     }
 }
