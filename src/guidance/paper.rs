@@ -48,6 +48,34 @@ pub fn phase_of(kind: PlanKind) -> Phase {
     }
 }
 
+/// The bank that gives horizontal curvature `kappa` under `perf`, by two Newton steps on
+/// κ(σ) = A sin σ (cos²σ + k_G²) / cos²σ (eq. 77 with eq. 22, A = g cos γ_G / V_G²) from `guess`
+/// (the reference's own bank at the planning density, a few per cent off): the exact inverse
+/// [`Performance::bank_for_curvature`] costs a safeguarded iteration every guidance cycle.
+///
+/// [`Performance::bank_for_curvature`]: crate::model::canopy::Performance::bank_for_curvature
+fn bank_near(perf: &crate::model::canopy::Performance, kappa: f64, guess: f64) -> f64 {
+    if kappa == 0.0 || !kappa.is_finite() {
+        return 0.0;
+    }
+    let limit = 0.5 * perf.max_bank + 0.5 * core::f64::consts::FRAC_PI_2;
+    if !guess.is_finite() || guess.abs() >= limit || guess * kappa <= 0.0 {
+        return perf.bank_for_curvature(kappa);
+    }
+    let a = perf.cos_glide_angle * crate::frames::GRAVITY
+        / (perf.straight_airspeed * perf.straight_airspeed);
+    let k2 = perf.glide_slope * perf.glide_slope;
+    let mut sigma = guess;
+    for _ in 0..2 {
+        let (s, c) = libm::sincos(sigma);
+        let c2 = c * c;
+        let f = a * s * (c2 + k2) / c2 - kappa;
+        let df = a * (c + k2 * (c2 + 2.0 * s * s) / (c2 * c));
+        sigma -= f / df;
+    }
+    sigma
+}
+
 /// The paper guidance as a stepping object.
 #[derive(Debug, Clone)]
 pub struct PaperGuidance {
@@ -68,6 +96,8 @@ pub struct PaperGuidance {
     brake_limits: (f64, f64),
     errors: TrackingErrors,
     status: GuidanceStatus,
+    /// V_G² at the ground's density (the zero of the energy height).
+    ground_airspeed_sq: f64,
 }
 
 impl PaperGuidance {
@@ -84,7 +114,9 @@ impl PaperGuidance {
         let samples = config.options.reference_samples;
         let gains = TrackingGains::for_canopy(&canopy, &perf);
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
+        let ground_airspeed = canopy.straight_airspeed(config.wind.density(0.0));
         Ok(Self {
+            ground_airspeed_sq: ground_airspeed * ground_airspeed,
             brake_limits: (
                 canopy.min_brake - canopy.trim_brake,
                 canopy.max_brake - canopy.trim_brake,
@@ -158,15 +190,14 @@ impl PaperGuidance {
     /// Planning and indexing the reference (τ) in energy height rather than height removes that
     /// steady along-track push, which a P controller would otherwise leave as a residual.
     pub fn energy_height(&self, h: f64) -> f64 {
-        let v = self.canopy.straight_airspeed(self.wind.density(h));
-        let v0 = self.canopy.straight_airspeed(self.wind.density(0.0));
-        h + (v * v - v0 * v0) / (2.0 * crate::frames::GRAVITY)
+        self.energy_height_at(h, self.wind.density(h))
     }
 
-    /// Altitude lost along the current plan's reference, m (its τ; energy height, see
-    /// [`PaperGuidance::energy_height`]).
-    fn tau_now(&self, h: f64) -> f64 {
-        self.plan.tau_f - self.energy_height(h)
+    /// [`PaperGuidance::energy_height`] with the density ρ(h) already looked up
+    /// (V_G² = V0² ρ_ref / ρ, eq. 20).
+    fn energy_height_at(&self, h: f64, rho: f64) -> f64 {
+        let v2 = self.canopy.airspeed * self.canopy.airspeed * self.canopy.reference_density / rho;
+        h + (v2 - self.ground_airspeed_sq) / (2.0 * crate::frames::GRAVITY)
     }
 
     /// Plans from `nav` into the scratch plan and adopts it on success.
@@ -195,16 +226,19 @@ impl PaperGuidance {
 impl GuidanceLaw for PaperGuidance {
     fn update(&mut self, nav: &Navigation) -> Command {
         let h = nav.height.max(0.0);
+        let rho = self.wind.density(h);
+        let wind = self.wind.wind(h);
+        let energy = self.energy_height_at(h, rho);
         let start = self.wind_fixed_config(nav);
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.options.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
         let eta = self
             .planner
-            .margin(start, self.energy_height(h))
+            .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
         let mut want = !self.has_plan || self.options.replan_every_cycle;
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
-            let tau = self.tau_now(h);
+            let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
             // management (the first cycle with η ≤ 5, Sec. IV).
             want |= self.errors.magnitude() > self.options.replan_threshold_m
@@ -218,7 +252,8 @@ impl GuidanceLaw for PaperGuidance {
         if !self.has_plan {
             return Command::default();
         }
-        let tau = self.tau_now(h);
+        // τ of the reference: energy height lost since the plan (see `energy_height`).
+        let tau = self.plan.tau_f - energy;
         let Some(reference) = self.plan.reference.at_tau(tau) else {
             return Command::default();
         };
@@ -226,8 +261,8 @@ impl GuidanceLaw for PaperGuidance {
         // on the airspeed at the current density (κ ∝ ρ at a given σ), not at the planning
         // density: feed the bank forward at the density the canopy is in now.
         let mut perf = self.planner.performance;
-        perf.straight_airspeed = self.canopy.straight_airspeed(self.wind.density(h));
-        let bank_here = perf.bank_for_curvature(reference.curvature);
+        perf.straight_airspeed = self.canopy.straight_airspeed(rho);
+        let bank_here = bank_near(&perf, reference.curvature, reference.bank);
         let (speed, sink) = {
             let (v, gamma) = (perf.airspeed(bank_here), perf.glide_angle(bank_here));
             (v * libm::cos(gamma), -v * libm::sin(gamma))
@@ -240,12 +275,11 @@ impl GuidanceLaw for PaperGuidance {
             .plan
             .reference
             .at_tau(tau + lead)
-            .map_or(bank_here, |r| perf.bank_for_curvature(r.curvature));
+            .map_or(bank_here, |r| bank_near(&perf, r.curvature, r.bank));
+        let wind = self.frame.to_planning(wind);
         // Wind-fixed velocity: measured ground velocity less the a priori wind (d/dt of eq. 30).
-        let velocity = (nav.ground_velocity != DVec2::ZERO).then(|| {
-            self.frame
-                .to_planning(nav.ground_velocity - self.wind.wind(h))
-        });
+        let velocity = (nav.ground_velocity != DVec2::ZERO)
+            .then(|| self.frame.to_planning(nav.ground_velocity) - wind);
         self.errors = tracking_errors(
             DVec2::new(start.x, start.y),
             start.psi,
@@ -256,11 +290,10 @@ impl GuidanceLaw for PaperGuidance {
         let bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
         let longitudinal = if self.longitudinal_control {
             // The a priori wind along the reference heading sets how much distance brake buys.
-            let wind = self.frame.to_planning(self.wind.wind(h));
-            let along_wind = wind.x * libm::cos(reference.psi) + wind.y * libm::sin(reference.psi);
+            let (s, c) = libm::sincos(reference.psi);
+            let along_wind = wind.x * c + wind.y * s;
             longitudinal_command_with_gain(
-                self.gains
-                    .along_track_gain(along_wind, self.wind.density(h), h),
+                self.gains.along_track_gain(along_wind, rho, h),
                 &self.errors,
                 self.brake_limits.0,
                 self.brake_limits.1,
