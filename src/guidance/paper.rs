@@ -98,6 +98,9 @@ pub struct PaperGuidance {
     status: GuidanceStatus,
     /// V_G² at the ground's density (the zero of the energy height).
     ground_airspeed_sq: f64,
+    /// The last drift evaluation (height, D(h), integrand at h), continued by one Simpson panel
+    /// per cycle instead of a fresh table lookup (five-point quadrature) every cycle.
+    drift_cache: Option<(f64, DVec2, DVec2)>,
 }
 
 impl PaperGuidance {
@@ -117,6 +120,7 @@ impl PaperGuidance {
         let ground_airspeed = canopy.straight_airspeed(config.wind.density(0.0));
         Ok(Self {
             ground_airspeed_sq: ground_airspeed * ground_airspeed,
+            drift_cache: None,
             brake_limits: (
                 canopy.min_brake - canopy.trim_brake,
                 canopy.max_brake - canopy.trim_brake,
@@ -200,6 +204,26 @@ impl PaperGuidance {
         h + (v2 - self.ground_airspeed_sq) / (2.0 * crate::frames::GRAVITY)
     }
 
+    /// D(h) of eq. 30 for this cycle: the previous cycle's value continued over the height step by
+    /// Simpson's rule on the drift integrand (two integrand evaluations, exact to ~Δh⁵ for the
+    /// ~0.4 m steps of a 10 Hz guidance), or the table when there is no previous value or the step
+    /// is large (more than 5 m: a jump of the height measurement, a first call).
+    fn drift_at(&mut self, h: f64) -> DVec2 {
+        const MAX_STEP: f64 = 5.0;
+        let top = crate::wind::drift::DRIFT_TOP;
+        let d = match self.drift_cache {
+            Some((h0, d0, f0)) if (h - h0).abs() <= MAX_STEP && h > 0.0 && h0 > 0.0 && h < top => {
+                let mid = self.drift.integrand(0.5 * (h + h0));
+                let f = self.drift.integrand(h);
+                self.drift_cache = Some((h, d0 + (f0 + mid * 4.0 + f) * ((h - h0) / 6.0), f));
+                return self.drift_cache.map_or(DVec2::ZERO, |c| c.1);
+            }
+            _ => self.drift.drift(h),
+        };
+        self.drift_cache = (h > 0.0 && h < top).then(|| (h, d, self.drift.integrand(h)));
+        d
+    }
+
     /// Plans from `nav` into the scratch plan and adopts it on success.
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
@@ -229,7 +253,15 @@ impl GuidanceLaw for PaperGuidance {
         let rho = self.wind.density(h);
         let wind = self.wind.wind(h);
         let energy = self.energy_height_at(h, rho);
-        let start = self.wind_fixed_config(nav);
+        let start = {
+            let drift = self.drift_at(h);
+            let p = self.frame.to_planning(nav.position + drift);
+            Config {
+                x: p.x,
+                y: p.y,
+                psi: self.frame.heading_to_planning(nav.heading),
+            }
+        };
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.options.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
         let eta = self
