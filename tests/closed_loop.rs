@@ -91,8 +91,9 @@ fn assert_finite(out: &FlightOutput) {
 }
 
 /// Issue 5: every preset lands within 1 m with under 5° of heading error. Measured (calm / OTX
-/// sounding, η = 3): Parafoil 1 0.02 / 0.05 m, Parafoil 2 0.07 / 0.23 m, Snowflake 0.04 / 0.24 m,
-/// X-38 0.06 / 0.20 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 in the sounding at η = 1.5.
+/// sounding, η = 3): Parafoil 1 0.02 / 0.03 m, Parafoil 2 0.04 / 0.08 m, Snowflake 0.03 / 0.12 m,
+/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.27 / 0.30 m);
+/// heading errors ≤ 0.4°.
 const MISS_BOUND_M: f64 = 1.0;
 
 fn nominal_drops(wind: impl Fn() -> WindSource, label: &str) -> Vec<(Preset, f64, f64, f64)> {
