@@ -1,16 +1,21 @@
 //! Dubins synthesis speed: all six word costs, the `dubins_paths` 3.3.0 shortest path on the
 //! same configurations, and one modified-Dubins solve.
 //!
-//! Run: `cargo bench --bench dubins -- --warm-up-time 1 --measurement-time 3`.
+//! Run: `cargo bench --profile fast --bench dubins -- --warm-up-time 1 --measurement-time 3`.
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+// Not criterion 0.5's `black_box`: that one is a volatile read, which copies a large result
+// (a `WordSet` is 250 bytes) byte by byte and costs more than the synthesis itself.
 use dubins_paths::f64::{DubinsPath, PosRot};
 use parafoil_planner::frames::TWO_PI;
 use parafoil_planner::model::canopy::Preset;
-use parafoil_planner::planning::dubins::{all_words, altitude_margin_for, least_tau, Config};
+use parafoil_planner::planning::dubins::{
+    all_words, altitude_margin_for, min_altitude_path, word_set, Config,
+};
 use parafoil_planner::planning::modified_dubins::modified_dubins_to_target;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
 
 const BATCH: usize = 256;
 
@@ -51,13 +56,42 @@ fn bench_words(c: &mut Criterion) {
         .unwrap_or((Config::new(-30.0, 10.0, 2.0), Config::ORIGIN));
 
     let mut g = c.benchmark_group("one configuration");
+    // The six segment triples and costs τ in the compact form (the fast core).
     g.bench_function("ours: all six words (tau)", |b| {
-        b.iter(|| all_words(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g))
+        b.iter(|| {
+            let _ = black_box(word_set(
+                black_box(one.0),
+                black_box(one.1),
+                black_box(r),
+                k_t,
+                k_g,
+            ));
+        })
     });
+    // The same expanded into six `Option<WordPath>` (each repeats start, radius and slopes).
+    g.bench_function("ours: all six as [Option<WordPath>; 6]", |b| {
+        b.iter(|| {
+            let _ = black_box(all_words(
+                black_box(one.0),
+                black_box(one.1),
+                black_box(r),
+                k_t,
+                k_g,
+            ));
+        })
+    });
+    // All six computed, then the least τ picked.
     g.bench_function("ours: all six + least tau", |b| {
         b.iter(|| {
-            let w = all_words(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g);
-            w.ok().and_then(|w| least_tau(&w)).map(|p| p.tau)
+            word_set(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g)
+                .map(|w| w.least_tau().tau)
+        })
+    });
+    // The least-τ query as the planner asks it (words that cannot win are skipped).
+    g.bench_function("ours: min_altitude_path", |b| {
+        b.iter(|| {
+            min_altitude_path(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g)
+                .map(|p| p.tau)
         })
     });
     let (q0, q1) = (
@@ -78,8 +112,19 @@ fn bench_words(c: &mut Criterion) {
         b.iter(|| {
             let mut sum = 0.0;
             for (s, e) in &set {
-                if let Ok(w) = all_words(black_box(*s), black_box(*e), r, k_t, k_g) {
-                    sum += least_tau(&w).map_or(0.0, |p| p.tau);
+                if let Ok(w) = word_set(black_box(*s), black_box(*e), r, k_t, k_g) {
+                    sum += w.least_tau().tau;
+                }
+            }
+            sum
+        })
+    });
+    g.bench_function("ours: min_altitude_path", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for (s, e) in &set {
+                if let Ok(p) = min_altitude_path(black_box(*s), black_box(*e), r, k_t, k_g) {
+                    sum += p.tau;
                 }
             }
             sum

@@ -37,6 +37,12 @@ pub const CCC_CLAMP_TOLERANCE: f64 = 1e-9;
 /// W(a): `a` wrapped to [0, 2π), with values within [`WRAP_SNAP`] below 2π snapped to 0.
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    if (-TWO_PI..2.0 * TWO_PI).contains(&a) {
+        // floor(a/2π) ∈ {−1, 0, 1} here (or one more where a/2π rounds up to an integer, which
+        // both forms snap to 0): the same bits without the division and `floor`; `+ 0.0` turns
+        // −0 into +0 as a − 2π·floor(a/2π) does.
+        return snap_below_two_pi(shift_once(a) + 0.0);
+    }
     let w = a - TWO_PI * libm::floor(a / TWO_PI);
     // NaN passes through (so invalid input stays visible); rounding below 0 or just under 2π → 0.
     if w.is_nan() || (0.0..=TWO_PI - WRAP_SNAP).contains(&w) {
@@ -46,29 +52,40 @@ pub fn wrap_angle(a: f64) -> f64 {
     }
 }
 
+/// `w + 2π` below 0, `w − 2π` at or above 2π, else `w` (−0 and NaN unchanged), without a
+/// branch: the angles wrapped inside the synthesis are random, so a branch would mispredict
+/// about half the time. Subtracting ∓2π rounds exactly as adding/subtracting 2π does.
+#[inline(always)]
+fn shift_once(w: f64) -> f64 {
+    let below = 0u64.wrapping_sub(u64::from(w < 0.0));
+    let above = 0u64.wrapping_sub(u64::from(w >= TWO_PI));
+    w - f64::from_bits((below & (-TWO_PI).to_bits()) | (above & TWO_PI.to_bits()))
+}
+
+/// +0 for w in (2π − [`WRAP_SNAP`], ∞), else `w` (NaN unchanged), without a branch.
+#[inline(always)]
+fn snap_below_two_pi(w: f64) -> f64 {
+    let snap = 0u64.wrapping_sub(u64::from(w > TWO_PI - WRAP_SNAP));
+    f64::from_bits(w.to_bits() & !snap)
+}
+
 /// W(a) for the bounded differences of angles inside the synthesis (|a| < 6π): the same value as
-/// [`wrap_angle`] up to rounding, without `floor` (a software routine on baseline x86-64).
-#[inline]
+/// [`wrap_angle`] up to rounding (two ±2π steps instead of a − 2π·floor(a/2π)), branch-free.
+#[inline(always)]
 fn wrap_near(a: f64) -> f64 {
-    let mut w = a;
-    if w < 0.0 {
-        w += TWO_PI;
-        if w < 0.0 {
-            w += TWO_PI;
-        }
-    } else if w >= TWO_PI {
-        w -= TWO_PI;
-        if w >= TWO_PI {
-            w -= TWO_PI;
-        }
+    let w = shift_once(shift_once(a));
+    if !(0.0..TWO_PI).contains(&w) {
+        return wrap_far(a); // out of the bounded range, or NaN (rare)
     }
-    if w.is_nan() || (0.0..=TWO_PI - WRAP_SNAP).contains(&w) {
-        w
-    } else if (0.0..TWO_PI).contains(&w) {
-        0.0 // the snap below 2π
-    } else {
-        wrap_angle(a) // out of the bounded range
-    }
+    snap_below_two_pi(w)
+}
+
+/// [`wrap_angle`] out of line, for the rare fallback of [`wrap_near`] (keeps the inlined
+/// synthesis small).
+#[cold]
+#[inline(never)]
+fn wrap_far(a: f64) -> f64 {
+    wrap_angle(a)
 }
 
 /// One of the six Dubins words (Sec. III.B).
@@ -224,8 +241,18 @@ impl Config {
     }
 
     /// Checks that all three numbers are finite; `field` names the configuration in the error.
+    #[inline]
     pub fn validate(&self, field: &str) -> Result<()> {
-        // Names are formatted only on failure: this runs in every synthesis call.
+        if self.x.is_finite() && self.y.is_finite() && self.psi.is_finite() {
+            return Ok(());
+        }
+        self.invalid_field(field)
+    }
+
+    /// The error of [`Config::validate`] (names are formatted only on failure).
+    #[cold]
+    #[inline(never)]
+    fn invalid_field(&self, field: &str) -> Result<()> {
         for (name, value) in [("x", self.x), ("y", self.y), ("psi", self.psi)] {
             if !value.is_finite() {
                 check_finite(&format!("{field}.{name}"), value)?;
@@ -311,7 +338,7 @@ impl Segments {
 
     /// τ, the altitude lost along the word (corrected eqs. 87–97, errata E7, E11, E12):
     /// CSC τ = r k_T (t + q) + k_G p, CCC τ = r k_T (t + p + q).
-    #[inline]
+    #[inline(always)]
     pub fn tau(&self, word: Word, r: f64, turn_slope: f64, glide_slope: f64) -> f64 {
         if word.is_ccc() {
             r * turn_slope * (self.t + self.p + self.q)
@@ -352,6 +379,7 @@ pub struct Setup {
 
 impl Setup {
     /// Validates both configurations (finite) and computes the set-up.
+    #[inline]
     pub fn new(start: Config, goal: Config) -> Result<Setup> {
         start.validate("start")?;
         goal.validate("goal")?;
@@ -360,7 +388,7 @@ impl Setup {
 
     /// The set-up of finite configurations (not checked: non-finite input gives NaN results, no
     /// panic).
-    #[inline]
+    #[inline(always)]
     pub fn new_unchecked(start: Config, goal: Config) -> Setup {
         let dx = goal.x - start.x;
         let dy = goal.y - start.y;
@@ -384,9 +412,9 @@ impl Setup {
         }
     }
 
-    /// Straight-segment heading θ and centre distance for RSR (also used by RLR): the vector
-    /// between the two right-turn centres in the line-of-sight frame is (B, A).
-    #[inline]
+    /// The vector (b, a) between the two right-turn centres in the line-of-sight frame (RSR,
+    /// RLR): its direction is the straight's heading θ of RSR.
+    #[inline(always)]
     fn right_centres(&self, r: f64) -> (f64, f64) {
         (
             r * (self.cos_m - self.cos_l),
@@ -395,7 +423,7 @@ impl Setup {
     }
 
     /// As [`Setup::right_centres`] for the two left-turn centres (LSL, LRL).
-    #[inline]
+    #[inline(always)]
     fn left_centres(&self, r: f64) -> (f64, f64) {
         (
             r * (self.cos_l - self.cos_m),
@@ -403,28 +431,77 @@ impl Setup {
         )
     }
 
+    /// Right start centre to left goal centre (RSL).
+    #[inline(always)]
+    fn right_left_centres(&self, r: f64) -> (f64, f64) {
+        (
+            -r * (self.cos_l + self.cos_m),
+            self.d + r * (self.sin_l + self.sin_m),
+        )
+    }
+
+    /// Left start centre to right goal centre (LSR).
+    #[inline(always)]
+    fn left_right_centres(&self, r: f64) -> (f64, f64) {
+        (
+            r * (self.cos_l + self.cos_m),
+            self.d - r * (self.sin_l + self.sin_m),
+        )
+    }
+
+    /// The turn-centre geometry on radius `r` shared by the six words (no transcendental call;
+    /// the square roots of the mixed words' p²).
+    #[inline(always)]
+    fn centres(&self, r: f64) -> Centres {
+        let (ar, br) = self.right_centres(r);
+        let (al, bl) = self.left_centres(r);
+        let (a_rl, b_rl) = self.right_left_centres(r);
+        let (a_lr, b_lr) = self.left_right_centres(r);
+        Centres {
+            r,
+            ar,
+            br,
+            d2r: ar * ar + br * br,
+            al,
+            bl,
+            d2l: al * al + bl * bl,
+            a_rl,
+            b_rl,
+            p_rl: mixed_straight(a_rl, b_rl, r),
+            a_lr,
+            b_lr,
+            p_lr: mixed_straight(a_lr, b_lr, r),
+        }
+    }
+
     /// The segments of `word` on radius `r` (> 0), or `None` when the word does not exist.
     #[inline]
     pub fn segments(&self, word: Word, r: f64) -> Option<Segments> {
         match word {
-            Word::Rsr => Some(self.rsr(r)),
-            Word::Lsl => Some(self.lsl(r)),
-            Word::Rsl => self.rsl(r),
-            Word::Lsr => self.lsr(r),
+            Word::Rsr => {
+                let (a, b) = self.right_centres(r);
+                Some(self.rsr_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r))
+            }
+            Word::Lsl => {
+                let (a, b) = self.left_centres(r);
+                Some(self.lsl_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r))
+            }
+            Word::Rsl => {
+                let (a, b) = self.right_left_centres(r);
+                Some(self.rsl_from(a, b, mixed_straight(a, b, r)?, r))
+            }
+            Word::Lsr => {
+                let (a, b) = self.left_right_centres(r);
+                Some(self.lsr_from(a, b, mixed_straight(a, b, r)?, r))
+            }
             Word::Rlr => self.rlr(r, true),
             Word::Lrl => self.lrl(r, true),
         }
     }
 
-    /// RSR (eq. 90, errata E5–E6): always exists.
-    #[inline]
-    fn rsr(&self, r: f64) -> Segments {
-        let (a, b) = self.right_centres(r);
-        self.rsr_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r)
-    }
-
-    /// RSR from the right-centre distance p and direction θ.
-    #[inline]
+    /// RSR (eq. 90, errata E5–E6) from the right-centre distance p and direction θ: always
+    /// exists.
+    #[inline(always)]
     fn rsr_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
             t: wrap_near(theta - self.lambda),
@@ -434,15 +511,8 @@ impl Setup {
         on_circle(general, || wrap_near(self.mu - self.lambda), r)
     }
 
-    /// LSL (eq. 92): always exists.
-    #[inline]
-    fn lsl(&self, r: f64) -> Segments {
-        let (a, b) = self.left_centres(r);
-        self.lsl_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r)
-    }
-
-    /// LSL from the left-centre distance p and direction θ.
-    #[inline]
+    /// LSL (eq. 92) from the left-centre distance p and direction θ: always exists.
+    #[inline(always)]
     fn lsl_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
             t: wrap_near(self.lambda - theta),
@@ -452,68 +522,54 @@ impl Setup {
         on_circle(general, || wrap_near(self.lambda - self.mu), r)
     }
 
-    /// RSL (eq. 86, erratum E3): exists while the centres are at least 2r apart.
-    #[inline]
-    fn rsl(&self, r: f64) -> Option<Segments> {
-        let a = -r * (self.cos_l + self.cos_m);
-        let b = self.d + r * (self.sin_l + self.sin_m);
-        let p2 = a * a + b * b - 4.0 * r * r;
-        if p2 < -TANGENT_TOLERANCE * r * r {
-            return None;
-        }
-        let p = tangent_length(p2, r);
+    /// RSL (eq. 86, erratum E3) from the vector (b, a) between its centres and its straight
+    /// length p (it exists while the centres are at least 2r apart).
+    #[inline(always)]
+    fn rsl_from(&self, a: f64, b: f64, p: f64, r: f64) -> Segments {
         // θ = atan2(a, b) + atan2(2r, p), as one atan2 of the product (b + ia)(p + i2r);
         // |(b, a)| ≥ 2r > 0 here, so the product never vanishes.
         let theta = libm::atan2(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
-        Some(Segments {
+        Segments {
             t: wrap_near(theta - self.lambda),
             p,
             q: wrap_near(theta - self.mu),
-        })
+        }
     }
 
-    /// LSR (eq. 88, erratum E4).
-    #[inline]
-    fn lsr(&self, r: f64) -> Option<Segments> {
-        let a = r * (self.cos_l + self.cos_m);
-        let b = self.d - r * (self.sin_l + self.sin_m);
-        let p2 = a * a + b * b - 4.0 * r * r;
-        if p2 < -TANGENT_TOLERANCE * r * r {
-            return None;
-        }
-        let p = tangent_length(p2, r);
+    /// LSR (eq. 88, erratum E4), as [`Setup::rsl_from`].
+    #[inline(always)]
+    fn lsr_from(&self, a: f64, b: f64, p: f64, r: f64) -> Segments {
         // θ = atan2(a, b) − atan2(2r, p) = arg((b + ia)(p − i2r)).
         let theta = libm::atan2(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
-        Some(Segments {
+        Segments {
             t: wrap_near(self.lambda - theta),
             p,
             q: wrap_near(self.mu - theta),
-        })
+        }
     }
 
-    /// Middle angle of a CCC word from the distance² between the outer centres:
-    /// c = 1 − D²/(8r²) (the bracket of eqs. 94/96), p = 2π − acos c (erratum E8), or, for the
-    /// printed short-middle branch, p = acos c.
-    #[inline]
-    fn ccc_middle(d2: f64, r: f64, long: bool) -> Option<f64> {
-        let c = 1.0 - d2 / (8.0 * r * r);
-        if c < -1.0 - CCC_CLAMP_TOLERANCE {
-            return None;
-        }
-        let alpha = libm::acos(c.max(-1.0));
-        Some(wrap_near(if long { TWO_PI - alpha } else { alpha }))
+    /// RSL from the shared centres, `None` when it does not exist.
+    #[inline(always)]
+    fn rsl(&self, c: &Centres) -> Option<Segments> {
+        Some(self.rsl_from(c.a_rl, c.b_rl, c.p_rl?, c.r))
+    }
+
+    /// LSR from the shared centres, `None` when it does not exist.
+    #[inline(always)]
+    fn lsr(&self, c: &Centres) -> Option<Segments> {
+        Some(self.lsr_from(c.a_lr, c.b_lr, c.p_lr?, c.r))
     }
 
     /// LRL (eq. 94, erratum E8): exists while the left centres are at most 4r apart.
     #[inline]
     fn lrl(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.left_centres(r);
-        let p = Setup::ccc_middle(a * a + b * b, r, long)?;
+        let p = ccc_middle(ccc_cosine(a * a + b * b, r), long)?;
         Some(self.lrl_from(p, libm::atan2(a, b)))
     }
 
     /// LRL from its middle angle p and the left-centre direction θ.
-    #[inline]
+    #[inline(always)]
     fn lrl_from(&self, p: f64, theta: f64) -> Segments {
         let t = wrap_near(self.lambda + 0.5 * p - theta);
         Segments {
@@ -527,12 +583,12 @@ impl Setup {
     #[inline]
     fn rlr(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.right_centres(r);
-        let p = Setup::ccc_middle(a * a + b * b, r, long)?;
+        let p = ccc_middle(ccc_cosine(a * a + b * b, r), long)?;
         Some(self.rlr_from(p, libm::atan2(a, b)))
     }
 
     /// RLR from its middle angle p and the right-centre direction θ.
-    #[inline]
+    #[inline(always)]
     fn rlr_from(&self, p: f64, theta: f64) -> Segments {
         let t = wrap_near(-self.lambda + 0.5 * p + theta);
         Segments {
@@ -576,37 +632,346 @@ impl Setup {
         })
     }
 
-    /// All six words on radius `r`, indexed by [`Word::index`].
-    #[inline]
-    pub fn all_words(&self, r: f64, turn_slope: f64, glide_slope: f64) -> [Option<WordPath>; 6] {
-        // RSR and RLR share the right-centre vector and its direction, LSL and LRL the left one:
-        // one atan2 per pair.
-        let (ar, br) = self.right_centres(r);
-        let (al, bl) = self.left_centres(r);
-        let (d2r, d2l) = (ar * ar + br * br, al * al + bl * bl);
-        let (thr, thl) = (libm::atan2(ar, br), libm::atan2(al, bl));
-        let segments = [
-            Some(self.rsr_from(libm::sqrt(d2r), thr, r)),
-            Some(self.lsl_from(libm::sqrt(d2l), thl, r)),
-            self.rsl(r),
-            self.lsr(r),
-            Setup::ccc_middle(d2r, r, true).map(|p| self.rlr_from(p, thr)),
-            Setup::ccc_middle(d2l, r, true).map(|p| self.lrl_from(p, thl)),
-        ];
-        let mut out = [None; 6];
-        for (i, s) in segments.into_iter().enumerate() {
-            let word = Word::ALL[i];
-            out[i] = s.map(|segments| WordPath {
-                word,
-                start: self.start,
-                segments,
-                radius: r,
-                turn_slope,
-                glide_slope,
-                tau: segments.tau(word, r, turn_slope, glide_slope),
-            });
+    /// All six words on radius `r` in the compact form (the fast core): 4 `atan2`, at most 2
+    /// `acos` (only for CCC words that exist) and 4 square roots on top of the set-up.
+    #[inline(always)]
+    pub fn word_set(&self, r: f64, turn_slope: f64, glide_slope: f64) -> WordSet {
+        let c = self.centres(r);
+        let mut out = WordSet {
+            start: self.start,
+            radius: r,
+            turn_slope,
+            glide_slope,
+            segments: [Segments::default(); 6],
+            tau: [f64::INFINITY; 6],
+            exists: [true, true, false, false, false, false],
+        };
+        let mut put = |word: Word, s: Segments| {
+            let i = word.index();
+            out.segments[i] = s;
+            out.tau[i] = s.tau(word, r, turn_slope, glide_slope);
+            out.exists[i] = true;
+        };
+        // RSR and RLR share the right-centre direction, LSL and LRL the left one.
+        let (thr, thl) = (libm::atan2(c.ar, c.br), libm::atan2(c.al, c.bl));
+        put(Word::Rsr, self.rsr_from(libm::sqrt(c.d2r), thr, r));
+        put(Word::Lsl, self.lsl_from(libm::sqrt(c.d2l), thl, r));
+        if let Some(s) = self.rsl(&c) {
+            put(Word::Rsl, s);
+        }
+        if let Some(s) = self.lsr(&c) {
+            put(Word::Lsr, s);
+        }
+        if let Some(p) = ccc_middle(ccc_cosine(c.d2r, r), true) {
+            put(Word::Rlr, self.rlr_from(p, thr));
+        }
+        if let Some(p) = ccc_middle(ccc_cosine(c.d2l, r), true) {
+            put(Word::Lrl, self.lrl_from(p, thl));
         }
         out
+    }
+
+    /// All six words on radius `r`, indexed by [`Word::index`] (built from [`Setup::word_set`]).
+    #[inline]
+    pub fn all_words(&self, r: f64, turn_slope: f64, glide_slope: f64) -> [Option<WordPath>; 6] {
+        self.word_set(r, turn_slope, glide_slope).paths()
+    }
+
+    /// The word of least τ on radius `r`: the same path, bit for bit, as
+    /// `least_tau(&self.all_words(..))`, but words are evaluated in order of a cheap lower
+    /// bound of their τ and skipped once that bound exceeds the best τ found, which saves most
+    /// `atan2`/`acos` calls.
+    ///
+    /// The bounds use no transcendental call: the straight length p is exact, and the turns
+    /// are bounded through their sum modulo 2π (RSR: t + q ≡ μ − λ, LSL: t + q ≡ λ − μ,
+    /// RSL/LSR: t − q ≡ ±(μ − λ), so t + q ≥ the distance of μ − λ to 0 mod 2π; CCC: a bound
+    /// of the middle turn p ≥ π from the centre distance)
+    /// and, for CSC words, through each turn with the straight's heading θ = atan2(a, b)
+    /// confined to |θ| ≤ |a|/b; a slack of [`BOUND_SLACK`] rad covers the wrap snaps and
+    /// rounding. Rounding is monotone, so a bound below a word's exact turn total stays below
+    /// its computed τ.
+    #[inline]
+    pub fn least_tau_path(&self, r: f64, turn_slope: f64, glide_slope: f64) -> WordPath {
+        let c = self.centres(r);
+        let (p_rr, p_ll) = (libm::sqrt(c.d2r), libm::sqrt(c.d2l));
+        let (c_rlr, c_lrl) = (ccc_cosine(c.d2r, r), ccc_cosine(c.d2l, r));
+        let turn = r * turn_slope;
+        let (lambda, mu) = (self.lambda, self.mu);
+        let w_ml = wrap_near(mu - lambda);
+        let w_lm = wrap_near(lambda - mu);
+        // Turn totals from the sums modulo 2π (valid for every word, and for the single arc
+        // RSR/LSL take on the start circle) ...
+        let mixed_turns = (w_ml.min(TWO_PI - w_ml) - BOUND_SLACK).max(0.0);
+        let (rsr_sum, lsl_sum) = (same_side_turns(w_ml), same_side_turns(w_lm));
+        // ... and from each turn separately, with the straight's heading θ within ±ε of the
+        // line of sight (tight far from the goal, where the sums bound only half the words).
+        let e = heading_spread(c.ar, c.br);
+        let rsr_turns = if p_rr < ON_CIRCLE_TOLERANCE * r {
+            rsr_sum
+        } else {
+            rsr_sum.max(arc_bound(-lambda, e) + arc_bound(mu, e))
+        };
+        let e = heading_spread(c.al, c.bl);
+        let lsl_turns = if p_ll < ON_CIRCLE_TOLERANCE * r {
+            lsl_sum
+        } else {
+            lsl_sum.max(arc_bound(lambda, e) + arc_bound(-mu, e))
+        };
+        let rsl = c.p_rl.map_or(f64::INFINITY, |p| {
+            let (a, b) = (c.a_rl, c.b_rl);
+            let e = heading_spread(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
+            let turns = mixed_turns.max(arc_bound(-lambda, e) + arc_bound(-mu, e));
+            turn * turns + glide_slope * p
+        });
+        let lsr = c.p_lr.map_or(f64::INFINITY, |p| {
+            let (a, b) = (c.a_lr, c.b_lr);
+            let e = heading_spread(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
+            let turns = mixed_turns.max(arc_bound(lambda, e) + arc_bound(mu, e));
+            turn * turns + glide_slope * p
+        });
+        let straight = |p: f64| if p < ON_CIRCLE_TOLERANCE * r { 0.0 } else { p };
+        let mut bound = [
+            turn * rsr_turns + glide_slope * straight(p_rr),
+            turn * lsl_turns + glide_slope * straight(p_ll),
+            rsl,
+            lsr,
+            turn * ccc_turns(c_rlr, p_rr, r),
+            turn * ccc_turns(c_lrl, p_ll, r),
+        ];
+        if bound.iter().any(|b| b.is_nan()) {
+            return self.least_tau_full_scan(r, turn_slope, glide_slope);
+        }
+        let mut best = 6;
+        let mut best_tau = f64::INFINITY;
+        let mut best_segments = Segments::default();
+        let (mut thr, mut thl) = (None, None);
+        let direction =
+            |slot: &mut Option<f64>, a: f64, b: f64| *slot.get_or_insert_with(|| libm::atan2(a, b));
+        loop {
+            // The unevaluated word of least bound (the earliest on ties).
+            let mut k = 6;
+            let mut least = f64::INFINITY;
+            for (i, &b) in bound.iter().enumerate() {
+                if b < least {
+                    least = b;
+                    k = i;
+                }
+            }
+            if k == 6 || least > best_tau {
+                break;
+            }
+            bound[k] = f64::INFINITY;
+            // RSR and RLR share the right-centre direction, LSL and LRL the left one.
+            let segments = match k {
+                0 => Some(self.rsr_from(p_rr, direction(&mut thr, c.ar, c.br), r)),
+                4 => ccc_middle(c_rlr, true)
+                    .map(|p| self.rlr_from(p, direction(&mut thr, c.ar, c.br))),
+                1 => Some(self.lsl_from(p_ll, direction(&mut thl, c.al, c.bl), r)),
+                5 => ccc_middle(c_lrl, true)
+                    .map(|p| self.lrl_from(p, direction(&mut thl, c.al, c.bl))),
+                2 => self.rsl(&c),
+                _ => self.lsr(&c),
+            };
+            let Some(segments) = segments else { continue };
+            let tau = segments.tau(Word::ALL[k], r, turn_slope, glide_slope);
+            if tau < best_tau || (tau == best_tau && k < best) {
+                best = k;
+                best_tau = tau;
+                best_segments = segments;
+            }
+        }
+        if best == 6 || !best_tau.is_finite() {
+            // Overflowing input: keep the exact semantics of the full scan.
+            return self.least_tau_full_scan(r, turn_slope, glide_slope);
+        }
+        WordPath {
+            word: Word::ALL[best],
+            start: self.start,
+            segments: best_segments,
+            radius: r,
+            turn_slope,
+            glide_slope,
+            tau: best_tau,
+        }
+    }
+}
+
+impl Setup {
+    /// The fallback of [`Setup::least_tau_path`] (non-finite intermediate values).
+    #[cold]
+    #[inline(never)]
+    fn least_tau_full_scan(&self, r: f64, turn_slope: f64, glide_slope: f64) -> WordPath {
+        self.word_set(r, turn_slope, glide_slope).least_tau()
+    }
+}
+
+/// Angle slack of the τ lower bounds of [`Setup::least_tau_path`], rad: covers the two
+/// [`WRAP_SNAP`]s of t and q and rounding, with a wide margin.
+pub const BOUND_SLACK: f64 = 1e-5;
+
+/// Lower bound of t + q for RSR/LSL given w = W(±(μ − λ)): t + q ≡ w (mod 2π) and t + q ≥ 0,
+/// so t + q ≥ w unless w is within the slack of 2π (then t + q may be ≈ 0).
+#[inline(always)]
+fn same_side_turns(w: f64) -> f64 {
+    if w > TWO_PI - 2.0 * BOUND_SLACK {
+        0.0
+    } else {
+        (w - BOUND_SLACK).max(0.0)
+    }
+}
+
+/// ε ≥ |θ| for θ = atan2(a, b) (|atan x| ≤ |x|), or π when b ≤ 0 (no information).
+#[inline(always)]
+fn heading_spread(a: f64, b: f64) -> f64 {
+    if b > 0.0 {
+        (a.abs() / b).min(core::f64::consts::PI)
+    } else {
+        core::f64::consts::PI
+    }
+}
+
+/// Lower bound of W(x) over x ∈ [x0 − ε, x0 + ε] (ε ≤ π): W(x0 − ε) unless the interval reaches
+/// a multiple of 2π (or the snap below it), then 0; less [`BOUND_SLACK`] for rounding.
+#[inline(always)]
+fn arc_bound(x0: f64, e: f64) -> f64 {
+    let low = wrap_near(x0 - e);
+    if low + 2.0 * e < TWO_PI - BOUND_SLACK {
+        (low - BOUND_SLACK).max(0.0)
+    } else {
+        0.0
+    }
+}
+
+/// Lower bound of t + p + q for a CCC word (long middle, erratum E8) from its cosine c and the
+/// distance D between its outer centres: acos c = 2 asin(D/4r) ≤ πD/4r (asin x ≤ πx/2 on
+/// [0, 1]), so p = 2π − acos c ≥ π(2 − D/4r) ≥ π, unless c ≈ 1 (then p wraps to ≈ 0); +∞ when
+/// the word does not exist.
+#[inline(always)]
+fn ccc_turns(c: f64, centre_distance: f64, r: f64) -> f64 {
+    if c < -1.0 - CCC_CLAMP_TOLERANCE {
+        f64::INFINITY
+    } else if c < 1.0 - 1e-9 {
+        core::f64::consts::PI * (2.0 - centre_distance / (4.0 * r)) - BOUND_SLACK
+    } else {
+        0.0
+    }
+}
+
+/// Turn-centre geometry of a set-up on one radius (see [`Setup::centres`]).
+#[derive(Debug, Clone, Copy)]
+struct Centres {
+    r: f64,
+    ar: f64,
+    br: f64,
+    d2r: f64,
+    al: f64,
+    bl: f64,
+    d2l: f64,
+    a_rl: f64,
+    b_rl: f64,
+    /// RSL straight length, `None` when RSL does not exist.
+    p_rl: Option<f64>,
+    a_lr: f64,
+    b_lr: f64,
+    /// LSR straight length, `None` when LSR does not exist.
+    p_lr: Option<f64>,
+}
+
+/// Straight length of a mixed word from the vector (b, a) between its centres, or `None` when
+/// the centres are closer than 2r (beyond the tangency tolerance).
+#[inline(always)]
+fn mixed_straight(a: f64, b: f64, r: f64) -> Option<f64> {
+    let p2 = a * a + b * b - 4.0 * r * r;
+    if p2 < -TANGENT_TOLERANCE * r * r {
+        None
+    } else {
+        Some(tangent_length(p2, r))
+    }
+}
+
+/// c = 1 − D²/(8r²), the bracket of eqs. 94/96 (D: distance between the outer centres).
+#[inline(always)]
+fn ccc_cosine(d2: f64, r: f64) -> f64 {
+    1.0 - d2 / (8.0 * r * r)
+}
+
+/// Middle angle of a CCC word from its cosine c: p = 2π − acos c (erratum E8), or, for the
+/// printed short-middle branch, p = acos c; `None` when the word does not exist.
+#[inline(always)]
+fn ccc_middle(c: f64, long: bool) -> Option<f64> {
+    if c < -1.0 - CCC_CLAMP_TOLERANCE {
+        return None;
+    }
+    let alpha = libm::acos(c.max(-1.0));
+    Some(wrap_near(if long { TWO_PI - alpha } else { alpha }))
+}
+
+/// All six words of one start/goal pair on one radius in a compact form (segments and τ per
+/// word, indexed by [`Word::index`]); [`WordSet::path`] and [`WordSet::paths`] expand it into
+/// [`WordPath`]s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WordSet {
+    /// Start configuration.
+    pub start: Config,
+    /// Turn radius r, m.
+    pub radius: f64,
+    /// k_T: altitude lost per metre in the turns.
+    pub turn_slope: f64,
+    /// k_G: altitude lost per metre on the straight.
+    pub glide_slope: f64,
+    /// Segment parameters per word (zero where the word does not exist).
+    pub segments: [Segments; 6],
+    /// τ per word, m (+∞ where the word does not exist).
+    pub tau: [f64; 6],
+    /// Whether each word exists (RSR and LSL always do).
+    pub exists: [bool; 6],
+}
+
+impl WordSet {
+    /// τ of `word`, or `None` when it does not exist.
+    #[inline]
+    pub fn tau_of(&self, word: Word) -> Option<f64> {
+        let i = word.index();
+        self.exists[i].then_some(self.tau[i])
+    }
+
+    /// The path of `word`, or `None` when it does not exist.
+    #[inline]
+    pub fn path(&self, word: Word) -> Option<WordPath> {
+        let i = word.index();
+        self.exists[i].then(|| self.path_at(i))
+    }
+
+    /// The six paths, indexed by [`Word::index`] (`None` where a word does not exist).
+    #[inline]
+    pub fn paths(&self) -> [Option<WordPath>; 6] {
+        Word::ALL.map(|w| self.path(w))
+    }
+
+    /// The word of least τ (ties go to the earlier word of [`Word::ALL`]; as [`least_tau`]).
+    #[inline]
+    pub fn least_tau(&self) -> WordPath {
+        let mut best = 0; // RSR always exists.
+        for i in 1..6 {
+            if self.exists[i] && self.tau[i] < self.tau[best] {
+                best = i;
+            }
+        }
+        self.path_at(best)
+    }
+
+    /// The path of the word at index `i`, whether or not it exists.
+    #[inline]
+    fn path_at(&self, i: usize) -> WordPath {
+        WordPath {
+            word: Word::ALL[i],
+            start: self.start,
+            segments: self.segments[i],
+            radius: self.radius,
+            turn_slope: self.turn_slope,
+            glide_slope: self.glide_slope,
+            tau: self.tau[i],
+        }
     }
 }
 
@@ -614,7 +979,7 @@ impl Setup {
 /// centres). p is ill-conditioned near tangency (rounding of order ε r² in p² becomes √ε r in p),
 /// but the landing error of p = 0 there is only |D − 2r| ≈ p²/4r, so p² below 10⁻¹² r² is snapped
 /// to 0 and p² ≥ −[`TANGENT_TOLERANCE`]·r² is accepted as tangent (notes).
-#[inline]
+#[inline(always)]
 fn tangent_length(p2: f64, r: f64) -> f64 {
     if p2 < 1e-12 * r * r {
         0.0
@@ -627,7 +992,7 @@ fn tangent_length(p2: f64, r: f64) -> f64 {
 /// formula is exact there but, with θ the direction of a vanishing vector, may wrap t + q past
 /// 2π (a spurious full loop); then, and only for p < [`ON_CIRCLE_TOLERANCE`]·r, the single arc
 /// (`arc`, 0, 0) replaces it (it misses the goal by at most p).
-#[inline]
+#[inline(always)]
 fn on_circle(general: Segments, arc: impl Fn() -> f64, r: f64) -> Segments {
     if general.p < ON_CIRCLE_TOLERANCE * r {
         let arc = arc();
@@ -853,7 +1218,19 @@ enum Along {
 }
 
 /// Validates a radius and the two slopes.
+#[inline]
 fn check_word_parameters(radius: f64, turn_slope: f64, glide_slope: f64) -> Result<()> {
+    let ok = |v: f64| v.is_finite() && v > 0.0;
+    if ok(radius) && ok(turn_slope) && ok(glide_slope) {
+        return Ok(());
+    }
+    word_parameter_error(radius, turn_slope, glide_slope)
+}
+
+/// The error of [`check_word_parameters`].
+#[cold]
+#[inline(never)]
+fn word_parameter_error(radius: f64, turn_slope: f64, glide_slope: f64) -> Result<()> {
     for (field, value) in [
         ("dubins.radius", radius),
         ("dubins.turn_slope", turn_slope),
@@ -883,8 +1260,22 @@ pub fn word_path(
     Ok(Setup::new(start, goal)?.word_path(word, radius, turn_slope, glide_slope))
 }
 
+/// All six words in the compact form of [`WordSet`]: the fast core (validation is a handful of
+/// comparisons; nothing allocates).
+#[inline]
+pub fn word_set(
+    start: Config,
+    goal: Config,
+    radius: f64,
+    turn_slope: f64,
+    glide_slope: f64,
+) -> Result<WordSet> {
+    check_word_parameters(radius, turn_slope, glide_slope)?;
+    Ok(Setup::new(start, goal)?.word_set(radius, turn_slope, glide_slope))
+}
+
 /// All six words (indexed by [`Word::index`]); `None` for words that do not exist.
-/// Allocation-free: this is the fast core (validation is a handful of comparisons).
+/// Allocation-free ([`word_set`] is the same without expanding into six [`WordPath`]s).
 #[inline]
 pub fn all_words(
     start: Config,
@@ -898,7 +1289,10 @@ pub fn all_words(
 }
 
 /// The word of least τ among those that exist (τ_min, eq. 63). RSR always exists, so there is
-/// always one. Ties go to the earlier word of [`Word::ALL`].
+/// always one. Ties go to the earlier word of [`Word::ALL`]. Bit for bit the result of
+/// [`least_tau`] over [`all_words`], faster ([`Setup::least_tau_path`] skips words that cannot
+/// win).
+#[inline]
 pub fn min_altitude_path(
     start: Config,
     goal: Config,
@@ -906,12 +1300,8 @@ pub fn min_altitude_path(
     turn_slope: f64,
     glide_slope: f64,
 ) -> Result<WordPath> {
-    let words = all_words(start, goal, radius, turn_slope, glide_slope)?;
-    least_tau(&words).ok_or_else(|| {
-        crate::Error::Planning(format!(
-            "no Dubins word exists from {start:?} to {goal:?} on radius {radius}"
-        ))
-    })
+    check_word_parameters(radius, turn_slope, glide_slope)?;
+    Ok(Setup::new(start, goal)?.least_tau_path(radius, turn_slope, glide_slope))
 }
 
 /// The word of least τ in `words`.
@@ -1049,6 +1439,118 @@ mod tests {
         assert!((wrap_angle(-0.5) - (TWO_PI - 0.5)).abs() < 1e-15);
         assert!((wrap_angle(3.0 * TWO_PI + 1.0) - 1.0).abs() < 1e-12);
         assert!(wrap_angle(f64::NAN).is_nan());
+    }
+
+    /// The floor-free fast path of `wrap_angle` and the branch-free `wrap_near` give the bits of
+    /// the reference a − 2π·floor(a/2π) with its snap, including at the edges of each interval.
+    #[test]
+    fn wraps_match_the_floor_formula_bit_for_bit() {
+        let reference = |a: f64| {
+            let w = a - TWO_PI * libm::floor(a / TWO_PI);
+            if w.is_nan() || (0.0..=TWO_PI - WRAP_SNAP).contains(&w) {
+                w
+            } else {
+                0.0
+            }
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+        ];
+        for k in -3..=5 {
+            let m = k as f64 * TWO_PI;
+            let mut up = m;
+            let mut down = m;
+            for _ in 0..64 {
+                values.extend([up, down, m + WRAP_SNAP, m - WRAP_SNAP, m - 2e-7]);
+                up = f64::from_bits(up.to_bits() + 1);
+                down = if down == 0.0 {
+                    -5e-324
+                } else if down > 0.0 {
+                    f64::from_bits(down.to_bits() - 1)
+                } else {
+                    f64::from_bits(down.to_bits() + 1)
+                };
+            }
+        }
+        for i in 0..200_000 {
+            values.push(-19.0 + 38.0 * (i as f64 * 0.618_033_988_749_894_9).fract());
+        }
+        for a in values {
+            let r = reference(a);
+            assert_eq!(wrap_angle(a).to_bits(), r.to_bits(), "wrap_angle({a:e})");
+            // wrap_near sums two steps of 2π below −2π: equal up to rounding there, bit for bit
+            // in [−2π, 4π) except that it keeps the sign of −0.
+            let n = wrap_near(a);
+            if (-TWO_PI..2.0 * TWO_PI).contains(&a) && a != 0.0 {
+                assert_eq!(n.to_bits(), r.to_bits(), "wrap_near({a:e})");
+            } else {
+                assert!(
+                    (n - r).abs() < 1e-12 || (n - r).abs() > TWO_PI - 1e-6,
+                    "{a:e}"
+                );
+            }
+        }
+        assert!(wrap_angle(f64::NAN).is_nan() && wrap_near(f64::NAN).is_nan());
+        assert_eq!(wrap_near(-0.0).to_bits(), (-0.0f64).to_bits());
+    }
+
+    /// The pruned least-τ search returns exactly the full scan's path, on random, coincident,
+    /// on-circle and tangent configurations and with turns much steeper than the glide.
+    #[test]
+    fn least_tau_path_is_the_full_scan() {
+        let mut checked = 0;
+        for i in 0..20_000 {
+            let a = i as f64 * 0.754_877_666_2;
+            let r = 5.0 + 40.0 * (0.5 + 0.5 * libm::sin(0.37 * a));
+            let spread = [0.5, 2.0, 4.0, 30.0][i % 4] * r;
+            let start = Config::new(
+                spread * libm::sin(3.1 * a),
+                spread * libm::cos(1.7 * a),
+                7.0 * a,
+            );
+            let goal = match i % 5 {
+                0 => Config::new(start.x, start.y, start.psi + TWO_PI), // coincident
+                1 => {
+                    // On the start's right circle.
+                    let c = turn_right(start, 0.3 * a % TWO_PI, r);
+                    Config::new(c.x, c.y, c.psi)
+                }
+                2 => {
+                    // RSL tangent: straight of length 0 between the two arcs.
+                    let c = turn_left(turn_right(start, 1.3, r), 0.7, r);
+                    Config::new(c.x, c.y, c.psi)
+                }
+                _ => Config::new(5.0 * libm::cos(a), -4.0 * libm::sin(2.3 * a), -3.0 * a),
+            };
+            let (k_t, k_g) = [(K_T, K_G), (3.0 * K_G, K_G), (0.3, 0.33)][i % 3];
+            let setup = Setup::new(start, goal).unwrap();
+            let full = setup.word_set(r, k_t, k_g);
+            let pruned = setup.least_tau_path(r, k_t, k_g);
+            assert_eq!(pruned, full.least_tau(), "case {i}");
+            assert_eq!(Some(pruned), least_tau(&full.paths()), "case {i}");
+            checked += 1;
+        }
+        assert_eq!(checked, 20_000);
+    }
+
+    /// The compact word set expands into the same paths as the single-word entry points.
+    #[test]
+    fn word_set_expands_into_all_words() {
+        let start = Config::new(-30.0, 12.0, 2.0);
+        let set = word_set(start, Config::ORIGIN, 10.0, K_T, K_G).unwrap();
+        let all = all_words(start, Config::ORIGIN, 10.0, K_T, K_G).unwrap();
+        for w in Word::ALL {
+            assert_eq!(set.path(w), all[w.index()]);
+            assert_eq!(set.tau_of(w), all[w.index()].map(|p| p.tau));
+            assert_eq!(set.exists[w.index()], all[w.index()].is_some());
+        }
+        assert!(set.exists[..2].iter().all(|&e| e));
+        assert!(word_set(start, Config::ORIGIN, 0.0, K_T, K_G).is_err());
     }
 
     /// The shared-pieces `all_words` and the one-word path agree exactly.
