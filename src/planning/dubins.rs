@@ -16,6 +16,25 @@
 //!
 //! Everything here is allocation-free except [`WordPath::sample`], which returns a new vector
 //! (use [`WordPath::sample_into`] in loops).
+//!
+//! ## Speed
+//! The cost is set by libm (all transcendental math goes through it, for determinism); the
+//! code around it computes each shared quantity once and keeps the hot path free of validation,
+//! allocation and data-dependent branches on angles:
+//! - [`Setup`] (once per start/goal pair): 1 `atan2` (Γ), 2 `sincos` (λ, μ), 1 `sqrt`; λ and μ
+//!   are wrapped without `floor` ([`wrap_angle`]'s fast path, same bits).
+//! - [`Setup::word_set`] (all six words, compact [`WordSet`]): 4 `atan2` (RSR/RLR and LSL/LRL
+//!   share the direction between their outer centres; each mixed word's two inverse tangents
+//!   are one `atan2` of a product), 4 `sqrt`, and 1 `acos` per CCC word that exists (none when
+//!   the outer centres are more than 4r apart). Wraps are branch-free ±2π steps.
+//! - [`Setup::least_tau_path`] (the least-τ word, what [`min_altitude_path`] and
+//!   [`altitude_margin_for`] ask): the same words, evaluated in order of a libm-free lower bound
+//!   of their τ and skipped once the bound exceeds the best τ found (about 1.1 words evaluated
+//!   per query far from the goal, 2.7 within a few radii). Its result is bit for bit the full
+//!   scan's.
+//!
+//! Validation happens once at the public entry points ([`word_set`], [`all_words`],
+//! [`min_altitude_path`], [`Setup::new`]); the `Setup` methods do none.
 
 use crate::error::{check_finite, invalid, Result};
 use crate::frames::TWO_PI;
@@ -379,7 +398,7 @@ pub struct Setup {
 
 impl Setup {
     /// Validates both configurations (finite) and computes the set-up.
-    #[inline]
+    #[inline(always)]
     pub fn new(start: Config, goal: Config) -> Result<Setup> {
         start.validate("start")?;
         goal.validate("goal")?;
