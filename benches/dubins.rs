@@ -56,16 +56,10 @@ fn bench_words(c: &mut Criterion) {
         .unwrap_or((Config::new(-30.0, 10.0, 2.0), Config::ORIGIN));
 
     let mut g = c.benchmark_group("one configuration");
-    // The six segment triples and costs τ in the compact form (the fast core).
+    // The six costs τ (every word's segments computed, in the compact form of the fast core).
     g.bench_function("ours: all six words (tau)", |b| {
         b.iter(|| {
-            let _ = black_box(word_set(
-                black_box(one.0),
-                black_box(one.1),
-                black_box(r),
-                k_t,
-                k_g,
-            ));
+            word_set(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g).map(|w| w.tau)
         })
     });
     // The same expanded into six `Option<WordPath>` (each repeats start, radius and slopes).
