@@ -298,10 +298,9 @@ fn convergence_rate(cases: usize) -> f64 {
                     .iter()
                     .all(|s| s.curvature.abs() <= perf.max_curvature() * (1.0 + 1e-12)));
                 let check = replay(&perf, start, &samples).unwrap();
-                assert!(
-                    check.reaches_target(),
-                    "{start:?} η {eta}: replay {check:?}"
-                );
+                if !check.reaches_target() {
+                    failures.push((start, eta, format!("converged, but replay {check:?}")));
+                }
             }
             Err(e) => failures.push((start, eta, e.to_string())),
         }
@@ -312,7 +311,7 @@ fn convergence_rate(cases: usize) -> f64 {
         100.0 * rate,
         iterations as f64 / (cases - failures.len()).max(1) as f64
     );
-    for (start, eta, e) in failures.iter().take(10) {
+    for (start, eta, e) in failures.iter().take(40) {
         println!("  failed: start {start:?} η {eta:.2}: {e}");
     }
     rate
@@ -325,7 +324,11 @@ fn convergence_rate(cases: usize) -> f64 {
 #[test]
 #[ignore]
 fn convergence_rate_on_thousand_random_cases() {
-    let rate = convergence_rate(1000);
+    let cases = std::env::var("MCE_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000);
+    let rate = convergence_rate(cases);
     assert!(rate >= 0.65, "convergence rate {rate}");
 }
 

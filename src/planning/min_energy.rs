@@ -308,6 +308,48 @@ impl SlopeTable {
     }
 }
 
+impl SlopeTable {
+    /// (k, dk/dκ, d²k/dκ²) at any signed curvature: the table inside |κ| ≤ κ_max, extended
+    /// linearly beyond (for the direct transcription's penalised iterates).
+    #[inline]
+    fn eval2(&self, kappa: f64) -> (f64, f64, f64) {
+        let last = (SLOPE_TABLE_NODES - 1) as f64;
+        let a = libm::fabs(kappa);
+        let sign = if kappa < 0.0 { -1.0 } else { 1.0 };
+        if a > self.max_curvature {
+            let k_end = self.value[SLOPE_TABLE_NODES - 1];
+            let dk_end = self.slope[SLOPE_TABLE_NODES - 1] / self.max_curvature;
+            return (
+                k_end + dk_end * (a - self.max_curvature),
+                sign * dk_end,
+                0.0,
+            );
+        }
+        let s = a / self.max_curvature * last;
+        let i = (s as usize).min(SLOPE_TABLE_NODES - 2);
+        let t = s - i as f64;
+        let h = 1.0 / last;
+        let (p0, p1) = (self.value[i], self.value[i + 1]);
+        let (m0, m1) = (self.slope[i] * h, self.slope[i + 1] * h);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let k = (2.0 * t3 - 3.0 * t2 + 1.0) * p0
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * p1
+            + (t3 - t2) * m1;
+        let dk_dt = (6.0 * t2 - 6.0 * t) * p0
+            + (3.0 * t2 - 4.0 * t + 1.0) * m0
+            + (-6.0 * t2 + 6.0 * t) * p1
+            + (3.0 * t2 - 2.0 * t) * m1;
+        let ddk_dt = (12.0 * t - 6.0) * p0
+            + (6.0 * t - 4.0) * m0
+            + (-12.0 * t + 6.0) * p1
+            + (6.0 * t - 2.0) * m1;
+        let f = last / self.max_curvature;
+        (k, sign * dk_dt * f, ddk_dt * f * f)
+    }
+}
+
 /// Augmented RK4 state: x, y, ψ, the 3×3 sensitivity ∂(x, y, ψ)/∂(c1, c2, c3) row by row, and
 /// the accumulated ½∫κ² ds.
 type Augmented = [f64; 13];
@@ -328,6 +370,7 @@ pub struct MinEnergySolver {
     continuation: bool,
     screened_starts: usize,
     solutions_compared: usize,
+    direct: Transcription,
 }
 
 /// Per-solve constants: scales and integration grid.
@@ -377,6 +420,7 @@ impl MinEnergySolver {
             continuation: true,
             screened_starts: SCREENED_STARTS,
             solutions_compared: SOLUTIONS_COMPARED,
+            direct: Transcription::default(),
         }
     }
 
@@ -759,10 +803,18 @@ impl MinEnergySolver {
             }
         }
 
-        let (mut best, iterations, failure) = self.multistart(&setup);
+        let (mut best, iterations, failure) = self.direct_starts(&setup);
         total_iterations += iterations;
         if let Some((att, m)) = failure {
             note_failure(&att, m, &mut best_failure);
+        }
+        if best.is_none() {
+            let (found, iterations, failure) = self.multistart(&setup);
+            best = found;
+            total_iterations += iterations;
+            if let Some((att, m)) = failure {
+                note_failure(&att, m, &mut best_failure);
+            }
         }
         let mut final_setup = setup;
         if best.is_none() && self.continuation {
@@ -852,6 +904,85 @@ impl MinEnergySolver {
             if worst
                 .as_ref()
                 .map_or(true, |(w, _): &(Attempt, i32)| att.residual < w.residual)
+            {
+                worst = Some((att, m));
+            }
+        }
+        (best, iterations, worst)
+    }
+
+    /// Starts from the direct transcription (see [`Transcription`]) initialised on each CSC
+    /// reference path that costs exactly τ_f: the law fitted to each transcribed optimum is
+    /// polished by Levenberg–Marquardt, cheapest transcribed cost first.
+    #[allow(clippy::type_complexity)]
+    fn direct_starts(
+        &mut self,
+        setup: &Setup,
+    ) -> (Option<(Attempt, i32)>, usize, Option<(Attempt, i32)>) {
+        let r_min = setup.length;
+        let length_estimate = setup.tau_f / self.perf.glide_slope;
+        let nseg = libm::ceil(length_estimate / (DIRECT_SEGMENT_TURN * r_min));
+        let nseg = if nseg.is_finite() {
+            (nseg as usize).clamp(DIRECT_MIN_SEGMENTS, DIRECT_MAX_SEGMENTS)
+        } else {
+            DIRECT_MAX_SEGMENTS
+        };
+        if self.direct.segments != nseg {
+            self.direct.resize(nseg);
+        }
+        const EXTRAS: [i32; 1] = [0];
+        let mut candidates = [(f64::INFINITY, 0i32, [0.0; 3]); 4 * EXTRAS.len()];
+        let mut count = 0;
+        for word in CSC_WORDS {
+            let Some((r, t, p, q)) = self.reference_radius(setup, word) else {
+                continue;
+            };
+            for extra in EXTRAS {
+                let (length, m) = self.direct.initialise(setup.start, word, r, t, p, q, extra);
+                let Some(res) = self
+                    .direct
+                    .solve(&self.table, setup.start, setup.tau_f, length)
+                else {
+                    continue;
+                };
+                if !(res.violation < 0.05 * setup.tau_f) {
+                    continue;
+                }
+                let Some(c) =
+                    self.direct
+                        .fit(setup.start, res.length, setup.max_curvature, setup.position)
+                else {
+                    continue;
+                };
+                let duplicate = candidates[..count]
+                    .iter()
+                    .any(|(cost, mm, _)| *mm == m && libm::fabs(cost - res.cost) < 1e-6 * res.cost);
+                if !duplicate {
+                    candidates[count] = (res.cost, m, setup.scaled(&c));
+                    count += 1;
+                }
+            }
+        }
+        let list = &mut candidates[..count];
+        list.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let mut iterations = 0;
+        let mut best: Option<(Attempt, i32)> = None;
+        let mut worst: Option<(Attempt, i32)> = None;
+        let mut found = 0;
+        for &(_, m, a0) in list.iter() {
+            let att = self.levenberg_marquardt(setup, a0, m);
+            iterations += att.iterations;
+            if att.converged {
+                if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
+                    best = Some((att, m));
+                }
+                found += 1;
+                if found >= self.solutions_compared {
+                    break;
+                }
+            } else if worst
+                .as_ref()
+                .map_or(true, |(w, _)| att.residual < w.residual)
             {
                 worst = Some((att, m));
             }
@@ -1032,6 +1163,13 @@ impl MinEnergySolver {
     /// path's curvature at [`REFERENCE_POINTS`] points evenly spaced along it. Returns the scaled
     /// unknowns and the reference's winding.
     fn reference_guess(&self, setup: &Setup, word: (f64, f64)) -> Option<([f64; 3], i32)> {
+        let (r, t, p, q) = self.reference_radius(setup, word)?;
+        self.fit_reference(setup, word, r, t, p, q)
+    }
+
+    /// The radius r ≥ r_min at which the CSC word `word` costs exactly τ_f, with its segment
+    /// lengths (t, p, q) there.
+    fn reference_radius(&self, setup: &Setup, word: (f64, f64)) -> Option<(f64, f64, f64, f64)> {
         let r_min = setup.length;
         let tau_f = setup.tau_f;
         let (cost0, ..) = self.csc_cost(setup, r_min, word)?;
@@ -1064,6 +1202,19 @@ impl MinEnergySolver {
         }
         let r = lo;
         let (_, t, p, q) = self.csc_cost(setup, r, word)?;
+        Some((r, t, p, q))
+    }
+
+    /// The law least-squares-fitted to the CSC path (`word`, radius `r`, segments t, p, q).
+    fn fit_reference(
+        &self,
+        setup: &Setup,
+        word: (f64, f64),
+        r: f64,
+        t: f64,
+        p: f64,
+        q: f64,
+    ) -> Option<([f64; 3], i32)> {
         // Walk the reference and accumulate the normal equations of κ_i = −(c1 x + c2 y + c3).
         let total = r * (t + q) + p;
         if !(total > 0.0) {
@@ -1303,6 +1454,553 @@ pub fn replay(
         position_error: libm::hypot(x, y),
         heading_error: libm::fabs(wrap_pi(psi)),
     })
+}
+
+/// Fewest segments of the direct transcription.
+pub const DIRECT_MIN_SEGMENTS: usize = 48;
+
+/// Most segments of the direct transcription.
+pub const DIRECT_MAX_SEGMENTS: usize = 320;
+
+/// Target segment length of the direct transcription as a fraction of r_min (so a segment turns
+/// at most about this many radians at full curvature).
+const DIRECT_SEGMENT_TURN: f64 = 0.5;
+
+/// SQP iterations allowed for one direct transcription.
+const DIRECT_ITERATIONS: usize = 60;
+
+/// Weight of the quadratic penalty on |κ| > κ_max relative to the ∫κ² ds cost.
+const DIRECT_PENALTY: f64 = 1.0e3;
+
+/// (S, dS/dd, d²S/dd²) of the chord factor S(d) = sin(d/2)/(d/2): an arc of length h turning by
+/// d has chord h S(d) along its mean heading.
+#[inline]
+fn chord_factor(d: f64) -> (f64, f64, f64) {
+    let u = 0.5 * d;
+    let u2 = u * u;
+    let (s, ds, dds) = if libm::fabs(u) < 1e-2 {
+        (
+            1.0 - u2 / 6.0 + u2 * u2 / 120.0,
+            u * (-1.0 / 3.0 + u2 / 30.0 - u2 * u2 / 840.0),
+            -1.0 / 3.0 + u2 / 10.0 - u2 * u2 / 168.0,
+        )
+    } else {
+        let (sn, cs) = libm::sincos(u);
+        (
+            sn / u,
+            (u * cs - sn) / u2,
+            -sn / u - 2.0 * cs / u2 + 2.0 * sn / (u2 * u),
+        )
+    };
+    (s, 0.5 * ds, 0.25 * dds)
+}
+
+/// Values, gradients and Lagrangian Hessian of one transcription segment with respect to its
+/// (ψ_start, ψ_end, L).
+#[derive(Debug, Clone, Copy, Default)]
+struct SegmentTerms {
+    /// Cost, x chord, y chord, altitude.
+    value: [f64; 4],
+    /// Gradients of the four values.
+    grad: [[f64; 3]; 4],
+    /// Hessian of cost + Σ λ_k (x, y, altitude)_k.
+    hess: [[f64; 3]; 3],
+}
+
+/// Workspace of the direct transcription (buffers reused across solves).
+///
+/// Unknowns: the headings ψ_1 … ψ_{N−1} at the interior nodes of N segments of equal horizontal
+/// length h = L / N and the length L itself (ψ_0 is the start heading, ψ_N = 2π m). Each
+/// segment is a circular arc (curvature κ_i = (ψ_i − ψ_{i−1}) / h), so the end point is exact for
+/// piecewise-constant curvature. The problem
+///
+/// ```text
+///     min Σ κ_i² h + ρ Σ h (|κ_i| − κ_max)₊²
+///     s.t. x_0 + Σ h S(Δψ_i) cos ψ̄_i = 0,  y_0 + Σ h S(Δψ_i) sin ψ̄_i = 0,  Σ h k(κ_i) = τ_f
+/// ```
+///
+/// is solved by SQP with the exact Lagrangian Hessian: tridiagonal in ψ with one dense row and
+/// column for L, so each iteration is O(N) (LDLᵀ of the tridiagonal block, Schur complements
+/// for L and the three multipliers).
+#[derive(Debug, Clone, Default)]
+struct Transcription {
+    segments: usize,
+    psi: Vec<f64>,
+    trial: Vec<f64>,
+    diag: Vec<f64>,
+    off: Vec<f64>,
+    arrow: Vec<f64>,
+    factor_d: Vec<f64>,
+    factor_l: Vec<f64>,
+    /// ∇J, ∇x, ∇y, ∇τ over (ψ_1 … ψ_{N−1}, L).
+    grads: [Vec<f64>; 4],
+    /// H⁻¹ applied to each gradient.
+    solved: [Vec<f64>; 4],
+    /// H⁻¹ arrow (the L column).
+    arrow_solved: Vec<f64>,
+    step: Vec<f64>,
+}
+
+/// Result of a direct transcription.
+#[derive(Debug, Clone, Copy)]
+struct DirectResult {
+    length: f64,
+    cost: f64,
+    violation: f64,
+}
+
+impl Transcription {
+    fn resize(&mut self, segments: usize) {
+        self.segments = segments;
+        let n = segments - 1;
+        for v in [
+            &mut self.diag,
+            &mut self.off,
+            &mut self.arrow,
+            &mut self.factor_d,
+            &mut self.factor_l,
+            &mut self.arrow_solved,
+        ] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        for v in self.grads.iter_mut().chain(self.solved.iter_mut()) {
+            v.clear();
+            v.resize(n + 1, 0.0);
+        }
+        self.step.clear();
+        self.step.resize(n + 1, 0.0);
+        self.psi.resize(segments + 1, 0.0);
+        self.trial.resize(segments + 1, 0.0);
+    }
+
+    /// One segment turning by d = b − a over h = L / N.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn segment(
+        table: &SlopeTable,
+        a: f64,
+        b: f64,
+        length: f64,
+        segments: usize,
+        lambda: &[f64; 3],
+        derivatives: bool,
+    ) -> SegmentTerms {
+        let n = segments as f64;
+        let h = length / n;
+        let d = b - a;
+        let m = 0.5 * (a + b);
+        let kappa = d / h;
+        let kmax = table.max_curvature;
+        let (sf, dsf, ddsf) = chord_factor(d);
+        let (sm, cm) = libm::sincos(m);
+        let (k, dk, ddk) = table.eval2(kappa);
+        // Cost d²/h plus the penalty ρ e²/h with e = |d| − h κ_max.
+        let e = libm::fabs(d) - h * kmax;
+        let sign = if d < 0.0 { -1.0 } else { 1.0 };
+        let rho = DIRECT_PENALTY;
+        let mut cost = d * d / h;
+        if e > 0.0 {
+            cost += rho * e * e / h;
+        }
+        let value = [cost, h * sf * cm, h * sf * sm, h * k];
+        let mut out = SegmentTerms {
+            value,
+            ..SegmentTerms::default()
+        };
+        if !derivatives {
+            return out;
+        }
+        // Derivatives in (d, m, h).
+        let mut g = [[0.0; 3]; 4];
+        let mut hs = [[[0.0; 3]; 3]; 4];
+        g[0] = [2.0 * d / h, 0.0, -d * d / (h * h)];
+        hs[0][0][0] = 2.0 / h;
+        hs[0][0][2] = -2.0 * d / (h * h);
+        hs[0][2][2] = 2.0 * d * d / (h * h * h);
+        if e > 0.0 {
+            g[0][0] += 2.0 * rho * e * sign / h;
+            g[0][2] += rho * (-2.0 * e * kmax / h - e * e / (h * h));
+            hs[0][0][0] += 2.0 * rho / h;
+            hs[0][0][2] += -2.0 * rho * sign * (kmax / h + e / (h * h));
+            hs[0][2][2] += rho
+                * (2.0 * kmax * kmax / h + 4.0 * e * kmax / (h * h) + 2.0 * e * e / (h * h * h));
+        }
+        g[1] = [h * dsf * cm, -h * sf * sm, sf * cm];
+        hs[1][0][0] = h * ddsf * cm;
+        hs[1][0][1] = -h * dsf * sm;
+        hs[1][1][1] = -h * sf * cm;
+        hs[1][0][2] = dsf * cm;
+        hs[1][1][2] = -sf * sm;
+        g[2] = [h * dsf * sm, h * sf * cm, sf * sm];
+        hs[2][0][0] = h * ddsf * sm;
+        hs[2][0][1] = h * dsf * cm;
+        hs[2][1][1] = -h * sf * sm;
+        hs[2][0][2] = dsf * sm;
+        hs[2][1][2] = sf * cm;
+        g[3] = [dk, 0.0, k - kappa * dk];
+        hs[3][0][0] = ddk / h;
+        hs[3][0][2] = -kappa * ddk / h;
+        hs[3][2][2] = kappa * kappa * ddk / h;
+        // Lagrangian Hessian in (d, m, h), symmetrised.
+        let weights = [1.0, lambda[0], lambda[1], lambda[2]];
+        let mut hl = [[0.0; 3]; 3];
+        for (w, hq) in weights.iter().zip(hs.iter()) {
+            for p in 0..3 {
+                for q in p..3 {
+                    hl[p][q] += w * hq[p][q];
+                }
+            }
+        }
+        for p in 0..3 {
+            for q in 0..p {
+                hl[p][q] = hl[q][p];
+            }
+        }
+        // (a, b, L) = M (d, m, h): d = b − a, m = (a + b)/2, h = L/N.
+        let jac = [[-1.0, 1.0, 0.0], [0.5, 0.5, 0.0], [0.0, 0.0, 1.0 / n]];
+        for (gi, go) in g.iter().zip(out.grad.iter_mut()) {
+            for c in 0..3 {
+                go[c] = (0..3).map(|r| jac[r][c] * gi[r]).sum();
+            }
+        }
+        for p in 0..3 {
+            for q in 0..3 {
+                let mut v = 0.0;
+                for r in 0..3 {
+                    for s in 0..3 {
+                        v += jac[r][p] * hl[r][s] * jac[s][q];
+                    }
+                }
+                out.hess[p][q] = v;
+            }
+        }
+        out
+    }
+
+    /// Totals (cost, x, y, τ) of `psi` with length `length` (no derivatives).
+    fn totals(&self, table: &SlopeTable, psi: &[f64], length: f64, start: [f64; 3]) -> [f64; 4] {
+        let mut t = [0.0, start[0], start[1], 0.0];
+        for i in 1..=self.segments {
+            let s = Self::segment(
+                table,
+                psi[i - 1],
+                psi[i],
+                length,
+                self.segments,
+                &[0.0; 3],
+                false,
+            );
+            for q in 0..4 {
+                t[q] += s.value[q];
+            }
+        }
+        t
+    }
+
+    /// Assembles gradients and the Lagrangian Hessian at the current iterate; returns the totals
+    /// and the Hessian's L–L entry.
+    fn assemble(
+        &mut self,
+        table: &SlopeTable,
+        length: f64,
+        start: [f64; 3],
+        lambda: &[f64; 3],
+    ) -> ([f64; 4], f64) {
+        let nseg = self.segments;
+        let n = nseg - 1;
+        for v in [&mut self.diag, &mut self.off, &mut self.arrow] {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        }
+        for g in self.grads.iter_mut() {
+            g.iter_mut().for_each(|x| *x = 0.0);
+        }
+        let mut beta = 0.0;
+        let mut t = [0.0, start[0], start[1], 0.0];
+        for i in 1..=nseg {
+            let s = Self::segment(
+                table,
+                self.psi[i - 1],
+                self.psi[i],
+                length,
+                nseg,
+                lambda,
+                true,
+            );
+            for q in 0..4 {
+                t[q] += s.value[q];
+            }
+            let ia = if i >= 2 { Some(i - 2) } else { None };
+            let ib = if i < nseg { Some(i - 1) } else { None };
+            if let Some(a) = ia {
+                self.diag[a] += s.hess[0][0];
+                self.arrow[a] += s.hess[0][2];
+                for q in 0..4 {
+                    self.grads[q][a] += s.grad[q][0];
+                }
+            }
+            if let Some(b) = ib {
+                self.diag[b] += s.hess[1][1];
+                self.arrow[b] += s.hess[1][2];
+                for q in 0..4 {
+                    self.grads[q][b] += s.grad[q][1];
+                }
+            }
+            if let (Some(a), Some(_)) = (ia, ib) {
+                self.off[a] += s.hess[0][1];
+            }
+            beta += s.hess[2][2];
+            for q in 0..4 {
+                self.grads[q][n] += s.grad[q][2];
+            }
+        }
+        (t, beta)
+    }
+
+    /// LDLᵀ of the tridiagonal block plus `shift` × its scale; false when not positive definite.
+    fn factor(&mut self, shift: f64, scale: f64) -> bool {
+        let n = self.segments - 1;
+        for k in 0..n {
+            let dk = self.diag[k] + shift * scale;
+            let (l, d) = if k == 0 {
+                (0.0, dk)
+            } else {
+                let l = self.off[k - 1] / self.factor_d[k - 1];
+                (l, dk - l * self.off[k - 1])
+            };
+            if !(d > 1e-12 * scale) {
+                return false;
+            }
+            self.factor_l[k] = l;
+            self.factor_d[k] = d;
+        }
+        true
+    }
+
+    /// Solves the tridiagonal block for `rhs` in place (first n entries).
+    fn tri_solve(factor_l: &[f64], factor_d: &[f64], x: &mut [f64]) {
+        let n = factor_d.len();
+        for k in 1..n {
+            x[k] -= factor_l[k] * x[k - 1];
+        }
+        for k in 0..n {
+            x[k] /= factor_d[k];
+        }
+        for k in (0..n.saturating_sub(1)).rev() {
+            x[k] -= factor_l[k + 1] * x[k + 1];
+        }
+    }
+
+    /// Initial headings from the CSC path (`word`, radius r, arcs t, q, straight p) plus
+    /// `extra` full turns spread evenly; returns the total length and winding.
+    #[allow(clippy::too_many_arguments)]
+    fn initialise(
+        &mut self,
+        start: [f64; 3],
+        word: (f64, f64),
+        r: f64,
+        t: f64,
+        p: f64,
+        q: f64,
+        extra: i32,
+    ) -> (f64, i32) {
+        let total = r * (t + q) + p;
+        let end = start[2] + word.0 * t + word.1 * q;
+        let m = libm::round(end / TWO_PI) as i32 + extra;
+        let ramp = TWO_PI * m as f64 - end;
+        let nseg = self.segments;
+        for j in 0..=nseg {
+            let s = total * j as f64 / nseg as f64;
+            let base = if s < r * t {
+                start[2] + word.0 * s / r
+            } else if s < r * t + p {
+                start[2] + word.0 * t
+            } else {
+                start[2] + word.0 * t + word.1 * (s - r * t - p) / r
+            };
+            self.psi[j] = base + ramp * j as f64 / nseg as f64;
+        }
+        self.psi[0] = start[2];
+        self.psi[nseg] = TWO_PI * m as f64;
+        (total, m)
+    }
+
+    /// SQP from the current headings and `length`.
+    fn solve(
+        &mut self,
+        table: &SlopeTable,
+        start: [f64; 3],
+        tau_f: f64,
+        mut length: f64,
+    ) -> Option<DirectResult> {
+        let nseg = self.segments;
+        let n = nseg - 1;
+        let mut lambda = [0.0; 3];
+        let mut merit_weight = 0.0f64;
+        let mut totals = [0.0; 4];
+        for _ in 0..DIRECT_ITERATIONS {
+            let (t, beta) = self.assemble(table, length, start, &lambda);
+            totals = t;
+            let c = [t[1], t[2], t[3] - tau_f];
+            let h = length / nseg as f64;
+            let scale = 4.0 / h;
+            // Factor with increasing shift until positive definite (incl. the L Schur term).
+            let mut shift = 0.0;
+            let mut schur_l = 0.0;
+            let mut ok = false;
+            for _ in 0..12 {
+                if self.factor(shift, scale) {
+                    self.arrow_solved.copy_from_slice(&self.arrow);
+                    Self::tri_solve(&self.factor_l, &self.factor_d, &mut self.arrow_solved);
+                    let beta_shifted = beta + shift * scale / (nseg as f64 * nseg as f64);
+                    let uw: f64 = self
+                        .arrow
+                        .iter()
+                        .zip(self.arrow_solved.iter())
+                        .map(|(u, w)| u * w)
+                        .sum();
+                    schur_l = beta_shifted - uw;
+                    if schur_l > 1e-14 * scale / (nseg as f64 * nseg as f64) {
+                        ok = true;
+                        break;
+                    }
+                }
+                shift = if shift == 0.0 { 1e-4 } else { shift * 10.0 };
+            }
+            if !ok {
+                return None;
+            }
+            for q in 0..4 {
+                let (src, dst) = (&self.grads[q], &mut self.solved[q]);
+                dst.copy_from_slice(src);
+                Self::tri_solve(&self.factor_l, &self.factor_d, &mut dst[..n]);
+                let uv: f64 = self
+                    .arrow
+                    .iter()
+                    .zip(dst[..n].iter())
+                    .map(|(u, v)| u * v)
+                    .sum();
+                let dl = (src[n] - uv) / schur_l;
+                for k in 0..n {
+                    dst[k] -= self.arrow_solved[k] * dl;
+                }
+                dst[n] = dl;
+            }
+            // Multipliers: (A H⁻¹ Aᵀ) λ = c − A H⁻¹ ∇J.
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b.iter()).map(|(x, y)| x * y).sum();
+            let mut s = [[0.0; 3]; 3];
+            let mut rhs = [0.0; 3];
+            for k in 0..3 {
+                for l in 0..3 {
+                    s[k][l] = dot(&self.grads[k + 1], &self.solved[l + 1]);
+                }
+                rhs[k] = c[k] - dot(&self.grads[k + 1], &self.solved[0]);
+            }
+            let new_lambda = solve3(&s, &rhs)?;
+            for k in 0..=n {
+                self.step[k] = -(self.solved[0][k]
+                    + new_lambda[0] * self.solved[1][k]
+                    + new_lambda[1] * self.solved[2][k]
+                    + new_lambda[2] * self.solved[3][k]);
+            }
+            // Step limits: 1 rad of heading, 20 % of the length.
+            let max_psi = self.step[..n]
+                .iter()
+                .fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
+            let mut alpha = 1.0f64;
+            if max_psi > 1.0 {
+                alpha = 1.0 / max_psi;
+            }
+            if libm::fabs(self.step[n]) * alpha > 0.2 * length {
+                alpha = 0.2 * length / libm::fabs(self.step[n]);
+            }
+            let violation = libm::fabs(c[0]) + libm::fabs(c[1]) + libm::fabs(c[2]);
+            if max_psi < 1e-6 && violation < 1e-6 * length.max(1.0) {
+                lambda = new_lambda;
+                break;
+            }
+            let lmax = new_lambda.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
+            merit_weight = merit_weight.max(1.5 * lmax + 1e-9);
+            let merit0 = t[0] + merit_weight * violation;
+            let slope = dot(&self.grads[0], &self.step) - merit_weight * violation;
+            let mut accepted = false;
+            for _ in 0..20 {
+                self.trial.copy_from_slice(&self.psi);
+                for k in 0..n {
+                    self.trial[k + 1] += alpha * self.step[k];
+                }
+                let trial_length = length + alpha * self.step[n];
+                if trial_length > 0.0 {
+                    let tt = self.totals(table, &self.trial, trial_length, start);
+                    let v = libm::fabs(tt[1]) + libm::fabs(tt[2]) + libm::fabs(tt[3] - tau_f);
+                    let merit = tt[0] + merit_weight * v;
+                    if merit.is_finite() && merit <= merit0 + 1e-4 * alpha * slope.min(0.0) {
+                        core::mem::swap(&mut self.psi, &mut self.trial);
+                        length = trial_length;
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+            lambda = new_lambda;
+        }
+        let _ = lambda;
+        let violation =
+            libm::fabs(totals[1]) + libm::fabs(totals[2]) + libm::fabs(totals[3] - tau_f);
+        Some(DirectResult {
+            length,
+            cost: totals[0],
+            violation,
+        })
+    }
+
+    /// Least-squares fit of κ = −(c1 x + c2 y + c3) on the unsaturated segments (positions at
+    /// arc midpoints); returns the coefficients.
+    fn fit(
+        &self,
+        start: [f64; 3],
+        length: f64,
+        kmax: f64,
+        position_scale: f64,
+    ) -> Option<[f64; 3]> {
+        let nseg = self.segments;
+        let h = length / nseg as f64;
+        let (mut x, mut y) = (start[0], start[1]);
+        let mut ata = [[0.0; 3]; 3];
+        let mut atb = [0.0; 3];
+        let mut used = 0;
+        for i in 1..=nseg {
+            let (a, b) = (self.psi[i - 1], self.psi[i]);
+            let d = b - a;
+            let kappa = d / h;
+            if libm::fabs(kappa) < 0.97 * kmax {
+                let (sf, _, _) = chord_factor(0.5 * d);
+                let (sn, cs) = libm::sincos(a + 0.25 * d);
+                let (xm, ym) = (x + 0.5 * h * sf * cs, y + 0.5 * h * sf * sn);
+                let row = [xm / position_scale, ym / position_scale, 1.0];
+                for p in 0..3 {
+                    for q in 0..3 {
+                        ata[p][q] += row[p] * row[q];
+                    }
+                    atb[p] -= row[p] * kappa;
+                }
+                used += 1;
+            }
+            let (sf, _, _) = chord_factor(d);
+            let (sn, cs) = libm::sincos(0.5 * (a + b));
+            x += h * sf * cs;
+            y += h * sf * sn;
+        }
+        if used < 6 {
+            return None;
+        }
+        let c = solve3(&ata, &atb)?;
+        Some([c[0] / position_scale, c[1] / position_scale, c[2]])
+    }
 }
 
 #[cfg(test)]
