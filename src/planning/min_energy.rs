@@ -931,7 +931,16 @@ impl MinEnergySolver {
             self.direct.resize(nseg);
         }
         const EXTRAS: [i32; 1] = [0];
+        let intervals = libm::ceil(length_estimate / (SHOOTING_INTERVAL_RADII * r_min));
+        let intervals = if intervals.is_finite() {
+            (intervals as usize)
+                .clamp(2, SHOOTING_INTERVALS_MAX)
+                .min(setup.steps)
+        } else {
+            SHOOTING_INTERVALS_MAX
+        };
         let mut candidates = [(f64::INFINITY, 0i32, [0.0; 3]); 4 * EXTRAS.len()];
+        let mut nodes = [[[0.0; 3]; SHOOTING_INTERVALS_MAX]; 4 * EXTRAS.len()];
         let mut count = 0;
         for word in CSC_WORDS {
             let Some((r, t, p, q)) = self.reference_radius(setup, word) else {
@@ -959,17 +968,33 @@ impl MinEnergySolver {
                     .any(|(cost, mm, _)| *mm == m && libm::fabs(cost - res.cost) < 1e-6 * res.cost);
                 if !duplicate {
                     candidates[count] = (res.cost, m, setup.scaled(&c));
+                    // Scale the transcription's τ to τ_f so the nodes sit on the RK4 grid.
+                    let tau_total = res.tau;
+                    let grid = setup.tau_f / setup.steps as f64;
+                    let ratio = tau_total / setup.tau_f;
+                    self.direct.states_at(
+                        &self.table,
+                        setup.start,
+                        res.length,
+                        |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
+                        &mut nodes[count][..intervals],
+                    );
                     count += 1;
                 }
             }
         }
-        let list = &mut candidates[..count];
-        list.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let mut order = [0usize, 1, 2, 3];
+        order[..count].sort_by(|&p, &q| candidates[p].0.total_cmp(&candidates[q].0));
         let mut iterations = 0;
         let mut best: Option<(Attempt, i32)> = None;
         let mut worst: Option<(Attempt, i32)> = None;
         let mut found = 0;
-        for &(_, m, a0) in list.iter() {
+        for &index in order[..count].iter() {
+            let (_, m, fitted) = candidates[index];
+            let (shot, its) =
+                self.multiple_shooting(setup, fitted, m, &mut nodes[index][..intervals]);
+            iterations += its;
+            let a0 = shot.unwrap_or(fitted);
             let att = self.levenberg_marquardt(setup, a0, m);
             iterations += att.iterations;
             if att.converged {
@@ -1545,6 +1570,8 @@ struct Transcription {
 #[derive(Debug, Clone, Copy)]
 struct DirectResult {
     length: f64,
+    /// Altitude the transcribed path loses (τ_f up to the remaining violation).
+    tau: f64,
     cost: f64,
     violation: f64,
 }
@@ -1953,9 +1980,58 @@ impl Transcription {
             libm::fabs(totals[1]) + libm::fabs(totals[2]) + libm::fabs(totals[3] - tau_f);
         Some(DirectResult {
             length,
+            tau: totals[3],
             cost: totals[0],
             violation,
         })
+    }
+
+    /// States (x, y, ψ) of the transcribed path at the start of each multiple-shooting interval
+    /// (altitude lost `tau_of(j)`, ascending), linear between the transcription's nodes.
+    fn states_at(
+        &self,
+        table: &SlopeTable,
+        start: [f64; 3],
+        length: f64,
+        tau_of: impl Fn(usize) -> f64,
+        out: &mut [[f64; 3]],
+    ) {
+        let nseg = self.segments;
+        let h = length / nseg as f64;
+        let mut node = [start[0], start[1], self.psi[0]];
+        let mut tau = 0.0;
+        let mut i = 1;
+        let mut next = node;
+        let mut next_tau = 0.0;
+        let advance =
+            |node: &mut [f64; 3], tau: &mut f64, next: &mut [f64; 3], nt: &mut f64, i: usize| {
+                *node = *next;
+                *tau = *nt;
+                let (a, b) = (self.psi[i - 1], self.psi[i]);
+                let d = b - a;
+                let (sf, _, _) = chord_factor(d);
+                let (sn, cs) = libm::sincos(0.5 * (a + b));
+                let (k, _, _) = table.eval2(d / h);
+                *next = [node[0] + h * sf * cs, node[1] + h * sf * sn, b];
+                *nt = *tau + h * k;
+            };
+        advance(&mut node, &mut tau, &mut next, &mut next_tau, i);
+        for (j, o) in out.iter_mut().enumerate() {
+            let target = tau_of(j);
+            while next_tau < target && i < nseg {
+                i += 1;
+                advance(&mut node, &mut tau, &mut next, &mut next_tau, i);
+            }
+            let f = if next_tau > tau {
+                ((target - tau) / (next_tau - tau)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            for r in 0..3 {
+                o[r] = node[r] + f * (next[r] - node[r]);
+            }
+        }
+        out[0] = start;
     }
 
     /// Least-squares fit of κ = −(c1 x + c2 y + c3) on the unsaturated segments (positions at
@@ -2000,6 +2076,261 @@ impl Transcription {
         }
         let c = solve3(&ata, &atb)?;
         Some([c[0] / position_scale, c[1] / position_scale, c[2]])
+    }
+}
+
+/// Most multiple-shooting intervals.
+const SHOOTING_INTERVALS_MAX: usize = 48;
+
+/// Horizontal path length of one multiple-shooting interval, in minimum turn radii.
+const SHOOTING_INTERVAL_RADII: f64 = 6.0;
+
+/// Newton iterations of the multiple-shooting stage.
+const SHOOTING_ITERATIONS: usize = 40;
+
+/// Multiple-shooting residual norm (scaled metres) at which the single-shooting polish takes over.
+const SHOOTING_TOLERANCE: f64 = 1e-7;
+
+/// Per-interval end state, state transition Φ and coefficient sensitivity G (columns in scaled
+/// unknowns) of the multiple-shooting stage.
+type IntervalEnds = (
+    [[f64; 3]; SHOOTING_INTERVALS_MAX],
+    [[[f64; 3]; 3]; SHOOTING_INTERVALS_MAX],
+    [[[f64; 3]; 3]; SHOOTING_INTERVALS_MAX],
+);
+
+impl MinEnergySolver {
+    /// Right-hand side with sensitivities to the interval's initial state (columns 0–2) and to
+    /// the coefficients (columns 3–5); layout: x, y, ψ, then ∂x/∂·, ∂y/∂·, ∂ψ/∂· (6 each).
+    #[inline]
+    fn derivative6(&self, a: &[f64; 21], c: &[f64; 3], max_curvature: f64) -> [f64; 21] {
+        let (x, y, psi) = (a[0], a[1], a[2]);
+        let raw = -(c[0] * x + c[1] * y + c[2]);
+        let inside = raw > -max_curvature && raw < max_curvature;
+        let kappa = raw.clamp(-max_curvature, max_curvature);
+        let (k, dk) = self.table.eval(kappa);
+        let g = 1.0 / k;
+        let dg = -dk * g * g;
+        let dh = g + kappa * dg;
+        let (sn, cs) = libm::sincos(psi);
+        let mut d = [0.0; 21];
+        d[0] = cs * g;
+        d[1] = sn * g;
+        d[2] = kappa * g;
+        let e = [0.0, 0.0, 0.0, x, y, 1.0];
+        for j in 0..6 {
+            let w = if inside {
+                -(c[0] * a[3 + j] + c[1] * a[9 + j] + e[j])
+            } else {
+                0.0
+            };
+            let s_psi = a[15 + j];
+            d[3 + j] = -sn * g * s_psi + cs * dg * w;
+            d[9 + j] = cs * g * s_psi + sn * dg * w;
+            d[15 + j] = dh * w;
+        }
+        d
+    }
+
+    /// RK4 over steps [from, to) of the solve grid from `state`: end state, Φ, and G in scaled
+    /// unknowns.
+    fn integrate_interval(
+        &self,
+        setup: &Setup,
+        state: [f64; 3],
+        c: &[f64; 3],
+        steps: usize,
+    ) -> ([f64; 3], [[f64; 3]; 3], [[f64; 3]; 3]) {
+        let mut a = [0.0; 21];
+        a[..3].copy_from_slice(&state);
+        a[3] = 1.0;
+        a[9 + 1] = 1.0;
+        a[15 + 2] = 1.0;
+        let h = setup.tau_f / setup.steps as f64;
+        let kmax = setup.max_curvature;
+        for _ in 0..steps {
+            let k1 = self.derivative6(&a, c, kmax);
+            let mut t = [0.0; 21];
+            for i in 0..21 {
+                t[i] = a[i] + 0.5 * h * k1[i];
+            }
+            let k2 = self.derivative6(&t, c, kmax);
+            for i in 0..21 {
+                t[i] = a[i] + 0.5 * h * k2[i];
+            }
+            let k3 = self.derivative6(&t, c, kmax);
+            for i in 0..21 {
+                t[i] = a[i] + h * k3[i];
+            }
+            let k4 = self.derivative6(&t, c, kmax);
+            for i in 0..21 {
+                a[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+        }
+        let s12 = 1.0 / (setup.length * setup.position);
+        let col = [s12, s12, 1.0 / setup.length];
+        let mut phi = [[0.0; 3]; 3];
+        let mut g = [[0.0; 3]; 3];
+        for r in 0..3 {
+            for j in 0..3 {
+                phi[r][j] = a[3 + 6 * r + j];
+                g[r][j] = a[3 + 6 * r + 3 + j] * col[j];
+            }
+        }
+        ([a[0], a[1], a[2]], phi, g)
+    }
+
+    /// RK4 step index at which interval `j` of `count` starts.
+    #[inline]
+    fn interval_start(setup: &Setup, j: usize, count: usize) -> usize {
+        j * setup.steps / count
+    }
+
+    /// Evaluates every interval from its node; returns the scaled residual norm (defects and end
+    /// condition).
+    fn shoot_all(
+        &self,
+        setup: &Setup,
+        a: &[f64; 3],
+        m: i32,
+        nodes: &[[f64; 3]],
+        ends: &mut IntervalEnds,
+    ) -> f64 {
+        let count = nodes.len();
+        let c = setup.coefficients(a);
+        let mut sum = 0.0;
+        for j in 0..count {
+            let steps =
+                Self::interval_start(setup, j + 1, count) - Self::interval_start(setup, j, count);
+            let (f, phi, g) = self.integrate_interval(setup, nodes[j], &c, steps);
+            ends.0[j] = f;
+            ends.1[j] = phi;
+            ends.2[j] = g;
+            let target = if j + 1 < count {
+                nodes[j + 1]
+            } else {
+                [0.0, 0.0, TWO_PI * m as f64]
+            };
+            let dx = f[0] - target[0];
+            let dy = f[1] - target[1];
+            let dpsi = setup.length * (f[2] - target[2]);
+            sum += dx * dx + dy * dy + dpsi * dpsi;
+        }
+        let norm = libm::sqrt(sum);
+        if norm.is_finite() {
+            norm
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Lifted Newton on the multiple-shooting formulation: the law's constants `a0` (scaled) are
+    /// shared by all intervals, the interval start states `nodes` (nodes[0] = the start, fixed)
+    /// are unknowns too, and the condensed step is one 3×3 solve. Returns the scaled constants
+    /// when the defects and the end condition vanish.
+    fn multiple_shooting(
+        &self,
+        setup: &Setup,
+        a0: [f64; 3],
+        m: i32,
+        nodes: &mut [[f64; 3]],
+    ) -> (Option<[f64; 3]>, usize) {
+        let count = nodes.len();
+        let mut ends: IntervalEnds = (
+            [[0.0; 3]; SHOOTING_INTERVALS_MAX],
+            [[[0.0; 3]; 3]; SHOOTING_INTERVALS_MAX],
+            [[[0.0; 3]; 3]; SHOOTING_INTERVALS_MAX],
+        );
+        let mut trial_ends = ends;
+        let mut a = a0;
+        let mut norm = self.shoot_all(setup, &a, m, nodes, &mut ends);
+        let mut alpha = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
+        let mut beta = [[[0.0; 3]; 3]; SHOOTING_INTERVALS_MAX];
+        let mut trial_nodes = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
+        for iteration in 0..SHOOTING_ITERATIONS {
+            if norm < SHOOTING_TOLERANCE {
+                return (Some(a), iteration);
+            }
+            // δs_{j+1} = d_j + Φ_j δs_j + G_j δa with δs_0 = 0: δs_j = α_j + B_j δa.
+            alpha[0] = [0.0; 3];
+            beta[0] = [[0.0; 3]; 3];
+            for j in 0..count {
+                let (f, phi, g) = (ends.0[j], ends.1[j], ends.2[j]);
+                let target = if j + 1 < count {
+                    nodes[j + 1]
+                } else {
+                    [0.0, 0.0, TWO_PI * m as f64]
+                };
+                let mut na = [0.0; 3];
+                let mut nb = [[0.0; 3]; 3];
+                for r in 0..3 {
+                    na[r] = f[r] - target[r];
+                    for k in 0..3 {
+                        na[r] += phi[r][k] * alpha[j][k];
+                    }
+                    for q in 0..3 {
+                        nb[r][q] = g[r][q];
+                        for k in 0..3 {
+                            nb[r][q] += phi[r][k] * beta[j][k][q];
+                        }
+                    }
+                }
+                if j + 1 < count {
+                    alpha[j + 1] = na;
+                    beta[j + 1] = nb;
+                } else {
+                    // End condition: na + nb δa = 0 (rows scaled like the residual).
+                    for q in 0..3 {
+                        nb[2][q] *= setup.length;
+                    }
+                    na[2] *= setup.length;
+                    let Some(delta) = solve3(&nb, &[-na[0], -na[1], -na[2]]) else {
+                        return (None, iteration);
+                    };
+                    let mut scale = 1.0;
+                    let dn = norm3(&delta);
+                    if dn > 2.0 * NEWTON_STEP_LIMIT {
+                        scale = 2.0 * NEWTON_STEP_LIMIT / dn;
+                    }
+                    let mut accepted = false;
+                    for _ in 0..10 {
+                        let ta = [
+                            a[0] + scale * delta[0],
+                            a[1] + scale * delta[1],
+                            a[2] + scale * delta[2],
+                        ];
+                        trial_nodes[0] = nodes[0];
+                        for i in 1..count {
+                            for r in 0..3 {
+                                let mut ds = alpha[i][r];
+                                for q in 0..3 {
+                                    ds += beta[i][r][q] * delta[q];
+                                }
+                                trial_nodes[i][r] = nodes[i][r] + scale * ds;
+                            }
+                        }
+                        let tn =
+                            self.shoot_all(setup, &ta, m, &trial_nodes[..count], &mut trial_ends);
+                        if tn < norm {
+                            a = ta;
+                            nodes.copy_from_slice(&trial_nodes[..count]);
+                            core::mem::swap(&mut ends, &mut trial_ends);
+                            norm = tn;
+                            accepted = true;
+                            break;
+                        }
+                        scale *= 0.5;
+                    }
+                    if !accepted {
+                        return (None, iteration + 1);
+                    }
+                }
+            }
+        }
+        (
+            (norm < SHOOTING_TOLERANCE).then_some(a),
+            SHOOTING_ITERATIONS,
+        )
     }
 }
 
