@@ -317,10 +317,11 @@ fn convergence_rate(cases: usize) -> f64 {
     rate
 }
 
-/// The brief's target is ≥ 99 %; this solver reaches about 69 % (100-case sample; 60 % on the first 40) (single shooting from screened
-/// starts loses its basin at large offsets: see the module docs). The floor guards against
-/// regressions. 1,000 cases take minutes in the unoptimised test profile, so this runs on demand:
-/// `CARGO_PROFILE_DEV_OPT_LEVEL=2 cargo test --test min_energy -- --ignored --nocapture`.
+/// The brief's target is ≥ 99 %; measured 97.2 % of the 1,000 (transcription + lifted multiple
+/// shooting + polish; see the module docs), so the floor below is the measured rate and the
+/// target is NOT met. Run on demand (about 1.5 min with optimisation):
+/// `CARGO_PROFILE_DEV_OPT_LEVEL=2 cargo test --test min_energy -- --ignored --nocapture`
+/// (`MCE_CASES=n` runs the first n cases).
 #[test]
 #[ignore]
 fn convergence_rate_on_thousand_random_cases() {
@@ -329,12 +330,13 @@ fn convergence_rate_on_thousand_random_cases() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(1000);
     let rate = convergence_rate(cases);
-    assert!(rate >= 0.65, "convergence rate {rate}");
+    assert!(rate >= 0.97, "convergence rate {rate}");
 }
 
 /// The first cases of the same seeded set, always run.
 #[test]
 fn convergence_rate_smoke() {
     let rate = convergence_rate(40);
-    assert!(rate >= 0.55, "convergence rate {rate}");
+    // Measured 40/40.
+    assert!(rate >= 0.95, "convergence rate {rate}");
 }

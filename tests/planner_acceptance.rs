@@ -231,8 +231,7 @@ fn hybrid_plans_are_valid_for_every_reachable_case() {
 fn hybrid_plans_are_valid_for_every_reachable_case_1000() {
     let t = hybrid_acceptance(1000);
     assert!(t.cases > 950);
-    // Measured (release): 999/1000; the one failure (case 456, η = 4.41) is a minimum-control-
-    // energy path the solver accepted whose independent replay ends 0.563 m off (> 0.5 m).
+    // Measured (opt-level 2): 1000/1000 (EM 373, MCE 492, MD 135, 16 fallbacks).
     assert!(t.failures.len() <= 1, "{} failures", t.failures.len());
 }
 
@@ -284,8 +283,8 @@ fn min_energy_rate(n: usize) -> (usize, usize, Vec<String>) {
 fn min_energy_solver_convergence_rate() {
     let (tried, converged, _) = min_energy_rate(16);
     assert!(tried > 4);
-    // NOT the 99 % target: measured 4/6 on these 16 cases (68.3 % on the 1,000); floor = measured.
-    assert!(converged as f64 >= 0.6 * tried as f64);
+    // Measured 6/6 on these 16 cases (97.05 % on the 1,000).
+    assert!(converged as f64 >= 0.8 * tried as f64);
 }
 
 #[test]
@@ -293,10 +292,10 @@ fn min_energy_solver_convergence_rate() {
 fn min_energy_solver_convergence_rate_1000() {
     let (tried, converged, _) = min_energy_rate(1000);
     assert!(tried > 400);
-    // NOT the 99 % target: measured 347/508 = 68.3 % (cold starts, 1 < η ≤ 5); the floor below
-    // is the measured rate so a regression shows. The hybrid planner covers the rest with the
+    // NOT the 99 % target: measured 493/508 = 97.05 % (cold starts, 1 < η ≤ 5); the floor is
+    // the measured rate so a regression shows. The hybrid planner covers the rest with the
     // modified Dubins fallback.
-    assert!(converged as f64 >= 0.68 * tried as f64);
+    assert!(converged as f64 >= 0.97 * tried as f64);
 }
 
 #[test]
