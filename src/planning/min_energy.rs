@@ -47,34 +47,40 @@
 //!   already poor conditioning on long paths). Residuals are scaled: positions in metres, heading
 //!   error in radians × r_min; unknowns are scaled so that each is a curvature × r_min.
 //! * Winding number: ψ(τ_f) ≡ 0 (mod 2π) is imposed as ψ(τ_f) = 2π m with m fixed per start.
-//! * Cold starts, stage 1 (direct transcription): for each CSC word whose
-//!   radius r ≥ r_min makes it cost exactly τ_f, the path is discretised into N equal-length
+//! * Cold starts, stage 1 (direct transcription): the path is discretised into N equal-length
 //!   circular-arc segments (N ≈ path length / (0.5 r_min), [`DIRECT_MIN_SEGMENTS`] …
 //!   [`DIRECT_MAX_SEGMENTS`]); the headings at the nodes and the length are the unknowns of
-//!   min Σ κ² h (plus a quadratic penalty above κ_max) subject to reaching (0, 0), ψ_N = 2π m
-//!   (m = the reference's winding) and Σ h k(κ) = τ_f. SQP with the exact Lagrangian Hessian,
-//!   which is tridiagonal in the headings with one dense row for the length, so an iteration is
-//!   O(N); l1-merit line search. The law is least-squares-fitted to the transcribed curvature on
-//!   its unsaturated segments (κ is linear in position there).
+//!   min Σ κ² h (plus a quadratic penalty above κ_max) subject to reaching (0, 0),
+//!   ψ_N = 2π m and Σ h k(κ) = τ_f. SQP with the exact Lagrangian Hessian, which is
+//!   tridiagonal in the headings with one dense row for the length, so an iteration is O(N)
+//!   (LDLᵀ of the tridiagonal block, Schur complements for the length and the three
+//!   multipliers); l1-merit line search. It is started from a cubic Bézier from the start to
+//!   the target with arms sized to the required length (its own winding: the least-turning
+//!   candidate), and for each further winding (the nearest multiple of 2π to ψ_0 ± 1 and each
+//!   CSC word's) from the CSC path of radius ≥ r_min costing exactly τ_f, the winding
+//!   difference spread as a uniform turn rate. The law is least-squares-fitted to each
+//!   transcribed curvature on its unsaturated segments (κ is linear in position there).
 //! * Stage 2 (lifted multiple shooting): τ is cut into intervals of about
 //!   `SHOOTING_INTERVAL_RADII` r_min of path; the interval start states (from the transcribed
-//!   path) and the shared constants are solved by Newton with the condensed step (a forward
-//!   recursion of the 3×3 transition and coefficient sensitivities, then one 3×3 solve) and a
-//!   backtracking line search on the defect norm. Long paths, on which single shooting from the
-//!   fit diverges, converge here because the nonlinearity is spread over short intervals.
-//! * Stage 3: the existing single-shooting damped Newton / LM polish on the full RK4 grid (the
-//!   returned constants are always those of the integrated law). Candidates are refined in order
-//!   of transcribed cost until [`SOLUTIONS_COMPARED`] converge; the least control energy wins.
-//!   If none does, the pass is repeated with the references' winding ±1 (extra turn spread
-//!   along the initial headings).
+//!   path) and the shared constants are solved by Newton with a backtracking line search on
+//!   the defect norm. The step is first computed condensed (forward recursion of the 3×3
+//!   transition and coefficient sensitivities, one 3×3 solve); where the law is so unstable that
+//!   the recursion cancels (products of Φ reach 1e12 on some 2 km paths) the whole lifted
+//!   system (3M unknowns) is solved by pivoted elimination instead.
+//! * Stage 3: the single-shooting damped Newton / LM polish on the full RK4 grid (the returned
+//!   constants are always those of the integrated law). Candidates are refined in order of
+//!   transcribed cost until [`SOLUTIONS_COMPARED`] converge; the least control energy wins.
 //! * Fallbacks: the original screened multi-start (the law fitted to each CSC reference and a
 //!   grid of scaled constants, [`SCREENED_STARTS`] refined), then continuation in the offset
 //!   (start position scaled by λ < 1, margin held, λ walked to 1). A warm start (previous
 //!   solution, its winding) is tried before everything and usually needs 1–3 iterations.
-//! * Measured: on 1,000 random cases (±2 km in the wind-fixed frame, any heading,
-//!   η ∈ (1, 5], Parafoil 1; tests/min_energy.rs) 97.2 % converge and replay within tolerance (68 % before the transcription and multiple-shooting stages); the planner-acceptance set gives 493/508 = 97.05 %. The 99 % target is not met. The remaining failures are
-//!   long offsets (≈ 2 km) with small η where the lifted Newton's line search stalls from the
-//!   fitted constants; they return [`MinEnergyFailure::NoConvergence`].
+//! * Measured on 1,000 random cases (±2 km in the wind-fixed frame, any heading, η ∈ (1, 5],
+//!   Parafoil 1; tests/min_energy.rs): 99.3 % converge and replay within tolerance (68 %
+//!   before the transcription and multiple-shooting stages, and the solutions found are of
+//!   lower control energy); the planner-acceptance set gives 504/508. The remaining failures
+//!   are ≈ 2 km offsets with η < 1.6 where the law is extremely unstable: the polish stalls at
+//!   1–16 mm (above [`STALLED_TOLERANCE`]) or the 401-sample replay ends 0.51–0.53 m off. They
+//!   return [`MinEnergyFailure::NoConvergence`].
 //! * The iterations do not allocate: fixed-size arrays, and sampling writes into a caller's
 //!   reused `Vec`.
 
@@ -391,6 +397,8 @@ pub struct MinEnergySolver {
     screened_starts: usize,
     solutions_compared: usize,
     direct: Transcription,
+    /// Dense lifted-Newton system of the multiple-shooting fallback (reused).
+    dense: Vec<f64>,
 }
 
 /// Per-solve constants: scales and integration grid.
@@ -441,6 +449,7 @@ impl MinEnergySolver {
             screened_starts: SCREENED_STARTS,
             solutions_compared: SOLUTIONS_COMPARED,
             direct: Transcription::default(),
+            dense: Vec::new(),
         }
     }
 
@@ -825,19 +834,10 @@ impl MinEnergySolver {
             }
         }
 
-        let (mut best, iterations, failure) = self.direct_starts(&setup, &[0]);
+        let (mut best, iterations, failure) = self.direct_starts(&setup);
         total_iterations += iterations;
         if let Some((att, m)) = failure {
             note_failure(&att, m, &mut best_failure);
-        }
-        if best.is_none() {
-            // The CSC references' windings failed: one more and one fewer full turn.
-            let (found, iterations, failure) = self.direct_starts(&setup, &[-1, 1]);
-            best = found;
-            total_iterations += iterations;
-            if let Some((att, m)) = failure {
-                note_failure(&att, m, &mut best_failure);
-            }
         }
         if best.is_none() {
             let (found, iterations, failure) = self.multistart(&setup);
@@ -949,7 +949,6 @@ impl MinEnergySolver {
     fn direct_starts(
         &mut self,
         setup: &Setup,
-        extras: &[i32],
     ) -> (Option<(Attempt, i32)>, usize, Option<(Attempt, i32)>) {
         let r_min = setup.length;
         let length_estimate = setup.tau_f / self.perf.glide_slope;
@@ -962,7 +961,7 @@ impl MinEnergySolver {
         if self.direct.segments != nseg {
             self.direct.resize(nseg);
         }
-        const MOST: usize = 4 * DIRECT_EXTRA_TURNS.len();
+        const MOST: usize = 9;
         let intervals = libm::ceil(length_estimate / (SHOOTING_INTERVAL_RADII * r_min));
         let intervals = if intervals.is_finite() {
             (intervals as usize)
@@ -971,49 +970,86 @@ impl MinEnergySolver {
         } else {
             SHOOTING_INTERVALS_MAX
         };
+        // References: the CSC words that can cost exactly τ_f, with their windings.
+        let mut references = [((0.0, 0.0), 0.0, 0.0, 0.0, 0.0, 0i32); 4];
+        let mut reference_count = 0;
+        for word in CSC_WORDS {
+            if let Some((r, t, p, q)) = self.reference_radius(setup, word) {
+                let end = setup.start[2] + word.0 * t + word.1 * q;
+                let m = libm::round(end / TWO_PI) as i32;
+                references[reference_count] = (word, r, t, p, q, m);
+                reference_count += 1;
+            }
+        }
+        if reference_count == 0 {
+            return (None, 0, None);
+        }
+        // Windings tried: the least-turning one (nearest multiple of 2π to the start heading)
+        // and its neighbours, and each reference's own.
+        let nearest = libm::round(setup.start[2] / TWO_PI) as i32;
+        let mut windings = [0i32; MOST];
+        let mut winding_count = 0;
+        for m in [nearest, nearest - 1, nearest + 1]
+            .into_iter()
+            .chain(references[..reference_count].iter().map(|r| r.5))
+        {
+            if !windings[..winding_count].contains(&m) {
+                windings[winding_count] = m;
+                winding_count += 1;
+            }
+        }
         let mut candidates = [(f64::INFINITY, 0i32, [0.0; 3]); MOST];
         let mut nodes = [[[0.0; 3]; SHOOTING_INTERVALS_MAX]; MOST];
         let mut count = 0;
-        for word in CSC_WORDS {
-            let Some((r, t, p, q)) = self.reference_radius(setup, word) else {
+        for pass in 0..winding_count + 1 {
+            let smooth = pass == 0;
+            let m = if smooth { 0 } else { windings[pass - 1] };
+            // Initialise from the reference whose winding is nearest (then the widest), the
+            // difference spread as a uniform extra turn rate.
+            let Some(&(word, r, t, p, q, own)) =
+                references[..reference_count].iter().min_by(|a, b| {
+                    (a.5 - m)
+                        .abs()
+                        .cmp(&(b.5 - m).abs())
+                        .then(b.1.total_cmp(&a.1))
+                })
+            else {
                 continue;
             };
-            for &extra in extras.iter().take(DIRECT_EXTRA_TURNS.len()) {
-                let (length, m) = self.direct.initialise(setup.start, word, r, t, p, q, extra);
-                let Some(res) = self
-                    .direct
-                    .solve(&self.table, setup.start, setup.tau_f, length)
-                else {
-                    continue;
-                };
-                if !(res.violation < 0.05 * setup.tau_f) {
-                    continue;
-                }
-                let Some(c) =
-                    self.direct
-                        .fit(setup.start, res.length, setup.max_curvature, setup.position)
-                else {
-                    continue;
-                };
-                let duplicate = candidates[..count]
-                    .iter()
-                    .any(|(cost, mm, _)| *mm == m && libm::fabs(cost - res.cost) < 1e-6 * res.cost);
-                if !duplicate {
-                    candidates[count] = (res.cost, m, setup.scaled(&c));
-                    // Scale the transcription's τ to τ_f so the nodes sit on the RK4 grid.
-                    let tau_total = res.tau;
-                    let grid = setup.tau_f / setup.steps as f64;
-                    let ratio = tau_total / setup.tau_f;
-                    self.direct.states_at(
-                        &self.table,
-                        setup.start,
-                        res.length,
-                        |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
-                        &mut nodes[count][..intervals],
-                    );
-                    count += 1;
-                }
+            let (length, m) = if smooth {
+                self.direct
+                    .initialise_smooth(setup.start, length_estimate, 0)
+            } else {
+                self.direct
+                    .initialise(setup.start, word, r, t, p, q, m - own)
+            };
+            let Some(res) = self
+                .direct
+                .solve(&self.table, setup.start, setup.tau_f, length)
+            else {
+                continue;
+            };
+            if !(res.violation < 0.05 * setup.tau_f) {
+                continue;
             }
+            let Some(c) =
+                self.direct
+                    .fit(setup.start, res.length, setup.max_curvature, setup.position)
+            else {
+                continue;
+            };
+            candidates[count] = (res.cost, m, setup.scaled(&c));
+            // Scale the transcription's τ to τ_f so the nodes sit on the RK4 grid.
+            let grid = setup.tau_f / setup.steps as f64;
+            let ratio = res.tau / setup.tau_f;
+            self.direct.states_at(
+                &self.table,
+                setup.start,
+                res.length,
+                |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
+                &mut nodes[count][..intervals],
+            );
+            count += 1;
         }
         let mut order = [0usize; MOST];
         for (i, o) in order.iter_mut().enumerate() {
@@ -1026,8 +1062,15 @@ impl MinEnergySolver {
         let mut found = 0;
         for &index in order[..count].iter() {
             let (_, m, fitted) = candidates[index];
-            let (shot, its) =
-                self.multiple_shooting(setup, fitted, m, &mut nodes[index][..intervals]);
+            let mut dense = core::mem::take(&mut self.dense);
+            let (shot, its) = self.multiple_shooting(
+                setup,
+                fitted,
+                m,
+                &mut nodes[index][..intervals],
+                &mut dense,
+            );
+            self.dense = dense;
             iterations += its;
             let a0 = shot.unwrap_or(fitted);
             let att = self.levenberg_marquardt(setup, a0, m);
@@ -1516,10 +1559,6 @@ pub fn replay(
     })
 }
 
-/// Extra full turns (beyond the CSC reference's winding) the direct transcription may be
-/// initialised with; the first pass uses 0, a second pass ±1.
-const DIRECT_EXTRA_TURNS: [i32; 2] = [-1, 1];
-
 /// Fewest segments of the direct transcription.
 pub const DIRECT_MIN_SEGMENTS: usize = 48;
 
@@ -1888,6 +1927,97 @@ impl Transcription {
         }
         self.psi[0] = start[2];
         self.psi[nseg] = TWO_PI * m as f64;
+        (total, m)
+    }
+
+    /// Initial headings from a cubic Bézier curve from the start (tangent ψ_0) to the target
+    /// (tangent along x) whose equal arms are sized so its length is `length` when it can be,
+    /// sampled at equal arc length; plus `extra` full turns spread evenly. Returns the curve's
+    /// length and winding.
+    fn initialise_smooth(&mut self, start: [f64; 3], length: f64, extra: i32) -> (f64, i32) {
+        const FINE: usize = 512;
+        let (s0, c0) = libm::sincos(start[2]);
+        let point = |arm: f64, u: f64| -> ([f64; 2], [f64; 2]) {
+            let p0 = [start[0], start[1]];
+            let p1 = [start[0] + arm * c0, start[1] + arm * s0];
+            let p2 = [-arm, 0.0];
+            let p3 = [0.0, 0.0];
+            let v = 1.0 - u;
+            let b = [v * v * v, 3.0 * v * v * u, 3.0 * v * u * u, u * u * u];
+            let db = [
+                -3.0 * v * v,
+                3.0 * v * (v - 2.0 * u),
+                3.0 * u * (2.0 * v - u),
+                3.0 * u * u,
+            ];
+            let mut pt = [0.0; 2];
+            let mut d = [0.0; 2];
+            for (k, q) in [p0, p1, p2, p3].iter().enumerate() {
+                pt[0] += b[k] * q[0];
+                pt[1] += b[k] * q[1];
+                d[0] += db[k] * q[0];
+                d[1] += db[k] * q[1];
+            }
+            (pt, d)
+        };
+        let curve_length = |arm: f64| -> f64 {
+            let mut total = 0.0;
+            let mut prev = point(arm, 0.0).0;
+            for i in 1..=FINE {
+                let p = point(arm, i as f64 / FINE as f64).0;
+                total += libm::hypot(p[0] - prev[0], p[1] - prev[1]);
+                prev = p;
+            }
+            total
+        };
+        let distance = libm::hypot(start[0], start[1]);
+        let (mut lo, mut hi) = (0.05 * distance.max(1.0), length.max(distance));
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if curve_length(mid) < length {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let arm = 0.5 * (lo + hi);
+        let total = curve_length(arm);
+        let nseg = self.segments;
+        // Walk the fine polyline, emitting unwrapped headings at equal arc length.
+        let mut psi = start[2];
+        let heading = |d: [f64; 2], near: f64| -> f64 {
+            let a = libm::atan2(d[1], d[0]);
+            a + TWO_PI * libm::round((near - a) / TWO_PI)
+        };
+        let mut walked = 0.0;
+        let mut prev = point(arm, 0.0).0;
+        let mut j = 1;
+        self.psi[0] = start[2];
+        for i in 1..=FINE {
+            let u = i as f64 / FINE as f64;
+            let (p, d) = point(arm, u);
+            let step = libm::hypot(p[0] - prev[0], p[1] - prev[1]);
+            if d[0] != 0.0 || d[1] != 0.0 {
+                psi = heading(d, psi);
+            }
+            walked += step;
+            prev = p;
+            while j < nseg && walked >= total * j as f64 / nseg as f64 {
+                self.psi[j] = psi;
+                j += 1;
+            }
+        }
+        while j < nseg {
+            self.psi[j] = psi;
+            j += 1;
+        }
+        let m = libm::round(psi / TWO_PI) as i32 + extra;
+        let end = TWO_PI * m as f64;
+        let drift = end - psi;
+        for (k, v) in self.psi.iter_mut().enumerate().take(nseg).skip(1) {
+            *v += drift * k as f64 / nseg as f64;
+        }
+        self.psi[nseg] = end;
         (total, m)
     }
 
@@ -2273,6 +2403,7 @@ impl MinEnergySolver {
         a0: [f64; 3],
         m: i32,
         nodes: &mut [[f64; 3]],
+        dense: &mut Vec<f64>,
     ) -> (Option<[f64; 3]>, usize) {
         let count = nodes.len();
         let mut ends: IntervalEnds = (
@@ -2283,93 +2414,215 @@ impl MinEnergySolver {
         let mut trial_ends = ends;
         let mut a = a0;
         let mut norm = self.shoot_all(setup, &a, m, nodes, &mut ends);
-        let mut alpha = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
-        let mut beta = [[[0.0; 3]; 3]; SHOOTING_INTERVALS_MAX];
+        let mut node_step = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
         let mut trial_nodes = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
         for iteration in 0..SHOOTING_ITERATIONS {
             if norm < SHOOTING_TOLERANCE {
                 return (Some(a), iteration);
             }
-            // δs_{j+1} = d_j + Φ_j δs_j + G_j δa with δs_0 = 0: δs_j = α_j + B_j δa.
-            alpha[0] = [0.0; 3];
-            beta[0] = [[0.0; 3]; 3];
-            for j in 0..count {
-                let (f, phi, g) = (ends.0[j], ends.1[j], ends.2[j]);
-                let target = if j + 1 < count {
-                    nodes[j + 1]
+            let mut accepted = false;
+            // The condensed step is cheap but cancels catastrophically when the law is very
+            // unstable (products of Φ grow to 1e12 on long paths); the pivoted dense solve of the
+            // whole lifted system is the fallback.
+            for method in 0..2 {
+                let delta = if method == 0 {
+                    Self::condensed_step(setup, m, nodes, &ends, &mut node_step)
                 } else {
-                    [0.0, 0.0, TWO_PI * m as f64]
+                    Self::dense_step(setup, m, nodes, &ends, &mut node_step, dense)
                 };
-                let mut na = [0.0; 3];
-                let mut nb = [[0.0; 3]; 3];
-                for r in 0..3 {
-                    na[r] = f[r] - target[r];
-                    for k in 0..3 {
-                        na[r] += phi[r][k] * alpha[j][k];
-                    }
-                    for q in 0..3 {
-                        nb[r][q] = g[r][q];
-                        for k in 0..3 {
-                            nb[r][q] += phi[r][k] * beta[j][k][q];
-                        }
-                    }
+                let Some(delta) = delta else {
+                    continue;
+                };
+                let mut scale = 1.0;
+                let dn = norm3(&delta);
+                if dn > 2.0 * NEWTON_STEP_LIMIT {
+                    scale = 2.0 * NEWTON_STEP_LIMIT / dn;
                 }
-                if j + 1 < count {
-                    alpha[j + 1] = na;
-                    beta[j + 1] = nb;
-                } else {
-                    // End condition: na + nb δa = 0 (rows scaled like the residual).
-                    for q in 0..3 {
-                        nb[2][q] *= setup.length;
-                    }
-                    na[2] *= setup.length;
-                    let Some(delta) = solve3(&nb, &[-na[0], -na[1], -na[2]]) else {
-                        return (None, iteration);
-                    };
-                    let mut scale = 1.0;
-                    let dn = norm3(&delta);
-                    if dn > 2.0 * NEWTON_STEP_LIMIT {
-                        scale = 2.0 * NEWTON_STEP_LIMIT / dn;
-                    }
-                    let mut accepted = false;
-                    for _ in 0..24 {
-                        let ta = [
-                            a[0] + scale * delta[0],
-                            a[1] + scale * delta[1],
-                            a[2] + scale * delta[2],
-                        ];
-                        trial_nodes[0] = nodes[0];
-                        for i in 1..count {
-                            for r in 0..3 {
-                                let mut ds = alpha[i][r];
-                                for q in 0..3 {
-                                    ds += beta[i][r][q] * delta[q];
-                                }
-                                trial_nodes[i][r] = nodes[i][r] + scale * ds;
-                            }
+                for _ in 0..16 {
+                    let ta = [
+                        a[0] + scale * delta[0],
+                        a[1] + scale * delta[1],
+                        a[2] + scale * delta[2],
+                    ];
+                    trial_nodes[0] = nodes[0];
+                    for i in 1..count {
+                        for r in 0..3 {
+                            trial_nodes[i][r] = nodes[i][r] + scale * node_step[i][r];
                         }
-                        let tn =
-                            self.shoot_all(setup, &ta, m, &trial_nodes[..count], &mut trial_ends);
-                        if tn < norm {
-                            a = ta;
-                            nodes.copy_from_slice(&trial_nodes[..count]);
-                            core::mem::swap(&mut ends, &mut trial_ends);
-                            norm = tn;
-                            accepted = true;
-                            break;
-                        }
-                        scale *= 0.5;
                     }
-                    if !accepted {
-                        return (None, iteration + 1);
+                    let tn = self.shoot_all(setup, &ta, m, &trial_nodes[..count], &mut trial_ends);
+                    if tn < norm {
+                        a = ta;
+                        nodes.copy_from_slice(&trial_nodes[..count]);
+                        core::mem::swap(&mut ends, &mut trial_ends);
+                        norm = tn;
+                        accepted = true;
+                        break;
                     }
+                    scale *= 0.5;
                 }
+                if accepted {
+                    break;
+                }
+            }
+            if !accepted {
+                return (None, iteration + 1);
             }
         }
         (
             (norm < SHOOTING_TOLERANCE).then_some(a),
             SHOOTING_ITERATIONS,
         )
+    }
+
+    /// Condensed lifted-Newton step: δs_{j+1} = d_j + Φ_j δs_j + G_j δa with δs_0 = 0, i.e.
+    /// δs_j = α_j + B_j δa, and the end condition solved for δa (3×3). Writes δs_j into
+    /// `node_step`; returns δa.
+    fn condensed_step(
+        setup: &Setup,
+        m: i32,
+        nodes: &[[f64; 3]],
+        ends: &IntervalEnds,
+        node_step: &mut [[f64; 3]; SHOOTING_INTERVALS_MAX],
+    ) -> Option<[f64; 3]> {
+        let count = nodes.len();
+        let mut alpha = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
+        let mut beta = [[[0.0; 3]; 3]; SHOOTING_INTERVALS_MAX];
+        for j in 0..count {
+            let (f, phi, g) = (ends.0[j], ends.1[j], ends.2[j]);
+            let target = if j + 1 < count {
+                nodes[j + 1]
+            } else {
+                [0.0, 0.0, TWO_PI * m as f64]
+            };
+            let mut na = [0.0; 3];
+            let mut nb = [[0.0; 3]; 3];
+            for r in 0..3 {
+                na[r] = f[r] - target[r];
+                for k in 0..3 {
+                    na[r] += phi[r][k] * alpha[j][k];
+                }
+                for q in 0..3 {
+                    nb[r][q] = g[r][q];
+                    for k in 0..3 {
+                        nb[r][q] += phi[r][k] * beta[j][k][q];
+                    }
+                }
+            }
+            if j + 1 < count {
+                alpha[j + 1] = na;
+                beta[j + 1] = nb;
+            } else {
+                // End condition: na + nb δa = 0 (heading row scaled like the residual).
+                for q in 0..3 {
+                    nb[2][q] *= setup.length;
+                }
+                na[2] *= setup.length;
+                let delta = solve3(&nb, &[-na[0], -na[1], -na[2]])?;
+                node_step[0] = [0.0; 3];
+                for i in 1..count {
+                    for r in 0..3 {
+                        let mut ds = alpha[i][r];
+                        for q in 0..3 {
+                            ds += beta[i][r][q] * delta[q];
+                        }
+                        node_step[i][r] = ds;
+                    }
+                }
+                return Some(delta);
+            }
+        }
+        None
+    }
+
+    /// The same Newton step from the whole lifted system (unknowns δs_1 … δs_{M−1}, δa; 3M
+    /// equations), solved by Gaussian elimination with partial pivoting in `dense` (reused).
+    fn dense_step(
+        setup: &Setup,
+        m: i32,
+        nodes: &[[f64; 3]],
+        ends: &IntervalEnds,
+        node_step: &mut [[f64; 3]; SHOOTING_INTERVALS_MAX],
+        dense: &mut Vec<f64>,
+    ) -> Option<[f64; 3]> {
+        let count = nodes.len();
+        let n = 3 * count;
+        let width = n + 1;
+        dense.clear();
+        dense.resize(n * width, 0.0);
+        let row_scale = [1.0, 1.0, setup.length];
+        let a_col = 3 * (count - 1);
+        for j in 0..count {
+            let (f, phi, g) = (ends.0[j], ends.1[j], ends.2[j]);
+            let target = if j + 1 < count {
+                nodes[j + 1]
+            } else {
+                [0.0, 0.0, TWO_PI * m as f64]
+            };
+            for r in 0..3 {
+                let row = &mut dense[(3 * j + r) * width..(3 * j + r + 1) * width];
+                let w = row_scale[r];
+                if j >= 1 {
+                    for k in 0..3 {
+                        row[3 * (j - 1) + k] = phi[r][k] * w;
+                    }
+                }
+                if j + 1 < count {
+                    row[3 * j + r] = -w;
+                }
+                for q in 0..3 {
+                    row[a_col + q] = g[r][q] * w;
+                }
+                row[n] = -(f[r] - target[r]) * w;
+            }
+        }
+        // Forward elimination with partial pivoting.
+        for col in 0..n {
+            let mut pivot = col;
+            let mut best = libm::fabs(dense[col * width + col]);
+            for r in col + 1..n {
+                let v = libm::fabs(dense[r * width + col]);
+                if v > best {
+                    best = v;
+                    pivot = r;
+                }
+            }
+            if !(best > 1e-300) {
+                return None;
+            }
+            if pivot != col {
+                for k in col..width {
+                    dense.swap(col * width + k, pivot * width + k);
+                }
+            }
+            let p = dense[col * width + col];
+            for r in col + 1..n {
+                let factor = dense[r * width + col] / p;
+                if factor != 0.0 {
+                    for k in col..width {
+                        dense[r * width + k] -= factor * dense[col * width + k];
+                    }
+                }
+            }
+        }
+        for col in (0..n).rev() {
+            let mut sum = dense[col * width + n];
+            for k in col + 1..n {
+                sum -= dense[col * width + k] * dense[k * width + n];
+            }
+            dense[col * width + n] = sum / dense[col * width + col];
+        }
+        let x = |i: usize| dense[i * width + n];
+        if !(0..n).all(|i| x(i).is_finite()) {
+            return None;
+        }
+        node_step[0] = [0.0; 3];
+        for i in 1..count {
+            for r in 0..3 {
+                node_step[i][r] = x(3 * (i - 1) + r);
+            }
+        }
+        Some([x(a_col), x(a_col + 1), x(a_col + 2)])
     }
 }
 
