@@ -531,6 +531,39 @@ impl MinEnergySolver {
         d
     }
 
+    /// One RK4 step of the state alone (bit-identical to the state part of
+    /// [`MinEnergySolver::rk4_step`]: the state derivatives do not depend on the sensitivities).
+    #[inline]
+    fn rk4_state_step(&self, a: &[f64; 3], c: &[f64; 3], h: f64, kmax: f64) -> [f64; 3] {
+        let f = |s: &[f64; 3]| {
+            let raw = -(c[0] * s[0] + c[1] * s[1] + c[2]);
+            let kappa = raw.clamp(-kmax, kmax);
+            let (k, _) = self.table.eval(kappa);
+            let g = 1.0 / k;
+            let (sn, cs) = libm::sincos(s[2]);
+            [cs * g, sn * g, kappa * g]
+        };
+        let k1 = f(a);
+        let mut t = [0.0; 3];
+        for i in 0..3 {
+            t[i] = a[i] + 0.5 * h * k1[i];
+        }
+        let k2 = f(&t);
+        for i in 0..3 {
+            t[i] = a[i] + 0.5 * h * k2[i];
+        }
+        let k3 = f(&t);
+        for i in 0..3 {
+            t[i] = a[i] + h * k3[i];
+        }
+        let k4 = f(&t);
+        let mut out = [0.0; 3];
+        for i in 0..3 {
+            out[i] = a[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        out
+    }
+
     #[inline]
     fn rk4_step(&self, a: &Augmented, c: &[f64; 3], h: f64, kmax: f64) -> Augmented {
         let k1 = self.derivative(a, c, kmax);
@@ -1062,18 +1095,19 @@ impl MinEnergySolver {
         let mut found = 0;
         for &index in order[..count].iter() {
             let (_, m, fitted) = candidates[index];
-            let mut dense = core::mem::take(&mut self.dense);
-            let (shot, its) = self.multiple_shooting(
-                setup,
-                fitted,
-                m,
-                &mut nodes[index][..intervals],
-                &mut dense,
-            );
-            self.dense = dense;
-            iterations += its;
-            let a0 = shot.unwrap_or(fitted);
-            let att = self.levenberg_marquardt(setup, a0, m);
+            let att = {
+                let mut dense = core::mem::take(&mut self.dense);
+                let (shot, its) = self.multiple_shooting(
+                    setup,
+                    fitted,
+                    m,
+                    &mut nodes[index][..intervals],
+                    &mut dense,
+                );
+                self.dense = dense;
+                iterations += its;
+                self.levenberg_marquardt(setup, shot.unwrap_or(fitted), m)
+            };
             iterations += att.iterations;
             if att.converged {
                 if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
@@ -1192,10 +1226,7 @@ impl MinEnergySolver {
         let intervals = samples - 1;
         let sub = setup.steps / intervals;
         let h = setup.tau_f / setup.steps as f64;
-        let mut a: Augmented = [0.0; 13];
-        a[0] = setup.start[0];
-        a[1] = setup.start[1];
-        a[2] = setup.start[2];
+        let mut a = setup.start;
         let kmax = setup.max_curvature;
         for i in 0..samples {
             let kappa = (-(c[0] * a[0] + c[1] * a[1] + c[2])).clamp(-kmax, kmax);
@@ -1209,7 +1240,7 @@ impl MinEnergySolver {
             });
             if i < intervals {
                 for _ in 0..sub {
-                    a = self.rk4_step(&a, &c, h, kmax);
+                    a = self.rk4_state_step(&a, &c, h, kmax);
                 }
             }
         }
@@ -1567,10 +1598,10 @@ pub const DIRECT_MAX_SEGMENTS: usize = 320;
 
 /// Target segment length of the direct transcription as a fraction of r_min (so a segment turns
 /// at most about this many radians at full curvature).
-const DIRECT_SEGMENT_TURN: f64 = 0.5;
+const DIRECT_SEGMENT_TURN: f64 = 1.0;
 
 /// SQP iterations allowed for one direct transcription.
-const DIRECT_ITERATIONS: usize = 60;
+const DIRECT_ITERATIONS: usize = 30;
 
 /// Weight of the quadratic penalty on |κ| > κ_max relative to the ∫κ² ds cost.
 const DIRECT_PENALTY: f64 = 1.0e3;
