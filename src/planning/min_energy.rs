@@ -1094,7 +1094,15 @@ impl MinEnergySolver {
         let mut worst: Option<(Attempt, i32)> = None;
         let mut found = 0;
         for &index in order[..count].iter() {
-            let (_, m, fitted) = candidates[index];
+            let (cost, m, fitted) = candidates[index];
+            // The transcribed cost Σ κ² h approximates 2 × the law's ½∫κ² ds closely (a few
+            // per cent), and candidates come cheapest first: once one has converged, a
+            // candidate whose transcription costs clearly more cannot win.
+            if let Some((b, _)) = &best {
+                if cost > PRUNE_FACTOR * 2.0 * b.energy {
+                    break;
+                }
+            }
             let att = {
                 let mut dense = core::mem::take(&mut self.dense);
                 let (shot, its) = self.multiple_shooting(
@@ -1606,10 +1614,10 @@ const DIRECT_ITERATIONS: usize = 30;
 /// Weight of the quadratic penalty on |κ| > κ_max relative to the ∫κ² ds cost.
 const DIRECT_PENALTY: f64 = 1.0e3;
 
-/// (S, dS/dd, d²S/dd²) of the chord factor S(d) = sin(d/2)/(d/2): an arc of length h turning by
-/// d has chord h S(d) along its mean heading.
+/// (S, dS/dd, d²S/dd²) of the chord factor S(d) = sin(d/2)/(d/2), given sin and cos of d/2:
+/// an arc of length h turning by d has chord h S(d) along its mean heading.
 #[inline]
-fn chord_factor(d: f64) -> (f64, f64, f64) {
+fn chord_factor(d: f64, sin_half: f64, cos_half: f64) -> (f64, f64, f64) {
     let u = 0.5 * d;
     let u2 = u * u;
     let (s, ds, dds) = if libm::fabs(u) < 1e-2 {
@@ -1619,7 +1627,7 @@ fn chord_factor(d: f64) -> (f64, f64, f64) {
             -1.0 / 3.0 + u2 / 10.0 - u2 * u2 / 168.0,
         )
     } else {
-        let (sn, cs) = libm::sincos(u);
+        let (sn, cs) = (sin_half, cos_half);
         (
             sn / u,
             (u * cs - sn) / u2,
@@ -1627,6 +1635,20 @@ fn chord_factor(d: f64) -> (f64, f64, f64) {
         )
     };
     (s, 0.5 * ds, 0.25 * dds)
+}
+
+/// The chord factor S(d) alone.
+#[inline]
+fn chord(d: f64) -> f64 {
+    let (sn, cs) = libm::sincos(0.5 * d);
+    chord_factor(d, sn, cs).0
+}
+
+/// sin and cos of half a node heading (each segment's mean heading and half turn follow from
+/// its two nodes' by the addition formulas: one `sincos` per node instead of two per segment).
+#[inline]
+fn half_angle(psi: f64) -> (f64, f64) {
+    libm::sincos(0.5 * psi)
 }
 
 /// Values, gradients and Lagrangian Hessian of one transcription segment with respect to its
@@ -1715,8 +1737,8 @@ impl Transcription {
     #[allow(clippy::too_many_arguments)]
     fn segment(
         table: &SlopeTable,
-        a: f64,
-        b: f64,
+        (a, (sa, ca)): (f64, (f64, f64)),
+        (b, (sb, cb)): (f64, (f64, f64)),
         length: f64,
         segments: usize,
         lambda: &[f64; 3],
@@ -1725,11 +1747,10 @@ impl Transcription {
         let n = segments as f64;
         let h = length / n;
         let d = b - a;
-        let m = 0.5 * (a + b);
         let kappa = d / h;
         let kmax = table.max_curvature;
-        let (sf, dsf, ddsf) = chord_factor(d);
-        let (sm, cm) = libm::sincos(m);
+        let (sf, dsf, ddsf) = chord_factor(d, sb * ca - cb * sa, cb * ca + sb * sa);
+        let (sm, cm) = (sa * cb + ca * sb, ca * cb - sa * sb);
         let (k, dk, ddk) = table.eval2(kappa);
         // Cost d²/h plus the penalty ρ e²/h with e = |d| − h κ_max.
         let e = libm::fabs(d) - h * kmax;
@@ -1793,40 +1814,39 @@ impl Transcription {
                 hl[p][q] = hl[q][p];
             }
         }
-        // (a, b, L) = M (d, m, h): d = b − a, m = (a + b)/2, h = L/N.
-        let jac = [[-1.0, 1.0, 0.0], [0.5, 0.5, 0.0], [0.0, 0.0, 1.0 / n]];
+        // (a, b, L) from (d, m, h): d = b − a, m = (a + b)/2, h = L/N.
+        let inv_n = 1.0 / n;
         for (gi, go) in g.iter().zip(out.grad.iter_mut()) {
-            for c in 0..3 {
-                go[c] = (0..3).map(|r| jac[r][c] * gi[r]).sum();
-            }
+            *go = [-gi[0] + 0.5 * gi[1], gi[0] + 0.5 * gi[1], gi[2] * inv_n];
         }
-        for p in 0..3 {
-            for q in 0..3 {
-                let mut v = 0.0;
-                for r in 0..3 {
-                    for s in 0..3 {
-                        v += jac[r][p] * hl[r][s] * jac[s][q];
-                    }
-                }
-                out.hess[p][q] = v;
-            }
-        }
+        let (dd, dm, mm) = (hl[0][0], hl[0][1], hl[1][1]);
+        let (dh, mh, hh) = (hl[0][2], hl[1][2], hl[2][2]);
+        let aa = dd - dm + 0.25 * mm;
+        let bb = dd + dm + 0.25 * mm;
+        let ab = -dd + 0.25 * mm;
+        let al = (-dh + 0.5 * mh) * inv_n;
+        let bl = (dh + 0.5 * mh) * inv_n;
+        let ll = hh * inv_n * inv_n;
+        out.hess = [[aa, ab, al], [ab, bb, bl], [al, bl, ll]];
         out
     }
 
     /// Totals (cost, x, y, τ) of `psi` with length `length` (no derivatives).
     fn totals(&self, table: &SlopeTable, psi: &[f64], length: f64, start: [f64; 3]) -> [f64; 4] {
         let mut t = [0.0, start[0], start[1], 0.0];
+        let mut previous = half_angle(psi[0]);
         for i in 1..=self.segments {
+            let current = half_angle(psi[i]);
             let s = Self::segment(
                 table,
-                psi[i - 1],
-                psi[i],
+                (psi[i - 1], previous),
+                (psi[i], current),
                 length,
                 self.segments,
                 &[0.0; 3],
                 false,
             );
+            previous = current;
             for q in 0..4 {
                 t[q] += s.value[q];
             }
@@ -1853,16 +1873,19 @@ impl Transcription {
         }
         let mut beta = 0.0;
         let mut t = [0.0, start[0], start[1], 0.0];
+        let mut previous = half_angle(self.psi[0]);
         for i in 1..=nseg {
+            let current = half_angle(self.psi[i]);
             let s = Self::segment(
                 table,
-                self.psi[i - 1],
-                self.psi[i],
+                (self.psi[i - 1], previous),
+                (self.psi[i], current),
                 length,
                 nseg,
                 lambda,
                 true,
             );
+            previous = current;
             for q in 0..4 {
                 t[q] += s.value[q];
             }
@@ -2064,6 +2087,9 @@ impl Transcription {
         let n = nseg - 1;
         let mut lambda = [0.0; 3];
         let mut merit_weight = 0.0f64;
+        // The shift that made the last Hessian positive definite: the next factorisation starts
+        // a decade below it instead of at zero.
+        let mut last_shift = 0.0f64;
         let mut totals = [0.0; 4];
         for _ in 0..DIRECT_ITERATIONS {
             let (t, beta) = self.assemble(table, length, start, &lambda);
@@ -2072,7 +2098,11 @@ impl Transcription {
             let h = length / nseg as f64;
             let scale = 4.0 / h;
             // Factor with increasing shift until positive definite (incl. the L Schur term).
-            let mut shift = 0.0;
+            let mut shift = if last_shift >= 1e-3 {
+                0.1 * last_shift
+            } else {
+                0.0
+            };
             let mut schur_l = 0.0;
             let mut ok = false;
             for _ in 0..12 {
@@ -2097,6 +2127,7 @@ impl Transcription {
             if !ok {
                 return None;
             }
+            last_shift = shift;
             for q in 0..4 {
                 let (src, dst) = (&self.grads[q], &mut self.solved[q]);
                 dst.copy_from_slice(src);
@@ -2142,7 +2173,7 @@ impl Transcription {
                 alpha = 0.2 * length / libm::fabs(self.step[n]);
             }
             let violation = libm::fabs(c[0]) + libm::fabs(c[1]) + libm::fabs(c[2]);
-            if max_psi < 1e-6 && violation < 1e-6 * length.max(1.0) {
+            if max_psi < 1e-4 && violation < 1e-5 * length.max(1.0) {
                 lambda = new_lambda;
                 break;
             }
@@ -2209,7 +2240,7 @@ impl Transcription {
                 *tau = *nt;
                 let (a, b) = (self.psi[i - 1], self.psi[i]);
                 let d = b - a;
-                let (sf, _, _) = chord_factor(d);
+                let sf = chord(d);
                 let (sn, cs) = libm::sincos(0.5 * (a + b));
                 let (k, _, _) = table.eval2(d / h);
                 *next = [node[0] + h * sf * cs, node[1] + h * sf * sn, b];
@@ -2254,7 +2285,7 @@ impl Transcription {
             let d = b - a;
             let kappa = d / h;
             if libm::fabs(kappa) < 0.97 * kmax {
-                let (sf, _, _) = chord_factor(0.5 * d);
+                let sf = chord(0.5 * d);
                 let (sn, cs) = libm::sincos(a + 0.25 * d);
                 let (xm, ym) = (x + 0.5 * h * sf * cs, y + 0.5 * h * sf * sn);
                 let row = [xm / position_scale, ym / position_scale, 1.0];
@@ -2266,7 +2297,7 @@ impl Transcription {
                 }
                 used += 1;
             }
-            let (sf, _, _) = chord_factor(d);
+            let sf = chord(d);
             let (sn, cs) = libm::sincos(0.5 * (a + b));
             x += h * sf * cs;
             y += h * sf * sn;
@@ -2278,6 +2309,10 @@ impl Transcription {
         Some([c[0] / position_scale, c[1] / position_scale, c[2]])
     }
 }
+
+/// A candidate is skipped once one has converged if its transcribed cost exceeds this factor
+/// times the converged path's ∫κ² ds.
+const PRUNE_FACTOR: f64 = 1.3;
 
 /// Most multiple-shooting intervals.
 const SHOOTING_INTERVALS_MAX: usize = 48;
