@@ -37,6 +37,17 @@ fn bench(c: &mut Criterion) {
                 .map(|p| p.iterations)
         })
     });
+    // The hybrid planner's budget (src/planning/hybrid.rs: one solution, no continuation).
+    let mut planner_solver = MinEnergySolver::new(perf);
+    planner_solver.set_budget(4, 1);
+    planner_solver.set_continuation(false);
+    group.bench_function("cold_planner_budget_parafoil1_600m_eta3", |b| {
+        b.iter(|| {
+            planner_solver
+                .solve(black_box(&problem), None, 201, &mut samples)
+                .map(|p| p.iterations)
+        })
+    });
     group.bench_function("warm_parafoil1_600m_eta3", |b| {
         b.iter(|| {
             solver

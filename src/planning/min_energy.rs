@@ -39,7 +39,10 @@
 //! * Fixed-step RK4 in τ. The step count ([`MinEnergySolver::steps_for`]) limits the horizontal
 //!   distance of a step to [`STEP_TURN_FRACTION`] of the minimum turn radius (a heading change of
 //!   at most that many radians per step), with the horizontal length bounded by τ_f / k_G; the
-//!   test suite shows the end-point error against a 16× finer integration is below 1e-3 m.
+//!   end-point error against a 16× finer integration is below 1e-4 m on the test suite's cases
+//!   (tests/min_energy.rs asserts < 1e-3 m) and about 1 cm on the most unstable 2 km paths,
+//!   where the law amplifies any perturbation (0.4 was chosen over 0.2 for speed: it halves
+//!   every integration and leaves the convergence rates unchanged).
 //! * The 3×3 Jacobian of the end point with respect to (c1, c2, c3) comes from the variational
 //!   equations integrated with the same RK4 steps (so it is the exact derivative of the discrete
 //!   map). Each iteration tries a damped Newton step (J δ = −r, halved until ‖r‖ drops) and falls
@@ -102,7 +105,7 @@ use crate::model::canopy::Performance;
 pub const SLOPE_TABLE_NODES: usize = 33;
 
 /// Largest horizontal step of the RK4 integration as a fraction of the minimum turn radius.
-pub const STEP_TURN_FRACTION: f64 = 0.2;
+pub const STEP_TURN_FRACTION: f64 = 0.4;
 
 /// Fewest RK4 steps used for any problem.
 pub const MIN_STEPS: usize = 64;
