@@ -318,7 +318,7 @@ fn convergence_rate(cases: usize) -> f64 {
     rate
 }
 
-/// Target ≥ 99 %: measured 99.6 % of the 1,000 (transcription + lifted multiple shooting +
+/// Target ≥ 99 %: measured 99.5 % of the 1,000 (transcription + lifted multiple shooting +
 /// polish; see the module docs). Run on demand (about 15 s with optimisation):
 /// `CARGO_PROFILE_DEV_OPT_LEVEL=2 cargo test --test min_energy -- --ignored --nocapture`
 /// (`MCE_CASES=n` runs the first n cases).

@@ -83,7 +83,7 @@
 //!   that rounding stops it earlier, a stalled residual below [`STALLED_TOLERANCE`] (1 cm, 50×
 //!   inside the replay tolerance) is accepted.
 //! * Measured on 1,000 random cases (±2 km in the wind-fixed frame, any heading, η ∈ (1, 5],
-//!   Parafoil 1; tests/min_energy.rs): 99.6 % converge and replay within tolerance (68 % before
+//!   Parafoil 1; tests/min_energy.rs): 99.5 % converge and replay within tolerance (68 % before
 //!   the transcription and multiple-shooting stages, and the solutions found now have lower
 //!   control energy); the planner-acceptance set gives 507/508. The remaining failures are
 //!   ≈ 2 km offsets with η < 1.4 where the law is extremely unstable (end-point sensitivity to
