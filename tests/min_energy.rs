@@ -4,6 +4,7 @@
 use parafoil_planner::model::canopy::{Performance, Preset};
 use parafoil_planner::planning::min_energy::{
     replay, Coefficients, MinEnergyFailure, MinEnergyProblem, MinEnergySolver, PathSample,
+    Preference,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -339,4 +340,50 @@ fn convergence_rate_smoke() {
     let rate = convergence_rate(40);
     // Measured 40/40.
     assert!(rate >= 0.95, "convergence rate {rate}");
+}
+
+/// `Preference::StayNearTarget` (the in-flight planner's choice) returns, among the windings that
+/// converge, one whose farthest point from the target is no farther than the least-energy one's
+/// (up to the whole-r_min buckets and the transcription's approximation of the law's path), at
+/// the price of more control energy; and on some cases the two differ.
+#[test]
+fn stay_near_preference_trades_energy_for_excursion() {
+    let perf = parafoil1();
+    let r = perf.min_radius;
+    let farthest = |s: &[PathSample]| s.iter().fold(0.0f64, |d, p| d.max(libm::hypot(p.x, p.y)));
+    let mut rng = ChaCha8Rng::seed_from_u64(32);
+    let (mut least, mut near) = (MinEnergySolver::new(perf), MinEnergySolver::new(perf));
+    for s in [&mut least, &mut near] {
+        s.set_continuation(false);
+        s.set_budget(8, 9);
+    }
+    near.set_preference(Preference::StayNearTarget);
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let (mut compared, mut differ) = (0, 0);
+    for _ in 0..24 {
+        let start = (
+            rng.random_range(-600.0..600.0),
+            rng.random_range(-600.0..600.0),
+            rng.random_range(-core::f64::consts::PI..core::f64::consts::PI),
+        );
+        let problem = problem_with_margin(perf, start, rng.random_range(2.0..5.0));
+        let (Ok(pa), Ok(pb)) = (
+            least.solve(&problem, None, 201, &mut a),
+            near.solve(&problem, None, 201, &mut b),
+        ) else {
+            continue;
+        };
+        compared += 1;
+        check_solution(&problem, &pb.coefficients, &b);
+        assert!(
+            pa.control_energy <= pb.control_energy * (1.0 + 1e-9),
+            "{start:?}"
+        );
+        assert!(farthest(&b) <= farthest(&a) + 2.0 * r, "{start:?}");
+        if pa.coefficients.winding != pb.coefficients.winding {
+            differ += 1;
+        }
+    }
+    assert!(compared >= 20, "only {compared} cases converged with both");
+    assert!(differ >= 1, "the preference never changed the solution");
 }

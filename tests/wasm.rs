@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "a794839b62a9fb94";
+const GOLDEN_FLIGHT_HASH: &str = "d00951d05deedc7a";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x95c0_b66a_c02d_65b1;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x1ace_1e48_4ac4_32c0;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },

@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 use crate::model::canopy::Performance;
 use crate::planning::dubins::{self, Config};
 use crate::planning::energy_management;
-use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver};
+use crate::planning::min_energy::{
+    self, Coefficients, MinEnergyProblem, MinEnergySolver, Preference,
+};
 use crate::planning::modified_dubins;
 use crate::planning::reference::{Reference, ReferencePoint};
 use crate::planning::sampling::push_word_path;
@@ -140,6 +142,7 @@ impl Planner {
                 let mut solver = MinEnergySolver::new(performance);
                 solver.set_continuation(false);
                 solver.set_budget(PLANNING_STARTS, 1);
+                solver.set_preference(Preference::StayNearTarget);
                 solver
             },
         }
@@ -166,6 +169,7 @@ impl Planner {
             self.solver = MinEnergySolver::new(self.performance);
             self.solver.set_continuation(false);
             self.solver.set_budget(PLANNING_STARTS, 1);
+            self.solver.set_preference(Preference::StayNearTarget);
         }
         let problem = MinEnergyProblem {
             start: (start.x, start.y, start.psi),
@@ -180,6 +184,24 @@ impl Planner {
             &mut out.points,
         ) {
             Ok(path) => {
+                // The winding nearest the target can be a far less stable law on long offsets,
+                // whose sampled reference no longer replays onto the target: then take the
+                // least-energy winding (the solver's default) instead.
+                let replays = min_energy::replay(&self.performance, problem.start, &out.points)
+                    .is_ok_and(|check| check.reaches_target());
+                if replays {
+                    self.warm_start = Some(path.coefficients);
+                    return Ok(());
+                }
+                self.solver.set_preference(Preference::LeastEnergy);
+                let retry = self
+                    .solver
+                    .solve(&problem, None, self.samples, &mut out.points);
+                self.solver.set_preference(Preference::StayNearTarget);
+                let path = retry.map_err(|e| {
+                    self.warm_start = None;
+                    format!("{e:?}")
+                })?;
                 self.warm_start = Some(path.coefficients);
                 Ok(())
             }
