@@ -375,6 +375,16 @@ fn stay_near_preference_trades_energy_for_excursion() {
         };
         compared += 1;
         check_solution(&problem, &pb.coefficients, &b);
+        // The solver's table-based replay (what the in-flight planner checks) agrees with the
+        // bank-solve replay.
+        let (table, exact) = (
+            near.replay(start, &b).unwrap(),
+            replay(&perf, start, &b).unwrap(),
+        );
+        assert!(
+            libm::hypot(table.end.0 - exact.end.0, table.end.1 - exact.end.1) < 1e-5,
+            "{table:?} vs {exact:?}"
+        );
         assert!(
             pa.control_energy <= pb.control_energy * (1.0 + 1e-9),
             "{start:?}"

@@ -17,9 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::canopy::Performance;
 use crate::planning::dubins::{self, Config};
 use crate::planning::energy_management;
-use crate::planning::min_energy::{
-    self, Coefficients, MinEnergyProblem, MinEnergySolver, Preference,
-};
+use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver, Preference};
 use crate::planning::modified_dubins;
 use crate::planning::reference::{Reference, ReferencePoint};
 use crate::planning::sampling::push_word_path;
@@ -165,12 +163,8 @@ impl Planner {
         tau_f: f64,
         out: &mut Reference,
     ) -> Result<(), String> {
-        if *self.solver.performance() != self.performance {
-            self.solver = MinEnergySolver::new(self.performance);
-            self.solver.set_continuation(false);
-            self.solver.set_budget(PLANNING_STARTS, 1);
-            self.solver.set_preference(Preference::StayNearTarget);
-        }
+        // A new planning density only rebuilds the solver's k(κ) table (in `solve`); its
+        // buffers are kept, so replanning does not allocate.
         let problem = MinEnergyProblem {
             start: (start.x, start.y, start.psi),
             tau_f,
@@ -187,7 +181,9 @@ impl Planner {
                 // The winding nearest the target can be a far less stable law on long offsets,
                 // whose sampled reference no longer replays onto the target: then take the
                 // least-energy winding (the solver's default) instead.
-                let replays = min_energy::replay(&self.performance, problem.start, &out.points)
+                let replays = self
+                    .solver
+                    .replay(problem.start, &out.points)
                     .is_ok_and(|check| check.reaches_target());
                 if replays {
                     self.warm_start = Some(path.coefficients);

@@ -850,6 +850,16 @@ impl MinEnergySolver {
         self.continuation = on;
     }
 
+    /// [`replay`] of `samples` from `start` with the solver's k(κ) table (relative error below
+    /// 1e-9) instead of a bank solve per evaluation: cheap enough to check every in-flight plan.
+    pub fn replay(
+        &self,
+        start: (f64, f64, f64),
+        samples: &[PathSample],
+    ) -> crate::Result<ReplayCheck> {
+        replay_with(|kappa| self.table.eval(kappa).0, start, samples)
+    }
+
     /// Sets which of several converged windings is returned (default
     /// [`Preference::LeastEnergy`]).
     pub fn set_preference(&mut self, preference: Preference) {
@@ -1609,6 +1619,15 @@ pub fn replay(
     start: (f64, f64, f64),
     samples: &[PathSample],
 ) -> crate::Result<ReplayCheck> {
+    replay_with(|kappa| perf.slope_for_curvature(kappa), start, samples)
+}
+
+/// [`replay`] with the glide slope k(κ) given by `slope` (the solver passes its table).
+fn replay_with(
+    slope: impl Fn(f64) -> f64,
+    start: (f64, f64, f64),
+    samples: &[PathSample],
+) -> crate::Result<ReplayCheck> {
     if samples.len() < 2 {
         return Err(invalid(
             "min_energy.samples",
@@ -1624,7 +1643,7 @@ pub fn replay(
         }
     }
     let rhs = |psi: f64, kappa: f64| {
-        let k = perf.slope_for_curvature(kappa);
+        let k = slope(kappa);
         let (sn, cs) = libm::sincos(psi);
         [cs / k, sn / k, kappa / k]
     };
