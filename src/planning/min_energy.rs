@@ -129,6 +129,9 @@ pub const STALLED_TOLERANCE: f64 = 1e-2;
 /// Levenberg–Marquardt iterations allowed from one initial guess.
 pub const MAX_ITERATIONS_PER_START: usize = 40;
 
+/// Levenberg–Marquardt iterations allowed from a warm start before the cold stages take over.
+pub const WARM_START_ITERATIONS: usize = 10;
+
 /// Position tolerance of [`ReplayCheck::reaches_target`], metres.
 pub const REPLAY_POSITION_TOLERANCE: f64 = 0.5;
 
@@ -902,7 +905,16 @@ impl MinEnergySolver {
         if let Some(w) = warm_start {
             if [w.c1, w.c2, w.c3].iter().all(|v| v.is_finite()) {
                 let a0 = setup.scaled(&[w.c1, w.c2, w.c3]);
-                let att = self.levenberg_marquardt(&setup, a0, w.winding);
+                // A warm start that works converges in a few iterations; one that needs many has
+                // lost its basin, and the cold stages are cheaper than grinding on.
+                let att = self.lm_stage(
+                    &setup,
+                    a0,
+                    w.winding,
+                    [0.0; 3],
+                    WARM_START_ITERATIONS,
+                    RESIDUAL_TOLERANCE,
+                );
                 total_iterations += att.iterations;
                 if att.converged {
                     let path = self.finish(&setup, &att, w.winding, total_iterations, true);
