@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "0889812215e7e7ac";
+const GOLDEN_FLIGHT_HASH: &str = "f60de453ff44a360";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x0480_fe6f_a4b4_8da0;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x100f_ae64_56c7_874e;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },

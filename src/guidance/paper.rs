@@ -2,6 +2,23 @@
 //! the reference with the PD/P controller, replan when the tracking error exceeds a threshold (at
 //! most at a set rate) or every cycle, and, during energy management, as soon as η ≤ 5.
 //!
+//! Three additions to the paper's loop, each a rule stated in terms of the canopy's parameters:
+//! - **Wind-error estimate.** The paper maps the ground position to the wind-fixed frame with the
+//!   a priori wind only (eq. 30), so an unknown wind error W̃ (eq. 36) surfaces as tracking error
+//!   only as it is flown; in the last turn and the final approach it can no longer be turned away,
+//!   and into a strong headwind brake cannot make it good either. We estimate W̃ from the measured
+//!   ground velocity (see `estimate_wind_error`) and book it ahead into the wind-fixed position
+//!   over the time to descend min(energy height, τ_360) (see `wind_error_horizon`).
+//! - **Lateral control only: replan at the rate limit.** Without eq. 104 an along-track error can
+//!   only be removed by re-planning the path's geometry, and one below the 10 m threshold stays to
+//!   touchdown; so with lateral control only the plan is refreshed at the paper's maximum rate
+//!   (0.2 Hz; Sec. IV allows replanning at a set rate) while more than τ_360 of height is left
+//!   (below that a new path cannot turn an error away, it only adds turns near the ground).
+//! - **Out of reach with the final heading: keep the target.** When η < 0 the paper homes straight
+//!   at the target; with energy to spare that overflies it. Instead the final heading is given up
+//!   once for the bearing to the target and the hybrid planner plans again (see
+//!   `relax_final_heading`); homing remains the fallback.
+//!
 //! Allocation-free per [`GuidanceLaw::update`] after construction: the two plans (current and
 //! scratch) own their buffers and are swapped.
 
@@ -13,7 +30,8 @@ use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
-use crate::model::canopy::Canopy;
+use crate::model::aero::Aerodynamics;
+use crate::model::canopy::{Canopy, Performance};
 use crate::planning::dubins::Config;
 use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
 use crate::scenario::Options;
@@ -22,6 +40,13 @@ use crate::wind::profile::WindProfile;
 
 /// Below this height no new plan is made: the canopy flies out the last reference.
 const MIN_REPLAN_HEIGHT: f64 = 5.0;
+
+/// Time constant of the wind-error estimate's low-pass filter, s.
+pub const WIND_ERROR_TIME: f64 = 60.0;
+
+/// The wind-error estimate is bounded by this fraction of V0 (above the Monte Carlo's 0.2 V0:
+/// a bound, not a prior).
+pub const WIND_ERROR_BOUND: f64 = 0.3;
 
 /// Everything the paper guidance needs to know before release.
 #[derive(Debug, Clone)]
@@ -101,6 +126,20 @@ pub struct PaperGuidance {
     /// The last drift evaluation (height, D(h), integrand at h), continued by one Simpson panel
     /// per cycle instead of a fresh table lookup (five-point quadrature) every cycle.
     drift_cache: Option<(f64, DVec2, DVec2)>,
+    /// Whether the final heading has been given up for the bearing to the target (see
+    /// [`PaperGuidance::frame`]); latched for the rest of the flight.
+    relaxed: bool,
+    /// Estimate of the wind error W̃ (eq. 36), ground frame, m/s.
+    wind_error: DVec2,
+    /// Time of the previous cycle, s (NaN before the first).
+    last_time: f64,
+    /// The nominal brake curve (the air velocity the wind estimate subtracts).
+    aero: Aerodynamics,
+    /// The canopy's bank and brake increment as the guidance expects them: its own commands
+    /// through the lags τ_σ, τ_ε of eqs. 7–8.
+    bank_estimate: f64,
+    brake_estimate: f64,
+    last_command: Command,
 }
 
 impl PaperGuidance {
@@ -121,6 +160,13 @@ impl PaperGuidance {
         Ok(Self {
             ground_airspeed_sq: ground_airspeed * ground_airspeed,
             drift_cache: None,
+            relaxed: false,
+            wind_error: DVec2::ZERO,
+            last_time: f64::NAN,
+            aero: Aerodynamics::for_canopy(&canopy),
+            bank_estimate: 0.0,
+            brake_estimate: 0.0,
+            last_command: Command::default(),
             brake_limits: (
                 canopy.min_brake - canopy.trim_brake,
                 canopy.max_brake - canopy.trim_brake,
@@ -159,7 +205,8 @@ impl PaperGuidance {
         self.plan_count
     }
 
-    /// The planning frame (rotation by the final heading).
+    /// The planning frame (rotation by the final heading; by the bearing to the target once the
+    /// final heading has been given up, see the module docs).
     pub fn frame(&self) -> &PlanningFrame {
         &self.frame
     }
@@ -245,6 +292,108 @@ impl PaperGuidance {
             }
         }
     }
+
+    /// How far ahead the wind-error estimate is booked into the wind-fixed position, s: the
+    /// time to descend the rest of the energy height at the straight sink rate, but at most the
+    /// time to descend one full turn's height τ_360. Beyond that horizon the plan still has the
+    /// lateral authority to absorb the wind error as it shows up (and the estimate will have
+    /// changed); within it — the last turn and the final approach, where a shortfall can only be
+    /// made good by brake, which into a strong headwind has none — it has to be known in advance.
+    fn wind_error_horizon(&self, energy: f64, rho: f64) -> f64 {
+        let k = self.planner.performance.glide_slope;
+        let sink = self.canopy.straight_airspeed(rho) * k / libm::sqrt(1.0 + k * k);
+        if sink > 0.0 && sink.is_finite() {
+            energy.clamp(0.0, self.planner.performance.tau_360()) / sink
+        } else {
+            0.0
+        }
+    }
+
+    /// Updates the wind-error estimate W̃ (eq. 36) from the measured ground velocity: the
+    /// measurement less the a priori wind and the air velocity the guidance expects (the nominal
+    /// canopy at its own bank and brake commands seen through the lags τ_σ, τ_ε, eqs. 7–8, along
+    /// the measured heading), low-passed over [`WIND_ERROR_TIME`] (long against the ~10 s
+    /// correlation of the heading and track errors, short against the wind error's own drift)
+    /// and bounded by [`WIND_ERROR_BOUND`] × V0. Canopy dispersions land in the estimate too, as
+    /// an apparent wind along the heading: booked ahead over the horizon, that is what they
+    /// will cost along track.
+    fn estimate_wind_error(&mut self, nav: &Navigation, perf: &Performance, rho: f64, h: f64) {
+        let dt = if self.last_time.is_finite() {
+            (nav.time - self.last_time).max(0.0)
+        } else {
+            0.0
+        };
+        self.last_time = nav.time;
+        if nav.ground_velocity == DVec2::ZERO || dt <= 0.0 {
+            return;
+        }
+        let c = &self.canopy;
+        self.bank_estimate += (self.last_command.bank - self.bank_estimate)
+            * (1.0 - libm::exp(-dt / c.bank_time_constant));
+        self.brake_estimate += (self.last_command.longitudinal - self.brake_estimate)
+            * (1.0 - libm::exp(-dt / c.brake_time_constant));
+        let (v, gamma) =
+            self.aero
+                .equilibrium_glide(c.trim_brake + self.brake_estimate, rho, c.mass, c.area);
+        let mut braked = *perf;
+        braked.straight_airspeed = v;
+        braked.glide_slope = libm::tan(-gamma);
+        braked.cos_glide_angle = libm::cos(gamma);
+        let horizontal =
+            braked.airspeed(self.bank_estimate) * libm::cos(braked.glide_angle(self.bank_estimate));
+        let (s, co) = libm::sincos(nav.heading);
+        let air = DVec2::new(co, s) * horizontal;
+        let measured = nav.ground_velocity - self.wind.wind(h) - air;
+        if !(measured.x.is_finite() && measured.y.is_finite()) {
+            return;
+        }
+        self.wind_error += (measured - self.wind_error) * (dt / WIND_ERROR_TIME).min(1.0);
+        let bound = WIND_ERROR_BOUND * c.airspeed;
+        let size = self.wind_error.length();
+        if size > bound {
+            self.wind_error *= bound / size;
+        }
+    }
+
+    /// When the plan just made is homing (η < 0: the final heading is out of reach) and the
+    /// final heading has not been given up yet, plans again with the final heading set to the
+    /// bearing from the canopy to the target (wind-fixed frame): straight homing would arrive
+    /// from there anyway, and with energy to spare it would overfly the target, whereas the
+    /// planner burns the excess and lands on it. Adopted (and latched for the rest of the
+    /// flight) only when that plan is not homing as well; returns the start in the new frame.
+    fn relax_final_heading(
+        &mut self,
+        nav: &Navigation,
+        start: Config,
+        wind_fixed: DVec2,
+    ) -> Option<Config> {
+        if self.relaxed || !self.has_plan || self.plan.kind != PlanKind::Homing {
+            return None;
+        }
+        let bearing = libm::atan2(-start.y, -start.x);
+        let frame = PlanningFrame::new(self.frame.heading_to_ground(bearing));
+        let p = frame.to_planning(wind_fixed);
+        let relaxed = Config {
+            x: p.x,
+            y: p.y,
+            psi: frame.heading_to_planning(nav.heading),
+        };
+        let h = nav.height.max(0.0);
+        let tau_f = self.energy_height(h);
+        let ok = self
+            .planner
+            .plan(relaxed, h, tau_f, &mut self.scratch)
+            .is_ok()
+            && self.scratch.kind != PlanKind::Homing;
+        if !ok {
+            return None;
+        }
+        core::mem::swap(&mut self.plan, &mut self.scratch);
+        self.plan_count += 1;
+        self.frame = frame;
+        self.relaxed = true;
+        Some(relaxed)
+    }
 }
 
 impl GuidanceLaw for PaperGuidance {
@@ -253,9 +402,11 @@ impl GuidanceLaw for PaperGuidance {
         let rho = self.wind.density(h);
         let wind = self.wind.wind(h);
         let energy = self.energy_height_at(h, rho);
-        let start = {
-            let drift = self.drift_at(h);
-            let p = self.frame.to_planning(nav.position + drift);
+        let wind_fixed = nav.position
+            + self.drift_at(h)
+            + self.wind_error * self.wind_error_horizon(energy, rho);
+        let mut start = {
+            let p = self.frame.to_planning(wind_fixed);
             Config {
                 x: p.x,
                 y: p.y,
@@ -269,17 +420,24 @@ impl GuidanceLaw for PaperGuidance {
             .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
         let mut want = !self.has_plan || self.options.replan_every_cycle;
+        let turn_height = self.planner.performance.tau_360();
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
-            // management (the first cycle with η ≤ 5, Sec. IV).
-            want |= self.errors.magnitude() > self.options.replan_threshold_m
+            // management (the first cycle with η ≤ 5, Sec. IV). With lateral control only,
+            // also at the rate limit while a full turn's height is left (module docs).
+            let periodic = !self.longitudinal_control && h > turn_height;
+            want |= periodic
+                || self.errors.magnitude() > self.options.replan_threshold_m
                 || tau > self.plan.reference.tau_end()
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.options.energy_management_margin);
         }
         if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) {
             self.replan(nav, start);
+            if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
+                start = relaxed;
+            }
         }
         if !self.has_plan {
             return Command::default();
@@ -309,9 +467,12 @@ impl GuidanceLaw for PaperGuidance {
             .at_tau(tau + lead)
             .map_or(bank_here, |r| bank_near(&perf, r.curvature, r.bank));
         let wind = self.frame.to_planning(wind);
-        // Wind-fixed velocity: measured ground velocity less the a priori wind (d/dt of eq. 30).
+        self.estimate_wind_error(nav, &perf, rho, h);
+        let wind_error = self.frame.to_planning(self.wind_error);
+        // Wind-fixed velocity: measured ground velocity less the a priori wind and the estimated
+        // wind error (d/dt of eq. 30).
         let velocity = (nav.ground_velocity != DVec2::ZERO)
-            .then(|| self.frame.to_planning(nav.ground_velocity) - wind);
+            .then(|| self.frame.to_planning(nav.ground_velocity) - wind - wind_error);
         self.errors = tracking_errors(
             DVec2::new(start.x, start.y),
             start.psi,
@@ -339,6 +500,7 @@ impl GuidanceLaw for PaperGuidance {
             along_track_error: self.errors.along_track,
             cross_track_error: self.errors.cross_track,
         };
+        self.last_command = Command { bank, longitudinal };
         Command { bank, longitudinal }
     }
 
