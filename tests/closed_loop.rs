@@ -92,7 +92,7 @@ fn assert_finite(out: &FlightOutput) {
 
 /// Issue 5: every preset lands within 1 m with under 5° of heading error. Measured (calm / OTX
 /// sounding, η = 3): Parafoil 1 0.02 / 0.03 m, Parafoil 2 0.04 / 0.08 m, Snowflake 0.03 / 0.12 m,
-/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.27 / 0.30 m);
+/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.28 / 0.30 m);
 /// heading errors ≤ 0.4°.
 const MISS_BOUND_M: f64 = 1.0;
 
