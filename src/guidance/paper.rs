@@ -357,9 +357,10 @@ impl PaperGuidance {
 
     /// When the plan just made is homing (η < 0: the final heading is out of reach) and the
     /// final heading has not been given up yet, plans again with the final heading set to the
-    /// bearing from the canopy to the target (wind-fixed frame): straight homing would arrive
-    /// from there anyway, and with energy to spare it would overfly the target, whereas the
-    /// planner burns the excess and lands on it. Adopted (and latched for the rest of the
+    /// heading of largest altitude margin among the bearing from the canopy to the target
+    /// (wind-fixed frame) and twelve headings 30° apart: homing arrives from the bearing anyway,
+    /// with energy to spare it would overfly the target (or, inside a turn radius of it, orbit
+    /// it), whereas the planner burns the excess and lands on it. Adopted (and latched for the rest of the
     /// flight) only when that plan is not homing as well; returns the start in the new frame.
     fn relax_final_heading(
         &mut self,
@@ -370,16 +371,38 @@ impl PaperGuidance {
         if self.relaxed || !self.has_plan || self.plan.kind != PlanKind::Homing {
             return None;
         }
-        let bearing = libm::atan2(-start.y, -start.x);
-        let frame = PlanningFrame::new(self.frame.heading_to_ground(bearing));
-        let p = frame.to_planning(wind_fixed);
-        let relaxed = Config {
-            x: p.x,
-            y: p.y,
-            psi: frame.heading_to_planning(nav.heading),
-        };
+        // Candidates: the bearing to the target and twelve headings 30° apart; keep the one with
+        // the largest altitude margin (closed-form word costs, cheap).
         let h = nav.height.max(0.0);
         let tau_f = self.energy_height(h);
+        let bearing = self
+            .frame
+            .heading_to_ground(libm::atan2(-start.y, -start.x));
+        let mut best: Option<(f64, PlanningFrame, Config)> = None;
+        for i in 0..=12 {
+            let heading = if i == 12 {
+                bearing
+            } else {
+                bearing + core::f64::consts::PI * i as f64 / 6.0
+            };
+            let frame = PlanningFrame::new(heading);
+            let p = frame.to_planning(wind_fixed);
+            let candidate = Config {
+                x: p.x,
+                y: p.y,
+                psi: frame.heading_to_planning(nav.heading),
+            };
+            let Ok(margin) = self.planner.margin(candidate, tau_f) else {
+                continue;
+            };
+            if margin.eta.is_finite() && best.as_ref().map_or(true, |b| margin.eta > b.0) {
+                best = Some((margin.eta, frame, candidate));
+            }
+        }
+        let (eta, frame, relaxed) = best?;
+        if eta < 0.0 {
+            return None;
+        }
         let ok = self
             .planner
             .plan(relaxed, h, tau_f, &mut self.scratch)
