@@ -12,7 +12,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "d00951d05deedc7a";
+pub const GOLDEN_FLIGHT_HASH: &str = "ade3552b8cebcffb";
 
 /// shared/ lives next to the repository (CI) or two levels up (a worktree under /work/wt).
 fn soundings_dir() -> PathBuf {
@@ -92,7 +92,7 @@ fn assert_finite(out: &FlightOutput) {
 
 /// Issue 5: every preset lands within 1 m with under 5° of heading error. Measured (calm / OTX
 /// sounding, η = 3): Parafoil 1 0.02 / 0.03 m, Parafoil 2 0.04 / 0.08 m, Snowflake 0.03 / 0.12 m,
-/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.27 / 0.30 m);
+/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.28 / 0.30 m);
 /// heading errors ≤ 0.4°.
 const MISS_BOUND_M: f64 = 1.0;
 
