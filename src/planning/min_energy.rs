@@ -2408,7 +2408,7 @@ const SHOOTING_INTERVALS_MAX: usize = 48;
 const SHOOTING_INTERVAL_RADII: f64 = 6.0;
 
 /// Newton iterations of the multiple-shooting stage.
-const SHOOTING_ITERATIONS: usize = 40;
+const SHOOTING_ITERATIONS: usize = 15;
 
 /// Multiple-shooting residual norm (scaled metres) at which the single-shooting polish takes over.
 const SHOOTING_TOLERANCE: f64 = 1e-7;
