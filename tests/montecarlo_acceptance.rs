@@ -21,7 +21,7 @@ pub fn landing_digest(results: &[RunResult]) -> u64 {
 }
 
 /// Golden digest of [`GOLDEN_CAMPAIGN`]: 5 runs, all the paper's dispersions, seed 1.
-pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x967d_a80c_5591_b5b2;
+pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x475b_9d34_e35f_51c1;
 
 /// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
 pub const GOLDEN_CAMPAIGN: &str = r#"{

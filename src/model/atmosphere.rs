@@ -68,6 +68,55 @@ pub fn isa_density(z: f64) -> f64 {
     p / (R_DRY * t)
 }
 
+/// Lowest altitude of the [`isa_density_tabulated`] table, m MSL.
+pub const ISA_TABLE_BASE: f64 = -1_000.0;
+/// Highest altitude of the table, m MSL (below the tropopause, where the density's slope
+/// changes).
+pub const ISA_TABLE_TOP: f64 = 10_000.0;
+/// Node spacing of the table, m.
+const ISA_TABLE_SPACING: f64 = 5.0;
+/// Step of the central difference that gives the table's slopes, m.
+const ISA_TABLE_DIFF: f64 = 0.01;
+
+/// (density, slope × spacing) at the table's nodes, built on first use.
+fn isa_table() -> &'static [(f64, f64)] {
+    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = ((ISA_TABLE_TOP - ISA_TABLE_BASE) / ISA_TABLE_SPACING) as usize + 1;
+        (0..n)
+            .map(|i| {
+                let z = ISA_TABLE_BASE + i as f64 * ISA_TABLE_SPACING;
+                let slope = (isa_density(z + ISA_TABLE_DIFF) - isa_density(z - ISA_TABLE_DIFF))
+                    / (2.0 * ISA_TABLE_DIFF);
+                (isa_density(z), slope * ISA_TABLE_SPACING)
+            })
+            .collect()
+    })
+}
+
+/// [`isa_density`] from a cubic-Hermite table every 5 m between [`ISA_TABLE_BASE`] and
+/// [`ISA_TABLE_TOP`] (relative error below 10⁻¹², C¹), exact outside it. The power law costs as
+/// much as the rest of a guidance cycle, and the guidance, the drift integral and the truth
+/// model look the density up several times per step. The table is the same on every platform,
+/// so results stay bit-identical natively and in wasm.
+#[inline]
+pub fn isa_density_tabulated(z: f64) -> f64 {
+    let x = (z - ISA_TABLE_BASE) / ISA_TABLE_SPACING;
+    let table = isa_table();
+    if !(x >= 0.0 && x < (table.len() - 1) as f64) {
+        return isa_density(z);
+    }
+    let i = x as usize;
+    let t = x - i as f64;
+    let ((y0, m0), (y1, m1)) = (table[i], table[i + 1]);
+    let t2 = t * t;
+    let t3 = t2 * t;
+    (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+        + (t3 - 2.0 * t2 + t) * m0
+        + (-2.0 * t3 + 3.0 * t2) * y1
+        + (t3 - t2) * m1
+}
+
 /// ISA altitude (m MSL) whose density is `rho` (inverse of [`isa_density`], by bisection).
 pub fn isa_altitude_for_density(rho: f64) -> f64 {
     let (mut lo, mut hi) = (-5_000.0f64, 84_000.0f64);
@@ -119,6 +168,24 @@ pub fn sounding_density(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tabulated_density_matches_isa() {
+        for i in 0..40_000 {
+            let z = -1_200.0 + i as f64 * 0.3187;
+            let (exact, table) = (isa_density(z), isa_density_tabulated(z));
+            assert!(
+                (table / exact - 1.0).abs() < 1e-12,
+                "{z}: {table} vs {exact}"
+            );
+        }
+        assert_eq!(isa_density_tabulated(15_000.0), isa_density(15_000.0));
+        // Outside the table (and for NaN) it is the exact function.
+        assert_eq!(
+            isa_density_tabulated(f64::NAN).to_bits(),
+            isa_density(f64::NAN).to_bits()
+        );
+    }
 
     #[test]
     fn isa_reference_values() {

@@ -6,7 +6,7 @@ use glam::DVec2;
 
 use crate::error::{check_finite, check_range, invalid, Result};
 use crate::frames::{wind_from, wind_toward};
-use crate::model::atmosphere::isa_density;
+use crate::model::atmosphere::isa_density_tabulated;
 
 /// Most levels a profile may hold (bounds memory for pasted input).
 pub const MAX_LEVELS: usize = 20_000;
@@ -186,12 +186,13 @@ impl WindProfile {
         let z = h + self.ground_elevation;
         let n = self.density_heights.len();
         if n == 0 {
-            return isa_density(z);
+            return isa_density_tabulated(z);
         }
         let hs = &self.density_heights;
         if h <= hs[0] || h >= hs[n - 1] || n == 1 {
             let j = if h <= hs[0] { 0 } else { n - 1 };
-            return self.densities[j] * isa_density(z) / isa_density(hs[j] + self.ground_elevation);
+            return self.densities[j] * isa_density_tabulated(z)
+                / isa_density_tabulated(hs[j] + self.ground_elevation);
         }
         let i = bracket(hs, h);
         let t = (h - hs[i]) / (hs[i + 1] - hs[i]);
@@ -286,7 +287,7 @@ mod tests {
         .unwrap();
         assert!((p.density(500.0) - 1.25).abs() < 1e-12);
         let above = p.density(2000.0);
-        let ratio = isa_density(2200.0) / isa_density(1200.0);
+        let ratio = isa_density_tabulated(2200.0) / isa_density_tabulated(1200.0);
         assert!((above - 1.2 * ratio).abs() < 1e-12);
         assert!(WindProfile::calm().density(0.0) > 1.22);
     }
