@@ -12,7 +12,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "38c1d47faf661259";
+pub const GOLDEN_FLIGHT_HASH: &str = "b671f5ad66801583";
 
 /// shared/ lives next to the repository (CI) or two levels up (a worktree under /work/wt).
 fn soundings_dir() -> PathBuf {

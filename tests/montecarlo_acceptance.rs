@@ -21,7 +21,7 @@ pub fn landing_digest(results: &[RunResult]) -> u64 {
 }
 
 /// Golden digest of [`GOLDEN_CAMPAIGN`]: 5 runs, all the paper's dispersions, seed 1.
-pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x475b_9d34_e35f_51c1;
+pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x79de_286c_b477_f5f6;
 
 /// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
 pub const GOLDEN_CAMPAIGN: &str = r#"{

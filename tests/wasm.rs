@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "38c1d47faf661259";
+const GOLDEN_FLIGHT_HASH: &str = "b671f5ad66801583";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x475b_9d34_e35f_51c1;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x79de_286c_b477_f5f6;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },

@@ -73,12 +73,13 @@
 //! * Stage 3: the single-shooting damped Newton / LM polish on the full RK4 grid (the returned
 //!   constants are always those of the integrated law). Candidates are refined in order of
 //!   transcribed cost until [`SOLUTIONS_COMPARED`] converge; the least control energy wins.
-//!   With [`Preference::StayNearTarget`] (what the in-flight planner uses) they are refined in
-//!   order of their farthest transcribed point from the target instead, and the first that
-//!   converges wins: the least-energy winding often glides far away and back, and along such a
-//!   path the altitude margin drains early, so an unmodelled headwind leaves the replans nothing
-//!   to shorten (P1 wind-error Monte Carlo, lateral control: mean miss 12.6 m with the least
-//!   energy, 6.1 m staying near).
+//!   With [`Preference::StayNearTarget`] (what the in-flight planner uses) the initial paths are
+//!   ranked by their farthest point from the target instead, transcribed and polished one at a
+//!   time in that order, and the first that converges wins (so usually one SQP solve, not
+//!   eight): the least-energy winding often glides far away and back, and along such a path the
+//!   altitude margin drains early, so an unmodelled headwind leaves the replans nothing to
+//!   shorten (P1 wind-error Monte Carlo, lateral control, when this was introduced: mean miss
+//!   12.6 m with the least energy, 6.1 m staying near).
 //! * Fallbacks: the original screened multi-start (the law fitted to each CSC reference and a
 //!   grid of scaled constants, [`SCREENED_STARTS`] refined), then continuation in the offset
 //!   (start position scaled by λ < 1, margin held, λ walked to 1). A warm start (previous
@@ -1089,6 +1090,15 @@ impl MinEnergySolver {
                 winding_count += 1;
             }
         }
+        if self.preference == Preference::StayNearTarget {
+            return self.direct_starts_near(
+                setup,
+                &references[..reference_count],
+                &windings[..winding_count],
+                length_estimate,
+                intervals,
+            );
+        }
         let mut candidates = [(f64::INFINITY, 0i32, [0.0; 3]); MOST];
         // Farthest transcription node from the target, in minimum turn radii (whole numbers, so
         // the ordering below is a total order with the cost as tie-break).
@@ -1096,26 +1106,14 @@ impl MinEnergySolver {
         let mut nodes = [[[0.0; 3]; SHOOTING_INTERVALS_MAX]; MOST];
         let mut count = 0;
         for pass in 0..winding_count + 1 {
-            let smooth = pass == 0;
-            let m = if smooth { 0 } else { windings[pass - 1] };
-            // Initialise from the reference whose winding is nearest (then the widest), the
-            // difference spread as a uniform extra turn rate.
-            let Some(&(word, r, t, p, q, own)) =
-                references[..reference_count].iter().min_by(|a, b| {
-                    (a.5 - m)
-                        .abs()
-                        .cmp(&(b.5 - m).abs())
-                        .then(b.1.total_cmp(&a.1))
-                })
-            else {
+            let Some((length, m)) = self.initialise_pass(
+                setup,
+                &references[..reference_count],
+                &windings[..winding_count],
+                pass,
+                length_estimate,
+            ) else {
                 continue;
-            };
-            let (length, m) = if smooth {
-                self.direct
-                    .initialise_smooth(setup.start, length_estimate, 0)
-            } else {
-                self.direct
-                    .initialise(setup.start, word, r, t, p, q, m - own)
             };
             let Some(res) = self
                 .direct
@@ -1211,6 +1209,114 @@ impl MinEnergySolver {
             }
         }
         (best, iterations, worst)
+    }
+
+    /// Sets the transcription's initial path for `pass` (0: the smooth Bézier start; k > 0:
+    /// winding `windings[k − 1]` from the CSC reference whose winding is nearest, then the
+    /// widest, the difference spread as a uniform extra turn rate). Returns (length, winding).
+    fn initialise_pass(
+        &mut self,
+        setup: &Setup,
+        references: &[CscReference],
+        windings: &[i32],
+        pass: usize,
+        length_estimate: f64,
+    ) -> Option<(f64, i32)> {
+        let smooth = pass == 0;
+        let m = if smooth { 0 } else { windings[pass - 1] };
+        let &(word, r, t, p, q, own) = references.iter().min_by(|a, b| {
+            (a.5 - m)
+                .abs()
+                .cmp(&(b.5 - m).abs())
+                .then(b.1.total_cmp(&a.1))
+        })?;
+        Some(if smooth {
+            self.direct
+                .initialise_smooth(setup.start, length_estimate, 0)
+        } else {
+            self.direct
+                .initialise(setup.start, word, r, t, p, q, m - own)
+        })
+    }
+
+    /// [`Preference::StayNearTarget`]: the initial paths are ranked by their farthest point from
+    /// the target (whole r_min), and each is transcribed and polished only when its turn comes,
+    /// the first that converges winning (a transcription is a full SQP solve: ranking by the
+    /// initial paths saves all but one or two of them).
+    #[allow(clippy::type_complexity)]
+    fn direct_starts_near(
+        &mut self,
+        setup: &Setup,
+        references: &[CscReference],
+        windings: &[i32],
+        length_estimate: f64,
+        intervals: usize,
+    ) -> (Option<(Attempt, i32)>, usize, Option<(Attempt, i32)>) {
+        const MOST: usize = 9;
+        let mut ranked = [(i64::MAX, 0usize); MOST];
+        let mut count = 0;
+        for pass in 0..(windings.len() + 1).min(MOST) {
+            if let Some((length, _)) =
+                self.initialise_pass(setup, references, windings, pass, length_estimate)
+            {
+                let farthest = self.direct.farthest(setup.start, length);
+                ranked[count] = (libm::floor(farthest / setup.length) as i64, pass);
+                count += 1;
+            }
+        }
+        ranked[..count].sort_unstable();
+        let mut iterations = 0;
+        let mut worst: Option<(Attempt, i32)> = None;
+        let mut nodes = [[0.0; 3]; SHOOTING_INTERVALS_MAX];
+        for &(_, pass) in &ranked[..count] {
+            let Some((length, m)) =
+                self.initialise_pass(setup, references, windings, pass, length_estimate)
+            else {
+                continue;
+            };
+            let Some(res) = self
+                .direct
+                .solve(&self.table, setup.start, setup.tau_f, length)
+            else {
+                continue;
+            };
+            if !(res.violation < 0.05 * setup.tau_f) {
+                continue;
+            }
+            let Some(c) =
+                self.direct
+                    .fit(setup.start, res.length, setup.max_curvature, setup.position)
+            else {
+                continue;
+            };
+            let fitted = setup.scaled(&c);
+            let grid = setup.tau_f / setup.steps as f64;
+            let ratio = res.tau / setup.tau_f;
+            self.direct.states_at(
+                &self.table,
+                setup.start,
+                res.length,
+                |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
+                &mut nodes[..intervals],
+            );
+            let mut dense = core::mem::take(&mut self.dense);
+            let (shot, its) =
+                self.multiple_shooting(setup, fitted, m, &mut nodes[..intervals], &mut dense);
+            self.dense = dense;
+            iterations += its;
+            let att = self.levenberg_marquardt(setup, shot.unwrap_or(fitted), m);
+            iterations += att.iterations;
+            if att.converged {
+                return (Some((att, m)), iterations, worst);
+            }
+            if worst
+                .as_ref()
+                .map_or(true, |(w, _)| att.residual < w.residual)
+            {
+                worst = Some((att, m));
+            }
+        }
+        (None, iterations, worst)
     }
 
     /// Continuation in the offset: the start position is scaled by λ (heading and altitude
@@ -2306,6 +2412,23 @@ impl Transcription {
 
     /// States (x, y, ψ) of the transcribed path at the start of each multiple-shooting interval
     /// (altitude lost `tau_of(j)`, ascending), linear between the transcription's nodes.
+    /// Farthest point from the target of the current headings' path of total `length` (the
+    /// chord of each constant-curvature segment; no τ bookkeeping).
+    fn farthest(&self, start: [f64; 3], length: f64) -> f64 {
+        let h = length / self.segments as f64;
+        let (mut x, mut y) = (start[0], start[1]);
+        let mut far = libm::hypot(x, y);
+        for i in 1..=self.segments {
+            let (a, b) = (self.psi[i - 1], self.psi[i]);
+            let sf = chord(b - a);
+            let (sn, cs) = libm::sincos(0.5 * (a + b));
+            x += h * sf * cs;
+            y += h * sf * sn;
+            far = far.max(libm::hypot(x, y));
+        }
+        far
+    }
+
     fn states_at(
         &self,
         table: &SlopeTable,
@@ -2396,6 +2519,10 @@ impl Transcription {
         Some([c[0] / position_scale, c[1] / position_scale, c[2]])
     }
 }
+
+/// A CSC reference path costing exactly τ_f: (word's turn signs, radius, first turn, straight,
+/// last turn, winding).
+type CscReference = ((f64, f64), f64, f64, f64, f64, i32);
 
 /// A candidate is skipped once one has converged if its transcribed cost exceeds this factor
 /// times the converged path's ∫κ² ds.
