@@ -387,8 +387,11 @@ impl Campaign {
         let done = AtomicUsize::new(start);
         let this = &*self;
         let out: Vec<(RunResult, Option<String>)> = pool.install(|| {
+            // One run per task: run times vary tenfold (replans), and the default split hands
+            // a thread long stretches that it cannot share at the end.
             (start..this.spec.runs)
                 .into_par_iter()
+                .with_max_len(1)
                 .map_init(FlightRecord::new, |record, run| {
                     let r = this.run_one(run, record);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1);
