@@ -92,7 +92,7 @@
 //! * Measured on 1,000 random cases (±2 km in the wind-fixed frame, any heading, η ∈ (1, 5],
 //!   Parafoil 1; tests/min_energy.rs): 99.5 % converge and replay within tolerance (68 % before
 //!   the transcription and multiple-shooting stages, and the solutions found now have lower
-//!   control energy); the planner-acceptance set gives 507/508. The remaining failures are
+//!   control energy); the planner-acceptance set gives 506/508. The remaining failures are
 //!   ≈ 2 km offsets with η < 1.4 where the law is extremely unstable (end-point sensitivity to
 //!   the constants ~1e12 m): the solution converges but the independent 401-sample replay of its
 //!   curvature ends 0.5–0.75 m off, or (one case) no candidate converges
@@ -2537,6 +2537,10 @@ const SHOOTING_INTERVAL_RADII: f64 = 6.0;
 /// Newton iterations of the multiple-shooting stage.
 const SHOOTING_ITERATIONS: usize = 15;
 
+/// Step halvings of the multiple-shooting line search (each is a full shot with sensitivities;
+/// a direction that needs more is not worth following).
+const SHOOTING_LINE_SEARCH: usize = 6;
+
 /// Multiple-shooting residual norm (scaled metres) at which the single-shooting polish takes over.
 const SHOOTING_TOLERANCE: f64 = 1e-7;
 
@@ -2718,7 +2722,7 @@ impl MinEnergySolver {
                 if dn > 2.0 * NEWTON_STEP_LIMIT {
                     scale = 2.0 * NEWTON_STEP_LIMIT / dn;
                 }
-                for _ in 0..16 {
+                for _ in 0..SHOOTING_LINE_SEARCH {
                     let ta = [
                         a[0] + scale * delta[0],
                         a[1] + scale * delta[1],
