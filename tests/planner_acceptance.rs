@@ -231,7 +231,7 @@ fn hybrid_plans_are_valid_for_every_reachable_case() {
 fn hybrid_plans_are_valid_for_every_reachable_case_1000() {
     let t = hybrid_acceptance(1000);
     assert!(t.cases > 950);
-    // Measured (opt-level 2): 1000/1000 (EM 373, MCE 506, MD 121, 2 fallbacks).
+    // Measured (opt-level 2): 1000/1000 (EM 373, MCE 507, MD 120, 1 fallback).
     assert!(t.failures.len() <= 1, "{} failures", t.failures.len());
 }
 
@@ -283,7 +283,7 @@ fn min_energy_rate(n: usize) -> (usize, usize, Vec<String>) {
 fn min_energy_solver_convergence_rate() {
     let (tried, converged, _) = min_energy_rate(16);
     assert!(tried > 4);
-    // Measured 6/6 on these 16 cases (99.6 % on the 1,000).
+    // Measured 6/6 on these 16 cases (99.8 % on the 1,000).
     assert!(converged as f64 >= 0.8 * tried as f64);
 }
 
@@ -292,7 +292,7 @@ fn min_energy_solver_convergence_rate() {
 fn min_energy_solver_convergence_rate_1000() {
     let (tried, converged, _) = min_energy_rate(1000);
     assert!(tried > 400);
-    // Target ≥ 99 %: measured 506/508 = 99.6 % (cold starts, 1 < η ≤ 5). The hybrid planner
+    // Target ≥ 99 %: measured 507/508 = 99.8 % (cold starts, 1 < η ≤ 5). The hybrid planner
     // covers the rest with the modified Dubins fallback.
     assert!(converged as f64 >= 0.99 * tried as f64);
 }

@@ -92,7 +92,7 @@
 //! * Measured on 1,000 random cases (±2 km in the wind-fixed frame, any heading, η ∈ (1, 5],
 //!   Parafoil 1; tests/min_energy.rs): 99.5 % converge and replay within tolerance (68 % before
 //!   the transcription and multiple-shooting stages, and the solutions found now have lower
-//!   control energy); the planner-acceptance set gives 506/508. The remaining failures are
+//!   control energy); the planner-acceptance set gives 507/508. The remaining failures are
 //!   ≈ 2 km offsets with η < 1.4 where the law is extremely unstable (end-point sensitivity to
 //!   the constants ~1e12 m): the solution converges but the independent 401-sample replay of its
 //!   curvature ends 0.5–0.75 m off, or (one case) no candidate converges
@@ -2219,7 +2219,9 @@ impl Transcription {
         };
         let distance = libm::hypot(start[0], start[1]);
         let (mut lo, mut hi) = (0.05 * distance.max(1.0), length.max(distance));
-        for _ in 0..30 {
+        // 18 halvings size the arms to a few parts per million of the length: plenty for a
+        // starting path that the SQP reshapes anyway (each halving is a 512-point length sum).
+        for _ in 0..18 {
             let mid = 0.5 * (lo + hi);
             if curve_length(mid) < length {
                 lo = mid;
