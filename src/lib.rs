@@ -15,6 +15,7 @@ pub mod error;
 pub mod experiment;
 pub mod frames;
 pub mod guidance;
+pub mod interp;
 pub mod model;
 pub mod montecarlo;
 pub mod planning;

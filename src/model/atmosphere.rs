@@ -2,6 +2,7 @@
 //! (ρ = p / (R_d T_v)), and geopotential ↔ geometric height.
 
 use crate::frames::GRAVITY;
+use crate::interp::UniformHermite;
 
 /// Specific gas constant of dry air, J/(kg K) (US Standard Atmosphere 1976).
 pub const R_DRY: f64 = 287.052_87;
@@ -78,19 +79,18 @@ const ISA_TABLE_SPACING: f64 = 5.0;
 /// Step of the central difference that gives the table's slopes, m.
 const ISA_TABLE_DIFF: f64 = 0.01;
 
-/// (density, slope × spacing) at the table's nodes, built on first use.
-fn isa_table() -> &'static [(f64, f64)] {
-    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+/// The table, built on first use.
+fn isa_table() -> &'static UniformHermite {
+    static TABLE: std::sync::OnceLock<UniformHermite> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
-        let n = ((ISA_TABLE_TOP - ISA_TABLE_BASE) / ISA_TABLE_SPACING) as usize + 1;
-        (0..n)
-            .map(|i| {
-                let z = ISA_TABLE_BASE + i as f64 * ISA_TABLE_SPACING;
-                let slope = (isa_density(z + ISA_TABLE_DIFF) - isa_density(z - ISA_TABLE_DIFF))
-                    / (2.0 * ISA_TABLE_DIFF);
-                (isa_density(z), slope * ISA_TABLE_SPACING)
-            })
-            .collect()
+        let count = ((ISA_TABLE_TOP - ISA_TABLE_BASE) / ISA_TABLE_SPACING) as usize + 1;
+        UniformHermite::new(
+            isa_density,
+            ISA_TABLE_BASE,
+            count,
+            ISA_TABLE_SPACING,
+            ISA_TABLE_DIFF,
+        )
     })
 }
 
@@ -101,20 +101,7 @@ fn isa_table() -> &'static [(f64, f64)] {
 /// so results stay bit-identical natively and in wasm.
 #[inline]
 pub fn isa_density_tabulated(z: f64) -> f64 {
-    let x = (z - ISA_TABLE_BASE) / ISA_TABLE_SPACING;
-    let table = isa_table();
-    if !(x >= 0.0 && x < (table.len() - 1) as f64) {
-        return isa_density(z);
-    }
-    let i = x as usize;
-    let t = x - i as f64;
-    let ((y0, m0), (y1, m1)) = (table[i], table[i + 1]);
-    let t2 = t * t;
-    let t3 = t2 * t;
-    (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-        + (t3 - 2.0 * t2 + t) * m0
-        + (-2.0 * t3 + 3.0 * t2) * y1
-        + (t3 - t2) * m1
+    isa_table().eval(z).unwrap_or_else(|| isa_density(z))
 }
 
 /// ISA altitude (m MSL) whose density is `rho` (inverse of [`isa_density`], by bisection).

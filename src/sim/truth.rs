@@ -360,12 +360,7 @@ impl TruthModel {
         let (h0, h1) = (s0.height, s1.height);
         let (m0, m1) = (d0.height * dt, d1.height * dt);
         let hermite = |x0: f64, x1: f64, v0: f64, v1: f64, th: f64| {
-            let t2 = th * th;
-            let t3 = t2 * th;
-            (2.0 * t3 - 3.0 * t2 + 1.0) * x0
-                + (t3 - 2.0 * t2 + th) * v0
-                + (-2.0 * t3 + 3.0 * t2) * x1
-                + (t3 - t2) * v1
+            crate::interp::cubic_hermite(x0, v0, x1, v1, th)
         };
         let hermite_slope = |x0: f64, x1: f64, v0: f64, v1: f64, th: f64| {
             let t2 = th * th;

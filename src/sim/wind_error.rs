@@ -28,6 +28,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, heading_unit, TWO_PI};
+use crate::interp::UniformHermite;
 use crate::wind::profile::WindProfile;
 
 /// Longest span a wind-error realisation may cover, s (bounds memory).
@@ -272,9 +273,7 @@ pub struct TruthWind {
     /// Index of the wind segment used last: successive heights are close, so the search starts
     /// there (a plain `Cell`: the environment belongs to one flight).
     wind_hint: Cell<usize>,
-    density_base: f64,
-    densities: Vec<f64>,
-    slopes: Vec<f64>,
+    density_table: UniformHermite,
 }
 
 impl TruthWind {
@@ -288,16 +287,13 @@ impl TruthWind {
         }
         let base = -50.0;
         let n = (libm::ceil((top + 100.0) / DENSITY_SPACING) as usize) + 1;
-        let mut densities = Vec::with_capacity(n);
-        let mut slopes = Vec::with_capacity(n);
-        for i in 0..n {
-            let h = base + i as f64 * DENSITY_SPACING;
-            densities.push(profile.density(h));
-            slopes.push(
-                (profile.density(h + DENSITY_DIFF) - profile.density(h - DENSITY_DIFF))
-                    / (2.0 * DENSITY_DIFF),
-            );
-        }
+        let density_table = UniformHermite::new(
+            |h| profile.density(h),
+            base,
+            n,
+            DENSITY_SPACING,
+            DENSITY_DIFF,
+        );
         let (wind_heights, winds) = profile.levels().map(|l| (l.height_agl, l.toward)).unzip();
         Ok(Self {
             profile,
@@ -305,9 +301,7 @@ impl TruthWind {
             wind_heights,
             winds,
             wind_hint: Cell::new(0),
-            density_base: base,
-            densities,
-            slopes,
+            density_table,
         })
     }
 
@@ -360,24 +354,9 @@ impl TruthWind {
     /// Air density at height `h` AGL, kg/m³.
     #[inline]
     pub fn density(&self, h: f64) -> f64 {
-        let x = (h - self.density_base) / DENSITY_SPACING;
-        let n = self.densities.len();
-        if !(x >= 0.0 && x < (n - 1) as f64) {
-            return self.profile.density(h);
-        }
-        let i = x as usize;
-        let th = x - i as f64;
-        let (y0, y1) = (self.densities[i], self.densities[i + 1]);
-        let (m0, m1) = (
-            self.slopes[i] * DENSITY_SPACING,
-            self.slopes[i + 1] * DENSITY_SPACING,
-        );
-        let t2 = th * th;
-        let t3 = t2 * th;
-        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + th) * m0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * m1
+        self.density_table
+            .eval(h)
+            .unwrap_or_else(|| self.profile.density(h))
     }
 }
 
