@@ -1115,32 +1115,12 @@ impl MinEnergySolver {
             ) else {
                 continue;
             };
-            let Some(res) = self
-                .direct
-                .solve(&self.table, setup.start, setup.tau_f, length)
+            let Some((cost, fitted)) =
+                self.transcribe(setup, length, &mut nodes[count][..intervals])
             else {
                 continue;
             };
-            if !(res.violation < 0.05 * setup.tau_f) {
-                continue;
-            }
-            let Some(c) =
-                self.direct
-                    .fit(setup.start, res.length, setup.max_curvature, setup.position)
-            else {
-                continue;
-            };
-            candidates[count] = (res.cost, m, setup.scaled(&c));
-            // Scale the transcription's τ to τ_f so the nodes sit on the RK4 grid.
-            let grid = setup.tau_f / setup.steps as f64;
-            let ratio = res.tau / setup.tau_f;
-            self.direct.states_at(
-                &self.table,
-                setup.start,
-                res.length,
-                |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
-                &mut nodes[count][..intervals],
-            );
+            candidates[count] = (cost, m, fitted);
             let farthest = nodes[count][..intervals]
                 .iter()
                 .fold(0.0f64, |d, n| d.max(libm::hypot(n[0], n[1])));
@@ -1174,20 +1154,8 @@ impl MinEnergySolver {
                     break;
                 }
             }
-            let att = {
-                let mut dense = core::mem::take(&mut self.dense);
-                let (shot, its) = self.multiple_shooting(
-                    setup,
-                    fitted,
-                    m,
-                    &mut nodes[index][..intervals],
-                    &mut dense,
-                );
-                self.dense = dense;
-                iterations += its;
-                self.levenberg_marquardt(setup, shot.unwrap_or(fitted), m)
-            };
-            iterations += att.iterations;
+            let (att, its) = self.polish(setup, fitted, m, &mut nodes[index][..intervals]);
+            iterations += its;
             if att.converged {
                 // Candidates come in preference order: with `StayNearTarget` the first converged
                 // one is kept; otherwise the least control energy.
@@ -1209,6 +1177,56 @@ impl MinEnergySolver {
             }
         }
         (best, iterations, worst)
+    }
+
+    /// Transcribes from the initial path already set (SQP), fits the law to the optimum and
+    /// writes the multiple-shooting interval starts into `nodes` (one per interval). Returns the
+    /// transcribed cost and the fitted scaled constants, or `None` if the transcription fails
+    /// or violates its constraints by more than 5 % of τ_f.
+    fn transcribe(
+        &mut self,
+        setup: &Setup,
+        length: f64,
+        nodes: &mut [[f64; 3]],
+    ) -> Option<(f64, [f64; 3])> {
+        let res = self
+            .direct
+            .solve(&self.table, setup.start, setup.tau_f, length)?;
+        if !(res.violation < 0.05 * setup.tau_f) {
+            return None;
+        }
+        let c = self
+            .direct
+            .fit(setup.start, res.length, setup.max_curvature, setup.position)?;
+        // Scale the transcription's τ to τ_f so the nodes sit on the RK4 grid.
+        let grid = setup.tau_f / setup.steps as f64;
+        let ratio = res.tau / setup.tau_f;
+        let intervals = nodes.len();
+        self.direct.states_at(
+            &self.table,
+            setup.start,
+            res.length,
+            |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
+            nodes,
+        );
+        Some((res.cost, setup.scaled(&c)))
+    }
+
+    /// Stages 2 and 3 from a fitted candidate: lifted multiple shooting from the transcribed
+    /// `nodes`, then the single-shooting polish. Returns the polish and the iterations spent.
+    fn polish(
+        &mut self,
+        setup: &Setup,
+        fitted: [f64; 3],
+        m: i32,
+        nodes: &mut [[f64; 3]],
+    ) -> (Attempt, usize) {
+        let mut dense = core::mem::take(&mut self.dense);
+        let (shot, shooting_iterations) =
+            self.multiple_shooting(setup, fitted, m, nodes, &mut dense);
+        self.dense = dense;
+        let att = self.levenberg_marquardt(setup, shot.unwrap_or(fitted), m);
+        (att, shooting_iterations + att.iterations)
     }
 
     /// Sets the transcription's initial path for `pass` (0: the smooth Bézier start; k > 0:
@@ -1274,38 +1292,11 @@ impl MinEnergySolver {
             else {
                 continue;
             };
-            let Some(res) = self
-                .direct
-                .solve(&self.table, setup.start, setup.tau_f, length)
-            else {
+            let Some((_, fitted)) = self.transcribe(setup, length, &mut nodes[..intervals]) else {
                 continue;
             };
-            if !(res.violation < 0.05 * setup.tau_f) {
-                continue;
-            }
-            let Some(c) =
-                self.direct
-                    .fit(setup.start, res.length, setup.max_curvature, setup.position)
-            else {
-                continue;
-            };
-            let fitted = setup.scaled(&c);
-            let grid = setup.tau_f / setup.steps as f64;
-            let ratio = res.tau / setup.tau_f;
-            self.direct.states_at(
-                &self.table,
-                setup.start,
-                res.length,
-                |j| Self::interval_start(setup, j, intervals) as f64 * grid * ratio,
-                &mut nodes[..intervals],
-            );
-            let mut dense = core::mem::take(&mut self.dense);
-            let (shot, its) =
-                self.multiple_shooting(setup, fitted, m, &mut nodes[..intervals], &mut dense);
-            self.dense = dense;
+            let (att, its) = self.polish(setup, fitted, m, &mut nodes[..intervals]);
             iterations += its;
-            let att = self.levenberg_marquardt(setup, shot.unwrap_or(fitted), m);
-            iterations += att.iterations;
             if att.converged {
                 return (Some((att, m)), iterations, worst);
             }
