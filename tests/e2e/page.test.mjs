@@ -318,8 +318,12 @@ test('release map click sets the release point; exports download; units convert'
   let moved = false;
   for (let attempt = 0; attempt < 3 && !moved; attempt++) {
     await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    const box = await page.locator('#view-release').boundingBox();
-    await page.mouse.click(box.x + box.width / 2 + 40, box.y + box.height / 2 - 60);
+    // `locator.click` scrolls the canvas into view and waits for it to be stable; a raw
+    // `mouse.click` at page coordinates misses when the map sits below the fold or the layout
+    // shifts as panels fill in.
+    const canvas = page.locator('#view-release');
+    const box = await canvas.boundingBox();
+    await canvas.click({ position: { x: box.width / 2 + 40, y: box.height / 2 - 60 } });
     moved = await page
       .waitForFunction((n) => document.querySelector('#release-north').value !== n, north0, { timeout: 15_000 })
       .then(() => true, () => false);
