@@ -462,6 +462,16 @@ pub enum Preference {
     StayNearTarget,
 }
 
+/// Keeps in `slot` whichever failed attempt (with its winding) ends nearest the target.
+fn keep_least_residual(slot: &mut Option<(Attempt, i32)>, att: Attempt, m: i32) {
+    if slot
+        .as_ref()
+        .map_or(true, |(w, _)| att.residual < w.residual)
+    {
+        *slot = Some((att, m));
+    }
+}
+
 /// Outcome of one Levenberg–Marquardt run.
 #[derive(Debug, Clone, Copy)]
 struct Attempt {
@@ -1024,12 +1034,7 @@ impl MinEnergySolver {
                 }
                 continue;
             }
-            if worst
-                .as_ref()
-                .map_or(true, |(w, _): &(Attempt, i32)| att.residual < w.residual)
-            {
-                worst = Some((att, m));
-            }
+            keep_least_residual(&mut worst, att, m);
         }
         (best, iterations, worst)
     }
@@ -1100,9 +1105,6 @@ impl MinEnergySolver {
             );
         }
         let mut candidates = [(f64::INFINITY, 0i32, [0.0; 3]); MOST];
-        // Farthest transcription node from the target, in minimum turn radii (whole numbers, so
-        // the ordering below is a total order with the cost as tie-break).
-        let mut excursion = [0i64; MOST];
         let mut nodes = [[[0.0; 3]; SHOOTING_INTERVALS_MAX]; MOST];
         let mut count = 0;
         for pass in 0..winding_count + 1 {
@@ -1121,25 +1123,13 @@ impl MinEnergySolver {
                 continue;
             };
             candidates[count] = (cost, m, fitted);
-            let farthest = nodes[count][..intervals]
-                .iter()
-                .fold(0.0f64, |d, n| d.max(libm::hypot(n[0], n[1])));
-            excursion[count] = libm::floor(farthest / setup.length) as i64;
             count += 1;
         }
         let mut order = [0usize; MOST];
         for (i, o) in order.iter_mut().enumerate() {
             *o = i;
         }
-        let stay_near = self.preference == Preference::StayNearTarget;
-        order[..count].sort_by(|&p, &q| {
-            let by_cost = candidates[p].0.total_cmp(&candidates[q].0);
-            if stay_near {
-                excursion[p].cmp(&excursion[q]).then(by_cost)
-            } else {
-                by_cost
-            }
-        });
+        order[..count].sort_by(|&p, &q| candidates[p].0.total_cmp(&candidates[q].0));
         let mut iterations = 0;
         let mut best: Option<(Attempt, i32)> = None;
         let mut worst: Option<(Attempt, i32)> = None;
@@ -1150,30 +1140,22 @@ impl MinEnergySolver {
             // per cent), and candidates come cheapest first: once one has converged, a
             // candidate whose transcription costs clearly more cannot win.
             if let Some((b, _)) = &best {
-                if !stay_near && cost > PRUNE_FACTOR * 2.0 * b.energy {
+                if cost > PRUNE_FACTOR * 2.0 * b.energy {
                     break;
                 }
             }
             let (att, its) = self.polish(setup, fitted, m, &mut nodes[index][..intervals]);
             iterations += its;
             if att.converged {
-                // Candidates come in preference order: with `StayNearTarget` the first converged
-                // one is kept; otherwise the least control energy.
-                if best
-                    .as_ref()
-                    .map_or(true, |(b, _)| !stay_near && att.energy < b.energy)
-                {
+                if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
                     best = Some((att, m));
                 }
                 found += 1;
                 if found >= self.solutions_compared {
                     break;
                 }
-            } else if worst
-                .as_ref()
-                .map_or(true, |(w, _)| att.residual < w.residual)
-            {
-                worst = Some((att, m));
+            } else {
+                keep_least_residual(&mut worst, att, m);
             }
         }
         (best, iterations, worst)
@@ -1300,12 +1282,7 @@ impl MinEnergySolver {
             if att.converged {
                 return (Some((att, m)), iterations, worst);
             }
-            if worst
-                .as_ref()
-                .map_or(true, |(w, _)| att.residual < w.residual)
-            {
-                worst = Some((att, m));
-            }
+            keep_least_residual(&mut worst, att, m);
         }
         (None, iterations, worst)
     }
