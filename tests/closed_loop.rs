@@ -2,7 +2,8 @@
 //! (`guidance::select::Guidance`) on the 6-DOF-free truth model of `sim::drop::fly`. Measured
 //! figures are printed (`-- --nocapture`).
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::soundings_dir;
 
 use glam::DVec2;
 use parafoil_planner::api::{self, FlightOutput, Prepared};
@@ -13,18 +14,6 @@ use parafoil_planner::wind::source::WindSource;
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
 pub const GOLDEN_FLIGHT_HASH: &str = "b671f5ad66801583";
-
-/// shared/ lives next to the repository (CI) or two levels up (a worktree under /work/wt).
-fn soundings_dir() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for c in [root.join("../shared"), root.join("../../shared")] {
-        let d = c.join("data/soundings");
-        if d.is_dir() {
-            return d;
-        }
-    }
-    panic!("shared/data/soundings not found next to the crate; these tests need it");
-}
 
 fn scenario(preset: Preset, wind: WindSource) -> Scenario {
     let json = format!(

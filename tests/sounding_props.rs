@@ -1,7 +1,10 @@
 //! Arbitrary and mutated input never panics: it parses, or fails with a located parse error
 //! (line ≥ 1) or a size-limit error.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+
+mod common;
+use common::soundings_dir;
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
@@ -9,17 +12,6 @@ use proptest::prelude::*;
 use parafoil_planner::wind::sounding::{list_soundings, parse_wind_text};
 use parafoil_planner::wind::source::WindSource;
 use parafoil_planner::Error;
-
-fn soundings_dir() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for c in [root.join("../shared"), root.join("../../shared")] {
-        let d = c.join("data/soundings");
-        if d.is_dir() {
-            return d;
-        }
-    }
-    panic!("shared/data/soundings not found next to the crate; these tests need it");
-}
 
 /// The real files, plus small IGRA and simple-CSV samples (no real ones are shipped).
 fn corpus() -> &'static [Vec<u8>] {

@@ -3,7 +3,8 @@
 //! cross-checked with an independent fixed-column count of the rows that have HGHT, DRCT and
 //! SKNT (or the CSV's last two columns) filled.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::soundings_dir;
 
 use parafoil_planner::model::atmosphere::geometric_from_geopotential;
 use parafoil_planner::wind::sounding::{
@@ -14,23 +15,6 @@ use parafoil_planner::wind::source::WindSource;
 use parafoil_planner::Error;
 
 const KT: f64 = 1852.0 / 3600.0;
-
-/// shared/ lives next to the repository (CI) or two levels up (a worktree under /work/wt).
-fn soundings_dir() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for c in [root.join("../shared"), root.join("../../shared")] {
-        let d = c.join("data/soundings");
-        if d.is_dir() {
-            return d;
-        }
-    }
-    panic!(
-        "shared/data/soundings not found (tried {}/../shared and {}/../../shared); \
-         these tests need the real soundings",
-        root.display(),
-        root.display()
-    );
-}
 
 fn read(name: &str) -> String {
     let p = soundings_dir().join(name);
