@@ -133,6 +133,30 @@ fn threads(requested: Option<usize>) -> usize {
         .max(1)
 }
 
+/// Any report as a JSON value.
+pub fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value, parafoil_planner::Error> {
+    serde_json::to_value(v).map_err(|e| parafoil_planner::Error::Planning(e.to_string()))
+}
+
+/// Prints `v` as pretty JSON with `extra` fields added (the bulk series that serde skips so the
+/// wasm bindings can hand them over as typed arrays).
+pub fn print_json_with<'a, T: serde::Serialize>(
+    v: &T,
+    extra: impl IntoIterator<Item = (&'a str, serde_json::Value)>,
+) -> Result<(), parafoil_planner::Error> {
+    let mut value = to_json(v)?;
+    if let Some(obj) = value.as_object_mut() {
+        for (name, series) in extra {
+            obj.insert(name.to_string(), series);
+        }
+    }
+    outln!(
+        "{}",
+        serde_json::to_string_pretty(&value).unwrap_or_default()
+    );
+    Ok(())
+}
+
 /// Reads and prepares a scenario file (size-bounded; errors name the file).
 pub fn read_scenario(
     path: &std::path::Path,

@@ -6,24 +6,15 @@ use parafoil_planner::api::{self, Prepared};
 use parafoil_planner::planning::release::MarginMapSpec;
 use parafoil_planner::Error;
 
-use super::read_scenario;
+use super::{print_json_with, read_scenario};
 
 /// `parafoil plan SCENARIO.json [--json]`.
 pub fn plan(path: &Path, json: bool) -> Result<(), Error> {
     let prepared = read_scenario(path)?;
     let out = api::plan(&prepared)?;
     if json {
-        let mut value = serde_json::to_value(&out).map_err(|e| Error::Planning(e.to_string()))?;
-        if let Some(obj) = value.as_object_mut() {
-            for (name, series) in out.series() {
-                obj.insert(name.to_string(), serde_json::json!(series));
-            }
-        }
-        outln!(
-            "{}",
-            serde_json::to_string_pretty(&value).unwrap_or_default()
-        );
-        return Ok(());
+        let series = out.series().map(|(name, s)| (name, serde_json::json!(s)));
+        return print_json_with(&out, series);
     }
     print_wind_line(&prepared);
     outln!(
@@ -101,15 +92,7 @@ pub fn margin_map(
     let out = api::margin_map(&prepared, &spec)?;
     let elapsed = start.elapsed();
     if json {
-        let mut value = serde_json::to_value(&out).map_err(|e| Error::Planning(e.to_string()))?;
-        if let Some(obj) = value.as_object_mut() {
-            obj.insert("eta".into(), serde_json::json!(out.eta));
-        }
-        outln!(
-            "{}",
-            serde_json::to_string_pretty(&value).unwrap_or_default()
-        );
-        return Ok(());
+        return print_json_with(&out, [("eta", serde_json::json!(out.eta))]);
     }
     print_wind_line(&prepared);
     outln!(

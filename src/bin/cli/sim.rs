@@ -11,11 +11,7 @@ use parafoil_planner::scenario::GuidanceKind;
 use parafoil_planner::wind::profile::WindProfile;
 use parafoil_planner::Error;
 
-use super::read_scenario;
-
-fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value, Error> {
-    serde_json::to_value(v).map_err(|e| Error::Planning(e.to_string()))
-}
+use super::{print_json_with, read_scenario, to_json};
 
 /// `parafoil simulate SCENARIO.json [--guidance G] [--json]`.
 pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), Error> {
@@ -27,18 +23,9 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
     let out = api::simulate(&prepared)?;
     let elapsed = start.elapsed();
     if json {
-        let mut value = to_json(&out)?;
-        if let Some(obj) = value.as_object_mut() {
-            for (name, series) in out.series() {
-                obj.insert(name.into(), serde_json::json!(series));
-            }
-            obj.insert("phase".into(), serde_json::json!(out.phase));
-        }
-        outln!(
-            "{}",
-            serde_json::to_string_pretty(&value).unwrap_or_default()
-        );
-        return Ok(());
+        let series = out.series().map(|(name, s)| (name, serde_json::json!(s)));
+        let phase = ("phase", serde_json::json!(out.phase));
+        return print_json_with(&out, series.into_iter().chain([phase]));
     }
     outln!(
         "guidance: {}   flight time {:.1} s   ({:.2} ms to simulate)",
