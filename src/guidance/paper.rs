@@ -443,13 +443,12 @@ impl GuidanceLaw for PaperGuidance {
             .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
         let mut want = !self.has_plan || self.options.replan_every_cycle;
-        let turn_height = self.planner.performance.tau_360();
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
             // management (the first cycle with η ≤ 5, Sec. IV). With lateral control only,
             // also at the rate limit while a full turn's height is left (module docs).
-            let periodic = !self.longitudinal_control && h > turn_height;
+            let periodic = !self.longitudinal_control && h > self.planner.performance.tau_360();
             want |= periodic
                 || self.errors.magnitude() > self.options.replan_threshold_m
                 || tau > self.plan.reference.tau_end()
