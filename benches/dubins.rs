@@ -59,7 +59,9 @@ fn bench_words(c: &mut Criterion) {
     // The six costs τ (every word's segments computed, in the compact form of the fast core).
     g.bench_function("ours: all six words (tau)", |b| {
         b.iter(|| {
-            word_set(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g).map(|w| w.tau)
+            let _ = black_box(
+                word_set(black_box(one.0), black_box(one.1), black_box(r), k_t, k_g).map(|w| w.tau),
+            );
         })
     });
     // The same expanded into six `Option<WordPath>` (each repeats start, radius and slopes).

@@ -30,6 +30,37 @@ pub fn rad_to_deg(rad: f64) -> f64 {
     rad * (180.0 / core::f64::consts::PI)
 }
 
+/// `libm::atan2(y, x)`, bit for bit, faster where the signs of `x` and `y` vary: for finite
+/// nonzero arguments less than 2⁶⁰ apart in magnitude it is libm's own generic path,
+/// atan(|y/x|) then ±z or ±(π − z), with the quadrant selected without branches (libm
+/// branches on it, which mispredicts on the random quadrants of the Dubins synthesis and keeps
+/// the CPU from overlapping consecutive calls); every other argument goes to libm.
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    const PI_LO: f64 = 1.224_646_799_147_353_2e-16; // π − fl(π), libm's constant
+    const SIGN: u64 = 1 << 63;
+    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
+    let (ex, ey) = (exponent(x), exponent(y));
+    // Zero, subnormal, infinite or NaN arguments, or |y/x| beyond 2^±60 (libm's special
+    // cases start at 2^±63): libm.
+    if ex == 0 || ey == 0 || ex == 0x7ff || ey == 0x7ff || (ex - ey).abs() >= 60 {
+        return atan2_special(y, x);
+    }
+    let z = libm::atan((y / x).abs());
+    let left = 0u64.wrapping_sub(x.to_bits() >> 63); // all ones when x < 0
+    let folded = core::f64::consts::PI - (z - PI_LO);
+    let magnitude = f64::from_bits((folded.to_bits() & left) | (z.to_bits() & !left));
+    // libm's (z − π_lo) − π for y < 0, x < 0 is exactly −(π − (z − π_lo)).
+    f64::from_bits(magnitude.to_bits() ^ (y.to_bits() & SIGN))
+}
+
+/// The special cases of [`atan2`], out of line.
+#[cold]
+#[inline(never)]
+fn atan2_special(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
 /// Wraps an angle to `[0, 2π)`.
 #[inline]
 pub fn wrap_two_pi(a: f64) -> f64 {
@@ -156,6 +187,69 @@ impl PlanningFrame {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`atan2`] is libm's bit for bit: random quadrants and magnitudes, the axes, the edges of
+    /// the fast path's magnitude window, zeros, subnormals, infinities and NaN.
+    #[test]
+    fn atan2_is_libm_bit_for_bit() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let specials = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            5e-324,
+            -5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            core::f64::consts::PI,
+        ];
+        let mut pairs: Vec<(f64, f64)> = Vec::new();
+        for &a in &specials {
+            for &b in &specials {
+                pairs.push((a, b));
+            }
+        }
+        for _ in 0..400_000 {
+            // Uniform in [−4, 4] half the time, random bit patterns (any exponent) otherwise.
+            let (u, v) = (next(), next());
+            if u & 1 == 0 {
+                let unit = |w: u64| (w >> 11) as f64 / (1u64 << 53) as f64 * 8.0 - 4.0;
+                pairs.push((unit(u), unit(v)));
+            } else {
+                pairs.push((f64::from_bits(u), f64::from_bits(v)));
+            }
+        }
+        for i in 0..1000 {
+            // x = 1 exactly: libm answers atan(y) there.
+            let y = (i as f64 - 500.0) * 0.013;
+            pairs.push((y, 1.0));
+        }
+        for k in 50..70 {
+            let scale = libm::ldexp(1.0, k);
+            for (y, x) in [(1.3, 0.7), (-1.3, 0.7), (1.3, -0.7), (-1.3, -0.7)] {
+                pairs.push((y * scale, x));
+                pairs.push((y, x * scale));
+            }
+        }
+        for (y, x) in pairs {
+            let (ours, theirs) = (atan2(y, x), libm::atan2(y, x));
+            assert!(
+                ours.to_bits() == theirs.to_bits() || (ours.is_nan() && theirs.is_nan()),
+                "atan2({y:e}, {x:e}) = {ours:e}, libm {theirs:e}"
+            );
+        }
+    }
 
     #[test]
     fn wind_from_270_blows_toward_east() {

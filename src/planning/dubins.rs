@@ -18,20 +18,19 @@
 //! (use [`WordPath::sample_into`] in loops).
 //!
 //! ## Speed
-//! The cost is set by libm (all transcendental math goes through it, for determinism); the
-//! code around it computes each shared quantity once and keeps the hot path free of validation,
-//! allocation and data-dependent branches on angles:
-//! - [`Setup`] (once per start/goal pair): 1 `atan2` (Γ), 2 `sincos` (λ, μ), 1 `sqrt`; λ and μ
-//!   are wrapped without `floor` ([`wrap_angle`]'s fast path, same bits).
+//! The cost is set by libm (all transcendental math goes through it, for determinism) and by
+//! how well the CPU overlaps its calls, which are independent of each other:
+//! - [`Setup`] (once per start/goal pair) works in the start's heading frame: 2 `sincos` (ψ0
+//!   and the heading change), no `atan2` (the paper's line-of-sight angle Γ is not needed).
 //! - [`Setup::word_set`] (all six words, compact [`WordSet`]): 4 `atan2` (RSR/RLR and LSL/LRL
 //!   share the direction between their outer centres; each mixed word's two inverse tangents
 //!   are one `atan2` of a product), 4 `sqrt`, and 1 `acos` per CCC word that exists (none when
-//!   the outer centres are more than 4r apart). Wraps are branch-free ±2π steps.
-//! - [`Setup::least_tau_path`] (the least-τ word, what [`min_altitude_path`] and
-//!   [`altitude_margin_for`] ask): the same words, evaluated in order of a libm-free lower bound
-//!   of their τ and skipped once the bound exceeds the best τ found (about 1.1 words evaluated
-//!   per query far from the goal, 2.7 within a few radii). Its result is bit for bit the full
-//!   scan's.
+//!   the outer centres are more than 4r apart). All of them are issued back to back before the
+//!   arithmetic that uses them; [`crate::frames::atan2`] is libm's `atan2` bit for bit without
+//!   its quadrant branches. The heading change is kept in (−π, π], so that every wrap is one
+//!   branch-free ±2π step.
+//! - [`Setup::least_tau_path`] (what [`min_altitude_path`] and [`altitude_margin_for`] ask) is
+//!   the same full scan: skipping words by lower bounds of their τ measured slower.
 //!
 //! Validation happens once at the public entry points ([`word_set`], [`all_words`],
 //! [`min_altitude_path`], [`Setup::new`]); the `Setup` methods do none.
@@ -88,18 +87,32 @@ fn snap_below_two_pi(w: f64) -> f64 {
     f64::from_bits(w.to_bits() & !snap)
 }
 
-/// W(a) for the bounded differences of angles inside the synthesis (|a| < 6π): the same value as
-/// [`wrap_angle`] up to rounding (two ±2π steps instead of a − 2π·floor(a/2π)), branch-free.
+/// W(a) for a ∈ [−2π, 4π), one branch-free ±2π step: every wrap of the six words but the last
+/// turn of a CCC word, whose arguments are sums of angles in (−π, π] and [0, 2π) chosen to stay
+/// inside it (out of it, or NaN, falls back to [`wrap_angle`]).
 #[inline(always)]
-fn wrap_near(a: f64) -> f64 {
-    let w = shift_once(shift_once(a));
+fn wrap_once(a: f64) -> f64 {
+    let w = shift_once(a);
     if !(0.0..TWO_PI).contains(&w) {
-        return wrap_far(a); // out of the bounded range, or NaN (rare)
+        return wrap_far(a);
     }
     snap_below_two_pi(w)
 }
 
-/// [`wrap_angle`] out of line, for the rare fallback of [`wrap_near`] (keeps the inlined
+/// W(a) for a ∈ [−4π, 6π), two branch-free ±2π steps: the last turn of a CCC word, p − t ∓ β,
+/// reaches below −2π when the middle turn p is short (the modified-Dubins search's
+/// short-middle branch, or a long middle snapped to 0). The same bits as [`wrap_once`] wherever
+/// one step suffices.
+#[inline(always)]
+fn wrap_twice(a: f64) -> f64 {
+    let w = shift_once(shift_once(a));
+    if !(0.0..TWO_PI).contains(&w) {
+        return wrap_far(a);
+    }
+    snap_below_two_pi(w)
+}
+
+/// [`wrap_angle`] out of line, for the rare fallback of [`wrap_once`] (keeps the inlined
 /// synthesis small).
 #[cold]
 #[inline(never)]
@@ -373,27 +386,27 @@ impl Segments {
     }
 }
 
-/// The radius-independent set-up of a start/goal pair (corrected eqs. 78–81, errata E1–E2):
-/// Γ, λ = W(ψ0 − Γ), μ = W(ψf − Γ), d and their sines and cosines. Build it once and evaluate any
-/// word at any radius with [`Setup::segments`] (the modified-Dubins iteration does exactly that).
+/// The radius-independent set-up of a start/goal pair (corrected eqs. 78–81, errata E1–E2),
+/// in the start's heading frame: the start at the origin heading 0, the goal at (X, Y) with
+/// heading β ≡ ψf − ψ0 (in (−π, π]). The paper rotates by the line-of-sight angle Γ instead (λ = W(ψ0 − Γ),
+/// μ = W(ψf − Γ)); every formula below is its formula at λ = 0, μ = β with the goal's offset
+/// across the line of sight added, the same geometry without the `atan2` of Γ. Build it once and
+/// evaluate any word at any radius with [`Setup::segments`] (the modified-Dubins iteration does
+/// exactly that).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Setup {
     /// Start configuration.
     pub start: Config,
     /// Goal configuration.
     pub goal: Config,
-    /// Line-of-sight angle Γ (eq. 78), rad; 0 when d = 0.
-    pub gamma: f64,
-    /// λ = W(ψ0 − Γ) (eq. 79 corrected).
-    pub lambda: f64,
-    /// μ = W(ψf − Γ) (eq. 80 corrected).
-    pub mu: f64,
-    /// Distance d (eq. 81), m.
-    pub d: f64,
-    sin_l: f64,
-    cos_l: f64,
-    sin_m: f64,
-    cos_m: f64,
+    /// The goal's position in the start's heading frame, m (X ahead, Y to the right).
+    pub goal_x: f64,
+    /// See [`Setup::goal_x`].
+    pub goal_y: f64,
+    /// Heading change β = ψf − ψ0 wrapped to (−π, π], rad.
+    pub heading_change: f64,
+    sin_b: f64,
+    cos_b: f64,
 }
 
 impl Setup {
@@ -411,33 +424,30 @@ impl Setup {
     pub fn new_unchecked(start: Config, goal: Config) -> Setup {
         let dx = goal.x - start.x;
         let dy = goal.y - start.y;
-        let d = libm::sqrt(dx * dx + dy * dy);
-        let gamma = if d > 0.0 { libm::atan2(dy, dx) } else { 0.0 };
-        let lambda = wrap_angle(start.psi - gamma);
-        let mu = wrap_angle(goal.psi - gamma);
-        let (sin_l, cos_l) = libm::sincos(lambda);
-        let (sin_m, cos_m) = libm::sincos(mu);
+        let (sin_0, cos_0) = libm::sincos(start.psi);
+        // In (−π, π], so that every angle sum of the six words stays within one 2π step.
+        let heading_change = wrap_angle(goal.psi - start.psi);
+        let above = 0u64.wrapping_sub(u64::from(heading_change > core::f64::consts::PI));
+        let heading_change = heading_change - f64::from_bits(above & TWO_PI.to_bits());
+        let (sin_b, cos_b) = libm::sincos(heading_change);
         Setup {
             start,
             goal,
-            gamma,
-            lambda,
-            mu,
-            d,
-            sin_l,
-            cos_l,
-            sin_m,
-            cos_m,
+            goal_x: cos_0 * dx + sin_0 * dy,
+            goal_y: cos_0 * dy - sin_0 * dx,
+            heading_change,
+            sin_b,
+            cos_b,
         }
     }
 
-    /// The vector (b, a) between the two right-turn centres in the line-of-sight frame (RSR,
-    /// RLR): its direction is the straight's heading θ of RSR.
+    /// The vector (b, a) between the two right-turn centres (RSR, RLR): its direction is the
+    /// straight's heading θ of RSR.
     #[inline(always)]
     fn right_centres(&self, r: f64) -> (f64, f64) {
         (
-            r * (self.cos_m - self.cos_l),
-            self.d + r * (self.sin_l - self.sin_m),
+            self.goal_y + r * (self.cos_b - 1.0),
+            self.goal_x - r * self.sin_b,
         )
     }
 
@@ -445,8 +455,8 @@ impl Setup {
     #[inline(always)]
     fn left_centres(&self, r: f64) -> (f64, f64) {
         (
-            r * (self.cos_l - self.cos_m),
-            self.d - r * self.sin_l + r * self.sin_m,
+            self.goal_y + r * (1.0 - self.cos_b),
+            self.goal_x + r * self.sin_b,
         )
     }
 
@@ -454,8 +464,8 @@ impl Setup {
     #[inline(always)]
     fn right_left_centres(&self, r: f64) -> (f64, f64) {
         (
-            -r * (self.cos_l + self.cos_m),
-            self.d + r * (self.sin_l + self.sin_m),
+            self.goal_y - r * (1.0 + self.cos_b),
+            self.goal_x + r * self.sin_b,
         )
     }
 
@@ -463,8 +473,8 @@ impl Setup {
     #[inline(always)]
     fn left_right_centres(&self, r: f64) -> (f64, f64) {
         (
-            r * (self.cos_l + self.cos_m),
-            self.d - r * (self.sin_l + self.sin_m),
+            self.goal_y + r * (1.0 + self.cos_b),
+            self.goal_x - r * self.sin_b,
         )
     }
 
@@ -477,7 +487,6 @@ impl Setup {
         let (a_rl, b_rl) = self.right_left_centres(r);
         let (a_lr, b_lr) = self.left_right_centres(r);
         Centres {
-            r,
             ar,
             br,
             d2r: ar * ar + br * br,
@@ -499,11 +508,11 @@ impl Setup {
         match word {
             Word::Rsr => {
                 let (a, b) = self.right_centres(r);
-                Some(self.rsr_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r))
+                Some(self.rsr_from(libm::sqrt(a * a + b * b), crate::frames::atan2(a, b), r))
             }
             Word::Lsl => {
                 let (a, b) = self.left_centres(r);
-                Some(self.lsl_from(libm::sqrt(a * a + b * b), libm::atan2(a, b), r))
+                Some(self.lsl_from(libm::sqrt(a * a + b * b), crate::frames::atan2(a, b), r))
             }
             Word::Rsl => {
                 let (a, b) = self.right_left_centres(r);
@@ -523,60 +532,55 @@ impl Setup {
     #[inline(always)]
     fn rsr_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
-            t: wrap_near(theta - self.lambda),
+            t: wrap_once(theta),
             p,
-            q: wrap_near(self.mu - theta),
+            q: wrap_once(self.heading_change - theta),
         };
-        on_circle(general, || wrap_near(self.mu - self.lambda), r)
+        on_circle(general, || wrap_once(self.heading_change), r)
     }
 
     /// LSL (eq. 92) from the left-centre distance p and direction θ: always exists.
     #[inline(always)]
     fn lsl_from(&self, p: f64, theta: f64, r: f64) -> Segments {
         let general = Segments {
-            t: wrap_near(self.lambda - theta),
+            t: wrap_once(-theta),
             p,
-            q: wrap_near(theta - self.mu),
+            q: wrap_once(theta - self.heading_change),
         };
-        on_circle(general, || wrap_near(self.lambda - self.mu), r)
+        on_circle(general, || wrap_once(-self.heading_change), r)
     }
 
     /// RSL (eq. 86, erratum E3) from the vector (b, a) between its centres and its straight
     /// length p (it exists while the centres are at least 2r apart).
     #[inline(always)]
     fn rsl_from(&self, a: f64, b: f64, p: f64, r: f64) -> Segments {
-        // θ = atan2(a, b) + atan2(2r, p), as one atan2 of the product (b + ia)(p + i2r);
-        // |(b, a)| ≥ 2r > 0 here, so the product never vanishes.
-        let theta = libm::atan2(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
+        self.rsl_with(rsl_heading(a, b, p, r), p)
+    }
+
+    /// RSL from its straight's heading θ and length p.
+    #[inline(always)]
+    fn rsl_with(&self, theta: f64, p: f64) -> Segments {
         Segments {
-            t: wrap_near(theta - self.lambda),
+            t: wrap_once(theta),
             p,
-            q: wrap_near(theta - self.mu),
+            q: wrap_once(theta - self.heading_change),
         }
     }
 
     /// LSR (eq. 88, erratum E4), as [`Setup::rsl_from`].
     #[inline(always)]
     fn lsr_from(&self, a: f64, b: f64, p: f64, r: f64) -> Segments {
-        // θ = atan2(a, b) − atan2(2r, p) = arg((b + ia)(p − i2r)).
-        let theta = libm::atan2(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
+        self.lsr_with(lsr_heading(a, b, p, r), p)
+    }
+
+    /// LSR from its straight's heading θ and length p.
+    #[inline(always)]
+    fn lsr_with(&self, theta: f64, p: f64) -> Segments {
         Segments {
-            t: wrap_near(self.lambda - theta),
+            t: wrap_once(-theta),
             p,
-            q: wrap_near(self.mu - theta),
+            q: wrap_once(self.heading_change - theta),
         }
-    }
-
-    /// RSL from the shared centres, `None` when it does not exist.
-    #[inline(always)]
-    fn rsl(&self, c: &Centres) -> Option<Segments> {
-        Some(self.rsl_from(c.a_rl, c.b_rl, c.p_rl?, c.r))
-    }
-
-    /// LSR from the shared centres, `None` when it does not exist.
-    #[inline(always)]
-    fn lsr(&self, c: &Centres) -> Option<Segments> {
-        Some(self.lsr_from(c.a_lr, c.b_lr, c.p_lr?, c.r))
     }
 
     /// LRL (eq. 94, erratum E8): exists while the left centres are at most 4r apart.
@@ -584,17 +588,17 @@ impl Setup {
     fn lrl(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.left_centres(r);
         let p = ccc_middle(ccc_cosine(a * a + b * b, r), long)?;
-        Some(self.lrl_from(p, libm::atan2(a, b)))
+        Some(self.lrl_from(p, crate::frames::atan2(a, b)))
     }
 
     /// LRL from its middle angle p and the left-centre direction θ.
     #[inline(always)]
     fn lrl_from(&self, p: f64, theta: f64) -> Segments {
-        let t = wrap_near(self.lambda + 0.5 * p - theta);
+        let t = wrap_once(0.5 * p - theta);
         Segments {
             t,
             p,
-            q: wrap_near(self.lambda - t + p - self.mu),
+            q: wrap_twice(p - t - self.heading_change),
         }
     }
 
@@ -603,17 +607,17 @@ impl Setup {
     fn rlr(&self, r: f64, long: bool) -> Option<Segments> {
         let (a, b) = self.right_centres(r);
         let p = ccc_middle(ccc_cosine(a * a + b * b, r), long)?;
-        Some(self.rlr_from(p, libm::atan2(a, b)))
+        Some(self.rlr_from(p, crate::frames::atan2(a, b)))
     }
 
     /// RLR from its middle angle p and the right-centre direction θ.
     #[inline(always)]
     fn rlr_from(&self, p: f64, theta: f64) -> Segments {
-        let t = wrap_near(-self.lambda + 0.5 * p + theta);
+        let t = wrap_once(0.5 * p + theta);
         Segments {
             t,
             p,
-            q: wrap_near(self.mu - self.lambda - t + p),
+            q: wrap_twice(self.heading_change - t + p),
         }
     }
 
@@ -665,27 +669,38 @@ impl Setup {
             tau: [f64::INFINITY; 6],
             exists: [true, true, false, false, false, false],
         };
+        // Every transcendental call first, back to back, and the arithmetic that uses them
+        // after: the calls are independent, and the CPU overlaps them only while nothing waits
+        // on a result in between (measured: 361 → ns).
+        // RSR and RLR share the right-centre direction, LSL and LRL the left one.
+        let (thr, thl) = (
+            crate::frames::atan2(c.ar, c.br),
+            crate::frames::atan2(c.al, c.bl),
+        );
+        let th_rl = c.p_rl.map(|p| (rsl_heading(c.a_rl, c.b_rl, p, r), p));
+        let th_lr = c.p_lr.map(|p| (lsr_heading(c.a_lr, c.b_lr, p, r), p));
+        let acos_r = ccc_acos(ccc_cosine(c.d2r, r));
+        let acos_l = ccc_acos(ccc_cosine(c.d2l, r));
+        let (p_rr, p_ll) = (libm::sqrt(c.d2r), libm::sqrt(c.d2l));
         let mut put = |word: Word, s: Segments| {
             let i = word.index();
             out.segments[i] = s;
             out.tau[i] = s.tau(word, r, turn_slope, glide_slope);
             out.exists[i] = true;
         };
-        // RSR and RLR share the right-centre direction, LSL and LRL the left one.
-        let (thr, thl) = (libm::atan2(c.ar, c.br), libm::atan2(c.al, c.bl));
-        put(Word::Rsr, self.rsr_from(libm::sqrt(c.d2r), thr, r));
-        put(Word::Lsl, self.lsl_from(libm::sqrt(c.d2l), thl, r));
-        if let Some(s) = self.rsl(&c) {
-            put(Word::Rsl, s);
+        put(Word::Rsr, self.rsr_from(p_rr, thr, r));
+        put(Word::Lsl, self.lsl_from(p_ll, thl, r));
+        if let Some((theta, p)) = th_rl {
+            put(Word::Rsl, self.rsl_with(theta, p));
         }
-        if let Some(s) = self.lsr(&c) {
-            put(Word::Lsr, s);
+        if let Some((theta, p)) = th_lr {
+            put(Word::Lsr, self.lsr_with(theta, p));
         }
-        if let Some(p) = ccc_middle(ccc_cosine(c.d2r, r), true) {
-            put(Word::Rlr, self.rlr_from(p, thr));
+        if let Some(alpha) = acos_r {
+            put(Word::Rlr, self.rlr_from(ccc_middle_from(alpha, true), thr));
         }
-        if let Some(p) = ccc_middle(ccc_cosine(c.d2l, r), true) {
-            put(Word::Lrl, self.lrl_from(p, thl));
+        if let Some(alpha) = acos_l {
+            put(Word::Lrl, self.lrl_from(ccc_middle_from(alpha, true), thl));
         }
         out
     }
@@ -696,190 +711,20 @@ impl Setup {
         self.word_set(r, turn_slope, glide_slope).paths()
     }
 
-    /// The word of least τ on radius `r`: the same path, bit for bit, as
-    /// `least_tau(&self.all_words(..))`, but words are evaluated in order of a cheap lower
-    /// bound of their τ and skipped once that bound exceeds the best τ found, which saves most
-    /// `atan2`/`acos` calls.
-    ///
-    /// The bounds use no transcendental call: the straight length p is exact, and the turns
-    /// are bounded through their sum modulo 2π (RSR: t + q ≡ μ − λ, LSL: t + q ≡ λ − μ,
-    /// RSL/LSR: t − q ≡ ±(μ − λ), so t + q ≥ the distance of μ − λ to 0 mod 2π; CCC: a bound
-    /// of the middle turn p ≥ π from the centre distance)
-    /// and, for CSC words, through each turn with the straight's heading θ = atan2(a, b)
-    /// confined to |θ| ≤ |a|/b; a slack of [`BOUND_SLACK`] rad covers the wrap snaps and
-    /// rounding. Rounding is monotone, so a bound below a word's exact turn total stays below
-    /// its computed τ.
+    /// The word of least τ on radius `r` (ties go to the earlier word of [`Word::ALL`]): the
+    /// full scan of [`Setup::word_set`]. A search that skipped words by cheap lower bounds of
+    /// their τ was tried and measured slower (`benches/dubins.rs`: 86 against 59 µs per 256
+    /// configurations): evaluating words one at a time behind data-dependent branches keeps the
+    /// CPU from overlapping the libm calls, which the back-to-back scan lets it do.
     #[inline]
     pub fn least_tau_path(&self, r: f64, turn_slope: f64, glide_slope: f64) -> WordPath {
-        let c = self.centres(r);
-        let (p_rr, p_ll) = (libm::sqrt(c.d2r), libm::sqrt(c.d2l));
-        let (c_rlr, c_lrl) = (ccc_cosine(c.d2r, r), ccc_cosine(c.d2l, r));
-        let turn = r * turn_slope;
-        let (lambda, mu) = (self.lambda, self.mu);
-        let w_ml = wrap_near(mu - lambda);
-        let w_lm = wrap_near(lambda - mu);
-        // Turn totals from the sums modulo 2π (valid for every word, and for the single arc
-        // RSR/LSL take on the start circle) ...
-        let mixed_turns = (w_ml.min(TWO_PI - w_ml) - BOUND_SLACK).max(0.0);
-        let (rsr_sum, lsl_sum) = (same_side_turns(w_ml), same_side_turns(w_lm));
-        // ... and from each turn separately, with the straight's heading θ within ±ε of the
-        // line of sight (tight far from the goal, where the sums bound only half the words).
-        let e = heading_spread(c.ar, c.br);
-        let rsr_turns = if p_rr < ON_CIRCLE_TOLERANCE * r {
-            rsr_sum
-        } else {
-            rsr_sum.max(arc_bound(-lambda, e) + arc_bound(mu, e))
-        };
-        let e = heading_spread(c.al, c.bl);
-        let lsl_turns = if p_ll < ON_CIRCLE_TOLERANCE * r {
-            lsl_sum
-        } else {
-            lsl_sum.max(arc_bound(lambda, e) + arc_bound(-mu, e))
-        };
-        let rsl = c.p_rl.map_or(f64::INFINITY, |p| {
-            let (a, b) = (c.a_rl, c.b_rl);
-            let e = heading_spread(a * p + 2.0 * r * b, b * p - 2.0 * r * a);
-            let turns = mixed_turns.max(arc_bound(-lambda, e) + arc_bound(-mu, e));
-            turn * turns + glide_slope * p
-        });
-        let lsr = c.p_lr.map_or(f64::INFINITY, |p| {
-            let (a, b) = (c.a_lr, c.b_lr);
-            let e = heading_spread(a * p - 2.0 * r * b, b * p + 2.0 * r * a);
-            let turns = mixed_turns.max(arc_bound(lambda, e) + arc_bound(mu, e));
-            turn * turns + glide_slope * p
-        });
-        let straight = |p: f64| if p < ON_CIRCLE_TOLERANCE * r { 0.0 } else { p };
-        let mut bound = [
-            turn * rsr_turns + glide_slope * straight(p_rr),
-            turn * lsl_turns + glide_slope * straight(p_ll),
-            rsl,
-            lsr,
-            turn * ccc_turns(c_rlr, p_rr, r),
-            turn * ccc_turns(c_lrl, p_ll, r),
-        ];
-        if bound.iter().any(|b| b.is_nan()) {
-            return self.least_tau_full_scan(r, turn_slope, glide_slope);
-        }
-        let mut best = 6;
-        let mut best_tau = f64::INFINITY;
-        let mut best_segments = Segments::default();
-        let (mut thr, mut thl) = (None, None);
-        let direction =
-            |slot: &mut Option<f64>, a: f64, b: f64| *slot.get_or_insert_with(|| libm::atan2(a, b));
-        loop {
-            // The unevaluated word of least bound (the earliest on ties).
-            let mut k = 6;
-            let mut least = f64::INFINITY;
-            for (i, &b) in bound.iter().enumerate() {
-                if b < least {
-                    least = b;
-                    k = i;
-                }
-            }
-            if k == 6 || least > best_tau {
-                break;
-            }
-            bound[k] = f64::INFINITY;
-            // RSR and RLR share the right-centre direction, LSL and LRL the left one.
-            let segments = match k {
-                0 => Some(self.rsr_from(p_rr, direction(&mut thr, c.ar, c.br), r)),
-                4 => ccc_middle(c_rlr, true)
-                    .map(|p| self.rlr_from(p, direction(&mut thr, c.ar, c.br))),
-                1 => Some(self.lsl_from(p_ll, direction(&mut thl, c.al, c.bl), r)),
-                5 => ccc_middle(c_lrl, true)
-                    .map(|p| self.lrl_from(p, direction(&mut thl, c.al, c.bl))),
-                2 => self.rsl(&c),
-                _ => self.lsr(&c),
-            };
-            let Some(segments) = segments else { continue };
-            let tau = segments.tau(Word::ALL[k], r, turn_slope, glide_slope);
-            if tau < best_tau || (tau == best_tau && k < best) {
-                best = k;
-                best_tau = tau;
-                best_segments = segments;
-            }
-        }
-        if best == 6 || !best_tau.is_finite() {
-            // Overflowing input: keep the exact semantics of the full scan.
-            return self.least_tau_full_scan(r, turn_slope, glide_slope);
-        }
-        WordPath {
-            word: Word::ALL[best],
-            start: self.start,
-            segments: best_segments,
-            radius: r,
-            turn_slope,
-            glide_slope,
-            tau: best_tau,
-        }
-    }
-}
-
-impl Setup {
-    /// The fallback of [`Setup::least_tau_path`] (non-finite intermediate values).
-    #[cold]
-    #[inline(never)]
-    fn least_tau_full_scan(&self, r: f64, turn_slope: f64, glide_slope: f64) -> WordPath {
         self.word_set(r, turn_slope, glide_slope).least_tau()
-    }
-}
-
-/// Angle slack of the τ lower bounds of [`Setup::least_tau_path`], rad: covers the two
-/// [`WRAP_SNAP`]s of t and q and rounding, with a wide margin.
-pub const BOUND_SLACK: f64 = 1e-5;
-
-/// Lower bound of t + q for RSR/LSL given w = W(±(μ − λ)): t + q ≡ w (mod 2π) and t + q ≥ 0,
-/// so t + q ≥ w unless w is within the slack of 2π (then t + q may be ≈ 0).
-#[inline(always)]
-fn same_side_turns(w: f64) -> f64 {
-    if w > TWO_PI - 2.0 * BOUND_SLACK {
-        0.0
-    } else {
-        (w - BOUND_SLACK).max(0.0)
-    }
-}
-
-/// ε ≥ |θ| for θ = atan2(a, b) (|atan x| ≤ |x|), or π when b ≤ 0 (no information).
-#[inline(always)]
-fn heading_spread(a: f64, b: f64) -> f64 {
-    if b > 0.0 {
-        (a.abs() / b).min(core::f64::consts::PI)
-    } else {
-        core::f64::consts::PI
-    }
-}
-
-/// Lower bound of W(x) over x ∈ [x0 − ε, x0 + ε] (ε ≤ π): W(x0 − ε) unless the interval reaches
-/// a multiple of 2π (or the snap below it), then 0; less [`BOUND_SLACK`] for rounding.
-#[inline(always)]
-fn arc_bound(x0: f64, e: f64) -> f64 {
-    let low = wrap_near(x0 - e);
-    if low + 2.0 * e < TWO_PI - BOUND_SLACK {
-        (low - BOUND_SLACK).max(0.0)
-    } else {
-        0.0
-    }
-}
-
-/// Lower bound of t + p + q for a CCC word (long middle, erratum E8) from its cosine c and the
-/// distance D between its outer centres: acos c = 2 asin(D/4r) ≤ πD/4r (asin x ≤ πx/2 on
-/// [0, 1]), so p = 2π − acos c ≥ π(2 − D/4r) ≥ π, unless c ≈ 1 (then p wraps to ≈ 0); +∞ when
-/// the word does not exist.
-#[inline(always)]
-fn ccc_turns(c: f64, centre_distance: f64, r: f64) -> f64 {
-    if c < -1.0 - CCC_CLAMP_TOLERANCE {
-        f64::INFINITY
-    } else if c < 1.0 - 1e-9 {
-        core::f64::consts::PI * (2.0 - centre_distance / (4.0 * r)) - BOUND_SLACK
-    } else {
-        0.0
     }
 }
 
 /// Turn-centre geometry of a set-up on one radius (see [`Setup::centres`]).
 #[derive(Debug, Clone, Copy)]
 struct Centres {
-    r: f64,
     ar: f64,
     br: f64,
     d2r: f64,
@@ -894,6 +739,19 @@ struct Centres {
     b_lr: f64,
     /// LSR straight length, `None` when LSR does not exist.
     p_lr: Option<f64>,
+}
+
+/// RSL's straight heading θ = atan2(a, b) + atan2(2r, p) (eq. 86), as one `atan2` of the
+/// product (b + ia)(p + i2r); |(b, a)| ≥ 2r > 0 where RSL exists, so it never vanishes.
+#[inline(always)]
+fn rsl_heading(a: f64, b: f64, p: f64, r: f64) -> f64 {
+    crate::frames::atan2(a * p + 2.0 * r * b, b * p - 2.0 * r * a)
+}
+
+/// LSR's straight heading θ = atan2(a, b) − atan2(2r, p) = arg((b + ia)(p − i2r)) (eq. 88).
+#[inline(always)]
+fn lsr_heading(a: f64, b: f64, p: f64, r: f64) -> f64 {
+    crate::frames::atan2(a * p - 2.0 * r * b, b * p + 2.0 * r * a)
 }
 
 /// Straight length of a mixed word from the vector (b, a) between its centres, or `None` when
@@ -918,11 +776,23 @@ fn ccc_cosine(d2: f64, r: f64) -> f64 {
 /// printed short-middle branch, p = acos c; `None` when the word does not exist.
 #[inline(always)]
 fn ccc_middle(c: f64, long: bool) -> Option<f64> {
+    ccc_acos(c).map(|alpha| ccc_middle_from(alpha, long))
+}
+
+/// acos c of a CCC word's cosine (clamped within [`CCC_CLAMP_TOLERANCE`]), `None` when the word
+/// does not exist.
+#[inline(always)]
+fn ccc_acos(c: f64) -> Option<f64> {
     if c < -1.0 - CCC_CLAMP_TOLERANCE {
         return None;
     }
-    let alpha = libm::acos(c.max(-1.0));
-    Some(wrap_near(if long { TWO_PI - alpha } else { alpha }))
+    Some(libm::acos(c.max(-1.0)))
+}
+
+/// The middle angle of [`ccc_middle`] from α = acos c.
+#[inline(always)]
+fn ccc_middle_from(alpha: f64, long: bool) -> f64 {
+    wrap_once(if long { TWO_PI - alpha } else { alpha })
 }
 
 /// All six words of one start/goal pair on one radius in a compact form (segments and τ per
@@ -1441,6 +1311,48 @@ pub fn altitude_margin_for(perf: &Performance, start: Config, tau_f: f64) -> Res
     })
 }
 
+/// The final heading of the turn-then-straight path (LS or RS) that reaches the origin *point*
+/// from `start` for the least τ, on turn radius `radius` with turn slope k_T and glide slope k_G:
+/// with the final heading free, this is the word the minimum-altitude path reduces to (the last
+/// arc of its CSC word vanishes). `None` when the origin lies inside either turn circle (the
+/// best heading-free path may then be a CC word) or for non-finite input.
+///
+/// Geometry: the exit point of a right turn on centre c is c + r(sin φ, −cos φ) with heading φ,
+/// so the origin's offset from c is R(φ)(L, −r), L = √(D² − r²): φ = arg(−c) + atan2(r, L);
+/// for a left turn φ = arg(−c) − atan2(r, L).
+pub fn free_heading_approach(
+    start: Config,
+    radius: f64,
+    turn_slope: f64,
+    glide_slope: f64,
+) -> Option<f64> {
+    let usable = start.x.is_finite() && start.y.is_finite() && start.psi.is_finite();
+    if !usable || !radius.is_finite() || radius <= 0.0 {
+        return None;
+    }
+    let (s, c) = libm::sincos(start.psi);
+    let mut best: Option<(f64, f64)> = None; // (τ, heading)
+    for right in [true, false] {
+        let side = if right { 1.0 } else { -1.0 };
+        // Turn centre, and the origin's offset from it.
+        let (cx, cy) = (start.x - side * radius * s, start.y + side * radius * c);
+        let (vx, vy) = (-cx, -cy);
+        let d2 = vx * vx + vy * vy;
+        if d2 < radius * radius {
+            // Inside a turn circle the best heading-free path may be a CC word: not this.
+            return None;
+        }
+        let tangent = libm::sqrt(d2 - radius * radius);
+        let heading = libm::atan2(vy, vx) + side * libm::atan2(radius, tangent);
+        let turn = wrap_angle(side * (heading - start.psi));
+        let tau = radius * turn_slope * turn + glide_slope * tangent;
+        if best.map_or(true, |(t, _)| tau < t) {
+            best = Some((tau, heading));
+        }
+    }
+    best.map(|(_, heading)| heading)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1460,7 +1372,7 @@ mod tests {
         assert!(wrap_angle(f64::NAN).is_nan());
     }
 
-    /// The floor-free fast path of `wrap_angle` and the branch-free `wrap_near` give the bits of
+    /// The floor-free fast path of `wrap_angle` and the branch-free `wrap_once` give the bits of
     /// the reference a − 2π·floor(a/2π) with its snap, including at the edges of each interval.
     #[test]
     fn wraps_match_the_floor_formula_bit_for_bit() {
@@ -1502,26 +1414,31 @@ mod tests {
         for a in values {
             let r = reference(a);
             assert_eq!(wrap_angle(a).to_bits(), r.to_bits(), "wrap_angle({a:e})");
-            // wrap_near sums two steps of 2π below −2π: equal up to rounding there, bit for bit
-            // in [−2π, 4π) except that it keeps the sign of −0.
-            let n = wrap_near(a);
-            if (-TWO_PI..2.0 * TWO_PI).contains(&a) && a != 0.0 {
-                assert_eq!(n.to_bits(), r.to_bits(), "wrap_near({a:e})");
-            } else {
-                assert!(
-                    (n - r).abs() < 1e-12 || (n - r).abs() > TWO_PI - 1e-6,
-                    "{a:e}"
-                );
+            // wrap_once steps once by 2π in [−2π, 4π) and falls back to wrap_angle outside:
+            // the same bits, except that it keeps the sign of −0.
+            if a != 0.0 {
+                assert_eq!(wrap_once(a).to_bits(), r.to_bits(), "wrap_once({a:e})");
+                // Two steps: the same bits in [−2π, 4π), equal up to rounding below −2π.
+                let two = wrap_twice(a);
+                if (-TWO_PI..2.0 * TWO_PI).contains(&a) {
+                    assert_eq!(two.to_bits(), r.to_bits(), "wrap_twice({a:e})");
+                } else {
+                    assert!(
+                        (two - r).abs() < 1e-12 || (two - r).abs() > TWO_PI - 1e-6,
+                        "{a:e}"
+                    );
+                }
             }
         }
-        assert!(wrap_angle(f64::NAN).is_nan() && wrap_near(f64::NAN).is_nan());
-        assert_eq!(wrap_near(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert!(wrap_angle(f64::NAN).is_nan() && wrap_once(f64::NAN).is_nan());
+        assert_eq!(wrap_once(-0.0).to_bits(), (-0.0f64).to_bits());
     }
 
-    /// The pruned least-τ search returns exactly the full scan's path, on random, coincident,
-    /// on-circle and tangent configurations and with turns much steeper than the glide.
+    /// The least-τ word of the set-up is the least-τ of the six expanded paths (same word on
+    /// ties), on random, coincident, on-circle and tangent configurations and with turns much
+    /// steeper than the glide.
     #[test]
-    fn least_tau_path_is_the_full_scan() {
+    fn least_tau_path_is_the_least_of_all_words() {
         let mut checked = 0;
         for i in 0..20_000 {
             let a = i as f64 * 0.754_877_666_2;
@@ -1549,12 +1466,54 @@ mod tests {
             let (k_t, k_g) = [(K_T, K_G), (3.0 * K_G, K_G), (0.3, 0.33)][i % 3];
             let setup = Setup::new(start, goal).unwrap();
             let full = setup.word_set(r, k_t, k_g);
-            let pruned = setup.least_tau_path(r, k_t, k_g);
-            assert_eq!(pruned, full.least_tau(), "case {i}");
-            assert_eq!(Some(pruned), least_tau(&full.paths()), "case {i}");
+            let least = setup.least_tau_path(r, k_t, k_g);
+            assert_eq!(least, full.least_tau(), "case {i}");
+            assert_eq!(Some(least), least_tau(&full.paths()), "case {i}");
             checked += 1;
         }
         assert_eq!(checked, 20_000);
+    }
+
+    /// The heading-free approach is the least-τ word's straight when the goal heading is set to
+    /// it: the word's last arc vanishes, and no other final heading needs less altitude.
+    #[test]
+    fn free_heading_approach_is_the_best_final_heading() {
+        for i in 0..500 {
+            let a = i as f64 * 0.618_033_988_749_894_9;
+            let r = 20.0 + 30.0 * (a % 1.0);
+            let start = Config::new(
+                400.0 * libm::sin(2.1 * a),
+                400.0 * libm::cos(1.3 * a),
+                7.0 * a,
+            );
+            let Some(heading) = free_heading_approach(start, r, K_T, K_G) else {
+                continue;
+            };
+            let tau_at = |psi: f64| {
+                min_altitude_path(start, Config::new(0.0, 0.0, psi), r, K_T, K_G)
+                    .unwrap()
+                    .tau
+            };
+            let best = tau_at(heading);
+            for k in 0..72 {
+                let other = tau_at(k as f64 * TWO_PI / 72.0);
+                assert!(
+                    best <= other + 1e-6 * r,
+                    "case {i}: {best} > {other} at {k}"
+                );
+            }
+            let path =
+                min_altitude_path(start, Config::new(0.0, 0.0, heading), r, K_T, K_G).unwrap();
+            assert!(
+                path.segments.q < 1e-6 || path.segments.q > TWO_PI - 1e-6,
+                "case {i}"
+            );
+        }
+        // The origin inside the left turn circle.
+        assert_eq!(
+            free_heading_approach(Config::new(0.0, 5.0, 0.0), 10.0, K_T, K_G),
+            None
+        );
     }
 
     /// The compact word set expands into the same paths as the single-word entry points.
