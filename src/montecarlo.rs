@@ -118,7 +118,8 @@ impl CampaignSpec {
 }
 
 /// One drop of a campaign.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunResult {
     /// Run index.
     pub run: usize,
@@ -167,8 +168,53 @@ pub struct Campaign {
     prepared: Prepared,
     spec: CampaignSpec,
     winds: Vec<WindProfile>,
+    /// Results held (this shard's and merged ones), in run order.
     results: Vec<RunResult>,
     failures: Vec<(usize, String)>,
+    shard: Shard,
+    /// Runs of this shard flown so far.
+    flown: usize,
+    /// See [`Records::campaign`].
+    fingerprint: u64,
+}
+
+/// Which runs a campaign flies: runs `index`, `index + count`, … (every run when `count` = 1).
+/// Several shards of one campaign, in as many Web Workers, fly it in parallel; one of them then
+/// [`Campaign::merge`]s the others' results. Runs are pure functions of (seed, run index), so
+/// the merged campaign is the unsharded one exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shard {
+    /// This shard, 0 ≤ index < count.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+/// Most shards a campaign may be split into.
+pub const MAX_SHARDS: usize = 256;
+
+/// The results of one shard, to hand to another shard's [`Campaign::merge`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Records {
+    /// Fingerprint of the campaign (scenario, specification and winds; 53 bits, so that it is
+    /// exact as a JS number): [`Campaign::merge`] refuses another campaign's records.
+    pub campaign: u64,
+    /// Per-run results, in run order.
+    pub results: Vec<RunResult>,
+    /// Runs that produced no landing, with the reason.
+    pub failures: Vec<RunFailure>,
+}
+
+/// A run that produced no landing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunFailure {
+    /// Run index.
+    pub run: usize,
+    /// Why.
+    pub error: String,
 }
 
 /// Progress of a chunked campaign.
@@ -202,13 +248,207 @@ impl Campaign {
                 "at least one wind profile is needed",
             ));
         }
+        let fingerprint = campaign_fingerprint(&prepared, &spec, &winds);
         Ok(Self {
             results: Vec::with_capacity(spec.runs),
             failures: Vec::new(),
             prepared,
             spec,
             winds,
+            shard: Shard { index: 0, count: 1 },
+            flown: 0,
+            fingerprint,
         })
+    }
+
+    /// Flies only `shard`'s runs from now on. Must come before the first run.
+    pub fn set_shard(&mut self, shard: Shard) -> Result<()> {
+        if !(1..=MAX_SHARDS).contains(&shard.count) {
+            return Err(invalid(
+                "shard.count",
+                format!("must be 1 to {MAX_SHARDS}, got {}", shard.count),
+            ));
+        }
+        if shard.index >= shard.count {
+            return Err(invalid(
+                "shard.index",
+                format!(
+                    "must be below shard.count ({}), got {}",
+                    shard.count, shard.index
+                ),
+            ));
+        }
+        if self.flown > 0 || !self.results.is_empty() {
+            return Err(invalid(
+                "shard",
+                "must be chosen before the campaign's first run",
+            ));
+        }
+        self.shard = shard;
+        Ok(())
+    }
+
+    /// This campaign's shard.
+    pub fn shard(&self) -> Shard {
+        self.shard
+    }
+
+    /// Number of runs in this campaign's shard.
+    pub fn shard_runs(&self) -> usize {
+        let Shard { index, count } = self.shard;
+        (self.spec.runs.saturating_sub(index)).div_ceil(count)
+    }
+
+    /// The run index of this shard's `k`-th run.
+    fn shard_run(&self, k: usize) -> usize {
+        self.shard.index + k * self.shard.count
+    }
+
+    /// This shard's results and failures (what another shard's [`Campaign::merge`] takes).
+    pub fn records(&self) -> Records {
+        Records {
+            campaign: self.fingerprint,
+            results: self.results.clone(),
+            failures: self
+                .failures
+                .iter()
+                .map(|(run, error)| RunFailure {
+                    run: *run,
+                    error: error.clone(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Adds the results of another shard of the same campaign. Every record is checked against
+    /// this campaign: the campaign fingerprint (scenario, specification and winds), each run in
+    /// range, not one of this shard's own runs (it flies those itself), not held already and
+    /// not repeated, drawn with the seed this campaign draws for it, its wind index, finite
+    /// landings for runs that landed, and exactly one failure entry per failed run. Nothing is
+    /// added when a record is at fault; the error names it (`records.results[i].…`).
+    pub fn merge(&mut self, records: &Records) -> Result<()> {
+        if records.campaign != self.fingerprint {
+            return Err(invalid(
+                "records.campaign",
+                format!(
+                    "these records come from another campaign (fingerprint {}, this campaign {})",
+                    records.campaign, self.fingerprint
+                ),
+            ));
+        }
+        let Shard { index, count } = self.shard;
+        for (i, r) in records.results.iter().enumerate() {
+            let at = |field: &str| format!("records.results[{i}].{field}");
+            if r.run >= self.spec.runs {
+                return Err(invalid(
+                    &at("run"),
+                    format!(
+                        "must be below the campaign's {} runs, got {}",
+                        self.spec.runs, r.run
+                    ),
+                ));
+            }
+            if r.run % count == index {
+                return Err(invalid(
+                    &at("run"),
+                    format!(
+                        "run {} belongs to this campaign's own shard ({index} of {count}), which \
+                         flies it itself",
+                        r.run
+                    ),
+                ));
+            }
+            if self.holds(r.run) {
+                return Err(invalid(
+                    &at("run"),
+                    format!("run {} is already held", r.run),
+                ));
+            }
+            let seed = run_seed(self.spec.seed, r.run as u64);
+            if r.seed != seed {
+                return Err(invalid(
+                    &at("seed"),
+                    format!(
+                        "this campaign draws run {} with seed {seed}, got {}",
+                        r.run, r.seed
+                    ),
+                ));
+            }
+            if r.wind_index >= self.winds.len() {
+                return Err(invalid(
+                    &at("wind_index"),
+                    format!("must be below {}, got {}", self.winds.len(), r.wind_index),
+                ));
+            }
+            if !r.failed {
+                for (field, value) in [
+                    ("north_m", r.north_m),
+                    ("east_m", r.east_m),
+                    ("miss_m", r.miss_m),
+                    ("heading_error_deg", r.heading_error_deg),
+                    ("touchdown_horizontal_ms", r.touchdown_horizontal_ms),
+                    ("touchdown_vertical_ms", r.touchdown_vertical_ms),
+                ] {
+                    if !value.is_finite() {
+                        return Err(invalid(
+                            &at(field),
+                            format!("must be finite for a run that landed, got {value}"),
+                        ));
+                    }
+                }
+            }
+        }
+        // Repeated runs, and failures against failed runs, by sorted scans (merging 100,000
+        // runs stays linear-logarithmic).
+        let mut runs: Vec<usize> = records.results.iter().map(|r| r.run).collect();
+        runs.sort_unstable();
+        if let Some(w) = runs.windows(2).find(|w| w[0] == w[1]) {
+            return Err(invalid(
+                "records.results",
+                format!("run {} appears more than once", w[0]),
+            ));
+        }
+        let mut failed: Vec<usize> = records
+            .results
+            .iter()
+            .filter(|r| r.failed)
+            .map(|r| r.run)
+            .collect();
+        failed.sort_unstable();
+        let mut reported: Vec<usize> = Vec::with_capacity(records.failures.len());
+        for (i, f) in records.failures.iter().enumerate() {
+            if failed.binary_search(&f.run).is_err() {
+                return Err(invalid(
+                    &format!("records.failures[{i}].run"),
+                    format!("run {} is not a failed run of these records", f.run),
+                ));
+            }
+            reported.push(f.run);
+        }
+        reported.sort_unstable();
+        if let Some(w) = reported.windows(2).find(|w| w[0] == w[1]) {
+            return Err(invalid(
+                "records.failures",
+                format!("run {} has more than one failure entry", w[0]),
+            ));
+        }
+        if let Some(run) = failed.iter().find(|r| reported.binary_search(r).is_err()) {
+            return Err(invalid(
+                "records.failures",
+                format!("run {run} failed but has no failure entry"),
+            ));
+        }
+        self.results.extend_from_slice(&records.results);
+        self.results.sort_by_key(|r| r.run);
+        self.failures
+            .extend(records.failures.iter().map(|f| (f.run, f.error.clone())));
+        self.failures.sort_by_key(|f| f.0);
+        Ok(())
+    }
+
+    /// Whether run `run`'s result is held (results are in run order).
+    fn holds(&self, run: usize) -> bool {
+        self.results.binary_search_by_key(&run, |r| r.run).is_ok()
     }
 
     /// The campaign's specification.
@@ -352,12 +592,12 @@ impl Campaign {
         }
     }
 
-    /// Runs the next `n` drops (in order) and reports progress.
+    /// Runs the shard's next `n` drops (in order) and reports progress.
     pub fn step(&mut self, n: usize) -> Progress {
         let mut record = FlightRecord::new();
-        let end = (self.results.len() + n).min(self.spec.runs);
-        for run in self.results.len()..end {
-            let (r, err) = self.run_one(run, &mut record);
+        let end = (self.flown + n).min(self.shard_runs());
+        for k in self.flown..end {
+            let (r, err) = self.run_one(self.shard_run(k), &mut record);
             self.push(r, err);
         }
         self.progress()
@@ -367,7 +607,16 @@ impl Campaign {
         if let Some(e) = err {
             self.failures.push((r.run, e));
         }
-        self.results.push(r);
+        self.flown += 1;
+        // A shard's own runs come in increasing order; merged runs may sit in between.
+        match self.results.last() {
+            Some(last) if last.run > r.run => {
+                let at = self.results.partition_point(|x| x.run < r.run);
+                self.results.insert(at, r);
+                self.failures.sort_by_key(|f| f.0);
+            }
+            _ => self.results.push(r),
+        }
     }
 
     /// Runs every remaining drop on `threads` threads (natively; results in run order).
@@ -383,17 +632,17 @@ impl Campaign {
             .num_threads(threads.max(1))
             .build()
             .map_err(|e| invalid("threads", e.to_string()))?;
-        let start = self.results.len();
+        let start = self.flown;
         let done = AtomicUsize::new(start);
         let this = &*self;
         let out: Vec<(RunResult, Option<String>)> = pool.install(|| {
             // One run per task: run times vary tenfold (replans), and the default split hands
             // a thread long stretches that it cannot share at the end.
-            (start..this.spec.runs)
+            (start..this.shard_runs())
                 .into_par_iter()
                 .with_max_len(1)
-                .map_init(FlightRecord::new, |record, run| {
-                    let r = this.run_one(run, record);
+                .map_init(FlightRecord::new, |record, k| {
+                    let r = this.run_one(this.shard_run(k), record);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1);
                     r
                 })
@@ -405,16 +654,17 @@ impl Campaign {
         Ok(self.progress())
     }
 
-    /// Progress so far.
+    /// Progress of this shard (of the whole campaign when it is not split).
     pub fn progress(&self) -> Progress {
+        let total = self.shard_runs();
         Progress {
-            done: self.results.len(),
-            total: self.spec.runs,
-            finished: self.results.len() >= self.spec.runs,
+            done: self.flown,
+            total,
+            finished: self.flown >= total,
         }
     }
 
-    /// Per-run results so far.
+    /// Per-run results held so far (this shard's and merged ones), in run order.
     pub fn results(&self) -> &[RunResult] {
         &self.results
     }
@@ -428,6 +678,30 @@ impl Campaign {
     pub fn statistics(&self) -> Statistics {
         Statistics::of(&self.results, self.prepared.canopy.min_turn_radius())
     }
+}
+
+/// FNV-1a over the scenario and specification (as JSON) and every wind level's bits, masked to
+/// 53 bits: what tells one campaign's records from another's.
+fn campaign_fingerprint(prepared: &Prepared, spec: &CampaignSpec, winds: &[WindProfile]) -> u64 {
+    use core::hash::Hasher;
+    let mut h = crate::random::Fnv1a::default();
+    // Serialising these plain data structs cannot fail; an empty string would only weaken the
+    // fingerprint, never panic.
+    h.write(
+        serde_json::to_string(&prepared.scenario)
+            .unwrap_or_default()
+            .as_bytes(),
+    );
+    h.write(serde_json::to_string(spec).unwrap_or_default().as_bytes());
+    for wind in winds {
+        h.write(&wind.ground_elevation().to_bits().to_le_bytes());
+        for level in wind.levels() {
+            for v in [level.height_agl, level.toward.x, level.toward.y] {
+                h.write(&v.to_bits().to_le_bytes());
+            }
+        }
+    }
+    h.finish() & crate::random::SEED_MASK
 }
 
 /// η at release for a drop (a priori wind, nominal canopy, planning limit).

@@ -16,6 +16,30 @@ pub fn splitmix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// FNV-1a (64-bit): the digest of determinism checks ([`crate::sim::drop::flight_hash`]) and of
+/// campaign fingerprints; the same value on every platform.
+#[derive(Debug, Clone, Copy)]
+pub struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Fnv1a(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl core::hash::Hasher for Fnv1a {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
 /// Seeds are kept below 2^53 so that JavaScript numbers (and JSON read by JS) hold them exactly.
 pub const SEED_MASK: u64 = (1 << 53) - 1;
 

@@ -66,6 +66,11 @@ export interface Track { through_north_m: number; through_east_m: number; headin
 export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
 export interface CampaignSpec { runs?: number; seed?: number; position_square_m?: number; random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
 export interface Progress { done: number; total: number; finished: boolean }
+export interface RunRecord {
+  run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;
+  release_margin: number; wind_index: number; failed: boolean;
+}
+export interface CampaignRecords { campaign: number; results: RunRecord[]; failures: { run: number; error: string }[] }
 export interface Statistics {
   runs: number; failed_runs: number; unreachable_runs: number; miss_mean_m: number; miss_median_m: number; miss_p90_m: number; miss_max_m: number; cep50_m: number; cep90_m: number;
   rmin_m: number; within_rmin: number; within_2rmin: number; heading_error_mean_deg: number; heading_error_max_deg: number; touchdown_horizontal_mean_ms: number; touchdown_vertical_mean_ms: number;
@@ -273,13 +278,40 @@ impl MonteCarlo {
         })
     }
 
-    /// Runs the next `n` drops.
+    /// Flies only runs `index`, `index + count`, … of the campaign (before the first `step`):
+    /// `count` workers each fly one shard, then one of them `merge`s the others' `records()`.
+    /// The merged result is the unsplit campaign's exactly.
+    pub fn shard(&mut self, index: usize, count: usize) -> Result<(), JsError> {
+        self.campaign
+            .set_shard(crate::montecarlo::Shard { index, count })
+            .map_err(js_error)
+    }
+
+    /// Runs the (shard's) next `n` drops.
     #[wasm_bindgen(unchecked_return_type = "Progress")]
     pub fn step(&mut self, n: usize) -> Result<JsValue, JsError> {
         to_js(&self.campaign.step(n))
     }
 
-    /// Progress so far.
+    /// The per-run results and failures held so far, for another shard's `merge`.
+    #[wasm_bindgen(unchecked_return_type = "CampaignRecords")]
+    pub fn records(&self) -> Result<JsValue, JsError> {
+        to_js(&self.campaign.records())
+    }
+
+    /// Adds another shard's `records()` (each record checked against this campaign; nothing
+    /// is added when one is at fault). `result()` then counts them.
+    pub fn merge(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "CampaignRecords")] records: JsValue,
+    ) -> Result<(), JsError> {
+        let de = serde_wasm_bindgen::Deserializer::from(records);
+        let records: crate::montecarlo::Records = serde_path_to_error::deserialize(de)
+            .map_err(|e| JsError::new(&format!("records.{}: {}", e.path(), e.inner())))?;
+        self.campaign.merge(&records).map_err(js_error)
+    }
+
+    /// Progress of this shard (of the whole campaign when it is not split).
     #[wasm_bindgen(unchecked_return_type = "Progress")]
     pub fn progress(&self) -> Result<JsValue, JsError> {
         to_js(&self.campaign.progress())

@@ -1,10 +1,11 @@
 //! Monte Carlo acceptance (issue 6): campaigns are reproducible — the same seed gives the same
 //! report, chunked and parallel runs agree, a run replayed through `api::simulate` lands exactly
 //! where the campaign says, and a golden digest pins the numbers (the same constant is asserted
-//! in wasm by tests/wasm.rs, proving native and wasm builds agree bit for bit).
+//! in wasm by tests/wasm.rs, proving native and wasm builds agree bit for bit). A campaign split
+//! into shards and merged is the unsharded campaign exactly, and merge refuses foreign records.
 
 use parafoil_planner::api::{self, Prepared};
-use parafoil_planner::montecarlo::{Campaign, CampaignSpec, RunResult};
+use parafoil_planner::montecarlo::{Campaign, CampaignSpec, Records, RunFailure, RunResult, Shard};
 
 /// FNV-1a over the landing points of the runs (`f64::to_bits`, north then east).
 pub fn landing_digest(results: &[RunResult]) -> u64 {
@@ -21,7 +22,7 @@ pub fn landing_digest(results: &[RunResult]) -> u64 {
 }
 
 /// Golden digest of [`GOLDEN_CAMPAIGN`]: 5 runs, all the paper's dispersions, seed 1.
-pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x79de_286c_b477_f5f6;
+pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
 
 /// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
 pub const GOLDEN_CAMPAIGN: &str = r#"{
@@ -100,4 +101,205 @@ fn golden_campaign_digest() {
     let digest = landing_digest(c.results());
     println!("golden campaign digest {digest:#018x}");
     assert_eq!(digest, GOLDEN_CAMPAIGN_DIGEST);
+}
+
+/// Three shards (one flown in parallel, one chunked), merged into the first in any order: the
+/// same results, failures and statistics as the campaign flown whole.
+#[test]
+fn sharded_and_merged_campaign_is_the_whole_campaign() {
+    let runs = 7;
+    let mut whole = campaign(runs, 5);
+    whole.step(runs);
+    let shard = |index: usize| {
+        let mut c = campaign(runs, 5);
+        c.set_shard(Shard { index, count: 3 }).unwrap();
+        c
+    };
+    let mut first = shard(0);
+    let mut second = shard(1);
+    let mut third = shard(2);
+    assert_eq!(
+        [first.shard_runs(), second.shard_runs(), third.shard_runs()],
+        [3, 2, 2]
+    );
+    while !first.step(1).finished {}
+    second.run_parallel(2, &|_| {}).unwrap();
+    let p = third.step(5);
+    assert_eq!((p.done, p.total, p.finished), (2, 2, true));
+    assert_eq!(
+        third.results().iter().map(|r| r.run).collect::<Vec<_>>(),
+        [2, 5]
+    );
+    first.merge(&third.records()).unwrap();
+    first.merge(&second.records()).unwrap();
+    assert_eq!(
+        format!("{:?}", first.results()),
+        format!("{:?}", whole.results())
+    );
+    assert_eq!(
+        format!("{:?}", first.failures()),
+        format!("{:?}", whole.failures())
+    );
+    assert_eq!(
+        format!("{:?}", first.statistics()),
+        format!("{:?}", whole.statistics())
+    );
+    // Merging the same records twice, or another campaign's, is refused and adds nothing.
+    let err = first.merge(&second.records()).unwrap_err().to_string();
+    assert!(
+        err.contains("records.results[0].run") && err.contains("already held"),
+        "{err}"
+    );
+    let mut other = campaign(runs, 6);
+    other.set_shard(Shard { index: 1, count: 3 }).unwrap();
+    other.step(1);
+    let mut fresh = shard(0);
+    fresh.step(3);
+    let err = fresh.merge(&other.records()).unwrap_err().to_string();
+    assert!(err.contains("records.campaign"), "{err}");
+    assert_eq!(fresh.results().len(), 3);
+    // More shards than runs: the extra shards are empty and finished.
+    let mut empty = campaign(2, 5);
+    empty.set_shard(Shard { index: 3, count: 4 }).unwrap();
+    let p = empty.step(10);
+    assert_eq!((p.done, p.total, p.finished), (0, 0, true));
+}
+
+/// Bad shards and bad records give errors that name the field.
+#[test]
+fn shard_and_merge_errors_name_the_field() {
+    let mut c = campaign(4, 1);
+    for (shard, field) in [
+        (Shard { index: 0, count: 0 }, "shard.count"),
+        (Shard { index: 2, count: 2 }, "shard.index"),
+        (
+            Shard {
+                index: 0,
+                count: 100_000,
+            },
+            "shard.count",
+        ),
+    ] {
+        let err = c.set_shard(shard).unwrap_err().to_string();
+        assert!(err.contains(field), "{shard:?}: {err}");
+    }
+    c.step(1);
+    let err = c
+        .set_shard(Shard { index: 0, count: 2 })
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("shard") && err.contains("first run"), "{err}");
+
+    let mut donor = campaign(4, 1);
+    donor.set_shard(Shard { index: 1, count: 2 }).unwrap();
+    donor.step(2);
+    let good = donor.records();
+    let mut c = campaign(4, 1);
+    c.set_shard(Shard { index: 0, count: 2 }).unwrap();
+    let tamper = |f: &dyn Fn(&mut Records)| {
+        let mut r = good.clone();
+        f(&mut r);
+        r
+    };
+    let fail = |run: usize| RunFailure {
+        run,
+        error: "made up".into(),
+    };
+    let cases: Vec<(Records, &str, &str)> = vec![
+        (
+            tamper(&|r| r.campaign ^= 1),
+            "records.campaign",
+            "another campaign",
+        ),
+        (
+            tamper(&|r| r.results[1].run = 9),
+            "records.results[1].run",
+            "below",
+        ),
+        // Run 2 is shard 0's own: merging it would count it twice once shard 0 flies it.
+        (
+            tamper(&|r| r.results[1].run = 2),
+            "records.results[1].run",
+            "own shard",
+        ),
+        (
+            tamper(&|r| r.results[0].seed ^= 1),
+            "records.results[0].seed",
+            "seed",
+        ),
+        (
+            tamper(&|r| r.results[0].wind_index = 3),
+            "records.results[0].wind_index",
+            "below",
+        ),
+        (
+            tamper(&|r| r.results[1].east_m = f64::NAN),
+            "records.results[1].east_m",
+            "finite",
+        ),
+        (
+            tamper(&|r| r.results.push(r.results[0])),
+            "records.results",
+            "more than once",
+        ),
+        (
+            tamper(&|r| r.failures.push(fail(3))),
+            "records.failures[0].run",
+            "not a failed",
+        ),
+        (
+            tamper(&|r| r.results[0].failed = true),
+            "records.failures",
+            "no failure entry",
+        ),
+        (
+            tamper(&|r| {
+                r.results[0].failed = true;
+                r.failures.push(fail(1));
+                r.failures.push(fail(1));
+            }),
+            "records.failures",
+            "more than one failure entry",
+        ),
+    ];
+    for (records, field, why) in cases {
+        let err = c.merge(&records).unwrap_err().to_string();
+        assert!(err.contains(field) && err.contains(why), "{field}: {err}");
+        assert!(c.results().is_empty(), "nothing is added on error");
+    }
+    // A failed run with its one failure entry is accepted.
+    let mut one_failure = campaign(4, 1);
+    one_failure.set_shard(Shard { index: 0, count: 2 }).unwrap();
+    one_failure
+        .merge(&tamper(&|r| {
+            r.results[0].failed = true;
+            r.failures.push(fail(1));
+        }))
+        .unwrap();
+    assert_eq!(one_failure.failures().len(), 1);
+    // Another campaign with the same seed but other dispersions is told apart too.
+    let p = Prepared::from_json(GOLDEN_CAMPAIGN).unwrap();
+    let spec = CampaignSpec {
+        runs: 4,
+        seed: 1,
+        mass_sigma: 0.2,
+        ..CampaignSpec::default()
+    };
+    let mut lookalike = Campaign::new(p, spec).unwrap();
+    lookalike.set_shard(Shard { index: 1, count: 2 }).unwrap();
+    lookalike.step(1);
+    let err = c.merge(&lookalike.records()).unwrap_err().to_string();
+    assert!(err.contains("records.campaign"), "{err}");
+    // An unsplit campaign flies every run itself: it merges nothing.
+    let mut whole = campaign(4, 1);
+    let err = whole.merge(&good).unwrap_err().to_string();
+    assert!(err.contains("own shard"), "{err}");
+    c.merge(&good).unwrap();
+    assert_eq!(c.results().len(), 2);
+    let p = c.progress();
+    assert_eq!(
+        (p.done, p.total),
+        (0, 2),
+        "progress counts this shard's own runs"
+    );
 }

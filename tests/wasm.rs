@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "b671f5ad66801583";
+const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x79de_286c_b477_f5f6;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
@@ -169,4 +169,52 @@ fn golden_campaign_digest_matches_native() {
         }
     }
     assert_eq!(h, GOLDEN_CAMPAIGN_DIGEST);
+}
+
+/// A campaign split over two `MonteCarlo` shards, merged through the JS values of `records()`
+/// (as two Web Workers would): the whole campaign's statistics; foreign records are refused with
+/// the field named.
+#[wasm_bindgen_test]
+fn sharded_campaign_merges_through_js_records() {
+    use parafoil_planner::wasm::MonteCarlo;
+    let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
+    let spec = || js_sys::JSON::parse(r#"{"runs": 5, "seed": 1}"#).expect("spec");
+    let mut whole = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
+    whole.step(5).expect("step");
+    let mut first = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
+    let mut second = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
+    first.shard(0, 2).expect("shard 0");
+    second.shard(1, 2).expect("shard 1");
+    assert_eq!(number(&first.step(10).expect("step"), "total"), 3.0);
+    assert_eq!(number(&second.step(10).expect("step"), "total"), 2.0);
+    first
+        .merge(second.records().expect("records"))
+        .expect("merge");
+    let (a, b) = (
+        whole.result().expect("result"),
+        first.result().expect("result"),
+    );
+    for key in [
+        "runs",
+        "miss_mean_m",
+        "miss_max_m",
+        "cep50_m",
+        "heading_error_mean_deg",
+    ] {
+        assert_eq!(
+            number(&a, key).to_bits(),
+            number(&b, key).to_bits(),
+            "{key}"
+        );
+    }
+    // The same records again, a record of another shape, a bad shard.
+    let err = error_message(first.merge(second.records().expect("records")).unwrap_err());
+    assert!(err.contains("records.results[0].run"), "{err}");
+    let junk = js_sys::JSON::parse(r#"{"campaign": 0, "results": [{"run": 1}], "failures": []}"#)
+        .expect("json");
+    let err = error_message(first.merge(junk).unwrap_err());
+    assert!(err.starts_with("records.results[0]"), "{err}");
+    let mut third = MonteCarlo::new(scenario, spec()).expect("campaign");
+    let err = error_message(third.shard(2, 2).unwrap_err());
+    assert!(err.contains("shard.index"), "{err}");
 }

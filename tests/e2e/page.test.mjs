@@ -133,6 +133,9 @@ test('Monte Carlo of 50 runs: progress, then the scatter and the statistics', as
   const s = await openPage();
   const { page } = s;
   await page.fill('#mc-runs', '50');
+  // With more than one core the campaign splits over a worker per core once they have loaded.
+  const cores = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
+  await page.waitForSelector(`#panel-mc[data-workers="${cores}"]`, { state: 'attached', timeout: 30_000 });
   await page.evaluate(() => {
     window.__progress = [];
     new MutationObserver(() => window.__progress.push(document.querySelector('#panel-mc').dataset.progress)).observe(document.querySelector('#panel-mc'), { attributes: true, attributeFilter: ['data-progress'] });
@@ -144,6 +147,9 @@ test('Monte Carlo of 50 runs: progress, then the scatter and the statistics', as
   assert.ok(progress.some((p) => Number(p.split('/')[0]) < 50), `intermediate progress: ${progress}`);
   assert.equal(progress.at(-1), '50/50');
   assert.equal(await page.getAttribute('#mc-progress', 'value'), '50');
+  const status = await page.textContent('#mc-status');
+  if (cores > 1) assert.match(status, new RegExp(`on ${cores} workers`), status);
+  else assert.doesNotMatch(status, /workers/, status);
   const rows = await page.$$eval('#mc-stats tr', (trs) => Object.fromEntries(trs.map((tr) => [tr.cells[0].textContent, tr.cells[1].textContent])));
   assert.equal(rows.Runs, '50');
   for (const key of ['CEP50', 'CEP90', 'Miss distance, mean', 'Within 2 R_min']) assert.ok(rows[key] && rows[key] !== '–', `${key}: ${rows[key]}`);
@@ -295,14 +301,15 @@ test('Monte Carlo: 100 drops of Parafoil 1 from 600 m finish in the page in unde
   assert.equal(await page.inputValue('#canopy-preset'), 'parafoil-1');
   assert.equal(await page.inputValue('#release-alt'), '600');
   await page.fill('#mc-runs', '100');
-  // Let the worker finish loading the package first: the figure is the campaign's.
-  await page.waitForSelector('#panel-mc[data-worker="ready"]', { state: 'attached', timeout: 30_000 });
+  // Let the workers finish loading the package first: the figure is the campaign's.
+  const cores = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
+  await page.waitForSelector(`#panel-mc[data-workers="${cores}"]`, { state: 'attached', timeout: 30_000 });
   const t0 = Date.now();
   await page.click('#btn-mc-run');
   await page.waitForSelector('#panel-mc[data-state="done"]', { timeout: 60_000 });
   const wall = Date.now() - t0;
   const inPage = Number(await page.getAttribute('#mc-status', 'data-elapsed-ms'));
-  console.log(`# Monte Carlo, 100 drops of parafoil-1 from 600 m: ${inPage} ms in the page (${wall} ms as the test saw it)`);
+  console.log(`# Monte Carlo, 100 drops of parafoil-1 from 600 m: ${inPage} ms in the page on ${cores} worker(s) (${wall} ms as the test saw it)`);
   assert.ok(inPage < 3000, `${inPage} ms`);
   await done(s);
 });

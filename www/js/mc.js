@@ -1,6 +1,8 @@
-// The Monte Carlo panel: runs a campaign in a Web Worker with progress and cancel, draws the
+// The Monte Carlo panel: runs a campaign in Web Workers with progress and cancel, draws the
 // landing scatter (R_min, 2 R_min, CEP50, CEP90, covariance ellipse), fills the statistics table,
-// and replays a run when its landing is clicked.
+// and replays a run when its landing is clicked. A campaign is split over one worker per core
+// (those whose package has loaded): each flies a shard, worker 0 merges the others' records, and
+// the result is the unsplit campaign's exactly (runs depend only on the seed and run number).
 
 import { h, $, replaceChildren } from './dom.js';
 import { Plot } from './plot.js';
@@ -35,6 +37,10 @@ export function failedCount(s) {
   return s.failed_runs;
 }
 
+/** Most campaign workers, and the smallest campaign worth splitting. */
+const MAX_WORKERS = 8;
+const MIN_SPLIT_RUNS = 8;
+
 export class MonteCarloPanel {
   /**
    * @param {object} deps getScenario() → scenario (throws when inputs are invalid), getCampaign(),
@@ -46,7 +52,7 @@ export class MonteCarloPanel {
     this.running = null;
     this.stats = null;
     this.selected = null;
-    this.ready = false;
+    this.loadError = null; // why worker 0 cannot run campaigns, once it is known
     this.pendingReplay = new Map();
     this.plot = new Plot($('view-scatter'), {
       equalAspect: true,
@@ -58,15 +64,19 @@ export class MonteCarloPanel {
       },
     });
     this.plot.set([], { empty: 'Run a Monte Carlo campaign to see the landings' });
-    this.worker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
-    this.worker.onmessage = (e) => this.#message(e.data);
-    this.worker.onerror = (e) => this.#fail(`the Monte Carlo worker failed: ${e.message || 'unknown error'}`);
+    // Worker 0 runs unsplit campaigns, shard 0 of split ones and the replays; the others only
+    // fly shards, and join a campaign once their package has loaded.
+    const cores = Math.min(MAX_WORKERS, Math.max(1, navigator.hardwareConcurrency || 1));
+    this.readyWorkers = new Set();
+    this.workers = Array.from({ length: cores }, (_, k) => this.#spawn(k));
+    this.worker = this.workers[0];
     $('btn-mc-run').addEventListener('click', () => this.run());
     $('btn-mc-cancel').addEventListener('click', () => this.cancel());
     $('btn-mc-replay').addEventListener('click', () => {
       const n = Number($('mc-replay-run').value);
-      if (!this.stats || !Number.isInteger(n) || n < 1 || n > this.stats.runs) {
-        $('mc-error').textContent = this.stats ? `Replay: choose a run from 1 to ${this.stats.runs}.` : 'Replay: run a campaign first.';
+      const runs = this.stats ? this.stats.run.length : 0; // every run, landed or failed
+      if (!this.stats || !Number.isInteger(n) || n < 1 || n > runs) {
+        $('mc-error').textContent = this.stats ? `Replay: choose a run from 1 to ${runs}.` : 'Replay: run a campaign first.';
         return;
       }
       $('mc-error').textContent = '';
@@ -85,8 +95,23 @@ export class MonteCarloPanel {
       this.#fail(e.message);
       return;
     }
+    if (this.loadError) {
+      // Worker 0 runs every campaign (and its shard 0): without its package nothing can run.
+      this.#fail(this.loadError);
+      return;
+    }
     const id = ++this.id;
-    this.running = { id, t0: performance.now(), total: campaign.runs };
+    const helpers = [...this.readyWorkers].filter((k) => k !== 0).sort((a, b) => a - b);
+    const use = campaign.runs >= MIN_SPLIT_RUNS ? [0, ...helpers] : [0];
+    this.running = {
+      id,
+      t0: performance.now(),
+      total: campaign.runs,
+      workers: use,
+      done: new Map(use.map((k) => [k, 0])),
+      records: [],
+      shard0Done: false,
+    };
     this.stats = null;
     this.selected = null;
     $('btn-mc-run').disabled = true;
@@ -98,12 +123,45 @@ export class MonteCarloPanel {
     bar.value = 0;
     this.#status(`Running 0 of ${campaign.runs}…`);
     $('panel-mc').dataset.state = 'running';
-    this.worker.postMessage({ type: 'run', id, scenario, campaign });
+    const count = use.length;
+    use.forEach((k, index) => this.workers[k].postMessage({ type: 'run', id, scenario, campaign, shard: { index, count } }));
+  }
+
+  /** Worker `k` (loads the package itself; reports with its index). */
+  #spawn(k) {
+    const w = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
+    w.onmessage = (e) => this.#message(e.data, k);
+    w.onerror = (e) => {
+      const message = `the Monte Carlo worker failed: ${e.message || 'unknown error'}`;
+      this.readyWorkers.delete(k);
+      if (k === 0) this.loadError = message;
+      if (k === 0 || this.running?.workers.includes(k)) this.#fail(message);
+    };
+    return w;
+  }
+
+  #cancelWorkers(running) {
+    for (const k of running.workers) this.workers[k].postMessage({ type: 'cancel', id: running.id });
+  }
+
+  /** Runs flown so far by all the campaign's workers. */
+  #doneRuns() {
+    let sum = 0;
+    for (const d of this.running.done.values()) sum += d;
+    return sum;
+  }
+
+  /** Once shard 0 is done and every other shard's records are in, worker 0 merges them. */
+  #maybeMerge() {
+    const r = this.running;
+    if (r.shard0Done && r.records.length === r.workers.length - 1) {
+      this.worker.postMessage({ type: 'merge', id: r.id, records: r.records });
+    }
   }
 
   cancel() {
     if (!this.running) return;
-    this.worker.postMessage({ type: 'cancel', id: this.running.id });
+    this.#cancelWorkers(this.running);
     $('btn-mc-cancel').disabled = true;
     this.#status('Cancelling…');
   }
@@ -123,6 +181,7 @@ export class MonteCarloPanel {
 
   #fail(message) {
     $('mc-error').textContent = message;
+    if (this.running) this.#cancelWorkers(this.running);
     this.#finish();
     $('panel-mc').dataset.state = 'error';
   }
@@ -133,10 +192,13 @@ export class MonteCarloPanel {
     $('btn-mc-cancel').disabled = true;
   }
 
-  #message(msg) {
+  #message(msg, k) {
     if (msg.type === 'ready') {
-      this.ready = true;
-      $('panel-mc').dataset.worker = 'ready';
+      this.readyWorkers.add(k);
+      $('panel-mc').dataset.workers = String(this.readyWorkers.size);
+      if (k === 0) {
+        $('panel-mc').dataset.worker = 'ready';
+      }
       return;
     }
     if (msg.type === 'scenario') {
@@ -151,31 +213,50 @@ export class MonteCarloPanel {
         $('mc-error').textContent = msg.message;
         return;
       }
+      if (msg.id === null && k !== 0) {
+        // A helper whose package did not load: campaigns go on without it.
+        this.readyWorkers.delete(k);
+        return;
+      }
+      if (msg.id === null) this.loadError = msg.message;
       if (msg.id === null || msg.id === this.running?.id) this.#fail(msg.message);
       return;
     }
     if (!this.running || msg.id !== this.running.id) return;
+    const total = this.running.total;
     if (msg.type === 'progress') {
-      $('mc-progress').max = msg.total;
-      $('mc-progress').value = msg.done;
-      $('panel-mc').dataset.progress = `${msg.done}/${msg.total}`;
-      this.#status(`Running ${msg.done} of ${msg.total}…`);
+      this.running.done.set(k, msg.done);
+      const done = this.#doneRuns();
+      $('mc-progress').max = total;
+      $('mc-progress').value = done;
+      $('panel-mc').dataset.progress = `${done}/${total}`;
+      this.#status(`Running ${done} of ${total}…`);
+    } else if (msg.type === 'shardDone') {
+      this.running.shard0Done = true;
+      this.#maybeMerge();
+    } else if (msg.type === 'records') {
+      this.running.records.push(msg.records);
+      this.#maybeMerge();
     } else if (msg.type === 'cancelled') {
+      const done = this.#doneRuns();
+      this.#cancelWorkers(this.running);
       this.#finish();
-      this.#status(`Cancelled after ${msg.done} of ${msg.total} runs.`);
+      this.#status(`Cancelled after ${done} of ${total} runs.`);
       $('panel-mc').dataset.state = 'cancelled';
     } else if (msg.type === 'done') {
+      const workers = this.running.workers.length;
       const elapsed = performance.now() - this.running.t0;
       this.#finish();
       this.stats = msg.stats;
       $('mc-progress').value = $('mc-progress').max;
       const failed = failedCount(msg.stats);
-      this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
+      const on = workers > 1 ? ` on ${workers} workers` : '';
+      this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${on}${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
       $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
       $('panel-mc').dataset.state = 'done';
       $('btn-mc-csv').disabled = false;
       $('btn-mc-replay').disabled = false;
-      $('mc-replay-run').max = String(msg.stats.runs);
+      $('mc-replay-run').max = String(msg.stats.run.length);
       this.draw();
       this.table();
     }

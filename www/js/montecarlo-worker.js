@@ -1,11 +1,14 @@
 // Web Worker: runs the wasm package off the page's thread — Monte Carlo campaigns in chunks with
-// progress and cancel, and single plans, simulations and release maps. The page starts two: one
-// for campaigns, one for the rest, so a campaign never delays a plan.
-// Messages in:  {type:'run', id, scenario, campaign} | {type:'cancel', id} |
-//               {type:'runScenario', id, run} | {type:'plan' | 'simulate', id, scenario} |
-//               {type:'map', id, scenario, params}
+// progress and cancel, and single plans, simulations and release maps. The page starts one for
+// plans and one or more for campaigns, so a campaign never delays a plan. A campaign split over
+// several workers gives each a shard ({index, count}); the shards other than 0 send their
+// records, shard 0 waits for them ('shardDone'), merges them ('merge') and reports the result.
+// Messages in:  {type:'run', id, scenario, campaign, shard?} | {type:'merge', id, records} |
+//               {type:'cancel', id} | {type:'runScenario', id, run} |
+//               {type:'plan' | 'simulate', id, scenario} | {type:'map', id, scenario, params}
 // Messages out: {type:'ready', version} | {type:'progress', id, done, total} |
-//               {type:'done', id, stats, elapsed_ms} | {type:'cancelled', id, done, total} |
+//               {type:'done', id, stats, elapsed_ms} | {type:'shardDone', id} |
+//               {type:'records', id, records} | {type:'cancelled', id, done, total} |
 //               {type:'scenario', id, scenario} | {type:'plan', id, plan, elapsed_ms} |
 //               {type:'flight', id, flight, elapsed_ms} | {type:'map', id, map, elapsed_ms} |
 //               {type:'error', id, message}
@@ -15,6 +18,7 @@ import { loadPackage } from './pkg.js';
 const CHUNK_MS = 40;
 let pp = null;
 let campaign = null; // the MonteCarlo object of the last campaign (kept for replays)
+let pending = null; // {id, mc, t0}: shard 0 of a split campaign, waiting for the other records
 let cancelId = null;
 const ready = loadPackage().then(
   (mod) => {
@@ -28,13 +32,25 @@ const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
 
 let activeId = null;
 
-async function run({ id, scenario, campaign: settings }) {
+/** Keeps `mc` as the campaign that replays run from (freeing the previous one). */
+function keep(mc) {
+  if (campaign && campaign !== mc) campaign.free();
+  campaign = mc;
+}
+
+async function run({ id, scenario, campaign: settings, shard }) {
   activeId = id;
   const t0 = performance.now();
+  if (pending) {
+    pending.mc.free();
+    pending = null;
+  }
   const mc = new pp.MonteCarlo(scenario, settings);
+  const split = shard && shard.count > 1;
   let kept = false;
   try {
-    let status = { done: 0, total: settings.runs, finished: false };
+    if (split) mc.shard(shard.index, shard.count);
+    let status = mc.progress();
     postMessage({ type: 'progress', id, done: 0, total: status.total });
     for (;;) {
       const start = performance.now();
@@ -48,14 +64,36 @@ async function run({ id, scenario, campaign: settings }) {
         return;
       }
     }
-    const stats = mc.result();
-    if (campaign) campaign.free();
-    campaign = mc;
-    kept = true;
-    postMessage({ type: 'done', id, stats, elapsed_ms: performance.now() - t0 });
+    if (!split) {
+      const stats = mc.result();
+      keep(mc);
+      kept = true;
+      postMessage({ type: 'done', id, stats, elapsed_ms: performance.now() - t0 });
+    } else if (shard.index === 0) {
+      pending = { id, mc, t0 };
+      kept = true;
+      postMessage({ type: 'shardDone', id });
+    } else {
+      postMessage({ type: 'records', id, records: mc.records() });
+    }
   } finally {
     if (!kept) mc.free();
   }
+}
+
+/** Shard 0: merges the other shards' records and reports the whole campaign. */
+function merge({ id, records }) {
+  if (!pending || pending.id !== id) throw new Error('no campaign shard is waiting for these records');
+  const { mc, t0 } = pending;
+  pending = null;
+  try {
+    for (const r of records) mc.merge(r);
+  } catch (e) {
+    mc.free();
+    throw e;
+  }
+  keep(mc);
+  postMessage({ type: 'done', id, stats: mc.result(), elapsed_ms: performance.now() - t0 });
 }
 
 onmessage = async (event) => {
@@ -63,12 +101,18 @@ onmessage = async (event) => {
   if (!msg || typeof msg !== 'object') return;
   if (msg.type === 'cancel') {
     cancelId = msg.id;
+    // Shard 0 waiting for records that will not come: let go of it now.
+    if (pending && pending.id === msg.id) {
+      pending.mc.free();
+      pending = null;
+    }
     return;
   }
   await ready;
   if (!pp) return;
   try {
     if (msg.type === 'run') await run(msg);
+    else if (msg.type === 'merge') merge(msg);
     else if (msg.type === 'runScenario') {
       if (!campaign) throw new Error('no Monte Carlo campaign to replay');
       postMessage({ type: 'scenario', id: msg.id, scenario: campaign.runScenario(msg.run) });

@@ -22,6 +22,8 @@ import {
   type WindReport,
   type Progress,
   type Statistics,
+  type CampaignRecords,
+  type RunRecord,
   type GuidanceCommand,
 } from 'parafoil-planner';
 import initWeb, * as web from 'parafoil-planner/web';
@@ -62,6 +64,20 @@ const progress: Progress = mc.step(2);
 const stats: Statistics = mc.result();
 const replay: Scenario = mc.runScenario(1);
 mc.free();
+
+// One campaign split over two shards (as two workers would), merged into the first.
+const shard0 = new MonteCarlo(scenario, { runs: 4, seed: 3 });
+const shard1 = new MonteCarlo(scenario, { runs: 4, seed: 3 });
+shard0.shard(0, 2);
+shard1.shard(1, 2);
+shard0.step(2);
+shard1.step(2);
+const records: CampaignRecords = shard1.records();
+const firstRecord: RunRecord | undefined = records.results[0];
+shard0.merge(records);
+const merged: Statistics = shard0.result();
+shard0.free();
+shard1.free();
 
 const g = new Guidance(scenario);
 const command: GuidanceCommand = g.update({

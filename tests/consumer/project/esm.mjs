@@ -25,6 +25,20 @@ const mc = new MonteCarlo(scenario, { runs: 3, seed: 1 });
 assert.equal(mc.step(3).finished, true);
 assert.equal(mc.result().runs + mc.result().failed_runs, 3);
 mc.free();
+// A campaign split over two shards and merged is the whole campaign (runs are pure functions of
+// the seed and the run number).
+const whole = new MonteCarlo(scenario, { runs: 3, seed: 1 });
+whole.step(3);
+const [a, b] = [0, 1].map((index) => {
+  const part = new MonteCarlo(scenario, { runs: 3, seed: 1 });
+  part.shard(index, 2);
+  part.step(3);
+  return part;
+});
+a.merge(b.records());
+assert.deepEqual([...a.result().north_m], [...whole.result().north_m]);
+assert.equal(a.result().miss_mean_m, whole.result().miss_mean_m);
+for (const m of [whole, a, b]) m.free();
 assert.throws(() => plan({ ...scenario, release: { ...scenario.release, heading_deg: 'x' } }), /release\.heading_deg/);
 assert.throws(() => parseWind('height_m_agl,from_deg,speed_ms\n0,270,abc\n'), /line 2/);
 console.log(`esm: plan ${p.kind} η ${p.altitude_margin.toFixed(2)}, simulate miss ${f.miss_m.toFixed(2)} m`);
