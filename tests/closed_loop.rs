@@ -13,7 +13,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "b671f5ad66801583";
+pub const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
 
 fn scenario(preset: Preset, wind: WindSource) -> Scenario {
     let json = format!(
@@ -265,4 +265,39 @@ fn golden_flight_hash() {
     let out = api::simulate(&Prepared::from_json(GOLDEN_SCENARIO).unwrap()).unwrap();
     println!("golden flight: hash {} miss {:.3} m", out.hash, out.miss_m);
     assert_eq!(out.hash, GOLDEN_FLIGHT_HASH);
+}
+
+/// Out of reach with the final heading, within reach without it: Parafoil 2 in calm air, 300 m
+/// short of the target and flying at it at 300 m, told to land heading south (behind it). The
+/// paper's rule homes (η < 0) and overflies (338.6 m miss with the earlier rule, which tried one
+/// candidate heading once); the guidance gives the final heading up, plans a path that burns the
+/// spare height and lands on the target.
+#[test]
+fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
+    let mut s = scenario(
+        Preset::Parafoil2,
+        WindSource::Constant {
+            from_deg: 0.0,
+            speed_ms: 0.0,
+            ground_elevation_m: None,
+        },
+    );
+    s.final_heading_deg = Some(180.0);
+    s.release.north_m = -300.0;
+    s.release.east_m = 0.0;
+    s.release.heading_deg = 0.0;
+    s.release.altitude_agl_m = 300.0;
+    let p = Prepared::new(s).unwrap();
+    let first = api::plan(&p).unwrap();
+    let out = api::simulate(&p).unwrap();
+    assert_finite(&out);
+    let kinds: Vec<&str> = out.plans.iter().map(|p| p.kind).collect();
+    println!(
+        "P2 300 m short at 300 m, final heading south: first plan {} (η {:.2}), plans {kinds:?}, miss {:.1} m",
+        first.kind, first.altitude_margin, out.miss_m
+    );
+    assert_eq!(first.kind, "homing");
+    assert!(first.altitude_margin < 0.0);
+    assert!(kinds.iter().any(|k| *k != "homing"), "{kinds:?}");
+    assert!(out.miss_m < 10.0, "miss {:.1} m", out.miss_m);
 }

@@ -15,9 +15,10 @@
 //!   (0.2 Hz; Sec. IV allows replanning at a set rate) while more than τ_360 of height is left
 //!   (below that a new path cannot turn an error away, it only adds turns near the ground).
 //! - **Out of reach with the final heading: keep the target.** When η < 0 the paper homes straight
-//!   at the target; with energy to spare that overflies it. Instead the final heading is given up
-//!   once for the bearing to the target and the hybrid planner plans again (see
-//!   `relax_final_heading`); homing remains the fallback.
+//!   at the target; with energy to spare that overflies it. Instead, whenever a plan would be
+//!   homing, the final heading is given up for one the planner can still fly (the heading-free
+//!   approach, the bearing, a 30° grid; at the planning limit, then at the full turn rate) and the
+//!   hybrid planner plans again (see `relax_final_heading`); homing remains the fallback.
 //!
 //! Allocation-free per [`GuidanceLaw::update`] after construction: the two plans (current and
 //! scratch) own their buffers and are swapped.
@@ -126,9 +127,6 @@ pub struct PaperGuidance {
     /// The last drift evaluation (height, D(h), integrand at h), continued by one Simpson panel
     /// per cycle instead of a fresh table lookup (five-point quadrature) every cycle.
     drift_cache: Option<(f64, DVec2, DVec2)>,
-    /// Whether the final heading has been given up for the bearing to the target (see
-    /// [`PaperGuidance::frame`]); latched for the rest of the flight.
-    relaxed: bool,
     /// Estimate of the wind error W̃ (eq. 36), ground frame, m/s.
     wind_error: DVec2,
     /// Time of the previous cycle, s (NaN before the first).
@@ -160,7 +158,6 @@ impl PaperGuidance {
         Ok(Self {
             ground_airspeed_sq: ground_airspeed * ground_airspeed,
             drift_cache: None,
-            relaxed: false,
             wind_error: DVec2::ZERO,
             last_time: f64::NAN,
             aero: Aerodynamics::for_canopy(&canopy),
@@ -205,7 +202,7 @@ impl PaperGuidance {
         self.plan_count
     }
 
-    /// The planning frame (rotation by the final heading; by the bearing to the target once the
+    /// The planning frame (rotation by the final heading; by the adopted one once the
     /// final heading has been given up, see the module docs).
     pub fn frame(&self) -> &PlanningFrame {
         &self.frame
@@ -277,19 +274,16 @@ impl PaperGuidance {
         // Plan with the density halfway down: the mean over what is left to fly.
         self.planner.performance = self.canopy.performance(self.wind.density(0.5 * h));
         let tau_f = self.energy_height(h);
-        match self.planner.plan(start, h, tau_f, &mut self.scratch) {
-            Ok(()) => {
-                core::mem::swap(&mut self.plan, &mut self.scratch);
-                self.has_plan = true;
-                self.plan_count += 1;
-                self.last_plan_time = nav.time;
-                true
-            }
-            Err(_) => {
-                // Keep the last good trajectory (Sec. IV); try again after the rate limit.
-                self.last_plan_time = nav.time;
-                false
-            }
+        if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
+            core::mem::swap(&mut self.plan, &mut self.scratch);
+            self.has_plan = true;
+            self.plan_count += 1;
+            self.last_plan_time = nav.time;
+            true
+        } else {
+            // Keep the last good trajectory (Sec. IV); try again after the rate limit.
+            self.last_plan_time = nav.time;
+            false
         }
     }
 
@@ -355,67 +349,128 @@ impl PaperGuidance {
         }
     }
 
-    /// When the plan just made is homing (η < 0: the final heading is out of reach) and the
-    /// final heading has not been given up yet, plans again with the final heading set to the
-    /// heading of largest altitude margin among the bearing from the canopy to the target
-    /// (wind-fixed frame) and twelve headings 30° apart: homing arrives from the bearing anyway,
-    /// with energy to spare it would overfly the target (or, inside a turn radius of it, orbit
-    /// it), whereas the planner burns the excess and lands on it. Adopted (and latched for the rest of the
-    /// flight) only when that plan is not homing as well; returns the start in the new frame.
+    /// When the plan just made is homing (η < 0: the final heading is out of reach), plans
+    /// again with the final heading given up: homing arrives from the bearing anyway, and with
+    /// energy to spare it would overfly the target (or, inside a turn radius of it, orbit it),
+    /// whereas the planner burns the excess and lands on it. Candidate final headings: the
+    /// heading-free approach ([`crate::planning::dubins::free_heading_approach`], the heading
+    /// that needs least altitude), the bearing from the canopy to the target and twelve
+    /// headings 30° apart (wind-fixed frame). Those with η ≥ 0 are planned in order of η, most
+    /// first, until one gives a plan that is not homing (a margin can fall in the gap no word
+    /// bridges: too much height for the direct path, too little for a loop), at most
+    /// [`RELAX_ATTEMPTS`] of them. When none does at the planning limit (80 % of ψ̇max), the
+    /// same is tried at the full turn rate: near the target the planning limit's wider circles
+    /// can put it out of reach while the canopy can still turn onto it, and homing then
+    /// overflies it. Returns the start in the adopted frame.
     fn relax_final_heading(
         &mut self,
         nav: &Navigation,
         start: Config,
         wind_fixed: DVec2,
     ) -> Option<Config> {
-        if self.relaxed || !self.has_plan || self.plan.kind != PlanKind::Homing {
+        if !self.has_plan || self.plan.kind != PlanKind::Homing {
             return None;
         }
-        // Candidates: the bearing to the target and twelve headings 30° apart; keep the one with
-        // the largest altitude margin (closed-form word costs, cheap).
         let h = nav.height.max(0.0);
         let tau_f = self.energy_height(h);
-        let bearing = self
-            .frame
-            .heading_to_ground(libm::atan2(-start.y, -start.x));
-        let mut best: Option<(f64, PlanningFrame, Config)> = None;
-        for i in 0..=12 {
-            let heading = if i == 12 {
-                bearing
-            } else {
-                bearing + core::f64::consts::PI * i as f64 / 6.0
+        let planning = self.planner.performance;
+        if let Some(relaxed) = self.relax_with(nav, start, wind_fixed, tau_f) {
+            return Some(relaxed);
+        }
+        self.planner.performance = self
+            .canopy
+            .performance_with_fraction(self.wind.density(0.5 * h), 1.0);
+        let relaxed = self.relax_with(nav, start, wind_fixed, tau_f);
+        self.planner.performance = planning;
+        relaxed
+    }
+
+    /// One pass of [`PaperGuidance::relax_final_heading`] with the planner's current
+    /// performance.
+    fn relax_with(
+        &mut self,
+        nav: &Navigation,
+        start: Config,
+        wind_fixed: DVec2,
+        tau_f: f64,
+    ) -> Option<Config> {
+        let h = nav.height.max(0.0);
+        let perf = &self.planner.performance;
+        let bearing = libm::atan2(-start.y, -start.x);
+        let approach = crate::planning::dubins::free_heading_approach(
+            start,
+            perf.min_radius,
+            perf.turn_slope(perf.max_bank),
+            perf.glide_slope,
+        );
+        // (η, ground-frame final heading) of every candidate with η ≥ 0 (closed-form word
+        // costs, cheap); planning-frame headings turned to the ground by the current frame.
+        let mut candidates = [(f64::NAN, 0.0); 13];
+        let mut n = 0;
+        for i in 0..13 {
+            // Grid heading 0 is the bearing itself.
+            let planning_heading = match i {
+                12 => match approach {
+                    Some(a) => a,
+                    None => continue,
+                },
+                _ => bearing + core::f64::consts::PI * i as f64 / 6.0,
             };
-            let frame = PlanningFrame::new(heading);
-            let p = frame.to_planning(wind_fixed);
-            let candidate = Config {
-                x: p.x,
-                y: p.y,
-                psi: frame.heading_to_planning(nav.heading),
-            };
-            let Ok(margin) = self.planner.margin(candidate, tau_f) else {
-                continue;
-            };
-            if margin.eta.is_finite() && best.as_ref().map_or(true, |b| margin.eta > b.0) {
-                best = Some((margin.eta, frame, candidate));
+            let heading = self.frame.heading_to_ground(planning_heading);
+            let candidate = relaxed_start(heading, wind_fixed, nav.heading);
+            if let Ok(margin) = self.planner.margin(candidate, tau_f) {
+                if margin.eta >= 0.0 {
+                    candidates[n] = (margin.eta, heading);
+                    n += 1;
+                }
             }
         }
-        let (eta, frame, relaxed) = best?;
-        if eta < 0.0 {
-            return None;
+        let candidates = &mut candidates[..n];
+        candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+        // Candidates that fail must not leave their solver state behind.
+        let warm_start = self.planner.warm_start();
+        let mut tried = 0;
+        for k in 0..candidates.len() {
+            let (_, heading) = candidates[k];
+            // The heading-free approach can repeat a grid heading.
+            let repeated = candidates[..k]
+                .iter()
+                .any(|c| libm::fabs(crate::frames::wrap_pi(c.1 - heading)) < 1e-9);
+            if repeated {
+                continue;
+            }
+            if tried == RELAX_ATTEMPTS {
+                break;
+            }
+            tried += 1;
+            let relaxed = relaxed_start(heading, wind_fixed, nav.heading);
+            let ok = self.planner.try_plan(relaxed, h, tau_f, &mut self.scratch)
+                && self.scratch.kind != PlanKind::Homing;
+            if ok {
+                core::mem::swap(&mut self.plan, &mut self.scratch);
+                self.plan_count += 1;
+                self.frame = PlanningFrame::new(heading);
+                return Some(relaxed);
+            }
         }
-        let ok = self
-            .planner
-            .plan(relaxed, h, tau_f, &mut self.scratch)
-            .is_ok()
-            && self.scratch.kind != PlanKind::Homing;
-        if !ok {
-            return None;
-        }
-        core::mem::swap(&mut self.plan, &mut self.scratch);
-        self.plan_count += 1;
-        self.frame = frame;
-        self.relaxed = true;
-        Some(relaxed)
+        self.planner.set_warm_start(warm_start);
+        None
+    }
+}
+
+/// Most candidate final headings [`PaperGuidance::relax_final_heading`] plans per pass: all
+/// distinct ones (the twelve of the grid and the heading-free approach).
+const RELAX_ATTEMPTS: usize = 13;
+
+/// The planning configuration of wind-fixed position `wind_fixed` and ground heading `heading`
+/// in the frame of final heading `final_heading`.
+fn relaxed_start(final_heading: f64, wind_fixed: DVec2, heading: f64) -> Config {
+    let frame = PlanningFrame::new(final_heading);
+    let p = frame.to_planning(wind_fixed);
+    Config {
+        x: p.x,
+        y: p.y,
+        psi: frame.heading_to_planning(heading),
     }
 }
 

@@ -26,6 +26,32 @@ pub fn loiter_circle(perf: &Performance, start: Config) -> (DVec2, f64) {
     (DVec2::new(sx * offset, sy * offset), r)
 }
 
+/// Why no energy-management reference was made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LoiterFailure {
+    /// No Dubins path reaches the loiter circle.
+    NoPath,
+    /// The path onto the circle needs more height than is left.
+    NotEnoughHeight {
+        /// Height the path onto the circle loses, m.
+        needs_m: f64,
+        /// Height left, m.
+        left_m: f64,
+    },
+}
+
+impl core::fmt::Display for LoiterFailure {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            LoiterFailure::NoPath => write!(f, "no Dubins path onto the loiter circle"),
+            LoiterFailure::NotEnoughHeight { needs_m, left_m } => write!(
+                f,
+                "the loiter circle needs {needs_m:.1} m, only {left_m:.1} m left"
+            ),
+        }
+    }
+}
+
 /// Plans the energy-management reference from `start` with `tau_f` to lose: the least-τ Dubins
 /// path onto the loiter circle (over 24 tangential entry points, both directions), then loiter
 /// turns at the planning limit until τ_f.
@@ -35,7 +61,7 @@ pub fn plan(
     tau_f: f64,
     samples: usize,
     out: &mut Reference,
-) -> Result<(), String> {
+) -> Result<(), LoiterFailure> {
     let (centre, r) = loiter_circle(perf, start);
     let turn_slope = perf.turn_slope(perf.max_bank);
     let mut best: Option<(WordPath, f64)> = None;
@@ -61,13 +87,13 @@ pub fn plan(
         }
     }
     let Some((path, direction)) = best else {
-        return Err("no Dubins path onto the loiter circle".into());
+        return Err(LoiterFailure::NoPath);
     };
     if path.tau > tau_f {
-        return Err(format!(
-            "the loiter circle needs {:.1} m, only {:.1} m left",
-            path.tau, tau_f
-        ));
+        return Err(LoiterFailure::NotEnoughHeight {
+            needs_m: path.tau,
+            left_m: tau_f,
+        });
     }
     out.points.clear();
     let n = samples.max(4);

@@ -114,6 +114,27 @@ pub struct PlanFailure {
     pub reasons: Vec<String>,
 }
 
+/// Why one planning method gave no reference (typed: nothing is formatted, or allocated, until a
+/// caller asks for the reasons). Unboxed on purpose, like `ModifiedDubinsError` itself: boxing
+/// would allocate on every failed attempt, and the few hundred bytes move only on failure.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
+enum MethodFailure {
+    EnergyManagement(energy_management::LoiterFailure),
+    MinimumControlEnergy(crate::planning::min_energy::MinEnergyFailure),
+    ModifiedDubins(crate::planning::modified_dubins::ModifiedDubinsError),
+}
+
+impl core::fmt::Display for MethodFailure {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            MethodFailure::EnergyManagement(e) => write!(f, "{e}"),
+            MethodFailure::MinimumControlEnergy(e) => write!(f, "{e:?}"),
+            MethodFailure::ModifiedDubins(e) => write!(f, "{e:?}"),
+        }
+    }
+}
+
 /// The hybrid planner. Holds the warm start of the minimum-control-energy solver between calls.
 #[derive(Debug, Clone)]
 pub struct Planner {
@@ -157,12 +178,13 @@ impl Planner {
     }
 
     /// Minimum-control-energy reference (Sec. III.D–E), warm-started from the previous solution.
+    #[allow(clippy::result_large_err)] // see `MethodFailure`
     fn min_control_energy(
         &mut self,
         start: Config,
         tau_f: f64,
         out: &mut Reference,
-    ) -> Result<(), String> {
+    ) -> Result<(), MethodFailure> {
         // A new planning density only rebuilds the solver's k(κ) table (in `solve`); its
         // buffers are kept, so replanning does not allocate.
         let problem = MinEnergyProblem {
@@ -196,27 +218,28 @@ impl Planner {
                 self.solver.set_preference(Preference::StayNearTarget);
                 let path = retry.map_err(|e| {
                     self.warm_start = None;
-                    format!("{e:?}")
+                    MethodFailure::MinimumControlEnergy(e)
                 })?;
                 self.warm_start = Some(path.coefficients);
                 Ok(())
             }
             Err(e) => {
                 self.warm_start = None;
-                Err(format!("{e:?}"))
+                Err(MethodFailure::MinimumControlEnergy(e))
             }
         }
     }
 
     /// Modified Dubins reference (Sec. III.F).
+    #[allow(clippy::result_large_err)] // see `MethodFailure`
     fn modified_dubins(
         &self,
         start: Config,
         tau_f: f64,
         out: &mut Reference,
-    ) -> Result<(), String> {
+    ) -> Result<(), MethodFailure> {
         let md = modified_dubins::modified_dubins_to_target(&self.performance, start, tau_f)
-            .map_err(|e| format!("{e:?}"))?;
+            .map_err(MethodFailure::ModifiedDubins)?;
         out.points.clear();
         push_word_path(&self.performance, &md.path, 0.0, self.samples, false, out);
         Ok(())
@@ -235,8 +258,49 @@ impl Planner {
         let margin = self.margin(start, tau_f).map_err(|e| PlanFailure {
             reasons: vec![e.to_string()],
         })?;
-        let eta = margin.eta;
         let mut reasons = Vec::new();
+        let planned = self.plan_with(start, height, tau_f, &margin, plan, &mut |method, e| {
+            reasons.push(format!("{}: {e}", method.id()))
+        });
+        if planned {
+            Ok(())
+        } else {
+            Err(PlanFailure { reasons })
+        }
+    }
+
+    /// [`Planner::plan`] for a caller that only needs to know whether it worked (in-flight
+    /// guidance): the same plan, but nothing is formatted, so a failing method does not
+    /// allocate.
+    pub fn try_plan(&mut self, start: Config, height: f64, tau_f: f64, plan: &mut Plan) -> bool {
+        let Ok(margin) = self.margin(start, tau_f) else {
+            return false;
+        };
+        self.plan_with(start, height, tau_f, &margin, plan, &mut |_, _| {})
+    }
+
+    /// The minimum-control-energy warm start (the previous solution's constants), for a caller
+    /// that tries plans it may not keep and puts it back with [`Planner::set_warm_start`].
+    pub fn warm_start(&self) -> Option<Coefficients> {
+        self.warm_start
+    }
+
+    /// Puts back a warm start taken with [`Planner::warm_start`].
+    pub fn set_warm_start(&mut self, warm_start: Option<Coefficients>) {
+        self.warm_start = warm_start;
+    }
+
+    /// The body of [`Planner::plan`]: `failed` hears each method that gave no reference.
+    fn plan_with(
+        &mut self,
+        start: Config,
+        height: f64,
+        tau_f: f64,
+        margin: &dubins::Margin,
+        plan: &mut Plan,
+        failed: &mut dyn FnMut(PlanKind, &MethodFailure),
+    ) -> bool {
+        let eta = margin.eta;
         let kind = if eta.is_nan() || eta < 0.0 {
             PlanKind::Homing
         } else if eta > self.thresholds.energy_management {
@@ -274,7 +338,8 @@ impl Planner {
                     tau_f,
                     self.samples,
                     &mut plan.reference,
-                ),
+                )
+                .map_err(MethodFailure::EnergyManagement),
                 PlanKind::MinimumControlEnergy => {
                     self.min_control_energy(start, tau_f, &mut plan.reference)
                 }
@@ -290,12 +355,12 @@ impl Planner {
                     plan.word = Some(margin.word);
                     plan.reachable = eta >= 0.0;
                     plan.reference.start_height = height;
-                    return Ok(());
+                    return true;
                 }
-                Err(reason) => reasons.push(format!("{}: {reason}", method.id())),
+                Err(reason) => failed(method, &reason),
             }
         }
-        Err(PlanFailure { reasons })
+        false
     }
 }
 

@@ -331,22 +331,7 @@ impl SlopeTable {
     fn eval(&self, kappa: f64) -> (f64, f64) {
         let u = (libm::fabs(kappa) / self.max_curvature).min(1.0);
         let last = (SLOPE_TABLE_NODES - 1) as f64;
-        let s = u * last;
-        let i = (s as usize).min(SLOPE_TABLE_NODES - 2);
-        let t = s - i as f64;
-        let h = 1.0 / last;
-        let (p0, p1) = (self.value[i], self.value[i + 1]);
-        let (m0, m1) = (self.slope[i] * h, self.slope[i + 1] * h);
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let k = (2.0 * t3 - 3.0 * t2 + 1.0) * p0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * p1
-            + (t3 - t2) * m1;
-        let dk_dt = (6.0 * t2 - 6.0 * t) * p0
-            + (3.0 * t2 - 4.0 * t + 1.0) * m0
-            + (-6.0 * t2 + 6.0 * t) * p1
-            + (3.0 * t2 - 2.0 * t) * m1;
+        let (k, dk_dt, _) = self.cell(u * last);
         // dt/dκ = sign(κ) · last / κ_max.
         let dk = dk_dt * last / self.max_curvature;
         (k, if kappa < 0.0 { -dk } else { dk })
@@ -370,7 +355,16 @@ impl SlopeTable {
                 0.0,
             );
         }
-        let s = a / self.max_curvature * last;
+        let (k, dk_dt, ddk_dt) = self.cell(a / self.max_curvature * last);
+        let f = last / self.max_curvature;
+        (k, sign * dk_dt * f, ddk_dt * f * f)
+    }
+
+    /// The cubic Hermite cell at table coordinate s ∈ [0, nodes − 1] (s = |κ|/κ_max · (nodes −
+    /// 1)): (k, dk/dt, d²k/dt²) in the cell's own t ∈ [0, 1].
+    #[inline]
+    fn cell(&self, s: f64) -> (f64, f64, f64) {
+        let last = (SLOPE_TABLE_NODES - 1) as f64;
         let i = (s as usize).min(SLOPE_TABLE_NODES - 2);
         let t = s - i as f64;
         let h = 1.0 / last;
@@ -390,9 +384,20 @@ impl SlopeTable {
             + (6.0 * t - 4.0) * m0
             + (-12.0 * t + 6.0) * p1
             + (6.0 * t - 2.0) * m1;
-        let f = last / self.max_curvature;
-        (k, sign * dk_dt * f, ddk_dt * f * f)
+        (k, dk_dt, ddk_dt)
     }
+}
+
+/// See [`MinEnergySolver::law_point`].
+#[derive(Debug, Clone, Copy)]
+struct LawPoint {
+    inside: bool,
+    kappa: f64,
+    g: f64,
+    dg: f64,
+    dh: f64,
+    sn: f64,
+    cs: f64,
 }
 
 /// Augmented RK4 state: x, y, ψ, the 3×3 sensitivity ∂(x, y, ψ)/∂(c1, c2, c3) row by row, and
@@ -542,18 +547,41 @@ impl MinEnergySolver {
         })
     }
 
-    /// Right-hand side of the augmented system.
-    #[inline]
-    fn derivative(&self, a: &Augmented, c: &[f64; 3], max_curvature: f64) -> Augmented {
-        let (x, y, psi) = (a[0], a[1], a[2]);
+    /// The law and the reduced model at one state, shared by the right-hand sides: the
+    /// commanded curvature κ = sat(−(c1 x + c2 y + c3)) (eqs. 71–72), whether it is unsaturated,
+    /// g = 1/k(κ) (horizontal metres per metre of τ), dg/dκ, d(κ g)/dκ and sincos ψ.
+    #[inline(always)]
+    fn law_point(&self, x: f64, y: f64, psi: f64, c: &[f64; 3], max_curvature: f64) -> LawPoint {
         let raw = -(c[0] * x + c[1] * y + c[2]);
-        let inside = raw > -max_curvature && raw < max_curvature;
         let kappa = raw.clamp(-max_curvature, max_curvature);
         let (k, dk) = self.table.eval(kappa);
         let g = 1.0 / k;
         let dg = -dk * g * g;
-        let dh = g + kappa * dg;
         let (sn, cs) = libm::sincos(psi);
+        LawPoint {
+            inside: raw > -max_curvature && raw < max_curvature,
+            kappa,
+            g,
+            dg,
+            dh: g + kappa * dg,
+            sn,
+            cs,
+        }
+    }
+
+    /// Right-hand side of the augmented system.
+    #[inline]
+    fn derivative(&self, a: &Augmented, c: &[f64; 3], max_curvature: f64) -> Augmented {
+        let (x, y) = (a[0], a[1]);
+        let LawPoint {
+            inside,
+            kappa,
+            g,
+            dg,
+            dh,
+            sn,
+            cs,
+        } = self.law_point(x, y, a[2], c, max_curvature);
         let mut d = [0.0; 13];
         d[0] = cs * g;
         d[1] = sn * g;
@@ -2527,15 +2555,16 @@ impl MinEnergySolver {
     /// the coefficients (columns 3–5); layout: x, y, ψ, then ∂x/∂·, ∂y/∂·, ∂ψ/∂· (6 each).
     #[inline]
     fn derivative6(&self, a: &[f64; 21], c: &[f64; 3], max_curvature: f64) -> [f64; 21] {
-        let (x, y, psi) = (a[0], a[1], a[2]);
-        let raw = -(c[0] * x + c[1] * y + c[2]);
-        let inside = raw > -max_curvature && raw < max_curvature;
-        let kappa = raw.clamp(-max_curvature, max_curvature);
-        let (k, dk) = self.table.eval(kappa);
-        let g = 1.0 / k;
-        let dg = -dk * g * g;
-        let dh = g + kappa * dg;
-        let (sn, cs) = libm::sincos(psi);
+        let (x, y) = (a[0], a[1]);
+        let LawPoint {
+            inside,
+            kappa,
+            g,
+            dg,
+            dh,
+            sn,
+            cs,
+        } = self.law_point(x, y, a[2], c, max_curvature);
         let mut d = [0.0; 21];
         d[0] = cs * g;
         d[1] = sn * g;

@@ -344,7 +344,7 @@ pub fn modified_dubins_with(
     let r_max_bank = perf.radius(sigma_max);
     let k_t = perf.turn_slope(sigma_max);
     // τ_min at the planning limit (eq. 63) and η (eq. 65).
-    // RSR and LSL always exist, so the pruned least-τ search always has an answer.
+    // RSR and LSL always exist, so the least-τ search always has an answer.
     let best = setup.least_tau_path(r_max_bank, k_t, perf.glide_slope);
     search.evaluations += 6;
     let eta = crate::planning::dubins::altitude_margin(

@@ -374,13 +374,9 @@ pub fn fly(
 /// FNV-1a (64-bit) over the bit patterns of every number in `record` and `outcome`: equal hashes
 /// mean bit-identical flights (for determinism tests).
 pub fn flight_hash(record: &FlightRecord, outcome: &DropOutcome) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |x: u64| {
-        for b in x.to_le_bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
+    use core::hash::Hasher;
+    let mut h = crate::random::Fnv1a::default();
+    let mut eat = |x: u64| h.write(&x.to_le_bytes());
     for v in [
         &record.t,
         &record.north,
@@ -414,5 +410,5 @@ pub fn flight_hash(record: &FlightRecord, outcome: &DropOutcome) -> u64 {
     }
     eat(outcome.steps as u64);
     eat(outcome.guidance_cycles as u64);
-    h
+    h.finish()
 }
