@@ -1,4 +1,4 @@
-//! Every real sounding in shared/data/soundings parses to what the file says. The expected rows
+//! Every real sounding in tests/data/soundings parses to what the file says. The expected rows
 //! were read by hand from the file text (quoted in the comments); wind level counts were
 //! cross-checked with an independent fixed-column count of the rows that have HGHT, DRCT and
 //! SKNT (or the CSV's last two columns) filled.

@@ -2,15 +2,14 @@
 
 use std::path::{Path, PathBuf};
 
-/// The shared soundings: shared/ lives next to the repository (CI) or two levels up (a worktree
-/// under /work/wt).
+/// The real soundings the tests use, copied into the repository (`tests/data/soundings`, sources
+/// in its SOURCES.md) so that a clone anywhere runs the tests without `../shared`.
 pub fn soundings_dir() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for c in [root.join("../shared"), root.join("../../shared")] {
-        let d = c.join("data/soundings");
-        if d.is_dir() {
-            return d;
-        }
-    }
-    panic!("shared/data/soundings not found next to the crate; these tests need it");
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soundings")
+}
+
+/// Real wind samples in further formats (`tests/data/wind-formats`, sources in its SOURCES.md).
+#[allow(dead_code)]
+pub fn wind_formats_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/wind-formats")
 }

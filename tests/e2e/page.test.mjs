@@ -1,5 +1,5 @@
 // End-to-end tests of the page (www/) in Debian Chromium through playwright-core: real soundings
-// from ../shared/data/soundings, plan, simulate, Monte Carlo in the worker (progress, cancel,
+// from tests/data/soundings, plan, simulate, Monte Carlo in the worker (progress, cancel,
 // scatter, statistics, replay), malformed input, persistence across reloads, text-only rendering of
 // hostile station names, exports, units. Every test fails on any console error. Screenshots of
 // every view go to test-output/ (git-ignored).
@@ -14,14 +14,8 @@ import { serve, launchBrowser, openPage as openHelperPage, OUTPUT_DIR } from './
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const OUT = path.join(OUTPUT_DIR, 'page');
 
-/** shared/ sits next to the repository (CI), or two levels up from a worktree. */
-function sharedDir() {
-  for (const candidate of [path.join(ROOT, '..', 'shared'), path.join(ROOT, '..', '..', 'shared')]) {
-    if (fs.existsSync(path.join(candidate, 'data', 'soundings'))) return candidate;
-  }
-  throw new Error(`shared/data/soundings not found next to ${ROOT}`);
-}
-const SOUNDINGS = path.join(sharedDir(), 'data', 'soundings');
+/** The real soundings copied into the repository (tests/data/soundings, sources in its SOURCES.md). */
+const SOUNDINGS = path.join(ROOT, 'tests', 'data', 'soundings');
 const sounding = (name) => fs.readFileSync(path.join(SOUNDINGS, name), 'utf8');
 
 let server;
