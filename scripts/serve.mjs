@@ -67,7 +67,10 @@ export function startServer(opts = {}) {
       let st = await stat(file);
       if (st.isDirectory()) {
         if (!urlPath.endsWith('/')) {
-          res.writeHead(301, { Location: urlPath + '/' });
+          // Rebuilt from the segments: `//js` + `/` would be `//js/`, a protocol-relative URL
+          // that sends the browser to the host `js`.
+          const segments = urlPath.split('/').filter((s) => s !== '');
+          res.writeHead(301, { Location: `/${segments.join('/')}/` });
           return res.end();
         }
         file = join(file, 'index.html');
