@@ -43,7 +43,7 @@ impl Prepared {
     pub fn new(scenario: Scenario) -> Result<Self> {
         scenario.validate()?;
         let canopy = scenario.canopy.build()?;
-        let (mut wind, wind_report) = scenario.wind.build()?;
+        let (mut wind, wind_report) = scenario.wind_source()?.build()?;
         if let Some(cap) = scenario.wind_speed_cap_ms {
             wind = wind.with_speed_cap(cap);
         }

@@ -61,14 +61,40 @@ fn atan2_special(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
-/// Wraps an angle to `[0, 2π)`.
+/// Beyond this magnitude (radians) [`wrap_two_pi`] reduces with the exact remainder instead of
+/// `a − 2π·⌊a/2π⌋`, whose cancellation loses every bit of the result for large `a`.
+pub const WRAP_DIRECT_LIMIT: f64 = 1.0e6;
+
+/// Wraps an angle to `[0, 2π)`; every finite input gives a result in that range (non-finite
+/// input gives NaN).
+///
+/// For |a| ≤ [`WRAP_DIRECT_LIMIT`] this is `a − fl(2π)·⌊a/fl(2π)⌋` (within a few ulps of the
+/// true reduction). Beyond, it is the exact remainder modulo fl(2π) (`fmod` is exact), which
+/// differs from reduction modulo the real 2π by |a|·1.9·10⁻¹⁷ rad at most: radians that large
+/// do not occur inside the crate. Headings from the edges are in degrees and are reduced
+/// exactly modulo 360 first ([`heading_from_deg`]), so any finite heading is reduced exactly.
 #[inline]
 pub fn wrap_two_pi(a: f64) -> f64 {
-    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+    let w = if libm::fabs(a) <= WRAP_DIRECT_LIMIT {
+        a - TWO_PI * libm::floor(a / TWO_PI)
+    } else {
+        wrap_large(a)
+    };
     if w >= TWO_PI {
         0.0
     } else {
         w
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn wrap_large(a: f64) -> f64 {
+    let r = libm::fmod(a, TWO_PI);
+    if r < 0.0 {
+        r + TWO_PI
+    } else {
+        r
     }
 }
 
@@ -83,10 +109,12 @@ pub fn wrap_pi(a: f64) -> f64 {
     }
 }
 
-/// Heading in degrees true at the edge → radians in `[0, 2π)`.
+/// Heading in degrees true at the edge → radians in `[0, 2π)`. The degrees are first reduced
+/// modulo 360 with the exact remainder, so any finite heading (1e300°) maps to its true
+/// direction; headings within ±360° are unchanged by that step.
 #[inline]
 pub fn heading_from_deg(deg: f64) -> f64 {
-    wrap_two_pi(deg_to_rad(deg))
+    wrap_two_pi(deg_to_rad(libm::fmod(deg, 360.0)))
 }
 
 /// Heading in radians → degrees true in `[0, 360)`.
@@ -287,6 +315,56 @@ mod tests {
         let back = f.to_ground(q);
         assert!((back.x + 50.0).abs() < 1e-12 && back.y.abs() < 1e-12);
         assert!(f.heading_to_planning(heading_from_deg(90.0)).abs() < 1e-12);
+    }
+
+    /// Headings far beyond one turn: reduced exactly in degrees, always in range (before the
+    /// exact reduction 1e18° + 90° came out negative or anywhere in [0, 2π)).
+    #[test]
+    fn huge_headings_reduce_exactly() {
+        for (deg, expect) in [
+            (1e18, libm::fmod(1e18, 360.0)),
+            (1e300, libm::fmod(1e300, 360.0)),
+            (-1e20, 360.0 + libm::fmod(-1e20, 360.0)),
+            (3.6e21 + 0.0, 0.0),
+            (360.0 * 1e12 + 90.0, 90.0),
+        ] {
+            let h = heading_from_deg(deg);
+            assert!((0.0..TWO_PI).contains(&h), "{deg}: {h}");
+            assert!(
+                (rad_to_deg(h) - expect).abs() < 1e-9,
+                "{deg}: {} vs {expect}",
+                rad_to_deg(h)
+            );
+        }
+        for a in [
+            1e18,
+            -1e18,
+            1e300,
+            -1e300,
+            f64::MAX,
+            -f64::MAX,
+            7.5e6,
+            -7.5e6,
+        ] {
+            let w = wrap_two_pi(a);
+            assert!((0.0..TWO_PI).contains(&w), "{a}: {w}");
+            assert!((0.0..TWO_PI).contains(&wrap_pi(a).abs()), "{a}");
+        }
+        // Ordinary angles keep their bits (the goldens depend on them).
+        for a in [-0.5, 0.0, 1.0, 7.0, -7.0, 100.0, 999_999.0] {
+            assert_eq!(
+                wrap_two_pi(a).to_bits(),
+                {
+                    let w = a - TWO_PI * libm::floor(a / TWO_PI);
+                    if w >= TWO_PI {
+                        0.0f64
+                    } else {
+                        w
+                    }
+                }
+                .to_bits()
+            );
+        }
     }
 
     #[test]

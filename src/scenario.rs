@@ -9,12 +9,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::model::canopy::{Canopy, CanopySpec, Preset};
+use crate::wind::source::WindSource;
 
 /// Most bytes a scenario document may have (a pasted sounding rides inside it).
 pub const MAX_SCENARIO_BYTES: usize = 8 * 1024 * 1024;
 
+mod de;
+pub(crate) use de::list_of_objects;
+
 /// The canopy: a preset, optionally with some fields overridden, or a full specification.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Read field by field (`de.rs`): an unknown field, a canopy field beside `preset`, or a value
+/// that is not an object is an error naming the field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum CanopyChoice {
     /// `{"preset": "parafoil-1", "overrides": {"mass_kg": 140}}`.
@@ -269,18 +275,19 @@ pub struct Scenario {
     #[serde(default)]
     pub canopy: CanopyChoice,
     /// The a priori wind (also the truth wind, plus `errors`).
-    pub wind: crate::wind::source::WindSource,
+    #[serde(deserialize_with = "de::object")]
+    pub wind: WindSource,
     /// Scale the wind profile so that no level exceeds this speed, m/s (paper: 30). Optional.
     #[serde(default)]
     pub wind_speed_cap_ms: Option<f64>,
     /// Where the target is on Earth (optional).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "de::optional_object")]
     pub target: Option<TargetLocation>,
     /// Required final heading, degrees true; `null`/absent = into the surface wind.
     #[serde(default)]
     pub final_heading_deg: Option<f64>,
     /// The release.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "de::object")]
     pub release: Release,
     /// Guidance law.
     #[serde(default)]
@@ -289,17 +296,17 @@ pub struct Scenario {
     #[serde(default = "default_true")]
     pub longitudinal_control: bool,
     /// Planner and guidance options.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "de::object")]
     pub options: Options,
     /// Truth dispersions for a single simulated drop.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "de::object")]
     pub errors: Dispersions,
     /// Seed for every random draw of the simulation.
     #[serde(default)]
     pub seed: u64,
     /// Monte Carlo campaign settings (dispersions and their sizes); absent = the paper's
     /// all-dispersions case ([`crate::montecarlo::CampaignSpec::default`]).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "de::optional_object")]
     pub campaign: Option<crate::montecarlo::CampaignSpec>,
 }
 
@@ -311,6 +318,8 @@ impl Scenario {
     /// Parses a scenario from JSON text; errors name the JSON path (`release.heading_deg`) and
     /// the line and column of the document.
     pub fn from_json(text: &str) -> Result<Self> {
+        // A UTF-8 byte-order mark (Windows editors write one) is not part of the document.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         if text.len() > MAX_SCENARIO_BYTES {
             return Err(Error::Scenario {
                 path: "$".into(),
@@ -336,6 +345,41 @@ impl Scenario {
         })?;
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// The wind source with the target's ground elevation applied: `target.elevation_m`
+    /// overrides the sounding's station elevation (and the sea-level default of constant and
+    /// table winds), as the README says. A `wind.ground_elevation_m` that disagrees with it is an
+    /// error naming both fields; one that agrees (the page writes both) is fine.
+    pub fn wind_source(&self) -> Result<std::borrow::Cow<'_, WindSource>> {
+        let Some(target) = self.target.and_then(|t| t.elevation_m) else {
+            return Ok(std::borrow::Cow::Borrowed(&self.wind));
+        };
+        let mut wind = self.wind.clone();
+        let slot = match &mut wind {
+            WindSource::Sounding {
+                ground_elevation_m, ..
+            }
+            | WindSource::Constant {
+                ground_elevation_m, ..
+            }
+            | WindSource::Table {
+                ground_elevation_m, ..
+            } => ground_elevation_m,
+        };
+        match *slot {
+            Some(g) if g != target => Err(Error::Scenario {
+                path: "target.elevation_m".into(),
+                message: format!(
+                    "{target} m differs from wind.ground_elevation_m = {g} m; give the ground \
+                     elevation once (or the same value in both)"
+                ),
+            }),
+            _ => {
+                *slot = Some(target);
+                Ok(std::borrow::Cow::Owned(wind))
+            }
+        }
     }
 
     /// Validates every numeric field, naming the one at fault.

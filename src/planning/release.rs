@@ -143,9 +143,17 @@ pub struct ReleasePoint {
     pub along_track_m: f64,
 }
 
+/// Largest distance between two samples of a track search, m. The feasible stretch of a track
+/// can be as short as a chord near the edge of the reachable disc (whose radius is the release
+/// height times the glide ratio, a kilometre or two at low release heights), so sampling by count
+/// (1,001 points over a 1,000 km track: every kilometre) stepped over it.
+pub const MAX_TRACK_STEP_M: f64 = 10.0;
+
 /// Best release point along `track` (the aircraft flies the track heading, which is also the
-/// canopy's initial heading). Samples every metre-scale step (1,001 points) then refines by
-/// golden-section search around the best sample. `None` when no point is feasible.
+/// canopy's initial heading). Samples the track every `2·half_length/1000` m, but at least every
+/// [`MAX_TRACK_STEP_M`] (at most 100,001 samples on the longest accepted track, 2 × 500 km), then
+/// refines by golden-section search within one step of the best sample. `None` when no sample
+/// is feasible.
 pub fn best_release(
     geometry: &ReleaseGeometry<'_>,
     track: &Track,
@@ -187,7 +195,8 @@ pub fn best_release(
         };
         (value, eta)
     };
-    let n = 1000;
+    // By distance: 1,000 steps, more when a step would exceed MAX_TRACK_STEP_M.
+    let n = libm::ceil(2.0 * track.half_length_m / MAX_TRACK_STEP_M).max(1000.0) as usize;
     let step = 2.0 * track.half_length_m / n as f64;
     let mut best: Option<(f64, f64, f64)> = None;
     for k in 0..=n {

@@ -56,7 +56,8 @@ pub enum WindSource {
     },
     /// A table of winds by height AGL, over ISA density.
     Table {
-        /// The levels (any order).
+        /// The levels (any order); each a JSON object.
+        #[serde(deserialize_with = "crate::scenario::list_of_objects")]
         levels: Vec<TableLevel>,
         /// Ground elevation, m MSL (default 0).
         #[serde(default)]
@@ -241,10 +242,23 @@ fn build_sounding(
         (None, HeightDatum::Agl) => (0.0, "default (sea level; the heights are AGL)"),
         (None, HeightDatum::Msl) => match s.station.elevation_m {
             Some(e) => (e, "station elevation"),
-            None => (
-                s.levels.first().and_then(|l| l.height_msl_m).unwrap_or(0.0),
-                "lowest level of the sounding",
-            ),
+            None => {
+                let lowest = s.levels.first();
+                let h = lowest.and_then(|l| l.height_msl_m).unwrap_or(0.0);
+                if !(-500.0..=9_000.0).contains(&h) {
+                    // Name the row: the user fixes the row or gives the elevation.
+                    return Err(invalid(
+                        "wind.ground_elevation_m",
+                        format!(
+                            "the sounding gives no station elevation, and its lowest level \
+                             (line {}, {h:.0} m MSL) is outside -500 to 9000 m, so it cannot \
+                             be the ground; fix that row or give wind.ground_elevation_m",
+                            lowest.map_or(0, |l| l.line)
+                        ),
+                    ));
+                }
+                (h, "lowest level of the sounding")
+            }
         },
     };
     let mut winds = Vec::new();
@@ -325,6 +339,19 @@ fn build_sounding(
             ),
         ));
     }
+    if winds.len() == 1 && levels.len() > 1 {
+        let only = s.levels.iter().find(|l| l.wind().is_some());
+        warnings.push(Warning {
+            line: only.map_or(0, |l| l.line),
+            message: format!(
+                "only 1 of {} levels carries a wind (line {}, {:.0} m AGL): that wind is used at \
+                 every height (a constant wind); check the sounding or give a table",
+                levels.len(),
+                only.map_or(0, |l| l.line),
+                winds[0].height_agl
+            ),
+        });
+    }
     let profile = WindProfile::new(winds, density, ground)?;
     let format = serde_json::to_value(s.format)
         .ok()
@@ -349,21 +376,52 @@ fn build_sounding(
 }
 
 /// Every sounding in `text` as a wind profile (each with its station's ground elevation), for
-/// campaigns that draw winds from a set of files. Soundings that do not build are skipped.
+/// campaigns that draw winds from a set of files. Soundings that do not build are skipped; see
+/// [`all_profiles_with_skipped`] for why.
 pub fn all_profiles(text: &str) -> Vec<WindProfile> {
+    all_profiles_with_skipped(text).0
+}
+
+/// [`all_profiles`], plus one message per sounding that was skipped (`sounding 3: …`, or the
+/// whole input's error when nothing in it parses).
+pub fn all_profiles_with_skipped(text: &str) -> (Vec<WindProfile>, Vec<String>) {
+    // A page where one sounding does not parse lists nothing; then only the first is tried.
     let count = crate::wind::sounding::list_soundings(text).map_or(1, |l| l.len().max(1));
-    (0..count)
-        .filter_map(|pick| {
-            WindSource::Sounding {
-                text: text.to_string(),
-                pick: Some(pick),
-                ground_elevation_m: None,
+    let mut profiles = Vec::new();
+    let mut skipped = Vec::new();
+    for pick in 0..count {
+        match parse_and_build(text, pick) {
+            Ok(p) => profiles.push(p),
+            Err(e) if count == 1 => skipped.push(e.to_string()),
+            Err(e) => skipped.push(format!("sounding {pick}: {e}")),
+        }
+    }
+    (profiles, skipped)
+}
+
+/// Every sounding of every file (name, bytes) as a wind profile, for `paper --soundings DIR`:
+/// a file that is not text ([`crate::wind::sounding::text::decode`]: UTF-8, or UTF-16 with a
+/// BOM) is skipped like one that does not parse, and every skip has a line `name: why`.
+pub fn profiles_from_files<'a>(
+    files: impl IntoIterator<Item = (&'a str, &'a [u8])>,
+) -> (Vec<WindProfile>, Vec<String>) {
+    let mut profiles = Vec::new();
+    let mut skipped = Vec::new();
+    for (name, bytes) in files {
+        match crate::wind::sounding::text::decode(bytes, "sounding") {
+            Ok(text) => {
+                let (p, why) = all_profiles_with_skipped(&text);
+                profiles.extend(p);
+                skipped.extend(why.into_iter().map(|w| format!("{name}: {w}")));
             }
-            .build()
-            .ok()
-            .map(|(profile, _)| profile)
-        })
-        .collect()
+            Err(e) => skipped.push(format!("{name}: {e}")),
+        }
+    }
+    (profiles, skipped)
+}
+
+fn parse_and_build(text: &str, pick: usize) -> Result<WindProfile> {
+    build_sounding(text, Some(pick), None).map(|(profile, _)| profile)
 }
 
 #[cfg(test)]

@@ -98,7 +98,7 @@ enum Command {
         /// Campaign seed (default: the scenario's `campaign.seed`, else 1).
         #[arg(long)]
         seed: Option<u64>,
-        /// Worker threads (default: all cores).
+        /// Worker threads, 1 to 256 (default: all cores, at most 256).
         #[arg(long)]
         threads: Option<usize>,
         /// Print the JSON report.
@@ -118,7 +118,7 @@ enum Command {
         /// Campaign seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Worker threads (default: all cores).
+        /// Worker threads, 1 to 256 (default: all cores, at most 256).
         #[arg(long)]
         threads: Option<usize>,
         /// Print one JSON report per case, mode and guidance.
@@ -127,10 +127,66 @@ enum Command {
     },
 }
 
-fn threads(requested: Option<usize>) -> usize {
-    requested
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1)
+/// Most worker threads `--threads` accepts: the campaigns split per drop, so more threads than
+/// cores only add memory (a stack each) and scheduling; 256 covers the largest machines.
+pub const MAX_THREADS: usize = 256;
+
+fn threads(requested: Option<usize>) -> Result<usize, parafoil_planner::Error> {
+    match requested {
+        Some(n) if !(1..=MAX_THREADS).contains(&n) => Err(parafoil_planner::error::invalid(
+            "--threads",
+            format!("must be 1 to {MAX_THREADS}, got {n}"),
+        )),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(MAX_THREADS)),
+    }
+}
+
+/// Reads at most `limit` bytes of `path` (a file, a pipe or a device: the bound is on what is
+/// read, not on the size the file claims) and decodes the text (UTF-8 with or without a BOM,
+/// UTF-16 with a BOM). `what` names the input in errors.
+pub fn read_text(
+    path: &std::path::Path,
+    limit: usize,
+    what: &str,
+) -> Result<String, parafoil_planner::Error> {
+    let bytes = read_bytes(path, limit, what)?;
+    parafoil_planner::wind::sounding::text::decode(&bytes, what).map_err(|e| match e {
+        parafoil_planner::Error::InvalidParameter { message, .. } => {
+            parafoil_planner::error::invalid(what, format!("{}: {message}", path.display()))
+        }
+        other => other,
+    })
+}
+
+/// At most `limit` bytes of `path`, read through a bounded reader (`take(limit + 1)`): more is
+/// an error, whatever the file claims its size is (`/dev/zero`, a pipe).
+pub fn read_bytes(
+    path: &std::path::Path,
+    limit: usize,
+    what: &str,
+) -> Result<Vec<u8>, parafoil_planner::Error> {
+    use std::io::Read as _;
+    let fail = |e: std::io::Error| {
+        parafoil_planner::error::invalid(what, format!("{}: {e}", path.display()))
+    };
+    let file = std::fs::File::open(path).map_err(fail)?;
+    let mut bytes = Vec::new();
+    file.take(limit as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(fail)?;
+    if bytes.len() > limit {
+        return Err(parafoil_planner::error::invalid(
+            what,
+            format!(
+                "{} is larger than {limit} bytes, the most accepted",
+                path.display()
+            ),
+        ));
+    }
+    Ok(bytes)
 }
 
 /// Any report as a JSON value.
@@ -161,23 +217,11 @@ pub fn print_json_with<'a, T: serde::Serialize>(
 pub fn read_scenario(
     path: &std::path::Path,
 ) -> Result<parafoil_planner::api::Prepared, parafoil_planner::Error> {
-    let meta = std::fs::metadata(path).map_err(|e| {
-        parafoil_planner::error::invalid("scenario", format!("{}: {e}", path.display()))
-    })?;
-    if meta.len() as usize > parafoil_planner::scenario::MAX_SCENARIO_BYTES {
-        return Err(parafoil_planner::error::invalid(
-            "scenario",
-            format!(
-                "{} is {} bytes; at most {} are accepted",
-                path.display(),
-                meta.len(),
-                parafoil_planner::scenario::MAX_SCENARIO_BYTES
-            ),
-        ));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        parafoil_planner::error::invalid("scenario", format!("{}: {e}", path.display()))
-    })?;
+    let text = read_text(
+        path,
+        parafoil_planner::scenario::MAX_SCENARIO_BYTES,
+        "scenario",
+    )?;
     parafoil_planner::api::Prepared::from_json(&text)
 }
 
@@ -210,14 +254,14 @@ pub fn run() -> ExitCode {
             seed,
             threads: t,
             json,
-        } => sim::montecarlo(&scenario, runs, seed, threads(t), json),
+        } => threads(t).and_then(|t| sim::montecarlo(&scenario, runs, seed, t, json)),
         Command::Paper {
             soundings,
             runs,
             seed,
             threads: t,
             json,
-        } => sim::paper(soundings.as_deref(), runs, seed, threads(t), json),
+        } => threads(t).and_then(|t| sim::paper(soundings.as_deref(), runs, seed, t, json)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

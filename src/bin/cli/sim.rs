@@ -9,6 +9,8 @@ use parafoil_planner::experiment::{self, CellReport, CASES, GUIDANCES, MODES};
 use parafoil_planner::montecarlo::{Campaign, CampaignSpec, Statistics};
 use parafoil_planner::scenario::GuidanceKind;
 use parafoil_planner::wind::profile::WindProfile;
+use parafoil_planner::wind::sounding::MAX_TEXT_BYTES;
+use parafoil_planner::wind::source::profiles_from_files;
 use parafoil_planner::Error;
 
 use super::{print_json_with, read_scenario, to_json};
@@ -174,22 +176,43 @@ pub fn load_soundings(dir: &Path) -> Result<Vec<WindProfile>, Error> {
         .filter(|p| p.is_file() && p.extension().is_some_and(|x| x != "md"))
         .collect();
     entries.sort();
-    let mut winds = Vec::new();
-    for p in entries {
-        let text = std::fs::read_to_string(&p).map_err(|e| {
-            parafoil_planner::error::invalid("--soundings", format!("{}: {e}", p.display()))
-        })?;
-        for profile in parafoil_planner::wind::source::all_profiles(&text) {
-            winds.push(profile.with_speed_cap(experiment::WIND_CAP));
+    // A file that cannot be read is skipped like one that does not decode or parse.
+    let mut skipped = Vec::new();
+    let mut files = Vec::new();
+    for p in &entries {
+        match super::read_bytes(p, MAX_TEXT_BYTES, "--soundings") {
+            Ok(b) => files.push((p.display().to_string(), b)),
+            Err(e) => skipped.push(e.to_string()),
         }
     }
+    let (profiles, reasons) =
+        profiles_from_files(files.iter().map(|(n, b)| (n.as_str(), b.as_slice())));
+    skipped.extend(reasons);
+    let winds: Vec<WindProfile> = profiles
+        .into_iter()
+        .map(|p| p.with_speed_cap(experiment::WIND_CAP))
+        .collect();
+    eprintln!("{}", skip_report(entries.len(), winds.len(), &skipped));
     if winds.is_empty() {
         return Err(parafoil_planner::error::invalid(
             "--soundings",
-            format!("no soundings found in {}", dir.display()),
+            format!("no usable soundings in {}", dir.display()),
         ));
     }
     Ok(winds)
+}
+
+/// What `--soundings` used and what it skipped, and why (one line each).
+pub fn skip_report(files: usize, profiles: usize, skipped: &[String]) -> String {
+    let mut out = format!(
+        "soundings: {profiles} profile(s) from {files} file(s); {} skipped",
+        skipped.len()
+    );
+    for s in skipped {
+        out.push_str("\n  skipped ");
+        out.push_str(s);
+    }
+    out
 }
 
 /// `parafoil paper [--soundings DIR] [--runs N] [--seed S] [--threads T] [--json]`.

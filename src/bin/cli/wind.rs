@@ -4,7 +4,6 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
-use parafoil_planner::error::invalid;
 use parafoil_planner::wind::sounding::{list_soundings, MAX_TEXT_BYTES};
 use parafoil_planner::wind::source::WindSource;
 use parafoil_planner::Error;
@@ -28,18 +27,7 @@ pub fn run(
     json: bool,
 ) -> Result<(), Error> {
     let name = file.display().to_string();
-    let meta = std::fs::metadata(file).map_err(|e| invalid("FILE", format!("{name}: {e}")))?;
-    if meta.len() > MAX_TEXT_BYTES as u64 {
-        return Err(invalid(
-            "FILE",
-            format!(
-                "{name} is {} bytes; at most {MAX_TEXT_BYTES} are accepted",
-                meta.len()
-            ),
-        ));
-    }
-    let bytes = std::fs::read(file).map_err(|e| invalid("FILE", format!("{name}: {e}")))?;
-    let text = String::from_utf8_lossy(&bytes).into_owned();
+    let text = super::read_text(file, MAX_TEXT_BYTES, "FILE")?;
     let source = WindSource::Sounding {
         text: text.clone(),
         pick,

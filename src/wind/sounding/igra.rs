@@ -12,9 +12,8 @@ use crate::error::Result;
 use crate::model::atmosphere::geometric_from_geopotential;
 
 use super::{
-    check_size, clean, format_time, non_ascii_column, numbered_lines, parse_error, pick_error,
-    push_level, HeightDatum, RawLevel, Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station,
-    Warning,
+    clean, format_time, non_ascii_column, numbered_lines, parse_error, pick_error, push_level,
+    HeightDatum, RawLevel, Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station, Warning,
 };
 
 /// 1-based inclusive column range → the cell of an ASCII line (possibly shorter or empty).
@@ -116,6 +115,7 @@ fn parse_one(lines: &[(usize, &str)]) -> Result<Sounding> {
     }
     let mut warnings = Vec::new();
     let (mut station, time, time_raw, count) = header_sounding(header_no, header, &mut warnings)?;
+    super::plausible::check_station(&mut station, header_no, &mut warnings);
     let mut raw: Vec<RawLevel> = Vec::new();
     for &(line_no, line) in &lines[1..] {
         if line.trim().is_empty() {
@@ -136,7 +136,35 @@ fn parse_one(lines: &[(usize, &str)]) -> Result<Sounding> {
                 "IGRA data row must start with a two-digit level type",
             ));
         }
-        let f = |a, b, what| int_field(line, line_no, a, b, what);
+        // Fields are right-aligned: a row whose text ends inside a field was cut there (`   15`
+        // cut to `   1`); that field is missing, not a smaller number.
+        let len = line.trim_end().len();
+        let cut_field = [
+            (10, 15),
+            (17, 21),
+            (23, 27),
+            (29, 33),
+            (35, 39),
+            (41, 45),
+            (47, 51),
+        ]
+        .into_iter()
+        .find(|&(a, b)| a <= len && len < b);
+        if let Some((a, b)) = cut_field {
+            warnings.push(Warning {
+                line: line_no,
+                message: format!(
+                    "row ends inside the field at columns {a}–{b}: the row was cut; that field is \
+                     treated as missing"
+                ),
+            });
+        }
+        let f = |a, b, what| {
+            if cut_field.is_some_and(|(ca, _)| ca == a) {
+                return Ok(None);
+            }
+            int_field(line, line_no, a, b, what)
+        };
         let pressure = f(10, 15, "pressure (Pa)")?;
         let height = f(17, 21, "geopotential height")?;
         let temp = f(23, 27, "temperature (0.1 °C)")?;
@@ -148,6 +176,7 @@ fn parse_one(lines: &[(usize, &str)]) -> Result<Sounding> {
         let height_msl_m = height.map(|h| geometric_from_geopotential(h as f64));
         if kind.ends_with('1') && station.elevation_m.is_none() {
             station.elevation_m = height_msl_m;
+            super::plausible::check_station(&mut station, line_no, &mut warnings);
         }
         let level = SoundingLevel {
             pressure_hpa: pressure.map(|p| p as f64 / 100.0),
@@ -162,6 +191,7 @@ fn parse_one(lines: &[(usize, &str)]) -> Result<Sounding> {
             relative_humidity: rh.map(|r| r as f64 / 10.0),
             wind_from_deg: dir.map(|d| d as f64),
             wind_speed_ms: speed.map(|s| s as f64 / 10.0),
+            line: line_no,
         };
         push_level(&mut raw, line_no, level)?;
     }
@@ -203,7 +233,6 @@ fn parse_one(lines: &[(usize, &str)]) -> Result<Sounding> {
 
 /// Splits the file at its header lines.
 fn segments(text: &str) -> Result<Vec<Vec<(usize, &str)>>> {
-    check_size(text)?;
     let mut out: Vec<Vec<(usize, &str)>> = Vec::new();
     for (no, line) in numbered_lines(text) {
         if line.starts_with('#') {
@@ -233,7 +262,8 @@ fn segments(text: &str) -> Result<Vec<Vec<(usize, &str)>>> {
 
 /// Parses sounding `pick` (0-based, default the first) of an IGRA 2 file.
 pub fn parse_sounding(text: &str, pick: Option<usize>) -> Result<Sounding> {
-    let segs = segments(text)?;
+    let text = super::prepare(text)?;
+    let segs = segments(&text)?;
     let i = pick.unwrap_or(0);
     match segs.get(i) {
         Some(seg) => parse_one(seg),
@@ -243,5 +273,6 @@ pub fn parse_sounding(text: &str, pick: Option<usize>) -> Result<Sounding> {
 
 /// Parses every sounding of an IGRA 2 file.
 pub fn parse_all(text: &str) -> Result<Vec<Sounding>> {
-    segments(text)?.iter().map(|s| parse_one(s)).collect()
+    let text = super::prepare(text)?;
+    segments(&text)?.iter().map(|s| parse_one(s)).collect()
 }

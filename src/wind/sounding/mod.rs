@@ -24,9 +24,13 @@
 //! with the 1-based line (and column where known). Nothing in the input is executed or followed.
 
 pub mod igra;
+mod plausible;
 pub mod simple_csv;
+pub mod text;
 pub mod uwyo;
 pub mod uwyo_csv;
+
+pub(crate) use text::prepare;
 
 use serde::Serialize;
 
@@ -171,6 +175,8 @@ pub struct SoundingLevel {
     pub wind_from_deg: Option<f64>,
     /// Wind speed, m/s.
     pub wind_speed_ms: Option<f64>,
+    /// 1-based line of the input the level was read from (the first, for merged levels).
+    pub line: usize,
 }
 
 impl SoundingLevel {
@@ -257,7 +263,8 @@ pub struct SoundingSummary {
 
 /// Guesses the format of `text`; `None` when nothing is recognised.
 pub fn detect_format(text: &str) -> Option<SoundingFormat> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = prepare(text).ok()?;
+    let text: &str = &text;
     let first = text.lines().map(str::trim).find(|l| !l.is_empty())?;
     if first.starts_with('#') && igra::is_header(first) {
         return Some(SoundingFormat::Igra2);
@@ -287,20 +294,6 @@ pub fn detect_format(text: &str) -> Option<SoundingFormat> {
     None
 }
 
-/// Checks the size limit shared by every entry point.
-pub(crate) fn check_size(text: &str) -> Result<()> {
-    if text.len() > MAX_TEXT_BYTES {
-        return Err(invalid(
-            "sounding",
-            format!(
-                "input is {} bytes; at most {MAX_TEXT_BYTES} bytes (4 MiB) are accepted",
-                text.len()
-            ),
-        ));
-    }
-    Ok(())
-}
-
 fn unrecognised() -> Error {
     parse_error(
         1,
@@ -314,8 +307,8 @@ fn unrecognised() -> Error {
 /// Parses any supported format; `pick` selects a sounding of a multi-sounding input (0-based,
 /// default the first).
 pub fn parse_wind_text(text: &str, pick: Option<usize>) -> Result<Sounding> {
-    check_size(text)?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = prepare(text)?;
+    let text: &str = &text;
     let format = detect_format(text).ok_or_else(unrecognised)?;
     let one = |s: Result<Sounding>| -> Result<Sounding> {
         match pick {
@@ -340,8 +333,8 @@ pub fn parse_sounding(text: &str, pick: Option<usize>) -> Result<Sounding> {
 
 /// Lists the soundings of an input (one entry for single-sounding formats).
 pub fn list_soundings(text: &str) -> Result<Vec<SoundingSummary>> {
-    check_size(text)?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = prepare(text)?;
+    let text: &str = &text;
     let format = detect_format(text).ok_or_else(unrecognised)?;
     let soundings = match format {
         SoundingFormat::UwyoListHtml | SoundingFormat::UwyoListText => uwyo::parse_all(text)?,
@@ -435,7 +428,7 @@ pub(crate) fn push_level(raw: &mut Vec<RawLevel>, line: usize, level: SoundingLe
     Ok(())
 }
 
-fn line_list(lines: &[usize]) -> String {
+pub(crate) fn line_list(lines: &[usize]) -> String {
     let mut s: Vec<String> = lines.iter().take(8).map(|l| l.to_string()).collect();
     if lines.len() > 8 {
         s.push(format!("… {} more", lines.len() - 8));
@@ -453,6 +446,8 @@ pub(crate) fn clean(
     table_line: usize,
     warnings: &mut Vec<Warning>,
 ) -> Result<Vec<SoundingLevel>> {
+    let mut raw = raw;
+    plausible::check_levels(&mut raw, datum, warnings);
     let mut kept: Vec<RawLevel> = Vec::with_capacity(raw.len());
     let mut no_height = Vec::new();
     for mut r in raw {
@@ -594,7 +589,13 @@ pub(crate) fn clean(
             "no usable levels (every row lacked a height or lay below the ground)",
         ));
     }
-    Ok(merged.into_iter().map(|r| r.level).collect())
+    Ok(merged
+        .into_iter()
+        .map(|r| SoundingLevel {
+            line: r.line,
+            ..r.level
+        })
+        .collect())
 }
 
 /// Lines of `text` with `\r` removed, paired with their 1-based numbers.

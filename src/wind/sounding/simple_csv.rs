@@ -14,20 +14,26 @@
 //! | direction (from, meteorological) | `direction` `dir` `drct` `wdir` `from` |
 //! | speed | `speed` `spd` `wspd` `sknt` `sped` `ws` `velocity` |
 //! | u (toward east) / v (toward north) | `u` / `v` |
-//! | pressure / temperature / dew point (optional, used for density) | `pressure` `pres` / `temperature` `temp` / `dewpoint` `dwpt` `td` (`dew point`) |
-//! | length unit | `ft` `feet` `foot` · `m` `meter(s)` `metre(s)` |
+//! | pressure / temperature / dew point (optional, used for density) | `pressure` `pres` / `temperature` `temp` / `dewpoint` `dwpt` `td` (`dew point`, `dew point temperature`) |
+//! | length unit | `ft` `feet` `foot` · `m` `meter(s)` `metre(s)` · `km` |
 //! | datum | `agl` · `msl` `amsl` `asl` |
 //! | speed unit | `kt` `kts` `knot(s)` · `ms` `m/s` `mps` · `kmh` `km/h` `kph` `kmph` · `mph` |
-//! | angle unit (optional) | `deg` `degree(s)` `degt` |
-//! | ignored | `wind` and any other word in a column that has a role |
+//! | angle unit (optional; default degrees) | `deg` `degree(s)` `degt` `°` · `rad` `radian(s)` |
+//! | pressure unit (optional; default hPa) | `hpa` `mb` `mbar` `millibar(s)` · `pa` · `kpa` · `inhg` · `mmhg` |
+//! | temperature unit (optional; default °C) | `c` `degc` `°c` `celsius` · `k` `kelvin` · `f` `degf` `°f` `fahrenheit` (`deg c`, `deg f` too) |
+//! | filler (allowed, no meaning) | `wind` `true` `of` `air` `value` |
 //!
 //! Rules: the height column needs one length unit and one datum (`altitude_ft_agl`,
 //! `height (m MSL)`); speed, u and v need one speed unit (`speed_kt`, `u_ms`); directions are
-//! degrees and always the *from* direction (a name with `to`/`toward` is refused). Exactly one
-//! height column and either direction + speed or u + v (not both). u/v are toward components
-//! (u east, v north): `u=+10, v=0` is a wind from 270°. A column with no role is ignored with a
-//! warning; anything ambiguous (two roles, two units, two datums, a unit that does not fit the
-//! role, a role given twice, a missing unit or datum) is an error naming the column.
+//! always the *from* direction (a name with `to`/`toward` is refused). Every unit is converted
+//! (kPa, inHg, K, °F, rad, km); a pressure or temperature without a unit is read as hPa or °C and
+//! the report says so. Every word of a column that has a role must be one of the words above: an
+//! unknown word (`pressure_psi`, `direction_grad`) is an error naming the column, because it may
+//! be a unit that would otherwise be misread. Exactly one height column and either direction +
+//! speed or u + v (not both). u/v are toward components (u east, v north): `u=+10, v=0` is a
+//! wind from 270°. A column with no role is ignored with a warning; anything ambiguous (two
+//! roles, two units, two datums, a unit that does not fit the role, a role given twice, a
+//! missing unit or datum) is an error naming the column.
 //!
 //! Heights are taken as geometric. Rows: empty cells are missing; a short row means the trailing
 //! cells are missing; more cells than header columns is an error. Example:
@@ -44,8 +50,8 @@ use crate::error::Result;
 use crate::frames::wind_from;
 
 use super::{
-    check_size, clean, number, numbered_lines, parse_error, push_level, HeightDatum, RawLevel,
-    Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station, Warning,
+    clean, number, numbered_lines, parse_error, push_level, HeightDatum, RawLevel, Sounding,
+    SoundingFormat, SoundingLevel, SpeedUnit, Station, Warning,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,13 +85,33 @@ impl Role {
 enum Unit {
     Length(f64, &'static str),
     Speed(SpeedUnit),
-    Angle,
+    /// Degrees per unit.
+    Angle(f64, &'static str),
+    /// hPa per unit.
+    Pressure(f64, &'static str),
+    /// (scale, offset) to °C.
+    Temperature(f64, f64, &'static str),
 }
+
+impl Unit {
+    fn symbol(self) -> &'static str {
+        match self {
+            Unit::Length(_, s) | Unit::Angle(_, s) | Unit::Pressure(_, s) => s,
+            Unit::Temperature(_, _, s) => s,
+            Unit::Speed(u) => u.symbol(),
+        }
+    }
+}
+
+/// Words allowed in a column with a role that are neither role, unit nor datum.
+const FILLER: [&str; 5] = ["wind", "true", "of", "air", "value"];
 
 #[derive(Debug, Clone, Copy)]
 struct Column {
     role: Role,
-    length_factor: f64,
+    /// Value in SI-at-the-edge units (m, °, hPa, °C) = cell × scale + offset.
+    scale: f64,
+    offset: f64,
     speed: SpeedUnit,
 }
 
@@ -142,7 +168,19 @@ fn unit_of(w: &str) -> Option<Unit> {
         "ms" | "m/s" | "mps" => Unit::Speed(SpeedUnit::MetresPerSecond),
         "kmh" | "km/h" | "kph" | "kmph" => Unit::Speed(SpeedUnit::KilometresPerHour),
         "mph" => Unit::Speed(SpeedUnit::MilesPerHour),
-        "deg" | "degree" | "degrees" | "degt" => Unit::Angle,
+        "deg" | "degree" | "degrees" | "degt" | "°" => Unit::Angle(1.0, "deg"),
+        "rad" | "radian" | "radians" => Unit::Angle(180.0 / core::f64::consts::PI, "rad"),
+        "km" => Unit::Length(1000.0, "km"),
+        "hpa" | "mb" | "mbar" | "millibar" | "millibars" => Unit::Pressure(1.0, "hPa"),
+        "pa" => Unit::Pressure(0.01, "Pa"),
+        "kpa" => Unit::Pressure(10.0, "kPa"),
+        "inhg" => Unit::Pressure(33.863_886_666_7, "inHg"),
+        "mmhg" => Unit::Pressure(1.333_223_684, "mmHg"),
+        "c" | "degc" | "°c" | "celsius" => Unit::Temperature(1.0, 0.0, "°C"),
+        "k" | "kelvin" => Unit::Temperature(1.0, -273.15, "K"),
+        "f" | "degf" | "°f" | "fahrenheit" => {
+            Unit::Temperature(5.0 / 9.0, -32.0 * 5.0 / 9.0, "°F")
+        }
         _ => return None,
     })
 }
@@ -163,6 +201,8 @@ struct Header {
     speed_unit: SpeedUnit,
     speed_text: String,
     uv: bool,
+    /// Units read for the optional columns, for the report.
+    understood: Vec<String>,
 }
 
 fn parse_header(
@@ -177,6 +217,7 @@ fn parse_header(
     let mut height_text = String::new();
     let mut speed_text = String::new();
     let mut speed_unit = None;
+    let mut understood = Vec::new();
     let mut col_pos = 1;
     for (i, name) in header.split(delim).enumerate() {
         let here = col_pos;
@@ -201,10 +242,18 @@ fn parse_header(
             ));
         }
         let roles: Vec<Role> = ws.iter().filter_map(|w| role_of(w)).collect();
-        let units: Vec<Unit> = ws.iter().filter_map(|w| unit_of(w)).collect();
+        let mut units: Vec<Unit> = ws.iter().filter_map(|w| unit_of(w)).collect();
         let datums: Vec<HeightDatum> = ws.iter().filter_map(|w| datum_of(w)).collect();
+        // `deg C`, `deg F`: the degree word belongs to the temperature unit.
+        if units.iter().any(|u| matches!(u, Unit::Temperature(..))) {
+            units.retain(|u| !matches!(u, Unit::Angle(..)));
+        }
         let mut distinct = roles.clone();
         distinct.dedup();
+        // `dew point temperature` is a dew point.
+        if distinct.contains(&Role::Dewpoint) {
+            distinct.retain(|r| *r != Role::Temperature);
+        }
         let role = match distinct.as_slice() {
             [] => {
                 warnings.push(Warning {
@@ -231,12 +280,39 @@ fn parse_header(
             )));
         }
         seen.push((role, i));
+        // Every word must be understood: an unknown word may be a unit this grammar does not
+        // know, and ignoring it would misread the column.
+        if let Some(w) = ws.iter().find(|w| {
+            role_of(w).is_none()
+                && unit_of(w).is_none()
+                && datum_of(w).is_none()
+                && !FILLER.contains(&w.as_str())
+        }) {
+            return Err(err(format!(
+                "`{}` is not a unit or word this header grammar knows ({} units: {}); rename \
+                 the column",
+                super::truncate(w, 20),
+                role.name(),
+                units_for(role)
+            )));
+        }
         if units.len() > 1 {
             return Err(err("ambiguous: more than one unit".into()));
         }
+        let unit = units.first().copied();
+        let misfit = || {
+            err(format!(
+                "the unit {} does not fit a {} ({} units: {})",
+                unit.map_or("", Unit::symbol),
+                role.name(),
+                role.name(),
+                units_for(role)
+            ))
+        };
         let mut column = Column {
             role,
-            length_factor: 1.0,
+            scale: 1.0,
+            offset: 0.0,
             speed: SpeedUnit::MetresPerSecond,
         };
         match role {
@@ -258,7 +334,7 @@ fn parse_header(
                         )),
                         _ => return Err(err("ambiguous: more than one datum".into())),
                     };
-                column.length_factor = f;
+                column.scale = f;
                 datum = Some(d);
                 height_text = format!(
                     "{sym} {}",
@@ -291,18 +367,33 @@ fn parse_header(
                     )))
                 }
             },
-            Role::Direction => {
-                if matches!(units.first(), Some(Unit::Length(..)) | Some(Unit::Speed(_))) {
-                    return Err(err(
-                        "a direction is in degrees; the unit does not fit".into()
-                    ));
+            Role::Direction => match unit {
+                None => {}
+                Some(Unit::Angle(f, sym)) => {
+                    column.scale = f;
+                    if sym != "deg" {
+                        understood.push(format!("direction in {sym} ({label})"));
+                    }
                 }
-            }
-            Role::Pressure | Role::Temperature | Role::Dewpoint => {
-                if !units.is_empty() && !matches!(units.first(), Some(Unit::Angle)) {
-                    return Err(err(format!("the unit does not fit a {}", role.name())));
+                Some(_) => return Err(misfit()),
+            },
+            Role::Pressure => match unit {
+                Some(Unit::Pressure(f, sym)) => {
+                    column.scale = f;
+                    understood.push(format!("pressure in {sym} ({label})"));
                 }
-            }
+                None => understood.push(format!("pressure in hPa ({label}: no unit given)")),
+                Some(_) => return Err(misfit()),
+            },
+            Role::Temperature | Role::Dewpoint => match unit {
+                Some(Unit::Temperature(f, o, sym)) => {
+                    column.scale = f;
+                    column.offset = o;
+                    understood.push(format!("{} in {sym} ({label})", role.name()));
+                }
+                None => understood.push(format!("{} in °C ({label}: no unit given)", role.name())),
+                Some(_) => return Err(misfit()),
+            },
         }
         if role != Role::Height && !datums.is_empty() {
             return Err(err(format!(
@@ -344,12 +435,25 @@ fn parse_header(
         speed_unit: speed_unit.unwrap_or(SpeedUnit::MetresPerSecond),
         speed_text,
         uv,
+        understood,
     })
+}
+
+/// The units accepted for a role, for messages.
+fn units_for(role: Role) -> &'static str {
+    match role {
+        Role::Height => "ft, m, km, with agl or msl",
+        Role::Direction => "deg, rad",
+        Role::Speed | Role::U | Role::V => "kt, m/s (ms), km/h (kmh), mph",
+        Role::Pressure => "hPa, mb, mbar, Pa, kPa, inHg, mmHg",
+        Role::Temperature | Role::Dewpoint => "C, K, F (degC, degF, celsius, kelvin, fahrenheit)",
+    }
 }
 
 /// Parses a simple CSV wind table (grammar in the module docs).
 pub fn parse(text: &str) -> Result<Sounding> {
-    check_size(text)?;
+    let text = super::prepare(text)?;
+    let text: &str = &text;
     let lines = numbered_lines(text);
     let content = |l: &str| {
         let t = l.trim();
@@ -398,21 +502,22 @@ pub fn parse(text: &str) -> Result<Sounding> {
                 f = &cleaned;
             }
             let x = number(f, line_no, here, c.role.name())?;
+            let si = x.map(|v| v * c.scale + c.offset);
             match c.role {
                 Role::Height => {
-                    let h = x.map(|h| h * c.length_factor);
+                    let h = si;
                     match header.datum {
                         HeightDatum::Agl => level.height_agl_m = h,
                         HeightDatum::Msl => level.height_msl_m = h,
                     }
                 }
-                Role::Direction => level.wind_from_deg = x,
+                Role::Direction => level.wind_from_deg = si,
                 Role::Speed => level.wind_speed_ms = x.map(|s| c.speed.to_ms(s)),
                 Role::U => u = x.map(|s| c.speed.to_ms(s)),
                 Role::V => v = x.map(|s| c.speed.to_ms(s)),
-                Role::Pressure => level.pressure_hpa = x,
-                Role::Temperature => level.temperature_c = x,
-                Role::Dewpoint => level.dewpoint_c = x,
+                Role::Pressure => level.pressure_hpa = si,
+                Role::Temperature => level.temperature_c = si,
+                Role::Dewpoint => level.dewpoint_c = si,
             }
         }
         if header.uv {
@@ -423,6 +528,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
                 level.wind_speed_ms = Some(speed);
             }
         }
+        level.line = line_no;
         push_level(&mut raw, line_no, level)?;
     }
     if raw.is_empty() {
@@ -437,7 +543,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
         Warning {
             line: header_no,
             message: format!(
-                "read heights as {}, winds as {} in {}{}",
+                "read heights as {}, winds as {} in {}{}{}",
                 header.height_text,
                 if header.uv {
                     "u/v toward components"
@@ -449,7 +555,12 @@ pub fn parse(text: &str) -> Result<Sounding> {
                     String::new()
                 } else {
                     format!(" ({})", header.speed_text)
-                }
+                },
+                header
+                    .understood
+                    .iter()
+                    .map(|u| format!("; {u}"))
+                    .collect::<String>()
             ),
         },
     );

@@ -14,9 +14,9 @@ use crate::error::Result;
 use crate::model::atmosphere::geometric_from_geopotential;
 
 use super::{
-    check_size, clean, format_time, non_ascii_column, number, numbered_lines, parse_error,
-    pick_error, push_level, HeightDatum, RawLevel, Sounding, SoundingFormat, SoundingLevel,
-    SpeedUnit, Station, Warning,
+    clean, format_time, non_ascii_column, number, numbered_lines, parse_error, pick_error,
+    push_level, HeightDatum, RawLevel, Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station,
+    Warning,
 };
 
 const CELL: usize = 7;
@@ -252,7 +252,12 @@ fn read_columns(lines: &[(usize, &str)], block: &Block) -> Result<Columns> {
     })
 }
 
-fn parse_row(line_no: usize, raw: &str, cols: &Columns) -> Result<SoundingLevel> {
+fn parse_row(
+    line_no: usize,
+    raw: &str,
+    cols: &Columns,
+    warnings: &mut Vec<Warning>,
+) -> Result<SoundingLevel> {
     let row = strip_leading_tags(raw);
     let offset = raw.len() - row.len();
     let row = row.split('<').next().unwrap_or("");
@@ -282,8 +287,25 @@ fn parse_row(line_no: usize, raw: &str, cols: &Columns) -> Result<SoundingLevel>
             ),
         ));
     }
+    // Cells are right-aligned, so a row whose text ends inside a cell was cut there (a
+    // truncated copy): `     45` cut to `     4` would read 4. That cell is missing instead.
+    let cut = (trimmed.len() % CELL != 0).then_some(trimmed.len() / CELL);
+    if let Some(c) = cut {
+        warnings.push(Warning {
+            line: line_no,
+            message: format!(
+                "row ends inside column {} (at character {}): the row was cut; that cell is \
+                 treated as missing",
+                c + 1,
+                trimmed.len() + offset
+            ),
+        });
+    }
     let get = |i: Option<usize>, what: &str| -> Result<Option<f64>> {
         let Some(i) = i else { return Ok(None) };
+        if cut == Some(i) {
+            return Ok(None);
+        }
         let a = (i * CELL).min(trimmed.len());
         let b = ((i + 1) * CELL).min(trimmed.len());
         let cell = trimmed.get(a..b).unwrap_or("");
@@ -301,6 +323,7 @@ fn parse_row(line_no: usize, raw: &str, cols: &Columns) -> Result<SoundingLevel>
         relative_humidity: get(cols.relh, "RELH")?,
         wind_from_deg: get(Some(cols.drct), "DRCT")?,
         wind_speed_ms: speed.map(|v| cols.unit.to_ms(v)),
+        line: line_no,
     })
 }
 
@@ -463,6 +486,7 @@ fn parse_block(
         }
     }
 
+    super::plausible::check_station(&mut station, lines[block.header].0, &mut warnings);
     let cols = read_columns(lines, block)?;
     let mut raw: Vec<RawLevel> = Vec::new();
     for &(line_no, row) in &lines[block.header + 1..block.table_end] {
@@ -470,7 +494,8 @@ fn parse_block(
         if !is_data_row(s) {
             continue;
         }
-        push_level(&mut raw, line_no, parse_row(line_no, row, &cols)?)?;
+        let level = parse_row(line_no, row, &cols, &mut warnings)?;
+        push_level(&mut raw, line_no, level)?;
     }
     let header_line = lines[block.header].0;
     if raw.is_empty() {
@@ -501,7 +526,6 @@ fn parse_block(
 type Page<'a> = (Vec<(usize, &'a str)>, Vec<Block>, SoundingFormat);
 
 fn page(text: &str) -> Result<Page<'_>> {
-    check_size(text)?;
     let lines = numbered_lines(text);
     let blocks = find_blocks(&lines);
     if blocks.is_empty() {
@@ -526,7 +550,8 @@ fn page(text: &str) -> Result<Page<'_>> {
 
 /// Parses sounding `pick` (0-based, default the first) of a TEXT:LIST page or text.
 pub fn parse_sounding(text: &str, pick: Option<usize>) -> Result<Sounding> {
-    let (lines, blocks, format) = page(text)?;
+    let text = super::prepare(text)?;
+    let (lines, blocks, format) = page(&text)?;
     let index = pick.unwrap_or(0);
     if index >= blocks.len() {
         return Err(pick_error(index, blocks.len()));
@@ -536,7 +561,8 @@ pub fn parse_sounding(text: &str, pick: Option<usize>) -> Result<Sounding> {
 
 /// Parses every sounding of a TEXT:LIST page.
 pub fn parse_all(text: &str) -> Result<Vec<Sounding>> {
-    let (lines, blocks, format) = page(text)?;
+    let text = super::prepare(text)?;
+    let (lines, blocks, format) = page(&text)?;
     (0..blocks.len())
         .map(|i| parse_block(&lines, &blocks, i, format))
         .collect()
@@ -599,8 +625,8 @@ mod tests {
         let page = "<h2>99999 Camp &amp; Field Observations at 00Z 02 Jan 2024</h2>\n\
 <pre>   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV\n\
 -----------------------------------------------------------------------------\n\
-  900.0   1000    5.0                          10     10\n\
-  800.0   2000    1.0                          20     20</pre><h3>Station</h3><pre>\n\
+\x20 900.0   1000    5.0                          10     10\n\
+\x20 800.0   2000    1.0                          20     20</pre><h3>Station</h3><pre>\n\
                            Station number: 99999\n\
                            Observation time: 240102/0000\n\
                            Station latitude: ******\n\

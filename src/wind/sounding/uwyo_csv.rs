@@ -11,8 +11,8 @@ use crate::error::Result;
 use crate::model::atmosphere::geometric_from_geopotential;
 
 use super::{
-    check_size, clean, format_time, number, numbered_lines, parse_error, push_level, HeightDatum,
-    RawLevel, Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station,
+    clean, format_time, number, numbered_lines, parse_error, push_level, HeightDatum, RawLevel,
+    Sounding, SoundingFormat, SoundingLevel, SpeedUnit, Station,
 };
 
 /// Is this the first line of a Wyoming TEXT:CSV?
@@ -37,7 +37,8 @@ fn csv_time(s: &str) -> Option<String> {
 
 /// Parses a Wyoming TEXT:CSV sounding.
 pub fn parse(text: &str) -> Result<Sounding> {
-    check_size(text)?;
+    let text = super::prepare(text)?;
+    let text: &str = &text;
     let lines = numbered_lines(text);
     let Some(hi) = lines.iter().position(|(_, l)| !l.trim().is_empty()) else {
         return Err(parse_error(1, None, "empty input"));
@@ -128,6 +129,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
             }
             station.latitude_deg = get(lat, "latitude")?;
             station.longitude_deg = get(lon, "longitude")?;
+            super::plausible::check_station(&mut station, line_no, &mut warnings);
         }
         let level = SoundingLevel {
             pressure_hpa: get(pres, "pressure_hPa")?,
@@ -140,6 +142,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
             relative_humidity: get(relh, "relative humidity_%")?,
             wind_from_deg: get(Some(direction), "wind direction_degree")?,
             wind_speed_ms: get(Some(speed), "wind speed")?.map(|v| unit.to_ms(v)),
+            line: line_no,
         };
         push_level(&mut raw, line_no, level)?;
     }

@@ -1,0 +1,206 @@
+//! Strict deserialization helpers for the scenario document: a struct must be a JSON object
+//! (serde's derive also takes an array of the fields in order, so `"release": [0, 0, 600, 0]`
+//! would silently mean something), and the canopy is read field by field so that an unknown
+//! or misspelt field is an error naming it (an untagged enum would ignore it or answer "did not
+//! match any variant").
+
+use std::fmt;
+use std::marker::PhantomData;
+
+use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, Visitor};
+use serde::Deserialize;
+
+use super::CanopyChoice;
+use crate::model::canopy::{CanopySpec, Preset};
+
+struct ObjectVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
+    type Value = T;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON object with named fields")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+        T::deserialize(MapAccessDeserializer::new(map))
+    }
+}
+
+/// `deserialize_with` for a struct field: only a JSON object is accepted.
+pub fn object<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T, D::Error> {
+    d.deserialize_map(ObjectVisitor(PhantomData))
+}
+
+struct OptionalObjectVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for OptionalObjectVisitor<T> {
+    type Value = Option<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("null or a JSON object with named fields")
+    }
+
+    fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+
+    fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
+        Ok(None)
+    }
+
+    fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        object(d).map(Some)
+    }
+}
+
+/// `deserialize_with` for an optional struct field: `null` or a JSON object.
+pub fn optional_object<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    d.deserialize_option(OptionalObjectVisitor(PhantomData))
+}
+
+/// An element of a list that must be a JSON object.
+#[derive(Debug)]
+pub struct Object<T>(pub T);
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Object<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        object(d).map(Object)
+    }
+}
+
+struct LevelsVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for LevelsVisitor<T> {
+    type Value = Vec<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a list of level objects")
+    }
+
+    fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+        let mut out = Vec::new();
+        loop {
+            // Inside an internally tagged enum (`wind`) serde buffers the content and the JSON
+            // path stops at `wind`: the message names the level instead.
+            match seq.next_element::<Object<T>>() {
+                Ok(Some(o)) => out.push(o.0),
+                Ok(None) => return Ok(out),
+                Err(e) => return Err(de::Error::custom(format!("levels[{}]: {e}", out.len()))),
+            }
+        }
+    }
+}
+
+/// `deserialize_with` for `wind.levels`: a list whose elements must be JSON objects; errors
+/// name the level (`levels[2]: missing field from_deg`).
+pub fn list_of_objects<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Vec<T>, D::Error> {
+    d.deserialize_seq(LevelsVisitor(PhantomData))
+}
+
+/// The field names of a full canopy specification.
+fn spec_fields() -> Vec<String> {
+    match serde_json::to_value(Preset::Parafoil1.spec()) {
+        Ok(serde_json::Value::Object(m)) => m.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+struct CanopyVisitor;
+
+impl<'de> Visitor<'de> for CanopyVisitor {
+    type Value = CanopyChoice;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(
+            "a canopy object: {\"preset\": \"parafoil-1\", \"overrides\": {…}} or every field \
+             of a canopy (name, glide_ratio, airspeed_ms, …)",
+        )
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<CanopyChoice, A::Error> {
+        let fields = spec_fields();
+        let mut preset: Option<String> = None;
+        let mut overrides: Option<serde_json::Map<String, serde_json::Value>> = None;
+        let mut spec = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "preset" if preset.is_none() => preset = Some(map.next_value()?),
+                "overrides" if overrides.is_none() => {
+                    overrides = Some(map.next_value_seed(ObjectSeed)?)
+                }
+                "preset" | "overrides" => {
+                    return Err(de::Error::custom(format!("duplicate field `{key}`")))
+                }
+                k if fields.iter().any(|f| f == k) => {
+                    if spec.contains_key(k) {
+                        return Err(de::Error::custom(format!("duplicate field `{k}`")));
+                    }
+                    let v: serde_json::Value = map.next_value()?;
+                    spec.insert(key, v);
+                }
+                k => {
+                    return Err(de::Error::custom(format!(
+                        "unknown field `{}`: a canopy takes `preset` (with optional \
+                         `overrides`) or the fields {}",
+                        crate::wind::sounding::truncate(k, 40),
+                        fields.join(", ")
+                    )))
+                }
+            }
+        }
+        match (preset, overrides) {
+            (Some(preset), overrides) => {
+                if let Some(k) = spec.keys().next() {
+                    return Err(de::Error::custom(format!(
+                        "field `{k}` beside `preset`: put canopy fields that change a preset \
+                         into `overrides` ({{\"preset\": …, \"overrides\": {{\"{k}\": …}}}})"
+                    )));
+                }
+                Ok(CanopyChoice::Preset {
+                    preset,
+                    overrides: overrides.unwrap_or_default(),
+                })
+            }
+            (None, Some(_)) => Err(de::Error::custom(
+                "`overrides` without `preset`: name the preset the overrides change",
+            )),
+            (None, None) => {
+                let value = serde_json::Value::Object(spec);
+                let spec: CanopySpec = serde_path_to_error::deserialize(value).map_err(|e| {
+                    let path = e.path().to_string();
+                    let inner = e.into_inner();
+                    if path == "." || path.is_empty() {
+                        de::Error::custom(format!(
+                            "{inner} (or give `preset`, e.g. {{\"preset\": \"parafoil-1\"}})"
+                        ))
+                    } else {
+                        de::Error::custom(format!("field `{path}`: {inner}"))
+                    }
+                })?;
+                Ok(CanopyChoice::Spec(spec))
+            }
+        }
+    }
+}
+
+/// Reads `overrides` as an object (an array or a string is an error saying so).
+struct ObjectSeed;
+
+impl<'de> de::DeserializeSeed<'de> for ObjectSeed {
+    type Value = serde_json::Map<String, serde_json::Value>;
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        object(d)
+    }
+}
+
+impl<'de> Deserialize<'de> for CanopyChoice {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(CanopyVisitor)
+    }
+}
