@@ -20,7 +20,7 @@ pub const MIXING_RATIO_G_KG: (f64, f64) = (0.0, 100.0);
 pub const ELEVATION_M: (f64, f64) = (-500.0, 9_000.0);
 
 fn inside(x: f64, (lo, hi): (f64, f64)) -> bool {
-    x.is_finite() && x >= lo && x <= hi
+    x.is_finite() && (lo..=hi).contains(&x)
 }
 
 /// Drops station coordinates and elevation outside the Earth's ranges, with a warning each.
