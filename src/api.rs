@@ -271,6 +271,16 @@ pub fn best_release(
     release::best_release(&prepared.release_geometry(&perf), track, objective)
 }
 
+/// Most in-flight plans a [`FlightOutput`] lists (`plans`): beyond it, every k-th plan is kept
+/// (k a power of two, the least that fits; `plan_count` says how many were made).
+pub const MAX_FLIGHT_PLANS: usize = 4_096;
+/// Most in-flight plans that keep their ground track (every k-th listed plan, as above); the
+/// others list time, kind and η with empty tracks.
+pub const MAX_PLAN_TRACKS: usize = 64;
+/// Most samples a kept in-flight ground track has (evenly spaced samples of the reference,
+/// both ends included).
+pub const MAX_TRACK_SAMPLES: usize = 512;
+
 /// A plan made in flight, as recorded by [`simulate`].
 #[derive(Debug, Clone, Serialize)]
 pub struct InFlightPlan {
@@ -280,7 +290,8 @@ pub struct InFlightPlan {
     pub kind: &'static str,
     /// η at that time.
     pub altitude_margin: f64,
-    /// Ground-frame north per sample, m.
+    /// Ground-frame north per sample, m (at most [`MAX_TRACK_SAMPLES`]; empty when the track
+    /// was not kept, see [`MAX_PLAN_TRACKS`]).
     #[serde(skip)]
     pub north_m: Vec<f64>,
     /// Ground-frame east per sample, m.
@@ -320,7 +331,11 @@ pub struct FlightOutput {
     pub phases: Vec<&'static str>,
     /// The plan made at release (paper guidance).
     pub initial_plan: Option<PlanOutput>,
-    /// The plans made in flight (paper guidance), in order.
+    /// Plans made in flight (paper guidance), the one at release included.
+    pub plan_count: usize,
+    /// The plans made in flight, in order: all of them up to [`MAX_FLIGHT_PLANS`], else every
+    /// k-th; ground tracks on at most [`MAX_PLAN_TRACKS`] of them, each decimated to at most
+    /// [`MAX_TRACK_SAMPLES`] samples (bounded memory whatever the replanning rate).
     pub plans: Vec<InFlightPlan>,
     /// Time, s.
     #[serde(skip)]
@@ -397,23 +412,92 @@ fn phase_code(p: crate::guidance::Phase) -> u8 {
     }
 }
 
-/// Wraps a guidance law and copies every new paper plan (recording only: the guidance itself
-/// does not allocate per step).
+/// Wraps a guidance law and records the paper plans, bounded (see [`FlightOutput::plans`]):
+/// the first plan whole, then a summary of every `stride`-th plan and the ground track of every
+/// `track_stride`-th, both strides doubling (and the kept lists thinned) when a cap is reached.
+/// Recording only: the guidance itself does not allocate per step.
 struct PlanRecorder<'a> {
     inner: crate::guidance::select::Guidance,
+    log: PlanLog<'a>,
+}
+
+/// The plans [`PlanRecorder`] keeps.
+struct PlanLog<'a> {
     prepared: &'a Prepared,
     seen: usize,
-    plans: Vec<(f64, PlanOutput)>,
+    initial: Option<PlanOutput>,
+    /// (plan index, plan).
+    plans: Vec<(usize, InFlightPlan)>,
+    stride: usize,
+    track_stride: usize,
+    tracks: usize,
+}
+
+impl PlanLog<'_> {
+    fn record(&mut self, time: f64, plan: &Plan) {
+        let index = self.seen - 1;
+        if index == 0 {
+            self.initial = Some(PlanOutput::from_plan(self.prepared, plan));
+        }
+        if index % self.stride != 0 {
+            return;
+        }
+        let mut entry = InFlightPlan {
+            time_s: time,
+            kind: plan.kind.id(),
+            altitude_margin: plan.altitude_margin,
+            north_m: Vec::new(),
+            east_m: Vec::new(),
+            height_agl_m: Vec::new(),
+        };
+        if index % self.track_stride == 0 {
+            let track = plan
+                .reference
+                .ground_track(&self.prepared.frame, &self.prepared.drift);
+            let n = track.len();
+            let m = n.min(MAX_TRACK_SAMPLES);
+            for j in 0..m {
+                // Evenly spaced, both ends included.
+                let i = if m > 1 { j * (n - 1) / (m - 1) } else { 0 };
+                let (g, h) = track[i];
+                entry.north_m.push(g.x);
+                entry.east_m.push(g.y);
+                entry.height_agl_m.push(h);
+            }
+            self.tracks += 1;
+        }
+        self.plans.push((index, entry));
+        if self.tracks > MAX_PLAN_TRACKS {
+            self.track_stride *= 2;
+            let ts = self.track_stride;
+            self.tracks = 0;
+            for (i, p) in &mut self.plans {
+                if *i % ts == 0 && !p.north_m.is_empty() {
+                    self.tracks += 1;
+                } else {
+                    p.north_m = Vec::new();
+                    p.east_m = Vec::new();
+                    p.height_agl_m = Vec::new();
+                }
+            }
+        }
+        if self.plans.len() > MAX_FLIGHT_PLANS {
+            self.stride *= 2;
+            let st = self.stride;
+            self.plans.retain(|(i, _)| *i % st == 0);
+            // The track stride stays a multiple of the listing stride.
+            self.track_stride = self.track_stride.max(st);
+        }
+    }
 }
 
 impl crate::guidance::GuidanceLaw for PlanRecorder<'_> {
     fn update(&mut self, nav: &crate::guidance::Navigation) -> crate::guidance::Command {
         let command = self.inner.update(nav);
         if let Some(p) = self.inner.paper() {
-            if p.plan_count() != self.seen {
-                self.seen = p.plan_count();
-                self.plans
-                    .push((nav.time, PlanOutput::from_plan(self.prepared, p.plan())));
+            if p.plan_count() != self.log.seen {
+                self.log.seen = p.plan_count();
+                self.log.record(nav.time, p.plan());
             }
         }
         command
@@ -476,27 +560,23 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
     let setup = drop_setup(prepared);
     let mut law = PlanRecorder {
         inner: crate::guidance::select::Guidance::new(guidance_config(prepared))?,
-        prepared,
-        seen: 0,
-        plans: Vec::new(),
+        log: PlanLog {
+            prepared,
+            seen: 0,
+            initial: None,
+            plans: Vec::new(),
+            stride: 1,
+            track_stride: 1,
+            tracks: 0,
+        },
     };
     let mut record = FlightRecord::new();
     let outcome = fly(&setup, &mut law, &mut record)?;
     let required = prepared.final_heading;
-    // The first plan is made at release; keep it whole and list it with the in-flight ones.
-    let initial_plan = law.plans.first().map(|(_, p)| p.clone());
-    let in_flight: Vec<InFlightPlan> = law
-        .plans
-        .into_iter()
-        .map(|(t, p)| InFlightPlan {
-            time_s: t,
-            kind: p.kind,
-            altitude_margin: p.altitude_margin,
-            north_m: p.north_m,
-            east_m: p.east_m,
-            height_agl_m: p.height_agl_m,
-        })
-        .collect();
+    // The first plan is made at release; kept whole, and listed with the in-flight ones.
+    let initial_plan = law.log.initial;
+    let plan_count = law.log.seen;
+    let in_flight: Vec<InFlightPlan> = law.log.plans.into_iter().map(|(_, p)| p).collect();
     Ok(FlightOutput {
         guidance: match prepared.scenario.guidance {
             crate::scenario::GuidanceKind::Paper => "paper",
@@ -517,6 +597,7 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
         hash: format!("{:016x}", flight_hash(&record, &outcome)),
         phases: PHASE_NAMES.to_vec(),
         initial_plan,
+        plan_count,
         plans: in_flight,
         t_s: record.t.clone(),
         north_m: record.north.clone(),

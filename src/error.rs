@@ -31,6 +31,61 @@ pub enum Error {
     },
     /// The planner could not produce a trajectory (the message says why).
     Planning(String),
+    /// A simulated flight (or a guidance cycle) failed: no landing to report.
+    Flight {
+        /// What went wrong, as a category Monte Carlo reports count by.
+        reason: FlightFailure,
+        /// Details: when, and the values at fault.
+        message: String,
+    },
+}
+
+/// Why a flight produced no landing ([`Error::Flight`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FlightFailure {
+    /// The guidance law could not compute a finite command.
+    NonFiniteCommand,
+    /// The truth state became non-finite (the integration diverged).
+    Diverged,
+    /// The truth state left what a gliding canopy can do (airspeed, climb, flight-path angle).
+    ImpossibleState,
+    /// No touchdown within the flight-time limit.
+    NoTouchdown,
+}
+
+impl FlightFailure {
+    /// Kebab-case identifier (as serialised).
+    pub fn id(self) -> &'static str {
+        match self {
+            FlightFailure::NonFiniteCommand => "non-finite-command",
+            FlightFailure::Diverged => "diverged",
+            FlightFailure::ImpossibleState => "impossible-state",
+            FlightFailure::NoTouchdown => "no-touchdown",
+        }
+    }
+}
+
+impl Error {
+    /// The error's category, for counting failures by reason: the [`FlightFailure`] id of a
+    /// flight error, else `invalid-parameter`, `parse`, `scenario` or `planning`.
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Error::InvalidParameter { .. } => "invalid-parameter",
+            Error::Parse { .. } => "parse",
+            Error::Scenario { .. } => "scenario",
+            Error::Planning(_) => "planning",
+            Error::Flight { reason, .. } => reason.id(),
+        }
+    }
+}
+
+/// Builds an [`Error::Flight`].
+pub fn flight_failure(reason: FlightFailure, message: impl Into<String>) -> Error {
+    Error::Flight {
+        reason,
+        message: message.into(),
+    }
 }
 
 impl fmt::Display for Error {
@@ -49,6 +104,9 @@ impl fmt::Display for Error {
             } => write!(f, "line {line}: {message}"),
             Error::Scenario { path, message } => write!(f, "scenario {path}: {message}"),
             Error::Planning(message) => write!(f, "planning failed: {message}"),
+            Error::Flight { reason, message } => {
+                write!(f, "flight failed ({}): {message}", reason.id())
+            }
         }
     }
 }

@@ -170,7 +170,7 @@ pub struct Campaign {
     winds: Vec<WindProfile>,
     /// Results held (this shard's and merged ones), in run order.
     results: Vec<RunResult>,
-    failures: Vec<(usize, String)>,
+    failures: Vec<RunFailure>,
     shard: Shard,
     /// Runs of this shard flown so far.
     flown: usize,
@@ -213,8 +213,27 @@ pub struct Records {
 pub struct RunFailure {
     /// Run index.
     pub run: usize,
-    /// Why.
+    /// The error's category ([`crate::Error::reason`]: `no-touchdown`, `diverged`,
+    /// `impossible-state`, `non-finite-command`, `planning`, `invalid-parameter`, …), what
+    /// [`Statistics::failures_by_reason`] counts.
+    #[serde(default = "unknown_reason")]
+    pub reason: String,
+    /// Why, in full.
     pub error: String,
+}
+
+fn unknown_reason() -> String {
+    "unknown".into()
+}
+
+impl RunFailure {
+    fn of(run: usize, error: &crate::Error) -> Self {
+        Self {
+            run,
+            reason: error.reason().into(),
+            error: error.to_string(),
+        }
+    }
 }
 
 /// Progress of a chunked campaign.
@@ -309,14 +328,7 @@ impl Campaign {
         Records {
             campaign: self.fingerprint,
             results: self.results.clone(),
-            failures: self
-                .failures
-                .iter()
-                .map(|(run, error)| RunFailure {
-                    run: *run,
-                    error: error.clone(),
-                })
-                .collect(),
+            failures: self.failures.clone(),
         }
     }
 
@@ -440,9 +452,8 @@ impl Campaign {
         }
         self.results.extend_from_slice(&records.results);
         self.results.sort_by_key(|r| r.run);
-        self.failures
-            .extend(records.failures.iter().map(|f| (f.run, f.error.clone())));
-        self.failures.sort_by_key(|f| f.0);
+        self.failures.extend(records.failures.iter().cloned());
+        self.failures.sort_by_key(|f| f.run);
         Ok(())
     }
 
@@ -506,7 +517,11 @@ impl Campaign {
     }
 
     /// Flies run `run` (pure: the same run always gives the same result).
-    pub fn run_one(&self, run: usize, record: &mut FlightRecord) -> (RunResult, Option<String>) {
+    pub fn run_one(
+        &self,
+        run: usize,
+        record: &mut FlightRecord,
+    ) -> (RunResult, Option<crate::Error>) {
         let draw = self.draw(run);
         let wind = &self.winds[draw.wind_index];
         let scenario = &self.prepared.scenario;
@@ -544,7 +559,7 @@ impl Campaign {
         };
         let mut guidance = match Guidance::new(config) {
             Ok(g) => g,
-            Err(e) => return (result, Some(e.to_string())),
+            Err(e) => return (result, Some(e)),
         };
         result.release_margin = release_margin(
             &self.prepared,
@@ -588,7 +603,7 @@ impl Campaign {
                 result.failed = false;
                 (result, None)
             }
-            Err(e) => (result, Some(e.to_string())),
+            Err(e) => (result, Some(e)),
         }
     }
 
@@ -603,9 +618,9 @@ impl Campaign {
         self.progress()
     }
 
-    fn push(&mut self, r: RunResult, err: Option<String>) {
+    fn push(&mut self, r: RunResult, err: Option<crate::Error>) {
         if let Some(e) = err {
-            self.failures.push((r.run, e));
+            self.failures.push(RunFailure::of(r.run, &e));
         }
         self.flown += 1;
         // A shard's own runs come in increasing order; merged runs may sit in between.
@@ -613,7 +628,7 @@ impl Campaign {
             Some(last) if last.run > r.run => {
                 let at = self.results.partition_point(|x| x.run < r.run);
                 self.results.insert(at, r);
-                self.failures.sort_by_key(|f| f.0);
+                self.failures.sort_by_key(|f| f.run);
             }
             _ => self.results.push(r),
         }
@@ -635,7 +650,7 @@ impl Campaign {
         let start = self.flown;
         let done = AtomicUsize::new(start);
         let this = &*self;
-        let out: Vec<(RunResult, Option<String>)> = pool.install(|| {
+        let out: Vec<(RunResult, Option<crate::Error>)> = pool.install(|| {
             // One run per task: run times vary tenfold (replans), and the default split hands
             // a thread long stretches that it cannot share at the end.
             (start..this.shard_runs())
@@ -669,14 +684,18 @@ impl Campaign {
         &self.results
     }
 
-    /// Runs that produced no landing, with the reason.
-    pub fn failures(&self) -> &[(usize, String)] {
+    /// Runs that produced no landing, with the reason, in run order.
+    pub fn failures(&self) -> &[RunFailure] {
         &self.failures
     }
 
-    /// Statistics of the runs so far.
+    /// Statistics of the runs so far (over the landed runs; the failed ones counted by reason).
     pub fn statistics(&self) -> Statistics {
-        Statistics::of(&self.results, self.prepared.canopy.min_turn_radius())
+        let mut s = Statistics::of(&self.results, self.prepared.canopy.min_turn_radius());
+        for f in &self.failures {
+            *s.failures_by_reason.entry(f.reason.clone()).or_insert(0) += 1;
+        }
+        s
     }
 }
 
@@ -725,13 +744,17 @@ pub fn release_margin(
     dubins::altitude_margin_for(&perf, start, height).map_or(f64::NAN, |m| m.eta)
 }
 
-/// Landing statistics (miss distances about the target, not about the mean impact point).
+/// Landing statistics (miss distances about the target, not about the mean impact point), over
+/// the runs that landed; `failed_runs` says how many did not (and `failures_by_reason` why).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Statistics {
     /// Runs counted (landed).
     pub runs: usize,
-    /// Runs that failed.
+    /// Runs that failed (no landing; not in any figure below).
     pub failed_runs: usize,
+    /// Failed runs by [`RunFailure::reason`] (filled by [`Campaign::statistics`]; empty from
+    /// [`Statistics::of`], which sees no reasons).
+    pub failures_by_reason: std::collections::BTreeMap<String, usize>,
     /// Runs released with η < 0 (target unreachable from the start).
     pub unreachable_runs: usize,
     /// Mean miss, m.
@@ -804,6 +827,7 @@ impl Statistics {
         Self {
             runs: n,
             failed_runs: results.len() - n,
+            failures_by_reason: Default::default(),
             unreachable_runs: results.iter().filter(|r| r.release_margin < 0.0).count(),
             miss_mean_m: if n > 0 { mean(&|r| r.miss_m) } else { f64::NAN },
             miss_median_m: q50,

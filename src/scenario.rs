@@ -209,9 +209,45 @@ impl Options {
                 message: format!("must be 20 to 20000, got {}", self.reference_samples),
             });
         }
+        // Replanning work: a plan costs about 5 µs per reference sample (natively), so the
+        // samples planned per second of flight bound what a scenario can ask for.
+        let replans_per_s = self.max_replan_rate_hz();
+        let work = replans_per_s * self.reference_samples as f64;
+        if work > MAX_REPLAN_SAMPLES_PER_S {
+            let (field, what) = if self.replan_every_cycle {
+                ("options.reference_samples", "guidance_rate_hz (replan_every_cycle)")
+            } else {
+                ("options.reference_samples", "min(replan_rate_hz, guidance_rate_hz)")
+            };
+            return Err(Error::InvalidParameter {
+                field: field.into(),
+                message: format!(
+                    "{} samples at {replans_per_s} replans/s ({what}) is {work} samples planned \
+                     per second; at most {MAX_REPLAN_SAMPLES_PER_S} are accepted (the paper's \
+                     closed loop: 10 Hz x 400), so at most {} samples at this rate",
+                    self.reference_samples,
+                    libm::floor(MAX_REPLAN_SAMPLES_PER_S / replans_per_s)
+                ),
+            });
+        }
         Ok(())
     }
+
+    /// Most plans per second of flight the options allow: every guidance cycle with
+    /// `replan_every_cycle`, else the replan rate limit (at most once a cycle).
+    pub fn max_replan_rate_hz(&self) -> f64 {
+        if self.replan_every_cycle {
+            self.guidance_rate_hz
+        } else {
+            self.replan_rate_hz.min(self.guidance_rate_hz)
+        }
+    }
 }
+
+/// Most reference samples planned per second of flight ([`Options::max_replan_rate_hz`] ×
+/// `reference_samples`): the paper's most demanding setting, closed-loop replanning every 10 Hz
+/// cycle with 400 samples. It bounds a flight's planning time to about 20 ms per second flown.
+pub const MAX_REPLAN_SAMPLES_PER_S: f64 = 4_000.0;
 
 /// Errors the guidance does not know about (truth dispersions of one drop).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -56,7 +56,7 @@ export interface Plan {
 export interface InFlightPlan { time_s: number; kind: PlanKind; altitude_margin: number; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array }
 export interface Flight {
   guidance: GuidanceKind; landing_north_m: number; landing_east_m: number; miss_m: number; final_heading_deg: number; required_heading_deg: number; heading_error_deg: number;
-  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: string[]; initial_plan: Plan | null; plans: InFlightPlan[];
+  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: string[]; initial_plan: Plan | null; plan_count: number; plans: InFlightPlan[];
   t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; brake: Float64Array;
   altitude_margin: Float64Array; along_track_m: Float64Array; cross_track_m: Float64Array; phase: Uint8Array;
 }
@@ -70,11 +70,11 @@ export interface RunRecord {
   run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;
   release_margin: number; wind_index: number; failed: boolean;
 }
-export interface CampaignRecords { campaign: number; results: RunRecord[]; failures: { run: number; error: string }[] }
+export interface CampaignRecords { campaign: number; results: RunRecord[]; failures: { run: number; reason?: string; error: string }[] }
 export interface Statistics {
-  runs: number; failed_runs: number; unreachable_runs: number; miss_mean_m: number; miss_median_m: number; miss_p90_m: number; miss_max_m: number; cep50_m: number; cep90_m: number;
+  runs: number; failed_runs: number; failures_by_reason: Record<string, number>; unreachable_runs: number; miss_mean_m: number; miss_median_m: number; miss_p90_m: number; miss_max_m: number; cep50_m: number; cep90_m: number;
   rmin_m: number; within_rmin: number; within_2rmin: number; heading_error_mean_deg: number; heading_error_max_deg: number; touchdown_horizontal_mean_ms: number; touchdown_vertical_mean_ms: number;
-  mean_landing_m: [number, number]; landing_covariance_m2: [number, number, number]; failures: { run: number; error: string }[];
+  mean_landing_m: [number, number]; landing_covariance_m2: [number, number, number]; failures: { run: number; reason: string; error: string }[];
   run: Float64Array; seed: string[]; north_m: Float64Array; east_m: Float64Array; miss_m: Float64Array; heading_error_deg: Float64Array; failed: Uint8Array;
 }
 export interface NavigationInput { time_s: number; north_m: number; east_m: number; height_agl_m: number; heading_deg: number; ground_velocity_north_ms?: number; ground_velocity_east_ms?: number }
@@ -344,7 +344,7 @@ impl MonteCarlo {
             .campaign
             .failures()
             .iter()
-            .map(|(run, e)| serde_json::json!({ "run": run, "error": e }))
+            .map(|f| serde_json::json!({ "run": f.run, "reason": f.reason, "error": f.error }))
             .collect();
         set(&obj, "failures", &to_js(&failures)?)?;
         Ok(obj)
@@ -387,7 +387,7 @@ impl Guidance {
     ) -> Result<JsValue, JsError> {
         let input: api::NavigationInput = parse_json(&navigation, "navigation")?;
         let nav = input.to_navigation().map_err(js_error)?;
-        let command = self.inner.update(&nav);
+        let command = self.inner.try_update(&nav).map_err(js_error)?;
         let status = self.inner.status();
         to_js(&api::CommandOutput::new(command, status))
     }

@@ -203,6 +203,7 @@ fn shard_and_merge_errors_name_the_field() {
     };
     let fail = |run: usize| RunFailure {
         run,
+        reason: "diverged".into(),
         error: "made up".into(),
     };
     let cases: Vec<(Records, &str, &str)> = vec![

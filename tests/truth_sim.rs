@@ -336,7 +336,7 @@ fn bad_inputs_are_named() {
         ),
         (
             DropSetup {
-                max_flight_time: 10.0,
+                max_flight_time: Some(10.0),
                 ..base.clone()
             },
             "drop.max_flight_time_s",

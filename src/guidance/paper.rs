@@ -99,6 +99,11 @@ fn bank_near(perf: &crate::model::canopy::Performance, kappa: f64, guess: f64) -
         let df = a * (c + k2 * (c2 + 2.0 * s * s) / (c2 * c));
         sigma -= f / df;
     }
+    // Far from the guess (a curvature planned at a denser level, flown in thin air) Newton can
+    // leave (−π/2, π/2), where eqs. 19–22 have no airspeed: take the safeguarded inverse.
+    if !(sigma.abs() < limit) {
+        return perf.bank_for_curvature(kappa);
+    }
     sigma
 }
 
@@ -529,7 +534,11 @@ impl GuidanceLaw for PaperGuidance {
         // density: feed the bank forward at the density the canopy is in now.
         let mut perf = self.planner.performance;
         perf.straight_airspeed = self.canopy.straight_airspeed(rho);
-        let bank_here = bank_near(&perf, reference.curvature, reference.bank);
+        // At most the canopy's full-turn-rate bank: the reference is planned at the density
+        // halfway down, and high up (thin air, fast glide) its curvature can need more bank
+        // than the canopy can fly, or than eqs. 19–22 allow (σ → 90°: infinite airspeed).
+        let bank_here = bank_near(&perf, reference.curvature, reference.bank)
+            .clamp(-self.max_bank, self.max_bank);
         let (speed, sink) = {
             let (v, gamma) = (perf.airspeed(bank_here), perf.glide_angle(bank_here));
             (v * libm::cos(gamma), -v * libm::sin(gamma))

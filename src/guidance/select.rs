@@ -66,6 +66,25 @@ impl Guidance {
         })
     }
 
+    /// One guidance cycle ([`GuidanceLaw::update`]) that refuses to hand out a non-finite
+    /// command: a bank or brake that is NaN or infinite is an [`crate::Error::Flight`]
+    /// ([`crate::error::FlightFailure::NonFiniteCommand`]) naming the values and the time.
+    pub fn try_update(&mut self, nav: &Navigation) -> Result<Command> {
+        let command = self.update(nav);
+        if command.bank.is_finite() && command.longitudinal.is_finite() {
+            Ok(command)
+        } else {
+            Err(crate::error::flight_failure(
+                crate::error::FlightFailure::NonFiniteCommand,
+                format!(
+                    "the guidance law returned a non-finite command (bank {}, longitudinal {}) \
+                     at t = {} s",
+                    command.bank, command.longitudinal, nav.time
+                ),
+            ))
+        }
+    }
+
     /// The paper guidance inside, if that is the law.
     pub fn paper(&self) -> Option<&PaperGuidance> {
         match self {

@@ -12,6 +12,17 @@ use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, rad_to_deg, GRAVITY};
 use crate::model::atmosphere::isa_density;
 
+/// Range of the trim resultant-force coefficient C_R = 2 (m g / S) / (ρ_ref V0²) that
+/// [`crate::model::aero`] is valid for: ram-air canopies fly at 0.6–1.2 (the presets 0.69–0.94);
+/// outside the range the airspeed, mass and area describe no gliding canopy (V0 = 0.5 m/s with
+/// Parafoil 1's loading needs C_R = 320, and the truth model then spins out).
+pub const CANOPY_RESULTANT_RANGE: (f64, f64) = (0.3, 2.0);
+
+/// Least straight-glide airspeed in the densest accepted air (ISA −500 m), m/s: the truth model's
+/// fixed 0.1 s RK4 step resolves the phugoid (period ≈ 2π V / (g √2), 1.4 s at 3 m/s) with at
+/// least a dozen steps per period.
+pub const MIN_SEA_LEVEL_AIRSPEED: f64 = 3.0;
+
 /// The canopy as users and JSON describe it (degrees, per-second fractions).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
@@ -171,6 +182,39 @@ impl CanopySpec {
             min_brake: self.min_brake,
             max_brake: self.max_brake,
         };
+        // The truth model's validity (see `CANOPY_RESULTANT_RANGE`, `MIN_SEA_LEVEL_AIRSPEED`).
+        let loading = canopy.mass * GRAVITY / canopy.area;
+        let resultant =
+            2.0 * loading / (canopy.reference_density * canopy.airspeed * canopy.airspeed);
+        let (lo, hi) = CANOPY_RESULTANT_RANGE;
+        if !(lo..=hi).contains(&resultant) {
+            // V0 = sqrt(2 (m g / S) / (ρ_ref C_R)).
+            let v = |cr: f64| libm::sqrt(2.0 * loading / (canopy.reference_density * cr));
+            return Err(invalid(
+                &f("airspeed_ms"),
+                format!(
+                    "{} m/s with {} kg on {} m² needs a force coefficient C_R = {resultant:.3}; \
+                     the aerodynamic model holds for {lo} ≤ C_R ≤ {hi}, i.e. V0 between {:.2} \
+                     and {:.2} m/s for this wing loading",
+                    self.airspeed_ms,
+                    self.mass_kg,
+                    self.area_m2,
+                    v(hi),
+                    v(lo)
+                ),
+            ));
+        }
+        let slowest = canopy.straight_airspeed(isa_density(-500.0));
+        if slowest < MIN_SEA_LEVEL_AIRSPEED {
+            return Err(invalid(
+                &f("airspeed_ms"),
+                format!(
+                    "{} m/s at {} m flies {slowest:.2} m/s in the densest accepted air (ISA −500 m); \
+                     the simulation holds from {MIN_SEA_LEVEL_AIRSPEED} m/s",
+                    self.airspeed_ms, self.reference_altitude_m
+                ),
+            ));
+        }
         // The planning turn rate must be reachable below 85° of bank at the reference density.
         let perf = canopy.performance(canopy.reference_density);
         if !(perf.max_bank.is_finite() && perf.max_bank < deg_to_rad(85.0)) {

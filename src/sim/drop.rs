@@ -8,10 +8,22 @@
 //! held (the step is also kept at or below a quarter of the shortest of τ_σ, τ_ε). Touchdown is located inside the step where h crosses 0 (cubic Hermite, see
 //! [`TruthModel::touchdown`]) and written as the final record row.
 //!
-//! Sizing: the wind error is drawn, and the record reserved, over an upper bound on the flight
-//! time (1.5 × release height / least straight-glide sink in the brake range, + 10 s, capped by the
-//! guard). A flight that outlasts it still works: the wind error is held at its last knot and the
-//! record grows.
+//! Flight-time limit: unless the set-up gives one, a flight that has not touched down after
+//! 1.5 × release height / least straight-glide sink rate (over the brake range, at the densest air
+//! of the flown altitude band, truth canopy) + 10 s has failed ([`FlightFailure::NoTouchdown`]):
+//! a gliding canopy sinks at least that fast, so the 50 % covers turns, phugoid swings and wind
+//! errors with room to spare. The wind error is drawn and the record reserved over that bound.
+//! The bound is capped at [`MAX_DURATION`] (27.8 h).
+//!
+//! Failures are typed ([`crate::Error::Flight`] with a [`FlightFailure`]): a guidance law returning
+//! a non-finite command, a truth state that is non-finite (diverged) or outside what a gliding
+//! canopy can do (airspeed beyond [`AIRSPEED_LIMIT_FACTOR`] × the fastest equilibrium glide in
+//! the flown band, climbing above the release height by more than the kinetic energy allows,
+//! |γ| ≥ 90°), or no touchdown in time.
+//!
+//! Bounded memory: the record keeps at most [`MAX_RECORD_ROWS`] rows. When the flight-time bound
+//! times the guidance rate exceeds it, every k-th guidance cycle is recorded (k the least that
+//! fits; the touchdown row always), so a record is at most ~10 MB whatever the scenario asks.
 //!
 //! Randomness: one seed; the wind error draws from ChaCha8 stream 1 and the navigation errors from
 //! stream 2 of that seed, so switching one on or off leaves the other unchanged.
@@ -21,19 +33,26 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_finite, check_positive, check_range, invalid, Result};
+use crate::error::{
+    check_finite, check_positive, check_range, flight_failure, FlightFailure, Result,
+};
 use crate::frames::{heading_of, wrap_two_pi};
 use crate::guidance::{GuidanceLaw, Phase};
 use crate::model::canopy::Canopy;
 use crate::sim::navigation::{NavigationErrorConfig, NavigationModel};
 use crate::sim::truth::{Controls, Dispersions, TruthModel, TruthState, DEFAULT_STEP};
-use crate::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig};
+use crate::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig, MAX_DURATION};
 use crate::wind::profile::WindProfile;
 
 /// Default guidance rate, Hz.
 pub const DEFAULT_GUIDANCE_RATE: f64 = 10.0;
-/// Default flight-time guard, s.
-pub const DEFAULT_MAX_FLIGHT_TIME: f64 = 3_600.0;
+/// Most rows a [`FlightRecord`] holds (see the module docs: longer flights are decimated).
+pub const MAX_RECORD_ROWS: usize = 100_000;
+
+/// A truth airspeed above this multiple of the fastest straight equilibrium glide of the flown
+/// band (least brake, thinnest air) is an impossible state: a canopy in a dive or spiral stays
+/// well within 2× (the drag grows with V²).
+pub const AIRSPEED_LIMIT_FACTOR: f64 = 3.0;
 
 /// Everything that defines one drop.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,8 +83,9 @@ pub struct DropSetup {
     pub max_step: f64,
     /// Whether the longitudinal channel is used (false: ε_com forced to 0).
     pub longitudinal_control: bool,
-    /// Abort with an error when no touchdown happens within this time, s.
-    pub max_flight_time: f64,
+    /// Abort with an error when no touchdown happens within this time, s; `None`: the bound
+    /// derived from the scenario (module docs).
+    pub max_flight_time: Option<f64>,
 }
 
 impl DropSetup {
@@ -91,7 +111,7 @@ impl DropSetup {
             guidance_rate_hz: DEFAULT_GUIDANCE_RATE,
             max_step: DEFAULT_STEP,
             longitudinal_control: true,
-            max_flight_time: DEFAULT_MAX_FLIGHT_TIME,
+            max_flight_time: None,
         }
     }
 
@@ -106,12 +126,9 @@ impl DropSetup {
         check_finite("drop.release_heading", self.release_heading)?;
         check_range("drop.guidance_rate_hz", self.guidance_rate_hz, 0.1, 1_000.0)?;
         check_range("drop.max_step_s", self.max_step, 1e-4, 1.0)?;
-        check_range(
-            "drop.max_flight_time_s",
-            self.max_flight_time,
-            1.0,
-            crate::sim::wind_error::MAX_DURATION,
-        )?;
+        if let Some(t) = self.max_flight_time {
+            check_range("drop.max_flight_time_s", t, 1.0, MAX_DURATION)?;
+        }
         Ok(())
     }
 }
@@ -233,34 +250,101 @@ pub struct DropOutcome {
     pub guidance_cycles: usize,
 }
 
-/// Upper bound on the flight time (used to size the record): the release height over the least
-/// straight-glide sink rate in the brake range at the densest level, with 50 % margin, capped by
-/// the guard.
-fn flight_time_bound(setup: &DropSetup, truth: &TruthModel, env: &TruthWind) -> f64 {
+/// What the flown altitude band allows (module docs): the flight-time limit and the limits of
+/// a possible truth state.
+#[derive(Debug, Clone, Copy)]
+struct FlightLimits {
+    /// Flight-time limit, s.
+    max_time: f64,
+    /// Largest possible airspeed, m/s.
+    max_airspeed: f64,
+    /// Highest possible height AGL, m.
+    max_height: f64,
+}
+
+/// The limits of a drop: the densest and thinnest air of the band (nine levels from the ground
+/// to the release height), the least sink and the fastest glide over the brake range.
+fn flight_limits(setup: &DropSetup, truth: &TruthModel, env: &TruthWind) -> FlightLimits {
     let c = &setup.canopy;
-    let mut rho = env.density(0.0);
+    let (mut dense, mut thin) = (env.density(0.0), env.density(0.0));
     for i in 1..=8 {
-        rho = rho.max(env.density(setup.release_height * i as f64 / 8.0));
+        let rho = env.density(setup.release_height * i as f64 / 8.0);
+        dense = dense.max(rho);
+        thin = thin.min(rho);
     }
     let mut min_sink = f64::INFINITY;
+    let mut max_speed = 0.0f64;
     for i in 0..=10 {
         let brake = c.min_brake + (c.max_brake - c.min_brake) * i as f64 / 10.0;
-        let (v, g) = truth
-            .aerodynamics()
-            .equilibrium_glide(brake, rho, truth.mass(), c.area);
+        let aero = truth.aerodynamics();
+        let (v, g) = aero.equilibrium_glide(brake, dense, truth.mass(), c.area);
         min_sink = min_sink.min(-v * libm::sin(g));
+        let (v_thin, _) = aero.equilibrium_glide(brake, thin, truth.mass(), c.area);
+        max_speed = max_speed.max(v_thin);
     }
-    let bound = if min_sink > 0.0 && min_sink.is_finite() {
-        1.5 * setup.release_height / min_sink + 10.0
+    let derived = if min_sink > 0.0 && min_sink.is_finite() {
+        (1.5 * setup.release_height / min_sink + 10.0).min(MAX_DURATION)
     } else {
-        setup.max_flight_time
+        MAX_DURATION
     };
-    bound.min(setup.max_flight_time)
+    let max_airspeed = AIRSPEED_LIMIT_FACTOR * max_speed;
+    FlightLimits {
+        max_time: setup.max_flight_time.unwrap_or(derived),
+        max_airspeed,
+        // All the kinetic energy of the fastest possible state turned into height, and 10 m.
+        max_height: setup.release_height
+            + max_airspeed * max_airspeed / (2.0 * crate::frames::GRAVITY)
+            + 10.0,
+    }
+}
+
+/// The failure, if any, of truth state `s` at time `t` (module docs).
+fn check_state(s: &TruthState, limits: &FlightLimits, t: f64) -> Result<()> {
+    let finite = [
+        s.airspeed,
+        s.flight_path_angle,
+        s.heading,
+        s.north,
+        s.east,
+        s.height,
+        s.bank,
+        s.brake_increment,
+    ]
+    .iter()
+    .all(|x| x.is_finite());
+    if !finite {
+        return Err(flight_failure(
+            FlightFailure::Diverged,
+            format!(
+                "the truth simulation diverged at t = {t:.2} s (airspeed {}, height {})",
+                s.airspeed, s.height
+            ),
+        ));
+    }
+    let possible = s.airspeed > 0.0
+        && s.airspeed <= limits.max_airspeed
+        && s.height <= limits.max_height
+        && s.flight_path_angle.abs() < core::f64::consts::FRAC_PI_2;
+    if !possible {
+        return Err(flight_failure(
+            FlightFailure::ImpossibleState,
+            format!(
+                "impossible truth state at t = {t:.2} s: airspeed {:.3} m/s (limit {:.1}), height \
+                 {:.1} m (limit {:.1}), flight-path angle {:.1}°",
+                s.airspeed,
+                limits.max_airspeed,
+                s.height,
+                limits.max_height,
+                crate::frames::rad_to_deg(s.flight_path_angle)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Flies one drop of `setup` under `law`, writing the time histories into `record` (cleared
-/// first; its capacity is reused). Errors name the bad field; a law returning a non-finite
-/// command or a flight exceeding `max_flight_time` is an error too.
+/// first; its capacity is reused; at most [`MAX_RECORD_ROWS`] rows). Errors name the bad field;
+/// a flight that fails is an [`crate::Error::Flight`] with its [`FlightFailure`] (module docs).
 pub fn fly(
     setup: &DropSetup,
     law: &mut dyn GuidanceLaw,
@@ -281,7 +365,8 @@ pub fn fly(
     let dt = period / substeps as f64;
     // The wind error is drawn over the flight-time bound (beyond it, it is held).
     let calm = TruthWind::new(setup.wind.clone(), WindError::none(), setup.release_height)?;
-    let bound = flight_time_bound(setup, &truth, &calm);
+    let limits = flight_limits(setup, &truth, &calm);
+    let bound = limits.max_time;
     let error = WindError::new(
         &setup.wind_error,
         setup.canopy.airspeed,
@@ -291,7 +376,10 @@ pub fn fly(
     let env = calm.with_error(error);
     let mut navigation = NavigationModel::new(&setup.navigation, nav_rng)?;
     record.clear();
-    record.reserve(libm::ceil(bound * setup.guidance_rate_hz) as usize + 2);
+    // Cycles the limit allows (+1 for the release row); every `stride`-th is recorded.
+    let cycles = libm::ceil(bound * setup.guidance_rate_hz) as usize + 1;
+    let stride = cycles.div_ceil(MAX_RECORD_ROWS - 1).max(1);
+    record.reserve(cycles.div_ceil(stride) + 1);
 
     let mut state = truth.equilibrium(
         env.density(setup.release_height),
@@ -304,12 +392,13 @@ pub fn fly(
     let mut cycle = 0usize;
     loop {
         let t = cycle as f64 * period;
-        if t > setup.max_flight_time {
-            return Err(invalid(
-                "drop.max_flight_time_s",
+        if t > bound {
+            return Err(flight_failure(
+                FlightFailure::NoTouchdown,
                 format!(
-                    "no touchdown within {} s (height still {:.1} m)",
-                    setup.max_flight_time, state.height
+                    "no touchdown within {bound:.1} s (drop.max_flight_time_s; height still \
+                     {:.1} m)",
+                    state.height
                 ),
             ));
         }
@@ -317,8 +406,8 @@ pub fn fly(
         let nav = navigation.measure(t, &state, ground_velocity);
         let command = law.update(&nav);
         if !(command.bank.is_finite() && command.longitudinal.is_finite()) {
-            return Err(invalid(
-                "guidance.command",
+            return Err(flight_failure(
+                FlightFailure::NonFiniteCommand,
                 format!(
                     "the guidance law returned a non-finite command (bank {}, longitudinal {}) at t = {t} s",
                     command.bank, command.longitudinal
@@ -326,7 +415,9 @@ pub fn fly(
             ));
         }
         let status = law.status();
-        record.push(t, &state, &status);
+        if cycle % stride == 0 {
+            record.push(t, &state, &status);
+        }
         let controls = truth.clamp_controls(Controls {
             bank: command.bank,
             brake_increment: if setup.longitudinal_control {
@@ -341,15 +432,11 @@ pub fn fly(
             let step = truth.rk4_step(&state, &controls, &env, ts, dt);
             let next = step.end;
             steps += 1;
-            if !next.height.is_finite() || !next.airspeed.is_finite() {
-                return Err(invalid(
-                    "drop",
-                    format!("the truth simulation diverged at t = {ts} s"),
-                ));
-            }
+            check_state(&next, &limits, ts + dt)?;
             if next.height <= 0.0 {
                 let (td, theta) = truth.touchdown(&step, &controls, &env);
                 let t_td = ts + theta * dt;
+                check_state(&td, &limits, t_td)?;
                 record.push(t_td, &td, &status);
                 let wind = env.wind(0.0, t_td);
                 let vg = TruthModel::ground_velocity(&td, wind);

@@ -55,7 +55,7 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
         "final heading {:.1}° (required {:.1}°, error {:.1}°)   touchdown {:.2} m/s horizontal, {:.2} m/s vertical",
         out.final_heading_deg, out.required_heading_deg, out.heading_error_deg, out.touchdown_horizontal_ms, out.touchdown_vertical_ms
     );
-    outln!("plans made in flight: {}", out.plans.len());
+    outln!("plans made in flight: {} ({} listed)", out.plan_count, out.plans.len());
     for p in out.plans.iter().take(30) {
         outln!(
             "  t = {:6.1} s  {:<24} η = {:.2}",
@@ -90,7 +90,7 @@ pub fn campaign_report(
         let failed: Vec<serde_json::Value> = campaign
             .failures()
             .iter()
-            .map(|(run, why)| serde_json::json!({ "run": run, "error": why }))
+            .map(|f| serde_json::json!({ "run": f.run, "reason": f.reason, "error": f.error }))
             .collect();
         obj.insert("failures".into(), serde_json::Value::Array(failed));
     }
@@ -120,6 +120,18 @@ fn print_stats(s: &Statistics) {
         s.failed_runs,
         s.unreachable_runs
     );
+    if !s.failures_by_reason.is_empty() {
+        let reasons: Vec<String> = s
+            .failures_by_reason
+            .iter()
+            .map(|(reason, n)| format!("{reason} {n}"))
+            .collect();
+        outln!(
+            "statistics over the {} landed runs; failed by reason: {}",
+            s.runs,
+            reasons.join(", ")
+        );
+    }
 }
 
 /// `parafoil montecarlo SCENARIO.json --runs N --seed S [--threads T] [--json]`.

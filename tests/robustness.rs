@@ -1,0 +1,526 @@
+//! Robustness (issue 12, items 1, 2, 3 and 9): bounded memory and work, no NaN command from
+//! valid input, a blown-up flight is a typed failure, a flight-time limit derived from the
+//! scenario; and a property test over random valid scenarios through the public API.
+//!
+//! The property test's case count comes from `ROBUSTNESS_CASES` (default 64, quick in the dev
+//! profile); CI runs `ROBUSTNESS_CASES=2000 cargo test --profile fast --test robustness` and
+//! the test prints the count and the share that fail, by reason.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::collections::BTreeMap;
+
+use glam::DVec2;
+use parafoil_planner::api::{self, Prepared, MAX_FLIGHT_PLANS, MAX_PLAN_TRACKS, MAX_TRACK_SAMPLES};
+use parafoil_planner::error::FlightFailure;
+use parafoil_planner::guidance::{select::Guidance, Command, GuidanceLaw, GuidanceStatus, Navigation};
+use parafoil_planner::model::canopy::Preset;
+use parafoil_planner::montecarlo::{Campaign, CampaignSpec, RunFailure, Shard};
+use parafoil_planner::sim::drop::{fly, DropSetup, FlightRecord, MAX_RECORD_ROWS};
+use parafoil_planner::wind::profile::WindProfile;
+use parafoil_planner::Error;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use serde_json::{json, Value};
+
+const README_EXAMPLE: &str = r#"{
+  "canopy": { "preset": "parafoil-1" },
+  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
+  "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 }"#;
+
+fn readme_with(extra: &str) -> String {
+    format!("{README_EXAMPLE}, {extra} }}")
+}
+
+/// Item 1: the scenario that took 18.6 GB is refused, naming the field and the bound; the most
+/// replanning accepted at 100 Hz keeps a bounded flight output.
+#[test]
+fn item1_replanning_work_and_flight_output_are_bounded() {
+    let text = readme_with(
+        r#""options": {"guidance_rate_hz": 100, "replan_every_cycle": true, "reference_samples": 20000}"#,
+    );
+    let e = Prepared::from_json(&text).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("options.reference_samples"), "{msg}");
+    assert!(msg.contains("at most 40 samples"), "{msg}");
+
+    // 50 Hz, every cycle, the most samples that allows: ~7,000 plans over a ~150 s flight.
+    let text = readme_with(
+        r#""options": {"guidance_rate_hz": 50, "replan_every_cycle": true, "reference_samples": 80}"#,
+    );
+    let p = Prepared::from_json(&text).unwrap();
+    let f = api::simulate(&p).unwrap();
+    assert!(f.plan_count > MAX_FLIGHT_PLANS, "{} plans", f.plan_count);
+    assert!(f.plans.len() <= MAX_FLIGHT_PLANS, "{} listed", f.plans.len());
+    let tracks = f.plans.iter().filter(|p| !p.north_m.is_empty()).count();
+    assert!((1..=MAX_PLAN_TRACKS).contains(&tracks), "{tracks} tracks");
+    assert!(f.plans.iter().all(|p| p.north_m.len() <= MAX_TRACK_SAMPLES));
+    // The listing is in time order and starts with the plan at release.
+    assert_eq!(f.plans[0].time_s, 0.0);
+    assert!(f.plans.windows(2).all(|w| w[0].time_s < w[1].time_s));
+    assert!(f.miss_m.is_finite() && f.miss_m < 50.0, "miss {}", f.miss_m);
+}
+
+/// Item 2 scenario: glide ratio 19.9 released 13 km above the ground (thin air, fast glide).
+fn high_release(altitude: f64, guidance: &str) -> Prepared {
+    Prepared::from_json(&format!(
+        r#"{{
+  "canopy": {{ "preset": "parafoil-1", "overrides": {{"glide_ratio": 19.9}} }},
+  "wind": {{ "kind": "constant", "from_deg": 270, "speed_ms": 5 }},
+  "release": {{ "north_m": -300, "east_m": -200, "altitude_agl_m": {altitude}, "heading_deg": 45 }},
+  "guidance": "{guidance}"
+}}"#
+    ))
+    .unwrap()
+}
+
+/// Item 2: the reference planned at the density halfway down asked for more bank than 90° at
+/// the release height; the feed-forward bank is now the canopy's, and a guidance update is
+/// finite (or a typed error).
+#[test]
+fn item2_no_nan_command_at_high_altitude() {
+    for altitude in [12_600.0, 13_000.0, 15_000.0] {
+        let p = high_release(altitude, "paper");
+        let mut g = Guidance::new(api::guidance_config(&p)).unwrap();
+        let r = &p.scenario.release;
+        let nav = Navigation {
+            time: 0.0,
+            position: DVec2::new(r.north_m, r.east_m),
+            height: altitude,
+            heading: r.heading_deg.to_radians(),
+            ground_velocity: DVec2::ZERO,
+        };
+        let c = g.try_update(&nav).unwrap();
+        assert!(c.bank.is_finite() && c.longitudinal.is_finite(), "{c:?}");
+    }
+}
+
+/// Item 2, whole flight: it lands (it stopped at t = 0 with a NaN bank), and its record of
+/// ~180,000 cycles is decimated to the cap.
+#[test]
+fn item2_high_release_lands_with_a_bounded_record() {
+    let f = api::simulate(&high_release(13_000.0, "paper")).unwrap();
+    assert!(f.miss_m < 100.0, "miss {}", f.miss_m);
+    assert!(f.flight_time_s > 10_000.0, "{}", f.flight_time_s);
+    assert!(f.t_s.len() <= MAX_RECORD_ROWS + 1, "{} rows", f.t_s.len());
+    assert!(f.bank_deg.iter().all(|b| b.is_finite()));
+}
+
+/// Holds one command.
+struct Hold(Command);
+
+impl GuidanceLaw for Hold {
+    fn update(&mut self, _: &Navigation) -> Command {
+        self.0
+    }
+    fn status(&self) -> GuidanceStatus {
+        GuidanceStatus {
+            phase: parafoil_planner::guidance::Phase::Homing,
+            altitude_margin: f64::NAN,
+            along_track_error: f64::NAN,
+            cross_track_error: f64::NAN,
+        }
+    }
+}
+
+/// Item 3: V0 = 0.5 m/s with Parafoil 1's loading (C_R = 320) is refused with the model's range;
+/// flown anyway (a canopy built around the validation) it is a typed failure, not a landing
+/// 4.7e9 m away with NaN touchdown speeds.
+#[test]
+fn item3_blown_up_flight_is_a_typed_failure() {
+    let text = r#"{
+  "canopy": { "preset": "parafoil-1", "overrides": {"airspeed_ms": 0.5} },
+  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
+  "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 }
+}"#;
+    let msg = Prepared::from_json(text).unwrap_err().to_string();
+    assert!(msg.contains("canopy.airspeed_ms") && msg.contains("C_R"), "{msg}");
+
+    let mut canopy = Preset::Parafoil1.canopy();
+    canopy.airspeed = 0.5;
+    let setup = DropSetup::nominal(
+        canopy,
+        WindProfile::constant(270.0, 5.0, 0.0).unwrap(),
+        DVec2::new(-300.0, -200.0),
+        600.0,
+        0.8,
+    );
+    let mut record = FlightRecord::new();
+    match fly(&setup, &mut Hold(Command::default()), &mut record) {
+        Err(Error::Flight { reason, .. }) => assert!(
+            matches!(
+                reason,
+                FlightFailure::Diverged | FlightFailure::ImpossibleState
+            ),
+            "{reason:?}"
+        ),
+        other => panic!("expected a flight failure, got {other:?}"),
+    }
+}
+
+/// Item 3: a Monte Carlo counts failed runs by reason, and its statistics are over the landed
+/// runs only.
+#[test]
+fn item3_campaign_counts_failures_by_reason() {
+    let p = Prepared::from_json(&readme_with(r#""guidance": "homing""#)).unwrap();
+    let spec = CampaignSpec::none(4, 7);
+    let mut other = Campaign::new(p.clone(), spec).unwrap();
+    other.set_shard(Shard { index: 1, count: 2 }).unwrap();
+    other.step(10);
+    let mut records = other.records();
+    let failed_run = records.results[0].run;
+    records.results[0].failed = true;
+    records.results[0].miss_m = f64::NAN;
+    records.failures.push(RunFailure {
+        run: failed_run,
+        reason: "diverged".into(),
+        error: "flight failed (diverged): made up for the test".into(),
+    });
+    let mut campaign = Campaign::new(p, spec).unwrap();
+    campaign.set_shard(Shard { index: 0, count: 2 }).unwrap();
+    campaign.step(10);
+    campaign.merge(&records).unwrap();
+    let s = campaign.statistics();
+    assert_eq!((s.runs, s.failed_runs), (3, 1));
+    assert_eq!(s.failures_by_reason.get("diverged"), Some(&1));
+    assert!(s.miss_mean_m.is_finite() && s.miss_max_m.is_finite());
+}
+
+/// Item 9: a release that needs more than 3,600 s lands (the limit is derived from the
+/// scenario); a flight that outlasts its derived limit is a typed `no-touchdown`.
+#[test]
+fn item9_flight_time_limit_is_derived_from_the_scenario() {
+    let f = api::simulate(&high_release(9_000.0, "homing")).unwrap();
+    assert!(f.flight_time_s > 3_600.0, "{}", f.flight_time_s);
+    assert!(f.miss_m.is_finite());
+
+    // Full brake held down from a derived limit computed at trim would still land: the limit
+    // is over the least sink of the brake range.
+    let canopy = Preset::Parafoil1.canopy();
+    let brake = canopy.max_brake - canopy.trim_brake;
+    let setup = DropSetup::nominal(canopy, WindProfile::calm(), DVec2::ZERO, 2_000.0, 0.0);
+    let mut record = FlightRecord::new();
+    let hold = Command {
+        bank: 0.0,
+        longitudinal: brake,
+    };
+    let out = fly(&setup, &mut Hold(hold), &mut record).unwrap();
+    assert!(out.flight_time > 0.0);
+    // A given limit shorter than the flight: typed no-touchdown naming the option.
+    let short = DropSetup {
+        max_flight_time: Some(30.0),
+        ..setup
+    };
+    match fly(&short, &mut Hold(hold), &mut record) {
+        Err(e @ Error::Flight {
+            reason: FlightFailure::NoTouchdown,
+            ..
+        }) => assert!(e.to_string().contains("drop.max_flight_time_s")),
+        other => panic!("expected no-touchdown, got {other:?}"),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Property test.
+
+/// A value log-uniform in [lo, hi].
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (0.0..=1.0f64).prop_map(move |u| lo * (hi / lo).powf(u))
+}
+
+fn canopy_strategy() -> impl Strategy<Value = Value> {
+    let preset = prop_oneof![
+        Just("parafoil-1"),
+        Just("parafoil-2"),
+        Just("snowflake"),
+        Just("x-38")
+    ]
+    .prop_map(|id| json!({ "preset": id }));
+    // A full canopy: the wing loading drawn through V0 and the force coefficient C_R so that
+    // most draws are valid; the validation still refuses some (turn rate beyond 85° of bank,
+    // mass out of range), which the test counts as refused.
+    let spec = (
+        (0.3..=20.0f64, log_uniform(3.0, 100.0), 0.3..=2.0f64, -500.0..=20_000.0f64),
+        (log_uniform(0.5, 180.0), log_uniform(0.1, 360.0), log_uniform(0.01, 10.0)),
+        (log_uniform(0.01, 60.0), log_uniform(0.01, 60.0), 0.1..=1.0f64),
+        (log_uniform(0.05, 5_000.0), 0.0..=1.0f64, 0.0..=1.0f64, 0.0..=1.0f64),
+    )
+        .prop_map(
+            |((ld, v0, cr, ref_alt), (turn, bank_rate, brake_rate), (tau_s, tau_e, frac), (area, a, b, c))| {
+                let rho = parafoil_planner::model::atmosphere::isa_density(ref_alt);
+                let mass = cr * rho * v0 * v0 * area / (2.0 * 9.80665);
+                let mut brakes = [a, b, c];
+                brakes.sort_by(f64::total_cmp);
+                json!({
+                    "glide_ratio": ld, "airspeed_ms": v0, "reference_altitude_m": ref_alt,
+                    "max_turn_rate_deg_s": turn, "max_bank_rate_deg_s": bank_rate,
+                    "max_brake_rate_per_s": brake_rate, "bank_time_constant_s": tau_s,
+                    "brake_time_constant_s": tau_e, "planning_turn_fraction": frac,
+                    "area_m2": area, "mass_kg": mass,
+                    "min_brake": brakes[0], "trim_brake": brakes[1], "max_brake": brakes[2]
+                })
+            },
+        );
+    prop_oneof![preset, spec]
+}
+
+fn wind_strategy() -> impl Strategy<Value = Value> {
+    let ground = prop_oneof![Just(None), (-500.0..=9_000.0f64).prop_map(Some)];
+    let constant = (0.0..360.0f64, 0.0..=40.0f64, ground.clone()).prop_map(|(from, speed, g)| {
+        json!({ "kind": "constant", "from_deg": from, "speed_ms": speed, "ground_elevation_m": g })
+    });
+    let table = (
+        prop::collection::vec((0.0..=15_000.0f64, 0.0..360.0f64, 0.0..=60.0f64), 1..6),
+        ground,
+    )
+        .prop_map(|(levels, g)| {
+            let levels: Vec<Value> = levels
+                .into_iter()
+                .map(|(h, from, speed)| json!({ "height_agl_m": h, "from_deg": from, "speed_ms": speed }))
+                .collect();
+            json!({ "kind": "table", "levels": levels, "ground_elevation_m": g })
+        });
+    prop_oneof![constant, table]
+}
+
+fn options_strategy() -> impl Strategy<Value = Value> {
+    (
+        (0.0..=100.0f64, 0.0..=1.0f64, 0.0..=100.0f64),
+        (log_uniform(1e-3, 100.0), any::<bool>(), log_uniform(0.5, 100.0), log_uniform(20.0, 20_000.0)),
+    )
+        .prop_map(|((mce, em_extra, thr), (rate, every, grate, samples))| {
+            json!({
+                "min_control_energy_margin": mce,
+                "energy_management_margin": mce + em_extra * (1000.0 - mce) * em_extra,
+                "replan_threshold_m": thr, "replan_rate_hz": rate, "replan_every_cycle": every,
+                "guidance_rate_hz": grate, "reference_samples": samples.round() as usize
+            })
+        })
+}
+
+fn scenario_strategy() -> impl Strategy<Value = Value> {
+    let release = (
+        prop_oneof![
+            3 => (-3_000.0..=3_000.0f64, -3_000.0..=3_000.0f64),
+            1 => (-200_000.0..=200_000.0f64, -200_000.0..=200_000.0f64)
+        ],
+        log_uniform(1.0, 15_000.0),
+        -720.0..=720.0f64,
+    );
+    let errors = (
+        any::<bool>(),
+        prop_oneof![Just(0.0), 0.0..=2.0f64],
+        prop_oneof![Just(0.0), 0.0..=30.0f64],
+        (0.2..=5.0f64, 0.2..=5.0f64, 0.2..=5.0f64),
+    );
+    (
+        (canopy_strategy(), wind_strategy(), prop_oneof![Just(None), (0.0..=200.0f64).prop_map(Some)]),
+        (release, prop_oneof![Just(None), (0.0..360.0f64).prop_map(Some)]),
+        (prop_oneof![Just("paper"), Just("homing"), Just("t-approach")], any::<bool>()),
+        (options_strategy(), errors, 0u64..(1 << 53)),
+    )
+        .prop_map(
+            |((canopy, wind, cap), (((n, e), h, psi), fh), (guidance, longitudinal), (options, err, seed))| {
+                let (nav, wef, gust, (mf, lf, df)) = err;
+                json!({
+                    "canopy": canopy, "wind": wind, "wind_speed_cap_ms": cap,
+                    "final_heading_deg": fh,
+                    "release": { "north_m": n, "east_m": e, "altitude_agl_m": h, "heading_deg": psi },
+                    "guidance": guidance, "longitudinal_control": longitudinal,
+                    "options": options,
+                    "errors": { "navigation": nav, "wind_error_fraction": wef, "gust_ms": gust,
+                                "mass_factor": mf, "lift_factor": lf, "drag_factor": df },
+                    "seed": seed
+                })
+            },
+        )
+}
+
+/// Tally of the property test's outcomes.
+#[derive(Default, Debug)]
+struct Tally {
+    cases: usize,
+    refused: BTreeMap<String, usize>,
+    plan_failed: usize,
+    simulate_failed: BTreeMap<String, usize>,
+    runs: usize,
+    runs_failed: BTreeMap<String, usize>,
+}
+
+fn check(ok: bool, what: impl FnOnce() -> String) -> Result<(), TestCaseError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(TestCaseError::fail(what()))
+    }
+}
+
+fn all_finite(xs: &[f64]) -> bool {
+    xs.iter().all(|x| x.is_finite())
+}
+
+fn one_case(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
+    let start = std::time::Instant::now();
+    let r = one_case_inner(doc, tally);
+    if std::env::var("ROBUSTNESS_SLOW").is_ok() && start.elapsed().as_secs_f64() > 1.0 {
+        eprintln!("slow case {:.1} s: {doc}", start.elapsed().as_secs_f64());
+    }
+    r
+}
+
+fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
+    tally.cases += 1;
+    let text = doc.to_string();
+    let prepared = match Prepared::from_json(&text) {
+        Ok(p) => p,
+        Err(e) => {
+            // Refused at validation: a typed error naming a field (a draw outside a derived
+            // range such as C_R or the 85° turn-rate check).
+            check(
+                matches!(e, Error::InvalidParameter { .. } | Error::Scenario { .. }),
+                || format!("untyped refusal {e:?}"),
+            )?;
+            *tally.refused.entry(e.reason().to_string()).or_insert(0) += 1;
+            return Ok(());
+        }
+    };
+    // Plan.
+    match api::plan(&prepared) {
+        Ok(plan) => {
+            check(plan.altitude_margin.is_finite(), || format!("plan η {}", plan.altitude_margin))?;
+            for (name, series) in plan.series() {
+                check(all_finite(series), || format!("plan series {name} not finite"))?;
+                check(series.len() <= prepared.scenario.options.reference_samples + 16, || {
+                    format!("plan series {name}: {} samples", series.len())
+                })?;
+            }
+        }
+        Err(e) => {
+            check(matches!(e, Error::Planning(_)), || format!("plan: {e:?}"))?;
+            tally.plan_failed += 1;
+        }
+    }
+    // One guidance update at release, through the embeddable object.
+    let mut g = Guidance::new(api::guidance_config(&prepared))
+        .map_err(|e| TestCaseError::fail(format!("guidance: {e}")))?;
+    let r = &prepared.scenario.release;
+    let nav = Navigation {
+        time: 0.0,
+        position: DVec2::new(r.north_m, r.east_m),
+        height: r.altitude_agl_m,
+        heading: r.heading_deg.to_radians(),
+        ground_velocity: DVec2::ZERO,
+    };
+    match g.try_update(&nav) {
+        Ok(c) => check(c.bank.is_finite() && c.longitudinal.is_finite(), || format!("{c:?}"))?,
+        Err(e) => check(matches!(e, Error::Flight { .. }), || format!("update: {e:?}"))?,
+    }
+    // Simulate.
+    match api::simulate(&prepared) {
+        Ok(f) => {
+            for (name, x) in [
+                ("landing_north_m", f.landing_north_m),
+                ("landing_east_m", f.landing_east_m),
+                ("miss_m", f.miss_m),
+                ("final_heading_deg", f.final_heading_deg),
+                ("heading_error_deg", f.heading_error_deg),
+                ("touchdown_horizontal_ms", f.touchdown_horizontal_ms),
+                ("touchdown_vertical_ms", f.touchdown_vertical_ms),
+                ("flight_time_s", f.flight_time_s),
+            ] {
+                check(x.is_finite(), || format!("simulate {name} = {x}"))?;
+            }
+            // η and the tracking errors are NaN by design where a law has none.
+            for (name, series) in f.series() {
+                let documented_nan = matches!(name, "altitude_margin" | "along_track_m" | "cross_track_m");
+                check(documented_nan || all_finite(series), || format!("flight series {name} not finite"))?;
+                check(series.len() <= MAX_RECORD_ROWS + 1, || format!("flight series {name}: {} rows", series.len()))?;
+            }
+            check(f.plans.len() <= MAX_FLIGHT_PLANS, || format!("{} plans listed", f.plans.len()))?;
+            let tracks = f.plans.iter().filter(|p| !p.north_m.is_empty()).count();
+            check(tracks <= MAX_PLAN_TRACKS, || format!("{tracks} tracks"))?;
+            for p in &f.plans {
+                check(p.altitude_margin.is_finite() || p.kind == "homing", || format!("plan η {}", p.altitude_margin))?;
+                check(p.north_m.len() <= MAX_TRACK_SAMPLES, || format!("track of {}", p.north_m.len()))?;
+                check(all_finite(&p.north_m) && all_finite(&p.east_m) && all_finite(&p.height_agl_m), || "track not finite".into())?;
+            }
+        }
+        Err(e) => {
+            check(matches!(e, Error::Flight { .. }), || format!("simulate: {e:?}"))?;
+            *tally.simulate_failed.entry(e.reason().to_string()).or_insert(0) += 1;
+        }
+    }
+    // A 3-run Monte Carlo with the paper's dispersions.
+    let spec = CampaignSpec {
+        runs: 3,
+        seed: prepared.scenario.seed,
+        ..CampaignSpec::default()
+    };
+    let mut campaign = Campaign::new(prepared, spec)
+        .map_err(|e| TestCaseError::fail(format!("campaign: {e}")))?;
+    campaign.step(3);
+    let s = campaign.statistics();
+    let failed = campaign.results().iter().filter(|r| r.failed).count();
+    check(s.runs + s.failed_runs == 3 && s.failed_runs == failed, || format!("{s:?}"))?;
+    check(campaign.failures().len() == failed, || format!("{:?}", campaign.failures()))?;
+    check(s.failures_by_reason.values().sum::<usize>() == failed, || format!("{s:?}"))?;
+    for f in campaign.failures() {
+        check(f.reason != "unknown" && !f.error.is_empty(), || format!("{f:?}"))?;
+        *tally.runs_failed.entry(f.reason.clone()).or_insert(0) += 1;
+    }
+    tally.runs += 3;
+    if s.runs > 0 {
+        for (name, x) in [
+            ("miss_mean_m", s.miss_mean_m),
+            ("miss_max_m", s.miss_max_m),
+            ("cep50_m", s.cep50_m),
+            ("heading_error_mean_deg", s.heading_error_mean_deg),
+            ("touchdown_vertical_mean_ms", s.touchdown_vertical_mean_ms),
+            ("touchdown_horizontal_mean_ms", s.touchdown_horizontal_mean_ms),
+        ] {
+            check(x.is_finite(), || format!("campaign {name} = {x}"))?;
+        }
+    }
+    Ok(())
+}
+
+fn share(n: usize, of: usize) -> String {
+    format!("{n} ({:.1} %)", 100.0 * n as f64 / of.max(1) as f64)
+}
+
+#[test]
+fn random_valid_scenarios_give_finite_answers_or_typed_failures() {
+    let cases: u32 = std::env::var("ROBUSTNESS_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(64);
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        max_shrink_iters: 64,
+        ..Config::default()
+    };
+    let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let tally = std::cell::RefCell::new(Tally::default());
+    let result = runner.run(&scenario_strategy(), |doc| one_case(&doc, &mut tally.borrow_mut()));
+    let t = tally.into_inner();
+    let valid = t.cases - t.refused.values().sum::<usize>();
+    println!("robustness: {} cases drawn (shrinking included), {} valid", t.cases, valid);
+    println!("  refused at validation: {:?}", t.refused);
+    println!("  plan failed (typed planning error): {}", share(t.plan_failed, valid));
+    for (reason, n) in &t.simulate_failed {
+        println!("  simulate failed, {reason}: {}", share(*n, valid));
+    }
+    println!(
+        "  Monte Carlo runs {}, failed: {}",
+        t.runs,
+        t.runs_failed
+            .iter()
+            .map(|(r, n)| format!("{r} {}", share(*n, t.runs)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}
