@@ -273,10 +273,10 @@ pub fn best_release(
 
 /// Most in-flight plans a [`FlightOutput`] lists (`plans`): beyond it, every k-th plan is kept
 /// (k a power of two, the least that fits; `plan_count` says how many were made).
-pub const MAX_FLIGHT_PLANS: usize = 4_096;
+pub const MAX_FLIGHT_PLANS: usize = 1_024;
 /// Most in-flight plans that keep their ground track (every k-th listed plan, as above); the
 /// others list time, kind and η with empty tracks.
-pub const MAX_PLAN_TRACKS: usize = 64;
+pub const MAX_PLAN_TRACKS: usize = 32;
 /// Most samples a kept in-flight ground track has (evenly spaced samples of the reference,
 /// both ends included).
 pub const MAX_TRACK_SAMPLES: usize = 512;

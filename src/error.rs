@@ -41,7 +41,9 @@ pub enum Error {
 }
 
 /// Why a flight produced no landing ([`Error::Flight`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum FlightFailure {
     /// The guidance law could not compute a finite command.

@@ -209,15 +209,38 @@ impl Options {
                 message: format!("must be 20 to 20000, got {}", self.reference_samples),
             });
         }
-        // Replanning work: a plan costs about 5 µs per reference sample (natively), so the
-        // samples planned per second of flight bound what a scenario can ask for.
+        // Replanning work: a plan costs ~8 ms natively plus ~1 µs per reference sample (the
+        // hybrid planner's candidate solves), so both the replans and the samples planned per
+        // second of flight bound what a scenario can ask for.
         let replans_per_s = self.max_replan_rate_hz();
+        if replans_per_s > MAX_REPLANS_PER_S {
+            let field = if self.replan_every_cycle {
+                "options.replan_every_cycle"
+            } else {
+                "options.replan_rate_hz"
+            };
+            return Err(Error::InvalidParameter {
+                field: field.into(),
+                message: format!(
+                    "allows {replans_per_s} replans per second (guidance_rate_hz {}, replan_rate_hz \
+                     {}, replan_every_cycle {}); at most {MAX_REPLANS_PER_S} are accepted (the \
+                     paper's closed loop at 10 Hz)",
+                    self.guidance_rate_hz, self.replan_rate_hz, self.replan_every_cycle
+                ),
+            });
+        }
         let work = replans_per_s * self.reference_samples as f64;
         if work > MAX_REPLAN_SAMPLES_PER_S {
             let (field, what) = if self.replan_every_cycle {
-                ("options.reference_samples", "guidance_rate_hz (replan_every_cycle)")
+                (
+                    "options.reference_samples",
+                    "guidance_rate_hz (replan_every_cycle)",
+                )
             } else {
-                ("options.reference_samples", "min(replan_rate_hz, guidance_rate_hz)")
+                (
+                    "options.reference_samples",
+                    "min(replan_rate_hz, guidance_rate_hz)",
+                )
             };
             return Err(Error::InvalidParameter {
                 field: field.into(),
@@ -244,9 +267,14 @@ impl Options {
     }
 }
 
+/// Most replans per second of flight ([`Options::max_replan_rate_hz`]): the paper's closed loop,
+/// replanning every 10 Hz guidance cycle.
+pub const MAX_REPLANS_PER_S: f64 = 10.0;
+
 /// Most reference samples planned per second of flight ([`Options::max_replan_rate_hz`] ×
 /// `reference_samples`): the paper's most demanding setting, closed-loop replanning every 10 Hz
-/// cycle with 400 samples. It bounds a flight's planning time to about 20 ms per second flown.
+/// cycle with 400 samples. With [`MAX_REPLANS_PER_S`] it bounds a flight's planning time to
+/// about 0.1 s per second flown.
 pub const MAX_REPLAN_SAMPLES_PER_S: f64 = 4_000.0;
 
 /// Errors the guidance does not know about (truth dispersions of one drop).

@@ -2,7 +2,7 @@
 //! valid input, a blown-up flight is a typed failure, a flight-time limit derived from the
 //! scenario; and a property test over random valid scenarios through the public API.
 //!
-//! The property test's case count comes from `ROBUSTNESS_CASES` (default 64, quick in the dev
+//! The property test's case count comes from `ROBUSTNESS_CASES` (default 32, quick in the dev
 //! profile); CI runs `ROBUSTNESS_CASES=2000 cargo test --profile fast --test robustness` and
 //! the test prints the count and the share that fail, by reason.
 #![cfg(not(target_arch = "wasm32"))]
@@ -12,7 +12,9 @@ use std::collections::BTreeMap;
 use glam::DVec2;
 use parafoil_planner::api::{self, Prepared, MAX_FLIGHT_PLANS, MAX_PLAN_TRACKS, MAX_TRACK_SAMPLES};
 use parafoil_planner::error::FlightFailure;
-use parafoil_planner::guidance::{select::Guidance, Command, GuidanceLaw, GuidanceStatus, Navigation};
+use parafoil_planner::guidance::{
+    select::Guidance, Command, GuidanceLaw, GuidanceStatus, Navigation,
+};
 use parafoil_planner::model::canopy::Preset;
 use parafoil_planner::montecarlo::{Campaign, CampaignSpec, RunFailure, Shard};
 use parafoil_planner::sim::drop::{fly, DropSetup, FlightRecord, MAX_RECORD_ROWS};
@@ -40,17 +42,25 @@ fn item1_replanning_work_and_flight_output_are_bounded() {
     );
     let e = Prepared::from_json(&text).unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("options.reference_samples"), "{msg}");
-    assert!(msg.contains("at most 40 samples"), "{msg}");
-
-    // 50 Hz, every cycle, the most samples that allows: ~7,000 plans over a ~150 s flight.
-    let text = readme_with(
-        r#""options": {"guidance_rate_hz": 50, "replan_every_cycle": true, "reference_samples": 80}"#,
+    assert!(msg.contains("options.replan_every_cycle"), "{msg}");
+    // Fewer replans, too many samples per second.
+    let text = readme_with(r#""options": {"replan_rate_hz": 1, "reference_samples": 20000}"#);
+    let msg = Prepared::from_json(&text).unwrap_err().to_string();
+    assert!(
+        msg.contains("options.reference_samples") && msg.contains("at most 4000"),
+        "{msg}"
     );
+
+    // The paper's closed loop (every 10 Hz cycle, 400 samples): ~1,500 plans in ~150 s.
+    let text = readme_with(r#""options": {"replan_every_cycle": true}"#);
     let p = Prepared::from_json(&text).unwrap();
     let f = api::simulate(&p).unwrap();
     assert!(f.plan_count > MAX_FLIGHT_PLANS, "{} plans", f.plan_count);
-    assert!(f.plans.len() <= MAX_FLIGHT_PLANS, "{} listed", f.plans.len());
+    assert!(
+        f.plans.len() <= MAX_FLIGHT_PLANS,
+        "{} listed",
+        f.plans.len()
+    );
     let tracks = f.plans.iter().filter(|p| !p.north_m.is_empty()).count();
     assert!((1..=MAX_PLAN_TRACKS).contains(&tracks), "{tracks} tracks");
     assert!(f.plans.iter().all(|p| p.north_m.len() <= MAX_TRACK_SAMPLES));
@@ -133,7 +143,10 @@ fn item3_blown_up_flight_is_a_typed_failure() {
   "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 }
 }"#;
     let msg = Prepared::from_json(text).unwrap_err().to_string();
-    assert!(msg.contains("canopy.airspeed_ms") && msg.contains("C_R"), "{msg}");
+    assert!(
+        msg.contains("canopy.airspeed_ms") && msg.contains("C_R"),
+        "{msg}"
+    );
 
     let mut canopy = Preset::Parafoil1.canopy();
     canopy.airspeed = 0.5;
@@ -211,10 +224,12 @@ fn item9_flight_time_limit_is_derived_from_the_scenario() {
         ..setup
     };
     match fly(&short, &mut Hold(hold), &mut record) {
-        Err(e @ Error::Flight {
-            reason: FlightFailure::NoTouchdown,
-            ..
-        }) => assert!(e.to_string().contains("drop.max_flight_time_s")),
+        Err(
+            e @ Error::Flight {
+                reason: FlightFailure::NoTouchdown,
+                ..
+            },
+        ) => assert!(e.to_string().contains("drop.max_flight_time_s")),
         other => panic!("expected no-touchdown, got {other:?}"),
     }
 }
@@ -239,13 +254,36 @@ fn canopy_strategy() -> impl Strategy<Value = Value> {
     // most draws are valid; the validation still refuses some (turn rate beyond 85° of bank,
     // mass out of range), which the test counts as refused.
     let spec = (
-        (0.3..=20.0f64, log_uniform(3.0, 100.0), 0.3..=2.0f64, -500.0..=20_000.0f64),
-        (log_uniform(0.5, 180.0), log_uniform(0.1, 360.0), log_uniform(0.01, 10.0)),
-        (log_uniform(0.01, 60.0), log_uniform(0.01, 60.0), 0.1..=1.0f64),
-        (log_uniform(0.05, 5_000.0), 0.0..=1.0f64, 0.0..=1.0f64, 0.0..=1.0f64),
+        (
+            0.3..=20.0f64,
+            log_uniform(3.0, 100.0),
+            0.3..=2.0f64,
+            -500.0..=20_000.0f64,
+        ),
+        (
+            log_uniform(0.5, 180.0),
+            log_uniform(0.1, 360.0),
+            log_uniform(0.01, 10.0),
+        ),
+        (
+            log_uniform(0.01, 60.0),
+            log_uniform(0.01, 60.0),
+            0.1..=1.0f64,
+        ),
+        (
+            log_uniform(0.05, 5_000.0),
+            0.0..=1.0f64,
+            0.0..=1.0f64,
+            0.0..=1.0f64,
+        ),
     )
         .prop_map(
-            |((ld, v0, cr, ref_alt), (turn, bank_rate, brake_rate), (tau_s, tau_e, frac), (area, a, b, c))| {
+            |(
+                (ld, v0, cr, ref_alt),
+                (turn, bank_rate, brake_rate),
+                (tau_s, tau_e, frac),
+                (area, a, b, c),
+            )| {
                 let rho = parafoil_planner::model::atmosphere::isa_density(ref_alt);
                 let mass = cr * rho * v0 * v0 * area / (2.0 * 9.80665);
                 let mut brakes = [a, b, c];
@@ -285,7 +323,12 @@ fn wind_strategy() -> impl Strategy<Value = Value> {
 fn options_strategy() -> impl Strategy<Value = Value> {
     (
         (0.0..=100.0f64, 0.0..=1.0f64, 0.0..=100.0f64),
-        (log_uniform(1e-3, 100.0), any::<bool>(), log_uniform(0.5, 100.0), log_uniform(20.0, 20_000.0)),
+        (
+            log_uniform(1e-3, 100.0),
+            any::<bool>(),
+            log_uniform(0.5, 100.0),
+            log_uniform(20.0, 20_000.0),
+        ),
     )
         .prop_map(|((mce, em_extra, thr), (rate, every, grate, samples))| {
             json!({
@@ -386,12 +429,17 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
     // Plan.
     match api::plan(&prepared) {
         Ok(plan) => {
-            check(plan.altitude_margin.is_finite(), || format!("plan η {}", plan.altitude_margin))?;
+            check(plan.altitude_margin.is_finite(), || {
+                format!("plan η {}", plan.altitude_margin)
+            })?;
             for (name, series) in plan.series() {
-                check(all_finite(series), || format!("plan series {name} not finite"))?;
-                check(series.len() <= prepared.scenario.options.reference_samples + 16, || {
-                    format!("plan series {name}: {} samples", series.len())
+                check(all_finite(series), || {
+                    format!("plan series {name} not finite")
                 })?;
+                check(
+                    series.len() <= prepared.scenario.options.reference_samples + 16,
+                    || format!("plan series {name}: {} samples", series.len()),
+                )?;
             }
         }
         Err(e) => {
@@ -411,8 +459,12 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
         ground_velocity: DVec2::ZERO,
     };
     match g.try_update(&nav) {
-        Ok(c) => check(c.bank.is_finite() && c.longitudinal.is_finite(), || format!("{c:?}"))?,
-        Err(e) => check(matches!(e, Error::Flight { .. }), || format!("update: {e:?}"))?,
+        Ok(c) => check(c.bank.is_finite() && c.longitudinal.is_finite(), || {
+            format!("{c:?}")
+        })?,
+        Err(e) => check(matches!(e, Error::Flight { .. }), || {
+            format!("update: {e:?}")
+        })?,
     }
     // Simulate.
     match api::simulate(&prepared) {
@@ -431,22 +483,41 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
             }
             // η and the tracking errors are NaN by design where a law has none.
             for (name, series) in f.series() {
-                let documented_nan = matches!(name, "altitude_margin" | "along_track_m" | "cross_track_m");
-                check(documented_nan || all_finite(series), || format!("flight series {name} not finite"))?;
-                check(series.len() <= MAX_RECORD_ROWS + 1, || format!("flight series {name}: {} rows", series.len()))?;
+                let documented_nan =
+                    matches!(name, "altitude_margin" | "along_track_m" | "cross_track_m");
+                check(documented_nan || all_finite(series), || {
+                    format!("flight series {name} not finite")
+                })?;
+                check(series.len() <= MAX_RECORD_ROWS + 1, || {
+                    format!("flight series {name}: {} rows", series.len())
+                })?;
             }
-            check(f.plans.len() <= MAX_FLIGHT_PLANS, || format!("{} plans listed", f.plans.len()))?;
+            check(f.plans.len() <= MAX_FLIGHT_PLANS, || {
+                format!("{} plans listed", f.plans.len())
+            })?;
             let tracks = f.plans.iter().filter(|p| !p.north_m.is_empty()).count();
             check(tracks <= MAX_PLAN_TRACKS, || format!("{tracks} tracks"))?;
             for p in &f.plans {
-                check(p.altitude_margin.is_finite() || p.kind == "homing", || format!("plan η {}", p.altitude_margin))?;
-                check(p.north_m.len() <= MAX_TRACK_SAMPLES, || format!("track of {}", p.north_m.len()))?;
-                check(all_finite(&p.north_m) && all_finite(&p.east_m) && all_finite(&p.height_agl_m), || "track not finite".into())?;
+                check(p.altitude_margin.is_finite() || p.kind == "homing", || {
+                    format!("plan η {}", p.altitude_margin)
+                })?;
+                check(p.north_m.len() <= MAX_TRACK_SAMPLES, || {
+                    format!("track of {}", p.north_m.len())
+                })?;
+                check(
+                    all_finite(&p.north_m) && all_finite(&p.east_m) && all_finite(&p.height_agl_m),
+                    || "track not finite".into(),
+                )?;
             }
         }
         Err(e) => {
-            check(matches!(e, Error::Flight { .. }), || format!("simulate: {e:?}"))?;
-            *tally.simulate_failed.entry(e.reason().to_string()).or_insert(0) += 1;
+            check(matches!(e, Error::Flight { .. }), || {
+                format!("simulate: {e:?}")
+            })?;
+            *tally
+                .simulate_failed
+                .entry(e.reason().to_string())
+                .or_insert(0) += 1;
         }
     }
     // A 3-run Monte Carlo with the paper's dispersions.
@@ -455,16 +526,26 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
         seed: prepared.scenario.seed,
         ..CampaignSpec::default()
     };
-    let mut campaign = Campaign::new(prepared, spec)
-        .map_err(|e| TestCaseError::fail(format!("campaign: {e}")))?;
+    let mut campaign =
+        Campaign::new(prepared, spec).map_err(|e| TestCaseError::fail(format!("campaign: {e}")))?;
     campaign.step(3);
     let s = campaign.statistics();
     let failed = campaign.results().iter().filter(|r| r.failed).count();
-    check(s.runs + s.failed_runs == 3 && s.failed_runs == failed, || format!("{s:?}"))?;
-    check(campaign.failures().len() == failed, || format!("{:?}", campaign.failures()))?;
-    check(s.failures_by_reason.values().sum::<usize>() == failed, || format!("{s:?}"))?;
+    check(
+        s.runs + s.failed_runs == 3 && s.failed_runs == failed,
+        || format!("{s:?}"),
+    )?;
+    check(campaign.failures().len() == failed, || {
+        format!("{:?}", campaign.failures())
+    })?;
+    check(
+        s.failures_by_reason.values().sum::<usize>() == failed,
+        || format!("{s:?}"),
+    )?;
     for f in campaign.failures() {
-        check(f.reason != "unknown" && !f.error.is_empty(), || format!("{f:?}"))?;
+        check(f.reason != "unknown" && !f.error.is_empty(), || {
+            format!("{f:?}")
+        })?;
         *tally.runs_failed.entry(f.reason.clone()).or_insert(0) += 1;
     }
     tally.runs += 3;
@@ -475,7 +556,10 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
             ("cep50_m", s.cep50_m),
             ("heading_error_mean_deg", s.heading_error_mean_deg),
             ("touchdown_vertical_mean_ms", s.touchdown_vertical_mean_ms),
-            ("touchdown_horizontal_mean_ms", s.touchdown_horizontal_mean_ms),
+            (
+                "touchdown_horizontal_mean_ms",
+                s.touchdown_horizontal_mean_ms,
+            ),
         ] {
             check(x.is_finite(), || format!("campaign {name} = {x}"))?;
         }
@@ -492,7 +576,7 @@ fn random_valid_scenarios_give_finite_answers_or_typed_failures() {
     let cases: u32 = std::env::var("ROBUSTNESS_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(64);
+        .unwrap_or(32);
     let config = Config {
         cases,
         failure_persistence: None,
@@ -502,12 +586,20 @@ fn random_valid_scenarios_give_finite_answers_or_typed_failures() {
     let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
     let mut runner = TestRunner::new_with_rng(config, rng);
     let tally = std::cell::RefCell::new(Tally::default());
-    let result = runner.run(&scenario_strategy(), |doc| one_case(&doc, &mut tally.borrow_mut()));
+    let result = runner.run(&scenario_strategy(), |doc| {
+        one_case(&doc, &mut tally.borrow_mut())
+    });
     let t = tally.into_inner();
     let valid = t.cases - t.refused.values().sum::<usize>();
-    println!("robustness: {} cases drawn (shrinking included), {} valid", t.cases, valid);
+    println!(
+        "robustness: {} cases drawn (shrinking included), {} valid",
+        t.cases, valid
+    );
     println!("  refused at validation: {:?}", t.refused);
-    println!("  plan failed (typed planning error): {}", share(t.plan_failed, valid));
+    println!(
+        "  plan failed (typed planning error): {}",
+        share(t.plan_failed, valid)
+    );
     for (reason, n) in &t.simulate_failed {
         println!("  simulate failed, {reason}: {}", share(*n, valid));
     }

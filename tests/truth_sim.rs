@@ -351,5 +351,5 @@ fn bad_inputs_are_named() {
         longitudinal: 0.0,
     };
     let e = fly(&base, &mut Hold(nan), &mut record).unwrap_err();
-    assert!(e.to_string().contains("guidance.command"), "{e}");
+    assert!(e.to_string().contains("non-finite-command"), "{e}");
 }

@@ -42,6 +42,9 @@ use crate::wind::profile::WindProfile;
 /// Below this height no new plan is made: the canopy flies out the last reference.
 const MIN_REPLAN_HEIGHT: f64 = 5.0;
 
+/// Least interval between planning attempts while no plan has succeeded yet, s.
+const NO_PLAN_RETRY_S: f64 = 1.0;
+
 /// Time constant of the wind-error estimate's low-pass filter, s.
 pub const WIND_ERROR_TIME: f64 = 60.0;
 
@@ -502,7 +505,15 @@ impl GuidanceLaw for PaperGuidance {
             .planner
             .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
-        let mut want = !self.has_plan || self.options.replan_every_cycle;
+        // Without a plan yet, a failed attempt is retried at most every NO_PLAN_RETRY_S: a
+        // failing attempt can cost far more than a plan (the solver tries every candidate),
+        // and every cycle at 100 Hz made a 60 s drop take minutes.
+        let retry_ok = nav.time - self.last_plan_time >= NO_PLAN_RETRY_S - 1e-9;
+        let mut want = if self.has_plan {
+            self.options.replan_every_cycle
+        } else {
+            retry_ok
+        };
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy

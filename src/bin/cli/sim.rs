@@ -55,7 +55,11 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
         "final heading {:.1}° (required {:.1}°, error {:.1}°)   touchdown {:.2} m/s horizontal, {:.2} m/s vertical",
         out.final_heading_deg, out.required_heading_deg, out.heading_error_deg, out.touchdown_horizontal_ms, out.touchdown_vertical_ms
     );
-    outln!("plans made in flight: {} ({} listed)", out.plan_count, out.plans.len());
+    outln!(
+        "plans made in flight: {} ({} listed)",
+        out.plan_count,
+        out.plans.len()
+    );
     for p in out.plans.iter().take(30) {
         outln!(
             "  t = {:6.1} s  {:<24} η = {:.2}",
