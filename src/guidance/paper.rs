@@ -42,6 +42,9 @@ use crate::wind::profile::WindProfile;
 /// Below this height no new plan is made: the canopy flies out the last reference.
 const MIN_REPLAN_HEIGHT: f64 = 5.0;
 
+/// Least interval between planning attempts while no plan has succeeded yet, s.
+const NO_PLAN_RETRY_S: f64 = 1.0;
+
 /// Time constant of the wind-error estimate's low-pass filter, s.
 pub const WIND_ERROR_TIME: f64 = 60.0;
 
@@ -98,6 +101,11 @@ fn bank_near(perf: &crate::model::canopy::Performance, kappa: f64, guess: f64) -
         let f = a * s * (c2 + k2) / c2 - kappa;
         let df = a * (c + k2 * (c2 + 2.0 * s * s) / (c2 * c));
         sigma -= f / df;
+    }
+    // Far from the guess (a curvature planned at a denser level, flown in thin air) Newton can
+    // leave (−π/2, π/2), where eqs. 19–22 have no airspeed: take the safeguarded inverse.
+    if !(sigma.abs() < limit) {
+        return perf.bank_for_curvature(kappa);
     }
     sigma
 }
@@ -497,7 +505,15 @@ impl GuidanceLaw for PaperGuidance {
             .planner
             .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
-        let mut want = !self.has_plan || self.options.replan_every_cycle;
+        // Without a plan yet, a failed attempt is retried at most every NO_PLAN_RETRY_S: a
+        // failing attempt can cost far more than a plan (the solver tries every candidate),
+        // and every cycle at 100 Hz made a 60 s drop take minutes.
+        let retry_ok = nav.time - self.last_plan_time >= NO_PLAN_RETRY_S - 1e-9;
+        let mut want = if self.has_plan {
+            self.options.replan_every_cycle
+        } else {
+            retry_ok
+        };
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
@@ -529,7 +545,11 @@ impl GuidanceLaw for PaperGuidance {
         // density: feed the bank forward at the density the canopy is in now.
         let mut perf = self.planner.performance;
         perf.straight_airspeed = self.canopy.straight_airspeed(rho);
-        let bank_here = bank_near(&perf, reference.curvature, reference.bank);
+        // At most the canopy's full-turn-rate bank: the reference is planned at the density
+        // halfway down, and high up (thin air, fast glide) its curvature can need more bank
+        // than the canopy can fly, or than eqs. 19–22 allow (σ → 90°: infinite airspeed).
+        let bank_here = bank_near(&perf, reference.curvature, reference.bank)
+            .clamp(-self.max_bank, self.max_bank);
         let (speed, sink) = {
             let (v, gamma) = (perf.airspeed(bank_here), perf.glide_angle(bank_here));
             (v * libm::cos(gamma), -v * libm::sin(gamma))
