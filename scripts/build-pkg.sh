@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the npm package into pkg/ (build output, git-ignored):
-#   cargo (release, wasm32) → wasm-bindgen (web + nodejs) → wasm-opt -Oz (npm binaryen) →
+#   cargo (release, wasm32) → wasm-bindgen (web + nodejs) → scripts/patch-glue.mjs (ParafoilError
+#   exported, glue errors as ParafoilErrors) → wasm-opt -Oz (npm binaryen) →
 #   pkg/package.json (dual exports) + pkg/README.md (from scripts/pkg-README.md).
 # Needs scripts/setup.sh to have run (wasm-bindgen in .tools/bin, binaryen in node_modules).
 set -euo pipefail
@@ -34,6 +35,10 @@ log "wasm-bindgen $WASM_BINDGEN_VERSION --target web / --target nodejs"
 "$WASM_BINDGEN" --target web --out-dir "$OUT/web" "$WASM"
 "$WASM_BINDGEN" --target nodejs --out-dir "$OUT/node" "$WASM"
 printf '{\n  "type": "commonjs"\n}\n' >"$OUT/node/package.json"
+
+# ParafoilError exported from both entries; wasm-bindgen's own errors (freed object, no init())
+# thrown as ParafoilErrors.
+node "$ROOT/scripts/patch-glue.mjs" "$OUT"
 
 optimise() { # in out
   # Enable exactly the features the module declares in its target_features section.

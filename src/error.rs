@@ -1,9 +1,43 @@
 //! Typed errors. Every message names the field, line or value at fault, so a person can fix the
 //! input without reading code.
+//!
+//! Each error has a stable [`Error::code`] and, where one is at fault, a [`Error::path`] (the
+//! JSON path or argument name), a line and a column. The wasm bindings throw them as JS
+//! `ParafoilError`s carrying the same four, so a form can mark the field without parsing the
+//! message. The codes (also listed in the package README, `scripts/pkg-README.md`, which a test
+//! checks against [`CODES`]):
+//!
+//! | code                | meaning                                                        | path                    | line/column |
+//! |---------------------|----------------------------------------------------------------|-------------------------|-------------|
+//! | `invalid-value`     | a value is out of range, not finite or not one of the choices  | field (`canopy.mass_kg`) | —           |
+//! | `malformed-input`   | a JSON document or JS object has the wrong shape: bad syntax, wrong type, unknown or missing field | JSON path (`release.heading_deg`) | for JSON text |
+//! | `invalid-scenario`  | a scenario document is inconsistent as a whole (unknown override, too large) | JSON path       | —           |
+//! | `parse-error`       | text input (a sounding, a CSV) could not be read               | —                       | yes         |
+//! | `planning-failed`   | the planner found no trajectory                                | —                       | —           |
+//! | `invalid-argument`  | a JS function argument has the wrong type or range            | argument (`pick`)       | —           |
+//! | `internal`          | a result could not be handed over (a bug: please report it)    | —                       | —           |
+//!
+//! Two more are thrown by the package's JS glue, never by Rust: `not-initialised` (a call before
+//! `init()` resolved) and `object-freed` (a method of a `MonteCarlo` or `Guidance` after `free()`).
 
 use std::fmt;
 
-/// Every error the core returns. The wasm bindings turn these into JS `Error`s with the same text.
+/// The stable error codes, in the order of the table above (see [`Error::code`]); the last two
+/// come from the package's JS glue only.
+pub const CODES: [&str; 9] = [
+    "invalid-value",
+    "malformed-input",
+    "invalid-scenario",
+    "parse-error",
+    "planning-failed",
+    "invalid-argument",
+    "internal",
+    "not-initialised",
+    "object-freed",
+];
+
+/// Every error the core returns. The wasm bindings turn these into JS `ParafoilError`s with the
+/// same text, [`Error::code`], [`Error::path`], [`Error::line`] and [`Error::column`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// A numeric or enumerated parameter is out of range or not finite.
@@ -31,6 +65,146 @@ pub enum Error {
     },
     /// The planner could not produce a trajectory (the message says why).
     Planning(String),
+    /// A JSON document (or a JS object) does not fit the expected shape: syntax, a wrong type,
+    /// an unknown or missing field. Built by [`json_error`].
+    Json {
+        /// JSON path of the bad value (`""` for the document itself).
+        path: String,
+        /// 1-based line and column in the document text (`None` for a JS object).
+        line: Option<usize>,
+        /// 1-based column, with `line`.
+        column: Option<usize>,
+        /// What is wrong, without the position.
+        message: String,
+    },
+    /// An argument of a JS call has the wrong type or is out of range (wasm bindings only).
+    Argument {
+        /// The argument's name as documented (`pick`, `n`, `run`).
+        name: String,
+        /// What is wrong and what would be accepted.
+        message: String,
+    },
+    /// A result could not be converted for the caller (a bug, not bad input).
+    Internal(String),
+}
+
+/// Joins a JSON path onto a prefix: `join_path("canopy", "mass_kg")` is `canopy.mass_kg`,
+/// `join_path("records", "[0].run")` is `records[0].run`, and an empty or root (`.`) part is
+/// left out, so no path prints as `canopy..`, `scenario .` or `?`.
+pub fn join_path(prefix: &str, path: &str) -> String {
+    // serde_path_to_error prints the root as `.` and a segment it cannot name (a syntax error
+    // before the key is known) as `?`.
+    let path = path.trim_end_matches('?').trim_end_matches('.');
+    match (prefix.is_empty(), path.is_empty()) {
+        (_, true) => prefix.to_string(),
+        (true, false) => path.to_string(),
+        (false, false) if path.starts_with('[') => format!("{prefix}{path}"),
+        (false, false) => format!("{prefix}.{path}"),
+    }
+}
+
+/// An [`Error::Json`] from a `serde_path_to_error` failure over JSON text, its path under
+/// `prefix` (`""` for a whole document). serde_json's message ends in "at line L column C";
+/// that goes into `line`/`column` instead of being printed twice.
+pub fn json_error(prefix: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Error {
+    let path = join_path(prefix, &e.path().to_string());
+    let inner = e.into_inner();
+    let text = inner.to_string();
+    let (line, column) = match inner.line() {
+        0 => (None, None),
+        l => (Some(l), Some(inner.column())),
+    };
+    let suffix = format!(" at line {} column {}", inner.line(), inner.column());
+    let message = text.strip_suffix(&suffix).unwrap_or(&text).to_string();
+    Error::Json {
+        path,
+        line,
+        column,
+        message,
+    }
+}
+
+impl Error {
+    /// The stable identifier of this kind of error (one of [`CODES`]).
+    pub fn code(&self) -> &'static str {
+        match self {
+            Error::InvalidParameter { .. } => "invalid-value",
+            Error::Json { .. } => "malformed-input",
+            Error::Scenario { .. } => "invalid-scenario",
+            Error::Parse { .. } => "parse-error",
+            Error::Planning(_) => "planning-failed",
+            Error::Argument { .. } => "invalid-argument",
+            Error::Internal(_) => "internal",
+        }
+    }
+
+    /// The JSON path or argument at fault, when there is one (`None` for the whole input).
+    pub fn path(&self) -> Option<&str> {
+        let p = match self {
+            Error::InvalidParameter { field, .. } => field.as_str(),
+            Error::Json { path, .. } | Error::Scenario { path, .. } => path.as_str(),
+            Error::Argument { name, .. } => name.as_str(),
+            Error::Parse { .. } | Error::Planning(_) | Error::Internal(_) => "",
+        };
+        match p {
+            "" | "." | "$" => None,
+            p => Some(p),
+        }
+    }
+
+    /// 1-based line of text input at fault (`None` when unknown or for the whole input).
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            Error::Parse { line, .. } => Some(*line).filter(|&l| l > 0),
+            Error::Json { line, .. } => *line,
+            _ => None,
+        }
+    }
+
+    /// 1-based column of text input at fault, when known.
+    pub fn column(&self) -> Option<usize> {
+        match self {
+            Error::Parse { column, .. } | Error::Json { column, .. } => *column,
+            _ => None,
+        }
+    }
+
+    /// What is wrong, without the location prefix the `Display` text adds (for showing next to
+    /// the field at fault).
+    pub fn reason(&self) -> &str {
+        match self {
+            Error::InvalidParameter { message, .. }
+            | Error::Parse { message, .. }
+            | Error::Scenario { message, .. }
+            | Error::Json { message, .. }
+            | Error::Argument { message, .. } => message,
+            Error::Planning(message) | Error::Internal(message) => message,
+        }
+    }
+
+    /// The same error with its path put under `prefix` (`navigation` + `time_s`), and without
+    /// line and column when `text_position` is false (the input was a JS object, whose JSON text
+    /// the user never saw).
+    pub fn under(self, prefix: &str, text_position: bool) -> Error {
+        match self {
+            Error::Json {
+                path,
+                line,
+                column,
+                message,
+            } => Error::Json {
+                path: join_path(prefix, &path),
+                line: line.filter(|_| text_position),
+                column: column.filter(|_| text_position),
+                message,
+            },
+            Error::Scenario { path, message } => Error::Scenario {
+                path: join_path(prefix, &path),
+                message,
+            },
+            other => other,
+        }
+    }
 }
 
 impl fmt::Display for Error {
@@ -47,8 +221,30 @@ impl fmt::Display for Error {
                 column: None,
                 message,
             } => write!(f, "line {line}: {message}"),
-            Error::Scenario { path, message } => write!(f, "scenario {path}: {message}"),
+            Error::Scenario { path, message } => match path.as_str() {
+                "" | "." | "$" => write!(f, "scenario: {message}"),
+                path => write!(f, "scenario {path}: {message}"),
+            },
             Error::Planning(message) => write!(f, "planning failed: {message}"),
+            Error::Json {
+                path,
+                line,
+                column,
+                message,
+            } => {
+                match path.as_str() {
+                    "" | "." => f.write_str("malformed input")?,
+                    path => write!(f, "{path}")?,
+                }
+                match (line, column) {
+                    (Some(l), Some(c)) => write!(f, " (line {l}, column {c})")?,
+                    (Some(l), None) => write!(f, " (line {l})")?,
+                    _ => {}
+                }
+                write!(f, ": {message}")
+            }
+            Error::Argument { name, message } => write!(f, "argument {name}: {message}"),
+            Error::Internal(message) => write!(f, "internal error: {message}"),
         }
     }
 }
@@ -107,6 +303,120 @@ pub fn check_positive(field: &str, value: f64, hi: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_code_is_in_the_package_readme_table_and_nothing_else_is() {
+        let readme = include_str!("../scripts/pkg-README.md");
+        let errors = readme.split("## Errors").nth(1).expect("an Errors section");
+        let table: Vec<&str> = errors
+            .lines()
+            .take_while(|l| !l.starts_with("## "))
+            .filter_map(|l| l.strip_prefix("| `"))
+            .filter_map(|l| l.split('`').next())
+            .collect();
+        assert_eq!(table, CODES, "scripts/pkg-README.md's error table");
+        let readme = include_str!("../README.md");
+        for code in CODES {
+            assert!(
+                readme.contains(&format!("`{code}`")),
+                "README.md lacks {code}"
+            );
+        }
+    }
+
+    #[test]
+    fn each_variant_has_a_listed_code() {
+        let all = [
+            invalid("x", "m"),
+            Error::Parse {
+                line: 1,
+                column: None,
+                message: "m".into(),
+            },
+            Error::Scenario {
+                path: "a".into(),
+                message: "m".into(),
+            },
+            Error::Planning("m".into()),
+            Error::Json {
+                path: "a".into(),
+                line: None,
+                column: None,
+                message: "m".into(),
+            },
+            Error::Argument {
+                name: "pick".into(),
+                message: "m".into(),
+            },
+            Error::Internal("m".into()),
+        ];
+        let codes: Vec<&str> = all.iter().map(Error::code).collect();
+        assert_eq!(codes, CODES[..7]);
+    }
+
+    #[test]
+    fn paths_join_without_empty_segments() {
+        assert_eq!(join_path("canopy", "."), "canopy");
+        assert_eq!(join_path("canopy", ""), "canopy");
+        assert_eq!(join_path("", "."), "");
+        assert_eq!(join_path("", "?"), "");
+        assert_eq!(join_path("", "release.?"), "release");
+        assert_eq!(
+            join_path("records", "results[0].run"),
+            "records.results[0].run"
+        );
+        assert_eq!(join_path("wind.levels", "[2]"), "wind.levels[2]");
+        let e = Error::Scenario {
+            path: ".".into(),
+            message: "m".into(),
+        };
+        assert_eq!(e.to_string(), "scenario: m");
+        assert_eq!(e.path(), None);
+    }
+
+    #[test]
+    fn json_errors_carry_the_position_once() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Doc {
+            release: Release,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Release {
+            heading_deg: f64,
+        }
+        let text = "{\n  \"release\": { \"heading_deg\": \"x\" }\n}";
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let e = json_error(
+            "",
+            serde_path_to_error::deserialize::<_, Doc>(de).unwrap_err(),
+        );
+        assert_eq!(e.code(), "malformed-input");
+        assert_eq!(e.path(), Some("release.heading_deg"));
+        assert_eq!((e.line(), e.column().is_some()), (Some(2), true));
+        let shown = e.to_string();
+        assert_eq!(shown.matches("line").count(), 1, "{shown}");
+        assert!(
+            shown.starts_with("release.heading_deg (line 2, column "),
+            "{shown}"
+        );
+        // Under a prefix, as for a JS object: no position (the user never saw the JSON text).
+        let e = e.under("scenario", false);
+        assert_eq!(e.path(), Some("scenario.release.heading_deg"));
+        assert_eq!((e.line(), e.column()), (None, None));
+        // A syntax error of the whole document: no path, no `scenario .`.
+        let de = &mut serde_json::Deserializer::from_str("{ nope");
+        let e = json_error(
+            "",
+            serde_path_to_error::deserialize::<_, Doc>(de).unwrap_err(),
+        );
+        assert_eq!(e.path(), None);
+        assert!(
+            e.to_string().starts_with("malformed input (line 1, column"),
+            "{e}"
+        );
+    }
 
     #[test]
     fn messages_name_the_field_and_value() {

@@ -321,19 +321,8 @@ impl Scenario {
             });
         }
         let de = &mut serde_json::Deserializer::from_str(text);
-        let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            Error::Scenario {
-                path,
-                message: format!(
-                    "{} (line {}, column {})",
-                    inner,
-                    inner.line(),
-                    inner.column()
-                ),
-            }
-        })?;
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(de).map_err(|e| crate::error::json_error("", e))?;
         scenario.validate()?;
         Ok(scenario)
     }

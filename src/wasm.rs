@@ -1,5 +1,7 @@
-//! The JS-facing API (wasm-bindgen). Thin: every function parses its input through the core,
-//! which validates it, and turns [`crate::Error`] into a JS `Error` with the same message. Bulk
+//! The JS-facing API (wasm-bindgen). Thin: every argument is taken as a `JsValue` and checked
+//! in [`boundary`] (no wasm-bindgen coercion of numbers or strings), every input is validated by
+//! the core, and every failure is thrown as a JS `ParafoilError` (src/wasm/parafoil-error.js)
+//! with the message of [`crate::Error`], its `code`, `path`, `line` and `column`. Bulk
 //! series cross as `Float64Array`/`Uint8Array` copies (safe to keep after later calls); small
 //! results as plain objects. `MonteCarlo` and `Guidance` hold wasm memory: call `free()`.
 
@@ -7,7 +9,13 @@ use js_sys::{Float64Array, Reflect, Uint8Array};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+mod boundary;
+
+pub use boundary::{is_parafoil_error, ParafoilError};
+use boundary::{js, throw};
+
 use crate::api::{self, Prepared};
+use crate::error::Error;
 use crate::guidance::GuidanceLaw;
 use crate::model::canopy::{CanopySpec, Preset};
 use crate::montecarlo::{Campaign, CampaignSpec};
@@ -78,57 +86,65 @@ export interface Statistics {
   run: Float64Array; seed: string[]; north_m: Float64Array; east_m: Float64Array; miss_m: Float64Array; heading_error_deg: Float64Array; failed: Uint8Array;
 }
 export interface NavigationInput { time_s: number; north_m: number; east_m: number; height_agl_m: number; heading_deg: number; ground_velocity_north_ms?: number; ground_velocity_east_ms?: number }
+/** The stable codes of a ParafoilError (the package README lists what each means). */
+export type ErrorCode = "invalid-value" | "malformed-input" | "invalid-scenario" | "parse-error" | "planning-failed" | "invalid-argument" | "internal" | "not-initialised" | "object-freed";
+/** Every error the package throws. `path` is the JSON path or argument at fault (`release.heading_deg`, `pick`), `line`/`column` the position in text input, `reason` the message without its location. */
+export class ParafoilError extends Error {
+  constructor(message: string, details?: { code?: ErrorCode; path?: string | null; line?: number | null; column?: number | null; reason?: string });
+  readonly name: "ParafoilError";
+  readonly code: ErrorCode;
+  readonly path: string | null;
+  readonly line: number | null;
+  readonly column: number | null;
+  readonly reason: string;
+  toJSON(): { name: "ParafoilError"; code: ErrorCode; path: string | null; line: number | null; column: number | null; reason: string; message: string };
+}
 export interface GuidanceCommand { bank_deg: number; longitudinal: number; phase: string; altitude_margin: number; along_track_m: number; cross_track_m: number }
 "#;
 
-fn js_error(e: crate::Error) -> JsError {
-    JsError::new(&e.to_string())
-}
-
-fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsError> {
+fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))
+        .map_err(|e| throw(&Error::Internal(e.to_string())))
 }
 
-fn set(obj: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
+fn set(obj: &JsValue, key: &str, value: &JsValue) -> Result<(), JsValue> {
     Reflect::set(obj, &JsValue::from_str(key), value)
         .map(|_| ())
-        .map_err(|_| JsError::new(&format!("could not set {key}")))
+        .map_err(|_| throw(&Error::Internal(format!("could not set {key}"))))
 }
 
-fn with_series(obj: JsValue, series: &[(&str, &[f64])]) -> Result<JsValue, JsError> {
+fn with_series(obj: JsValue, series: &[(&str, &[f64])]) -> Result<JsValue, JsValue> {
     for (name, data) in series {
         set(&obj, name, &Float64Array::from(*data).into())?;
     }
     Ok(obj)
 }
 
-/// Reads a JS value as JSON text (so that the core's JSON-path errors apply).
-fn json_text(value: &JsValue, what: &str) -> Result<String, JsError> {
-    if let Some(s) = value.as_string() {
-        return Ok(s);
+/// The scenario argument: a scenario object, or its JSON text (whose errors give line and
+/// column). An object is converted by [`boundary::to_json`] (NaN fields named) and read through
+/// the same [`Prepared::from_json`] as text, so both paths check the same things.
+fn prepared(scenario: &JsValue) -> Result<Prepared, JsValue> {
+    if let Some(text) = scenario.as_string() {
+        return js(Prepared::from_json(&text));
     }
-    js_sys::JSON::stringify(value)
-        .ok()
-        .and_then(|s| s.as_string())
-        .ok_or_else(|| JsError::new(&format!("{what}: expected an object or a JSON string")))
+    let json = js(boundary::object_arg(
+        scenario,
+        "scenario",
+        "a scenario object or its JSON text",
+        "",
+    ))?;
+    let text = js(serde_json::to_string(&json).map_err(|e| Error::Internal(e.to_string())))?;
+    Prepared::from_json(&text).map_err(|e| throw(&e.under("", false)))
 }
 
-fn prepared(scenario: &JsValue) -> Result<Prepared, JsError> {
-    Prepared::from_json(&json_text(scenario, "scenario")?).map_err(js_error)
-}
-
-fn parse_json<T: serde::de::DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
-    let text = json_text(value, what)?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de)
-        .map_err(|e| JsError::new(&format!("{what}.{}: {}", e.path(), e.inner())))
-}
-
-fn plan_js(plan: &api::PlanOutput) -> Result<JsValue, JsError> {
+fn plan_js(plan: &api::PlanOutput) -> Result<JsValue, JsValue> {
     with_series(to_js(plan)?, &plan.series())
 }
+
+/// The largest count or index an argument may be (2^32 − 1: far beyond any campaign or sounding
+/// list, and exact in a JS number).
+const MAX_INDEX: usize = u32::MAX as usize;
 
 /// The crate version.
 #[wasm_bindgen]
@@ -138,7 +154,7 @@ pub fn version() -> String {
 
 /// Every canopy preset: `{ id, spec }[]`.
 #[wasm_bindgen(js_name = canopyPresets, unchecked_return_type = "{ id: string; spec: CanopySpec }[]")]
-pub fn canopy_presets() -> Result<JsValue, JsError> {
+pub fn canopy_presets() -> Result<JsValue, JsValue> {
     #[derive(Serialize)]
     struct Entry {
         id: &'static str,
@@ -156,8 +172,11 @@ pub fn canopy_presets() -> Result<JsValue, JsError> {
 
 /// The parameters of a named canopy preset (`parafoil-1`, `parafoil-2`, `snowflake`, `x-38`).
 #[wasm_bindgen(js_name = canopyPreset, unchecked_return_type = "CanopySpec")]
-pub fn canopy_preset(id: &str) -> Result<JsValue, JsError> {
-    let spec = Preset::from_id(id).map(Preset::spec).map_err(js_error)?;
+pub fn canopy_preset(
+    #[wasm_bindgen(unchecked_param_type = "Preset")] id: JsValue,
+) -> Result<JsValue, JsValue> {
+    let id = js(boundary::string_arg(&id, "id"))?;
+    let spec = js(Preset::from_id(&id).map(Preset::spec))?;
     to_js(&spec)
 }
 
@@ -165,20 +184,26 @@ pub fn canopy_preset(id: &str) -> Result<JsValue, JsError> {
 #[wasm_bindgen(js_name = glidePerformance, unchecked_return_type = "GlidePerformance")]
 pub fn glide_performance(
     #[wasm_bindgen(unchecked_param_type = "CanopySpec")] spec: JsValue,
-) -> Result<JsValue, JsError> {
-    let spec: CanopySpec = parse_json(&spec, "canopy")?;
-    let perf = crate::api::glide_performance(&spec).map_err(js_error)?;
+) -> Result<JsValue, JsValue> {
+    let spec: CanopySpec = js(boundary::parse_arg(&spec, "canopy", "a canopy object"))?;
+    let perf = js(crate::api::glide_performance(&spec))?;
     to_js(&perf)
 }
 
 /// Parses a wind sounding or CSV; `pick` chooses a sounding of a multi-sounding page.
 #[wasm_bindgen(js_name = parseWind, unchecked_return_type = "WindReport")]
 pub fn parse_wind(
-    text: &str,
-    pick: Option<usize>,
-    ground_elevation_m: Option<f64>,
-) -> Result<JsValue, JsError> {
-    let report = crate::api::parse_wind(text, pick, ground_elevation_m).map_err(js_error)?;
+    #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "number | null")] pick: Option<JsValue>,
+    #[wasm_bindgen(unchecked_param_type = "number | null")] ground_elevation_m: Option<JsValue>,
+) -> Result<JsValue, JsValue> {
+    let text = js(boundary::string_arg(&text, "text"))?;
+    let pick = js(boundary::optional_integer_arg(pick, "pick", 0, MAX_INDEX))?;
+    let ground = js(boundary::optional_number_arg(
+        ground_elevation_m,
+        "groundElevationM",
+    ))?;
+    let report = js(crate::api::parse_wind(&text, pick, ground))?;
     to_js(&report)
 }
 
@@ -186,18 +211,18 @@ pub fn parse_wind(
 #[wasm_bindgen(unchecked_return_type = "Plan")]
 pub fn plan(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
-    plan_js(&api::plan(&p).map_err(js_error)?)
+    plan_js(&js(api::plan(&p))?)
 }
 
 /// Simulates the scenario's drop (truth model, navigation errors, the scenario's guidance).
 #[wasm_bindgen(unchecked_return_type = "Flight")]
 pub fn simulate(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
-    let flight = api::simulate(&p).map_err(js_error)?;
+    let flight = js(api::simulate(&p))?;
     let obj = with_series(to_js(&flight)?, &flight.series())?;
     set(
         &obj,
@@ -229,10 +254,14 @@ pub fn simulate(
 pub fn margin_map(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
     #[wasm_bindgen(unchecked_param_type = "MarginMapSpec")] spec: JsValue,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
-    let spec: MarginMapSpec = parse_json(&spec, "map")?;
-    let map = api::margin_map(&p, &spec).map_err(js_error)?;
+    let spec: MarginMapSpec = js(boundary::parse_arg(
+        &spec,
+        "map",
+        "a { half_width_m, resolution } object",
+    ))?;
+    let map = js(api::margin_map(&p, &spec))?;
     with_series(to_js(&map)?, &[("eta", &map.eta)])
 }
 
@@ -242,15 +271,19 @@ pub fn margin_map(
 pub fn best_release(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Track")] track: JsValue,
-    desired_margin: Option<f64>,
-) -> Result<JsValue, JsError> {
+    #[wasm_bindgen(unchecked_param_type = "number | null")] desired_margin: Option<JsValue>,
+) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
-    let track: Track = parse_json(&track, "track")?;
+    let track: Track = js(boundary::parse_arg(&track, "track", "a track object"))?;
+    let desired_margin = js(boundary::optional_number_arg(
+        desired_margin,
+        "desiredMargin",
+    ))?;
     let objective = match desired_margin {
         Some(altitude_margin) => ReleaseObjective::ClosestMargin { altitude_margin },
         None => ReleaseObjective::LargestMargin,
     };
-    match api::best_release(&p, &track, objective).map_err(js_error)? {
+    match js(api::best_release(&p, &track, objective))? {
         Some(r) => to_js(&r),
         None => Ok(JsValue::NULL),
     }
@@ -265,37 +298,51 @@ pub struct MonteCarlo {
 
 #[wasm_bindgen]
 impl MonteCarlo {
-    /// A campaign of `campaign` (defaults: the paper's all-dispersions case) over `scenario`.
+    /// A campaign of `campaign` over `scenario`; without `campaign`, the scenario's `campaign`
+    /// block, else the defaults (the paper's all-dispersions case).
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "CampaignSpec")] campaign: JsValue,
-    ) -> Result<MonteCarlo, JsError> {
+        #[wasm_bindgen(unchecked_param_type = "CampaignSpec | null")] campaign: Option<JsValue>,
+    ) -> Result<MonteCarlo, JsValue> {
         let p = prepared(&scenario)?;
-        let spec: CampaignSpec = parse_json(&campaign, "campaign")?;
+        let spec: CampaignSpec = match campaign {
+            Some(c) => js(boundary::parse_arg(&c, "campaign", "a campaign object"))?,
+            None => p.scenario.campaign.unwrap_or_default(),
+        };
         Ok(Self {
-            campaign: Campaign::new(p, spec).map_err(js_error)?,
+            campaign: js(Campaign::new(p, spec))?,
         })
     }
 
     /// Flies only runs `index`, `index + count`, … of the campaign (before the first `step`):
     /// `count` workers each fly one shard, then one of them `merge`s the others' `records()`.
     /// The merged result is the unsplit campaign's exactly.
-    pub fn shard(&mut self, index: usize, count: usize) -> Result<(), JsError> {
-        self.campaign
-            .set_shard(crate::montecarlo::Shard { index, count })
-            .map_err(js_error)
+    pub fn shard(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] index: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] count: JsValue,
+    ) -> Result<(), JsValue> {
+        let count = js(boundary::integer_arg(&count, "count", 1, MAX_INDEX))?;
+        let index = js(boundary::integer_arg(&index, "index", 0, MAX_INDEX))?;
+        js(self
+            .campaign
+            .set_shard(crate::montecarlo::Shard { index, count }))
     }
 
-    /// Runs the (shard's) next `n` drops.
+    /// Runs the (shard's) next `n` drops (`n` a whole number; 0 runs none).
     #[wasm_bindgen(unchecked_return_type = "Progress")]
-    pub fn step(&mut self, n: usize) -> Result<JsValue, JsError> {
+    pub fn step(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] n: JsValue,
+    ) -> Result<JsValue, JsValue> {
+        let n = js(boundary::integer_arg(&n, "n", 0, MAX_INDEX))?;
         to_js(&self.campaign.step(n))
     }
 
     /// The per-run results and failures held so far, for another shard's `merge`.
     #[wasm_bindgen(unchecked_return_type = "CampaignRecords")]
-    pub fn records(&self) -> Result<JsValue, JsError> {
+    pub fn records(&self) -> Result<JsValue, JsValue> {
         to_js(&self.campaign.records())
     }
 
@@ -304,22 +351,40 @@ impl MonteCarlo {
     pub fn merge(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "CampaignRecords")] records: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), JsValue> {
+        // Read with serde-wasm-bindgen, not `boundary::to_json`: a failed run's landing fields
+        // are NaN by design, and the campaign checks every record itself.
+        if !records.is_object() || js_sys::Array::is_array(&records) {
+            return Err(throw(&boundary::argument(
+                "records",
+                format!(
+                    "must be the object another shard's records() returned, got {}",
+                    boundary::describe(&records)
+                ),
+            )));
+        }
         let de = serde_wasm_bindgen::Deserializer::from(records);
-        let records: crate::montecarlo::Records = serde_path_to_error::deserialize(de)
-            .map_err(|e| JsError::new(&format!("records.{}: {}", e.path(), e.inner())))?;
-        self.campaign.merge(&records).map_err(js_error)
+        let records: crate::montecarlo::Records =
+            serde_path_to_error::deserialize(de).map_err(|e| {
+                throw(&Error::Json {
+                    path: crate::error::join_path("records", &e.path().to_string()),
+                    line: None,
+                    column: None,
+                    message: e.inner().to_string(),
+                })
+            })?;
+        js(self.campaign.merge(&records))
     }
 
     /// Progress of this shard (of the whole campaign when it is not split).
     #[wasm_bindgen(unchecked_return_type = "Progress")]
-    pub fn progress(&self) -> Result<JsValue, JsError> {
+    pub fn progress(&self) -> Result<JsValue, JsValue> {
         to_js(&self.campaign.progress())
     }
 
     /// Statistics and per-run landings of the drops so far.
     #[wasm_bindgen(unchecked_return_type = "Statistics")]
-    pub fn result(&self) -> Result<JsValue, JsError> {
+    pub fn result(&self) -> Result<JsValue, JsValue> {
         let stats = self.campaign.statistics();
         let obj = to_js(&stats)?;
         let results = self.campaign.results();
@@ -353,8 +418,12 @@ impl MonteCarlo {
     /// The scenario of run `run` as a single drop (release, heading, errors and seed drawn), so
     /// that `simulate` replays it.
     #[wasm_bindgen(js_name = runScenario, unchecked_return_type = "Scenario")]
-    pub fn run_scenario(&self, run: usize) -> Result<JsValue, JsError> {
-        to_js(&self.campaign.run_scenario(run).map_err(js_error)?)
+    pub fn run_scenario(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number")] run: JsValue,
+    ) -> Result<JsValue, JsValue> {
+        let run = js(boundary::integer_arg(&run, "run", 0, MAX_INDEX))?;
+        to_js(&js(self.campaign.run_scenario(run))?)
     }
 }
 
@@ -371,11 +440,12 @@ impl Guidance {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-    ) -> Result<Guidance, JsError> {
+    ) -> Result<Guidance, JsValue> {
         let p = prepared(&scenario)?;
         Ok(Self {
-            inner: crate::guidance::select::Guidance::new(api::guidance_config(&p))
-                .map_err(js_error)?,
+            inner: js(crate::guidance::select::Guidance::new(
+                api::guidance_config(&p),
+            ))?,
         })
     }
 
@@ -384,9 +454,13 @@ impl Guidance {
     pub fn update(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "NavigationInput")] navigation: JsValue,
-    ) -> Result<JsValue, JsError> {
-        let input: api::NavigationInput = parse_json(&navigation, "navigation")?;
-        let nav = input.to_navigation().map_err(js_error)?;
+    ) -> Result<JsValue, JsValue> {
+        let input: api::NavigationInput = js(boundary::parse_arg(
+            &navigation,
+            "navigation",
+            "a navigation object",
+        ))?;
+        let nav = js(input.to_navigation())?;
         let command = self.inner.update(&nav);
         let status = self.inner.status();
         to_js(&api::CommandOutput::new(command, status))

@@ -10,8 +10,11 @@
 
 use js_sys::Reflect;
 use parafoil_planner::wasm::{canopy_preset, glide_performance, version};
-use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
+
+#[path = "wasm/errors.rs"]
+mod wasm_errors;
 
 fn get(obj: &JsValue, key: &str) -> JsValue {
     Reflect::get(obj, &JsValue::from_str(key)).unwrap_or_else(|_| panic!("no property {key}"))
@@ -23,15 +26,21 @@ fn number(obj: &JsValue, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} is not a number"))
 }
 
+fn n(v: f64) -> JsValue {
+    JsValue::from_f64(v)
+}
+
 fn set(obj: &JsValue, key: &str, value: JsValue) {
     Reflect::set(obj, &JsValue::from_str(key), &value).expect("set property");
 }
 
-/// The message of the JS `Error` a binding threw.
-fn error_message(err: wasm_bindgen::JsError) -> String {
-    let value: JsValue = err.into();
-    let error: js_sys::Error = value.dyn_into().expect("a JS Error object");
-    error.message().into()
+/// The message of the `ParafoilError` a binding threw (asserting that it is one).
+fn error_message(err: JsValue) -> String {
+    wasm_errors::parafoil_error(&err).message
+}
+
+fn preset(id: &str) -> JsValue {
+    canopy_preset(JsValue::from_str(id)).expect(id)
 }
 
 #[wasm_bindgen_test]
@@ -41,7 +50,7 @@ fn version_is_the_crate_version() {
 
 #[wasm_bindgen_test]
 fn parafoil_1_preset_is_the_papers_table_2() {
-    let spec = canopy_preset("parafoil-1").expect("preset");
+    let spec = preset("parafoil-1");
     assert!(get(&spec, "name")
         .as_string()
         .unwrap()
@@ -55,7 +64,7 @@ fn parafoil_1_preset_is_the_papers_table_2() {
 
 #[wasm_bindgen_test]
 fn parafoil_1_glide_performance() {
-    let perf = glide_performance(canopy_preset("parafoil-1").expect("preset")).expect("valid");
+    let perf = glide_performance(preset("parafoil-1")).expect("valid");
     assert!((number(&perf, "glide_angle_deg") + 25.2).abs() < 1e-9);
     // Eq. 77 at full ψ̇max: 16.4 m (paper quotes 15.7 m, see src/model/canopy.rs).
     let r = number(&perf, "min_turn_radius_m");
@@ -70,7 +79,7 @@ fn parafoil_1_glide_performance() {
 
 #[wasm_bindgen_test]
 fn parafoil_2_turns_wider() {
-    let perf = glide_performance(canopy_preset("parafoil-2").expect("preset")).expect("valid");
+    let perf = glide_performance(preset("parafoil-2")).expect("valid");
     assert!((number(&perf, "glide_angle_deg") + 25.2).abs() < 1e-9);
     let r = number(&perf, "min_turn_radius_m");
     assert!((r - 97.0).abs() < 0.5, "min turn radius {r}");
@@ -79,7 +88,7 @@ fn parafoil_2_turns_wider() {
 #[wasm_bindgen_test]
 fn every_preset_is_valid() {
     for id in ["parafoil-1", "parafoil-2", "snowflake", "x-38"] {
-        let perf = glide_performance(canopy_preset(id).expect(id)).expect(id);
+        let perf = glide_performance(preset(id)).expect(id);
         let angle = number(&perf, "glide_angle_deg");
         assert!(angle < 0.0 && angle > -60.0, "{id}: {angle}");
     }
@@ -87,19 +96,19 @@ fn every_preset_is_valid() {
 
 #[wasm_bindgen_test]
 fn unknown_preset_names_the_field() {
-    let msg = error_message(canopy_preset("parafoil-9").unwrap_err());
+    let msg = error_message(canopy_preset(JsValue::from_str("parafoil-9")).unwrap_err());
     assert!(msg.contains("canopy.preset"), "{msg}");
     assert!(msg.contains("parafoil-9"), "{msg}");
 }
 
 #[wasm_bindgen_test]
 fn out_of_range_field_is_named() {
-    let spec = canopy_preset("parafoil-1").expect("preset");
+    let spec = preset("parafoil-1");
     set(&spec, "glide_ratio", JsValue::from_f64(-1.0));
     let msg = error_message(glide_performance(spec).unwrap_err());
     assert!(msg.contains("canopy.glide_ratio"), "{msg}");
 
-    let spec = canopy_preset("parafoil-1").expect("preset");
+    let spec = preset("parafoil-1");
     set(&spec, "max_turn_rate_deg_s", JsValue::from_f64(f64::NAN));
     let msg = error_message(glide_performance(spec).unwrap_err());
     assert!(msg.contains("canopy.max_turn_rate_deg_s"), "{msg}");
@@ -113,10 +122,13 @@ fn malformed_input_is_an_error_not_a_panic() {
         js_sys::Object::new().into(),
     ] {
         let msg = error_message(glide_performance(bad).unwrap_err());
-        assert!(msg.starts_with("canopy"), "{msg}");
+        assert!(msg.contains("canopy"), "{msg}");
     }
-    // Note: serde-wasm-bindgen reads only the struct's known properties, so an unknown extra
-    // property is silently ignored here despite `deny_unknown_fields` (JSON input rejects it).
+    // An unknown extra property is an error naming it, as in JSON input.
+    let spec = preset("parafoil-1");
+    set(&spec, "override", JsValue::from_f64(1.0));
+    let msg = error_message(glide_performance(spec).unwrap_err());
+    assert!(msg.contains("override"), "{msg}");
 }
 
 // ---- Determinism: the same numbers natively and in wasm ----------------------------------------
@@ -179,14 +191,14 @@ fn sharded_campaign_merges_through_js_records() {
     use parafoil_planner::wasm::MonteCarlo;
     let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
     let spec = || js_sys::JSON::parse(r#"{"runs": 5, "seed": 1}"#).expect("spec");
-    let mut whole = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
-    whole.step(5).expect("step");
-    let mut first = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
-    let mut second = MonteCarlo::new(scenario.clone(), spec()).expect("campaign");
-    first.shard(0, 2).expect("shard 0");
-    second.shard(1, 2).expect("shard 1");
-    assert_eq!(number(&first.step(10).expect("step"), "total"), 3.0);
-    assert_eq!(number(&second.step(10).expect("step"), "total"), 2.0);
+    let mut whole = MonteCarlo::new(scenario.clone(), Some(spec())).expect("campaign");
+    whole.step(JsValue::from_f64(5.0)).expect("step");
+    let mut first = MonteCarlo::new(scenario.clone(), Some(spec())).expect("campaign");
+    let mut second = MonteCarlo::new(scenario.clone(), Some(spec())).expect("campaign");
+    first.shard(n(0.0), n(2.0)).expect("shard 0");
+    second.shard(n(1.0), n(2.0)).expect("shard 1");
+    assert_eq!(number(&first.step(n(10.0)).expect("step"), "total"), 3.0);
+    assert_eq!(number(&second.step(n(10.0)).expect("step"), "total"), 2.0);
     first
         .merge(second.records().expect("records"))
         .expect("merge");
@@ -214,7 +226,7 @@ fn sharded_campaign_merges_through_js_records() {
         .expect("json");
     let err = error_message(first.merge(junk).unwrap_err());
     assert!(err.starts_with("records.results[0]"), "{err}");
-    let mut third = MonteCarlo::new(scenario, spec()).expect("campaign");
-    let err = error_message(third.shard(2, 2).unwrap_err());
+    let mut third = MonteCarlo::new(scenario, Some(spec())).expect("campaign");
+    let err = error_message(third.shard(n(2.0), n(2.0)).unwrap_err());
     assert!(err.contains("shard.index"), "{err}");
 }

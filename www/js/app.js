@@ -411,7 +411,7 @@ function checkCanopy() {
     el.textContent = `Glide angle ${p.glide_angle_deg.toFixed(1)}°, sink rate ${showSpeed(p.sink_rate_ms, 2)}, R_min ${showLength(p.min_turn_radius_m, 1)}, planning radius ${showLength(p.planning_turn_radius_m, 1)}, ${showLength(p.altitude_per_turn_m)} per full turn.`;
     return true;
   } catch (e) {
-    if (!showCoreError(describe(e))) el.textContent = describe(e);
+    if (!showCoreError(e)) el.textContent = describe(e);
     else el.textContent = '';
     return false;
   }
@@ -544,7 +544,7 @@ function scenarioOrThrow() {
 /** A core error: next to the input it names (when there is one) and in the run status. */
 function runError(e) {
   const message = describe(e);
-  showCoreError(message);
+  showCoreError(e);
   $('run-error').textContent = message;
 }
 
@@ -566,7 +566,8 @@ function computeMessage(msg) {
   const p = pendingCompute.get(msg.id);
   if (!p) return;
   pendingCompute.delete(msg.id);
-  if (msg.type === 'error') p.reject(new Error(msg.message));
+  // The worker posts a ParafoilError's fields (code, path, reason) beside its message.
+  if (msg.type === 'error') p.reject(Object.assign(new Error(msg.message), msg.error || {}));
   else p.resolve(msg);
 }
 

@@ -190,17 +190,16 @@ export function invalidFields() {
 }
 
 /**
- * Shows a core error message ("canopy.mass_kg: must be …") next to the input whose data-path it
- * names. Returns true when an input was found.
+ * Shows a core error (a ParafoilError, or the same fields posted by a worker: `path` such as
+ * "canopy.mass_kg", `reason` the message without its location) next to the input whose
+ * data-path is its path. Returns true when an input was found.
  */
-export function showCoreError(message) {
-  // The core writes "invalid <path>: …" or "scenario <path>: …" (src/error.rs).
-  const m = /^(?:invalid |scenario )?([a-z_]+(?:\.[a-z_0-9]+)*)\s*:/.exec(message);
-  if (!m) return false;
-  const path = m[1].replace('.overrides.', '.');
+export function showCoreError(error) {
+  if (!error || typeof error.path !== 'string') return false;
+  const path = error.path.replace('.overrides.', '.');
   const input = document.querySelector(`[data-path="${CSS.escape(path)}"]`);
   if (!input) return false;
-  showError(input, message.slice(m[0].length).trim() || message);
+  showError(input, error.reason || error.message);
   input.setAttribute('data-core-error', 'true');
   return true;
 }

@@ -17,6 +17,12 @@ import { loadPackage } from './pkg.js';
 
 const CHUNK_MS = 40;
 let pp = null;
+/** A ParafoilError's fields as plain data (structured clone keeps only an Error's message). */
+function errorFields(e) {
+  if (!e || typeof e.code !== 'string') return null;
+  return { code: e.code, path: e.path ?? null, line: e.line ?? null, column: e.column ?? null, reason: e.reason ?? e.message };
+}
+
 let campaign = null; // the MonteCarlo object of the last campaign (kept for replays)
 let pending = null; // {id, mc, t0}: shard 0 of a split campaign, waiting for the other records
 let cancelId = null;
@@ -25,7 +31,7 @@ const ready = loadPackage().then(
     pp = mod;
     postMessage({ type: 'ready', version: mod.version() });
   },
-  (e) => postMessage({ type: 'error', id: null, message: e.message }),
+  (e) => postMessage({ type: 'error', id: null, message: e.message, error: errorFields(e) }),
 );
 
 const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
@@ -130,6 +136,6 @@ onmessage = async (event) => {
       postMessage({ type: 'map', id: msg.id, map, elapsed_ms: performance.now() - t0 });
     }
   } catch (e) {
-    postMessage({ type: 'error', id: msg.id, message: e?.message || String(e) });
+    postMessage({ type: 'error', id: msg.id, message: e?.message || String(e), error: errorFields(e) });
   }
 };

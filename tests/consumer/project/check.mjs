@@ -2,6 +2,53 @@
 // invalid input as an Error naming the field. Exits non-zero (via a thrown AssertionError) otherwise.
 import assert from 'node:assert/strict';
 
+// The error codes of the package README's table (crate::error::CODES).
+const CODES = [
+  'invalid-value', 'malformed-input', 'invalid-scenario', 'parse-error', 'planning-failed',
+  'invalid-argument', 'internal', 'not-initialised', 'object-freed',
+];
+
+/** Asserts that `fn` throws a ParafoilError of the package with this code and path. */
+function throwsParafoil(label, ParafoilError, fn, code, path) {
+  let thrown;
+  try {
+    fn();
+  } catch (e) {
+    thrown = e;
+  }
+  assert.ok(thrown instanceof ParafoilError, `${label}: ${thrown} is not a ParafoilError`);
+  assert.ok(thrown instanceof Error, `${label}: a ParafoilError is an Error`);
+  assert.equal(thrown.name, 'ParafoilError');
+  assert.ok(CODES.includes(thrown.code), `${label}: unlisted code ${thrown.code}`);
+  assert.equal(thrown.code, code, `${label}: ${thrown.message}`);
+  assert.equal(thrown.path, path, `${label}: ${thrown.message}`);
+  assert.equal(typeof thrown.reason, 'string');
+  return thrown;
+}
+
+/** The error class is exported, `instanceof` works, and codes and paths come through. */
+export function checkErrors(label, pkg) {
+  const { ParafoilError } = pkg;
+  assert.equal(typeof ParafoilError, 'function', `${label}: ParafoilError is exported`);
+  const spec = pkg.canopyPreset('parafoil-1');
+  throwsParafoil(label, ParafoilError, () => pkg.glidePerformance({ ...spec, glide_ratio: -1 }), 'invalid-value', 'canopy.glide_ratio');
+  throwsParafoil(label, ParafoilError, () => pkg.glidePerformance({ ...spec, glide_ratio: NaN }), 'invalid-value', 'canopy.glide_ratio');
+  throwsParafoil(label, ParafoilError, () => pkg.canopyPreset(42), 'invalid-argument', 'id');
+  throwsParafoil(label, ParafoilError, () => pkg.parseWind(42), 'invalid-argument', 'text');
+  const e = throwsParafoil(label, ParafoilError, () => pkg.parseWind('height_m_agl,from_deg,speed_ms\n0,270,abc\n'), 'parse-error', null);
+  assert.equal(e.line, 2, `${label}: line of ${e.message}`);
+  const json = JSON.parse(JSON.stringify(e));
+  assert.equal(json.code, 'parse-error', `${label}: toJSON`);
+  // A freed object says so (not "null pointer passed to rust").
+  const g = new pkg.Guidance({ wind: { kind: 'constant', from_deg: 270, speed_ms: 5 } });
+  g.free();
+  const freed = throwsParafoil(label, ParafoilError, () => g.update({ time_s: 0, north_m: 0, east_m: 0, height_agl_m: 600, heading_deg: 0 }), 'object-freed', null);
+  assert.match(freed.message, /object was freed/);
+  // A consumer can make its own (e.g. to rethrow a worker's error).
+  const own = new ParafoilError('m', { code: 'invalid-value', path: 'x' });
+  assert.ok(own instanceof ParafoilError && own.path === 'x' && own.line === null);
+}
+
 export function check(label, version, canopyPreset, glidePerformance) {
   assert.match(version(), /^\d+\.\d+\.\d+/, `${label}: version`);
   const spec = canopyPreset('parafoil-1');

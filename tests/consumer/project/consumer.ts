@@ -12,6 +12,8 @@ import {
   bestRelease,
   MonteCarlo,
   Guidance,
+  ParafoilError,
+  type ErrorCode,
   type CanopySpec,
   type GlidePerformance,
   type Scenario,
@@ -94,6 +96,29 @@ g.free();
 const ready: Promise<unknown> = initWeb({ module_or_path: new Uint8Array(0) });
 const webPerf: GlidePerformance = web.glidePerformance(web.canopyPreset('x-38'));
 
+// Errors: a class with typed fields, narrowed by instanceof.
+let code: ErrorCode | null = null;
+let where: string | null = null;
+let line: number | null = null;
+try {
+  parseWind('height_m_agl,from_deg,speed_ms\n0,270,abc\n');
+} catch (e: unknown) {
+  if (e instanceof ParafoilError) {
+    code = e.code;
+    where = e.path;
+    line = e.line;
+    const reason: string = e.reason;
+    const message: string = e.message;
+    const plain: { code: ErrorCode; path: string | null } = e.toJSON();
+    void [reason, message, plain];
+  }
+}
+const made = new ParafoilError('bad', { code: 'invalid-value', path: 'release.heading_deg' });
+const isError: Error = made;
+const webError: typeof ParafoilError = web.ParafoilError;
+// @ts-expect-error: not a listed code.
+const wrong: ErrorCode = 'oops';
+
 // @ts-expect-error: glidePerformance needs a CanopySpec, not a number.
 glidePerformance(42);
 // @ts-expect-error: a scenario needs a wind.
@@ -101,4 +126,5 @@ plan({ release: scenario.release });
 
 export {
   v, all, angle, radius, name, levels, north, phases, miss, eta, best, progress, stats, replay, bank, ready, webPerf,
+  code, where, line, isError, webError, wrong,
 };

@@ -1,8 +1,10 @@
 // ESM consumer: `import` resolves through the `node` export condition to the CommonJS node build.
 import { canopyPreset, glidePerformance, version } from 'parafoil-planner';
-import { check } from './check.mjs';
+import * as pkg from 'parafoil-planner';
+import { check, checkErrors } from './check.mjs';
 
 check('esm', version, canopyPreset, glidePerformance);
+checkErrors('esm', pkg);
 
 // The planning and simulation API, from ESM: typed arrays, a landing near the target, and
 // JSON-path errors as JS Errors.
