@@ -64,14 +64,14 @@ for (const build of ['web', 'node']) {
   if (build === 'web') {
     glue = replaceOnce(
       glue,
-      'let wasm;',
+      'let wasmModule, wasmInstance, wasm;',
       `// parafoil-planner (scripts/patch-glue.mjs): a call before init() says so.
 const __parafoil_uninitialised = new Proxy({}, {
   get() {
     throw new __ParafoilError('parafoil-planner: call init() first (and wait for it to resolve)', { code: 'not-initialised' });
   },
 });
-let wasm = __parafoil_uninitialised;`,
+let wasmModule, wasmInstance, wasm = __parafoil_uninitialised;`,
       'web wasm binding',
     );
     const initChecks = glue.split('if (wasm !== undefined) return wasm;').length - 1;

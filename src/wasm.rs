@@ -194,8 +194,9 @@ pub fn glide_performance(
 #[wasm_bindgen(js_name = parseWind, unchecked_return_type = "WindReport")]
 pub fn parse_wind(
     #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "number | null")] pick: Option<JsValue>,
-    #[wasm_bindgen(unchecked_param_type = "number | null")] ground_elevation_m: Option<JsValue>,
+    #[wasm_bindgen(unchecked_optional_param_type = "number | null")] pick: Option<JsValue>,
+    #[wasm_bindgen(js_name = groundElevationM, unchecked_optional_param_type = "number | null")]
+    ground_elevation_m: Option<JsValue>,
 ) -> Result<JsValue, JsValue> {
     let text = js(boundary::string_arg(&text, "text"))?;
     let pick = js(boundary::optional_integer_arg(pick, "pick", 0, MAX_INDEX))?;
@@ -271,7 +272,8 @@ pub fn margin_map(
 pub fn best_release(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Track")] track: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "number | null")] desired_margin: Option<JsValue>,
+    #[wasm_bindgen(js_name = desiredMargin, unchecked_optional_param_type = "number | null")]
+    desired_margin: Option<JsValue>,
 ) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
     let track: Track = js(boundary::parse_arg(&track, "track", "a track object"))?;
@@ -303,7 +305,9 @@ impl MonteCarlo {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "CampaignSpec | null")] campaign: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "CampaignSpec | null")] campaign: Option<
+            JsValue,
+        >,
     ) -> Result<MonteCarlo, JsValue> {
         let p = prepared(&scenario)?;
         let spec: CampaignSpec = match campaign {
