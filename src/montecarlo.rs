@@ -230,7 +230,7 @@ impl RunFailure {
     fn of(run: usize, error: &crate::Error) -> Self {
         Self {
             run,
-            reason: error.reason().into(),
+            reason: error.category().into(),
             error: error.to_string(),
         }
     }

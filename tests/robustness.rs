@@ -422,7 +422,7 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
                 matches!(e, Error::InvalidParameter { .. } | Error::Scenario { .. }),
                 || format!("untyped refusal {e:?}"),
             )?;
-            *tally.refused.entry(e.reason().to_string()).or_insert(0) += 1;
+            *tally.refused.entry(e.category().to_string()).or_insert(0) += 1;
             return Ok(());
         }
     };
@@ -516,7 +516,7 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
             })?;
             *tally
                 .simulate_failed
-                .entry(e.reason().to_string())
+                .entry(e.category().to_string())
                 .or_insert(0) += 1;
         }
     }
