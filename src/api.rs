@@ -461,11 +461,10 @@ pub fn drop_setup(prepared: &Prepared) -> crate::sim::drop::DropSetup {
 /// The guidance configuration of a scenario.
 pub fn guidance_config(prepared: &Prepared) -> crate::guidance::select::GuidanceConfig {
     crate::guidance::select::GuidanceConfig {
-        kind: prepared.scenario.guidance,
+        law: prepared.scenario.guidance_law(prepared.scenario.guidance),
         canopy: prepared.canopy.clone(),
         wind: prepared.wind.clone(),
         final_heading: prepared.final_heading,
-        options: prepared.scenario.options,
         longitudinal_control: prepared.scenario.longitudinal_control,
     }
 }
@@ -498,11 +497,7 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
         })
         .collect();
     Ok(FlightOutput {
-        guidance: match prepared.scenario.guidance {
-            crate::scenario::GuidanceKind::Paper => "paper",
-            crate::scenario::GuidanceKind::Homing => "homing",
-            crate::scenario::GuidanceKind::TApproach => "t-approach",
-        },
+        guidance: prepared.scenario.guidance.id(),
         landing_north_m: outcome.landing.x,
         landing_east_m: outcome.landing.y,
         miss_m: outcome.miss_distance,

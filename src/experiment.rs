@@ -248,6 +248,7 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
             heading_deg: 0.0,
         },
         guidance: GuidanceKind::Paper,
+        guidance_options: Default::default(),
         longitudinal_control: true,
         options: Default::default(),
         errors: Default::default(),

@@ -535,11 +535,10 @@ impl Campaign {
             failed: true,
         };
         let config = GuidanceConfig {
-            kind,
+            law: scenario.guidance_law(kind),
             canopy: self.prepared.canopy.clone(),
             wind: wind.clone(),
             final_heading,
-            options: scenario.options,
             longitudinal_control: longitudinal,
         };
         let mut guidance = match Guidance::new(config) {

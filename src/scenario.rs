@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_range, Error, Result};
+use crate::guidance::variant::{Additions, Law, PaperSettings};
 use crate::model::canopy::{Canopy, CanopySpec, Preset};
 
 /// Most bytes a scenario document may have (a pasted sounding rides inside it).
@@ -116,9 +117,12 @@ impl Default for Release {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum GuidanceKind {
-    /// The paper's hybrid planner with tracking control and replanning.
-    #[default]
+    /// The published algorithm (Secs. IV–VI): the paper's hybrid planner, tracking control and
+    /// replanning with every addition off ([`Additions::PAPER`]).
     Paper,
+    /// The paper's algorithm with our additions ([`Additions::ADAPTIVE`]; the default).
+    #[default]
+    Adaptive,
     /// Direct homing to the target (baseline).
     Homing,
     /// Jann-style T-approach (baseline).
@@ -126,17 +130,125 @@ pub enum GuidanceKind {
 }
 
 impl GuidanceKind {
-    /// Parses `paper`, `homing` or `t-approach`.
+    /// Every kind, in the order of [`GuidanceKind::id`]'s documentation.
+    pub const ALL: [GuidanceKind; 4] = [
+        GuidanceKind::Paper,
+        GuidanceKind::Adaptive,
+        GuidanceKind::Homing,
+        GuidanceKind::TApproach,
+    ];
+
+    /// Parses `paper`, `adaptive`, `homing` or `t-approach`.
     pub fn from_id(id: &str) -> Result<Self> {
-        match id {
-            "paper" => Ok(Self::Paper),
-            "homing" => Ok(Self::Homing),
-            "t-approach" => Ok(Self::TApproach),
-            other => Err(Error::Scenario {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.id() == id)
+            .ok_or_else(|| Error::Scenario {
                 path: "guidance".into(),
-                message: format!("unknown guidance {other:?}; use paper, homing or t-approach"),
-            }),
+                message: format!(
+                    "unknown guidance {id:?}; use paper, adaptive, homing or t-approach"
+                ),
+            })
+    }
+
+    /// The identifier used in JSON and on the command line.
+    pub fn id(self) -> &'static str {
+        match self {
+            GuidanceKind::Paper => "paper",
+            GuidanceKind::Adaptive => "adaptive",
+            GuidanceKind::Homing => "homing",
+            GuidanceKind::TApproach => "t-approach",
         }
+    }
+
+    /// The additions this kind starts from (`None` for the baselines).
+    pub fn base_additions(self) -> Option<Additions> {
+        match self {
+            GuidanceKind::Paper => Some(Additions::PAPER),
+            GuidanceKind::Adaptive => Some(Additions::ADAPTIVE),
+            GuidanceKind::Homing | GuidanceKind::TApproach => None,
+        }
+    }
+}
+
+/// Switches of the paper guidance's additions that override those of `guidance` (`paper`: all
+/// off, `adaptive`: all on); absent = the base's. Names and meanings:
+/// [`crate::guidance::variant::Additions`] (README, "Departures from the paper").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct GuidanceOptions {
+    /// [`Additions::wind_error_estimate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_estimate: Option<bool>,
+    /// [`Additions::periodic_replanning`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub periodic_replanning: Option<bool>,
+    /// [`Additions::final_heading_relaxation`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_heading_relaxation: Option<bool>,
+    /// [`Additions::measured_cross_track_rate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured_cross_track_rate: Option<bool>,
+    /// [`Additions::short_middle_ccc`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub short_middle_ccc: Option<bool>,
+    /// [`Additions::stay_near_min_energy`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stay_near_min_energy: Option<bool>,
+    /// [`Additions::bank_feed_forward`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bank_feed_forward: Option<bool>,
+    /// [`Additions::energy_height`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy_height: Option<bool>,
+    /// [`Additions::eta_at_planning_rate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eta_at_planning_rate: Option<bool>,
+}
+
+impl GuidanceOptions {
+    /// `base` with the switches given here replaced.
+    pub fn apply(&self, base: Additions) -> Additions {
+        let pick = |o: Option<bool>, b: bool| o.unwrap_or(b);
+        Additions {
+            wind_error_estimate: pick(self.wind_error_estimate, base.wind_error_estimate),
+            periodic_replanning: pick(self.periodic_replanning, base.periodic_replanning),
+            final_heading_relaxation: pick(
+                self.final_heading_relaxation,
+                base.final_heading_relaxation,
+            ),
+            measured_cross_track_rate: pick(
+                self.measured_cross_track_rate,
+                base.measured_cross_track_rate,
+            ),
+            short_middle_ccc: pick(self.short_middle_ccc, base.short_middle_ccc),
+            stay_near_min_energy: pick(self.stay_near_min_energy, base.stay_near_min_energy),
+            bank_feed_forward: pick(self.bank_feed_forward, base.bank_feed_forward),
+            energy_height: pick(self.energy_height, base.energy_height),
+            eta_at_planning_rate: pick(self.eta_at_planning_rate, base.eta_at_planning_rate),
+        }
+    }
+
+    /// Sets the switch `name` ([`Additions::NAMES`]) to `on`.
+    pub fn set(&mut self, name: &str, on: bool) -> Result<()> {
+        let slot = match name {
+            "wind_error_estimate" => &mut self.wind_error_estimate,
+            "periodic_replanning" => &mut self.periodic_replanning,
+            "final_heading_relaxation" => &mut self.final_heading_relaxation,
+            "measured_cross_track_rate" => &mut self.measured_cross_track_rate,
+            "short_middle_ccc" => &mut self.short_middle_ccc,
+            "stay_near_min_energy" => &mut self.stay_near_min_energy,
+            "bank_feed_forward" => &mut self.bank_feed_forward,
+            "energy_height" => &mut self.energy_height,
+            "eta_at_planning_rate" => &mut self.eta_at_planning_rate,
+            other => {
+                // The guidance's own list names the known switches.
+                let mut probe = Additions::PAPER;
+                return probe.switch_mut(other).map(|_| ());
+            }
+        };
+        *slot = Some(on);
+        Ok(())
     }
 }
 
@@ -176,6 +288,19 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The paper guidance's settings from these options with `additions`.
+    pub fn paper_settings(&self, additions: Additions) -> PaperSettings {
+        PaperSettings {
+            energy_management_margin: self.energy_management_margin,
+            min_control_energy_margin: self.min_control_energy_margin,
+            replan_threshold_m: self.replan_threshold_m,
+            replan_rate_hz: self.replan_rate_hz,
+            replan_every_cycle: self.replan_every_cycle,
+            reference_samples: self.reference_samples,
+            additions,
+        }
+    }
+
     /// Validates the options, naming the field at fault.
     pub fn validate(&self) -> Result<()> {
         check_range(
@@ -282,9 +407,13 @@ pub struct Scenario {
     /// The release.
     #[serde(default)]
     pub release: Release,
-    /// Guidance law.
+    /// Guidance law (default `adaptive`; `paper` is the published algorithm).
     #[serde(default)]
     pub guidance: GuidanceKind,
+    /// Switches of the paper guidance's additions overriding `guidance`'s (README, "Departures
+    /// from the paper"); ignored by the baselines.
+    #[serde(default, skip_serializing_if = "is_default_options")]
+    pub guidance_options: GuidanceOptions,
     /// Longitudinal (symmetric brake) control on/off.
     #[serde(default = "default_true")]
     pub longitudinal_control: bool,
@@ -307,7 +436,24 @@ fn default_true() -> bool {
     true
 }
 
+fn is_default_options(o: &GuidanceOptions) -> bool {
+    *o == GuidanceOptions::default()
+}
+
 impl Scenario {
+    /// The guidance law this scenario flies with `kind` (its `guidance_options` applied to the
+    /// kind's base additions and its `options` mapped onto the paper guidance's settings).
+    pub fn guidance_law(&self, kind: GuidanceKind) -> Law {
+        match kind.base_additions() {
+            Some(base) => Law::Paper(
+                self.options
+                    .paper_settings(self.guidance_options.apply(base)),
+            ),
+            None if kind == GuidanceKind::Homing => Law::Homing,
+            None => Law::TApproach,
+        }
+    }
+
     /// Parses a scenario from JSON text; errors name the JSON path (`release.heading_deg`) and
     /// the line and column of the document.
     pub fn from_json(text: &str) -> Result<Self> {

@@ -26,7 +26,8 @@ export type WindSource =
   | { kind: "constant"; from_deg: number; speed_ms: number; ground_elevation_m?: number | null }
   | { kind: "table"; levels: { height_agl_m: number; from_deg: number; speed_ms: number }[]; ground_elevation_m?: number | null };
 export type CanopyChoice = { preset: string; overrides?: Partial<CanopySpec> } | CanopySpec;
-export type GuidanceKind = "paper" | "homing" | "t-approach";
+export type GuidanceKind = "paper" | "adaptive" | "homing" | "t-approach";
+export interface GuidanceOptions { wind_error_estimate?: boolean; periodic_replanning?: boolean; final_heading_relaxation?: boolean; measured_cross_track_rate?: boolean; short_middle_ccc?: boolean; stay_near_min_energy?: boolean; bank_feed_forward?: boolean; energy_height?: boolean; eta_at_planning_rate?: boolean }
 export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
 export interface Scenario {
   canopy?: CanopyChoice;
@@ -36,6 +37,7 @@ export interface Scenario {
   final_heading_deg?: number | null;
   release?: { north_m: number; east_m: number; altitude_agl_m: number; heading_deg: number };
   guidance?: GuidanceKind;
+  guidance_options?: GuidanceOptions;
   longitudinal_control?: boolean;
   options?: Partial<{ energy_management_margin: number; min_control_energy_margin: number; replan_threshold_m: number; replan_rate_hz: number; replan_every_cycle: boolean; guidance_rate_hz: number; reference_samples: number }>;
   errors?: Partial<{ navigation: boolean; wind_error_fraction: number; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;

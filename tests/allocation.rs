@@ -2,7 +2,8 @@
 //! the guidance law's `update` measured by a counting global allocator (crate
 //! `allocation-counter`); after the first cycle (the plan made at release fills the buffers the
 //! law then reuses) no cycle may allocate, including the cycles that replan, fall back to homing
-//! or give the final heading up, and those of the two baseline laws.
+//! or give the final heading up, and those of the two baseline laws; for both variants of the
+//! paper guidance (`adaptive`, the default, and `paper`, the published algorithm).
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -73,6 +74,26 @@ fn guidance_cycles_do_not_allocate() {
              "wind": { "kind": "constant", "from_deg": 0, "speed_ms": 0 },
              "final_heading_deg": 180,
              "release": { "north_m": -300, "east_m": 0, "altitude_agl_m": 300, "heading_deg": 0 } }"#,
+        // The published algorithm (every addition off): eq. 102, threshold replanning only,
+        // homing when out of reach; with and without longitudinal control.
+        r#"{ "canopy": { "preset": "parafoil-1" }, "guidance": "paper",
+             "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
+             "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
+             "errors": { "navigation": true, "wind_error_fraction": 0.2 }, "seed": 7 }"#,
+        r#"{ "canopy": { "preset": "parafoil-1" }, "guidance": "paper",
+             "wind": { "kind": "constant", "from_deg": 200, "speed_ms": 4 },
+             "release": { "north_m": 500, "east_m": -400, "altitude_agl_m": 900, "heading_deg": 120 },
+             "longitudinal_control": false,
+             "errors": { "navigation": true, "wind_error_fraction": 0.2, "mass_factor": 1.1 }, "seed": 3 }"#,
+        r#"{ "canopy": { "preset": "parafoil-2" }, "guidance": "paper",
+             "wind": { "kind": "constant", "from_deg": 0, "speed_ms": 0 },
+             "final_heading_deg": 180,
+             "release": { "north_m": -300, "east_m": 0, "altitude_agl_m": 300, "heading_deg": 0 } }"#,
+        // Adaptive named explicitly (the default above).
+        r#"{ "canopy": { "preset": "parafoil-2" }, "guidance": "adaptive",
+             "wind": { "kind": "constant", "from_deg": 90, "speed_ms": 6 },
+             "release": { "north_m": 200, "east_m": 300, "altitude_agl_m": 1500, "heading_deg": 300 },
+             "errors": { "navigation": true, "wind_error_fraction": 0.2 }, "seed": 5 }"#,
         // The two baselines.
         r#"{ "canopy": { "preset": "parafoil-1" }, "guidance": "homing",
              "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },

@@ -254,6 +254,7 @@ fn same_scenario_and_seed_give_bit_identical_flights() {
 /// the wind error on, seed 7. tests/wasm.rs builds the same JSON.
 pub const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
   "errors": { "navigation": true, "wind_error_fraction": 0.2 },

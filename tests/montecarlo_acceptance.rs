@@ -27,6 +27,7 @@ pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
 /// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
 pub const GOLDEN_CAMPAIGN: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
   "campaign": { "runs": 5, "seed": 1 }

@@ -131,6 +131,7 @@ const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
   "errors": { "navigation": true, "wind_error_fraction": 0.2 },
@@ -139,6 +140,7 @@ const GOLDEN_SCENARIO: &str = r#"{
 
 const GOLDEN_CAMPAIGN: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
   "campaign": { "runs": 5, "seed": 1 }

@@ -7,6 +7,7 @@ pub mod baseline;
 pub mod paper;
 pub mod select;
 pub mod tracking;
+pub mod variant;
 
 /// What the navigation system tells the guidance each cycle (never the truth state).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

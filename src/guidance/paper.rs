@@ -2,23 +2,29 @@
 //! the reference with the PD/P controller, replan when the tracking error exceeds a threshold (at
 //! most at a set rate) or every cycle, and, during energy management, as soon as η ≤ 5.
 //!
-//! Three additions to the paper's loop, each a rule stated in terms of the canopy's parameters:
-//! - **Wind-error estimate.** The paper maps the ground position to the wind-fixed frame with the
-//!   a priori wind only (eq. 30), so an unknown wind error W̃ (eq. 36) surfaces as tracking error
-//!   only as it is flown; in the last turn and the final approach it can no longer be turned away,
-//!   and into a strong headwind brake cannot make it good either. We estimate W̃ from the measured
-//!   ground velocity (see `estimate_wind_error`) and book it ahead into the wind-fixed position
-//!   over the time to descend min(energy height, τ_360) (see `wind_error_horizon`).
-//! - **Lateral control only: replan at the rate limit.** Without eq. 104 an along-track error can
-//!   only be removed by re-planning the path's geometry, and one below the 10 m threshold stays to
-//!   touchdown; so with lateral control only the plan is refreshed at the paper's maximum rate
-//!   (0.2 Hz; Sec. IV allows replanning at a set rate) while more than τ_360 of height is left
-//!   (below that a new path cannot turn an error away, it only adds turns near the ground).
-//! - **Out of reach with the final heading: keep the target.** When η < 0 the paper homes straight
-//!   at the target; with energy to spare that overflies it. Instead, whenever a plan would be
-//!   homing, the final heading is given up for one the planner can still fly (the heading-free
-//!   approach, the bearing, a 30° grid; at the planning limit, then at the full turn rate) and the
-//!   hybrid planner plans again (see `relax_final_heading`); homing remains the fallback.
+//! With [`Additions::PAPER`] this is the published algorithm (the readings it forces on us are
+//! listed in [`crate::guidance::variant`]). Each addition of `adaptive` is a switch of
+//! [`Additions`]; the three that change the loop most, each a rule stated in terms of the
+//! canopy's parameters:
+//! - **Wind-error estimate** ([`Additions::wind_error_estimate`]). The paper maps the ground
+//!   position to the wind-fixed frame with the a priori wind only (eq. 30), so an unknown wind
+//!   error W̃ (eq. 36) surfaces as tracking error only as it is flown; in the last turn and the
+//!   final approach it can no longer be turned away, and into a strong headwind brake cannot make
+//!   it good either. We estimate W̃ from the measured ground velocity (see
+//!   `estimate_wind_error`) and book it ahead into the wind-fixed position over the time to
+//!   descend min(energy height, τ_360) (see `wind_error_horizon`).
+//! - **Lateral control only: replan at the rate limit** ([`Additions::periodic_replanning`]).
+//!   Without eq. 104 an along-track error can only be removed by re-planning the path's geometry,
+//!   and one below the 10 m threshold stays to touchdown; so with lateral control only the plan is
+//!   refreshed at the paper's maximum rate (0.2 Hz; Sec. IV allows replanning at a set rate) while
+//!   more than τ_360 of height is left (below that a new path cannot turn an error away, it only
+//!   adds turns near the ground).
+//! - **Out of reach with the final heading: keep the target**
+//!   ([`Additions::final_heading_relaxation`]). When η < 0 the paper homes straight at the
+//!   target; with energy to spare that overflies it. Instead, whenever a plan would be homing, the
+//!   final heading is given up for one the planner can still fly (the heading-free approach, the
+//!   bearing, a 30° grid; at the planning limit, then at the full turn rate) and the hybrid
+//!   planner plans again (see `relax_final_heading`); homing remains the fallback.
 //!
 //! Allocation-free per [`GuidanceLaw::update`] after construction: the two plans (current and
 //! scratch) own their buffers and are swapped.
@@ -30,12 +36,12 @@ use crate::frames::PlanningFrame;
 use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
+use crate::guidance::variant::{Additions, PaperSettings};
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
 use crate::planning::dubins::Config;
 use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
-use crate::scenario::Options;
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
@@ -58,8 +64,8 @@ pub struct PaperGuidanceConfig {
     pub wind: WindProfile,
     /// Required final heading, radians (ground frame).
     pub final_heading: f64,
-    /// Options (thresholds, replanning, sample counts).
-    pub options: Options,
+    /// Thresholds, replanning, sample counts and the additions to the paper.
+    pub settings: PaperSettings,
     /// Longitudinal control available.
     pub longitudinal_control: bool,
 }
@@ -109,7 +115,8 @@ pub struct PaperGuidance {
     wind: WindProfile,
     drift: DriftTable,
     frame: PlanningFrame,
-    options: Options,
+    settings: PaperSettings,
+    additions: Additions,
     longitudinal_control: bool,
     planner: Planner,
     plan: Plan,
@@ -143,17 +150,28 @@ pub struct PaperGuidance {
 impl PaperGuidance {
     /// Builds the guidance (drift table, planner, buffers). Validates the options.
     pub fn new(config: PaperGuidanceConfig) -> Result<Self> {
-        config.options.validate()?;
+        config.settings.validate()?;
+        let additions = config.settings.additions;
         let canopy = config.canopy;
         let drift = DriftTable::new(&config.wind, &canopy);
         let perf = canopy.performance(config.wind.density(0.0));
         let thresholds = Thresholds {
-            energy_management: config.options.energy_management_margin,
-            min_control_energy: config.options.min_control_energy_margin,
+            energy_management: config.settings.energy_management_margin,
+            min_control_energy: config.settings.min_control_energy_margin,
         };
-        let samples = config.options.reference_samples;
-        let gains = TrackingGains::for_canopy(&canopy, &perf);
+        let samples = config.settings.reference_samples;
+        let gains = if additions.measured_cross_track_rate {
+            TrackingGains::for_canopy(&canopy, &perf)
+        } else {
+            TrackingGains::for_equilibrium_rate(&canopy, &perf)
+        };
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
+        let mut planner = Planner::new(perf, thresholds, samples);
+        planner.short_middle_ccc = additions.short_middle_ccc;
+        planner.stay_near_target = additions.stay_near_min_energy;
+        if !additions.eta_at_planning_rate {
+            planner.margin_tau_360 = Some(full.tau_360());
+        }
         let ground_airspeed = canopy.straight_airspeed(config.wind.density(0.0));
         Ok(Self {
             ground_airspeed_sq: ground_airspeed * ground_airspeed,
@@ -173,9 +191,10 @@ impl PaperGuidance {
             wind: config.wind,
             drift,
             frame: PlanningFrame::new(config.final_heading),
-            options: config.options,
+            settings: config.settings,
+            additions,
             longitudinal_control: config.longitudinal_control,
-            planner: Planner::new(perf, thresholds, samples),
+            planner,
             plan: Plan::with_capacity(samples),
             scratch: Plan::with_capacity(samples),
             has_plan: false,
@@ -218,6 +237,17 @@ impl PaperGuidance {
         &self.gains
     }
 
+    /// The additions to the paper this guidance flies with.
+    pub fn additions(&self) -> &Additions {
+        &self.additions
+    }
+
+    /// The current wind-error estimate W̃ (eq. 36), ground frame, m/s (zero unless
+    /// [`Additions::wind_error_estimate`]).
+    pub fn wind_error_estimate(&self) -> DVec2 {
+        self.wind_error
+    }
+
     /// Wind-fixed planning configuration of a navigation fix (Sec. IV step 1).
     pub fn wind_fixed_config(&self, nav: &Navigation) -> Config {
         let h = nav.height.max(0.0);
@@ -232,7 +262,8 @@ impl PaperGuidance {
     }
 
     /// Energy height left, m: the height plus the kinetic energy the straight glide gives back
-    /// on the way down, h + (V_G(ρ(h))² − V_G(ρ(0))²) / 2g. The planning model flies L/D metres
+    /// on the way down, h + (V_G(ρ(h))² − V_G(ρ(0))²) / 2g ([`Additions::energy_height`]; the
+    /// paper's τ, the height itself, when off). The planning model flies L/D metres
     /// per metre of height at a constant speed, but the canopy slows as the air thickens and
     /// that kinetic energy buys extra glide (drag work: path length = L/D × energy height lost).
     /// Planning and indexing the reference (τ) in energy height rather than height removes that
@@ -244,6 +275,10 @@ impl PaperGuidance {
     /// [`PaperGuidance::energy_height`] with the density ρ(h) already looked up
     /// (V_G² = V0² ρ_ref / ρ, eq. 20).
     fn energy_height_at(&self, h: f64, rho: f64) -> f64 {
+        if !self.additions.energy_height {
+            // The paper's τ: height lost (Sec. II.B).
+            return h;
+        }
         let v2 = self.canopy.airspeed * self.canopy.airspeed * self.canopy.reference_density / rho;
         h + (v2 - self.ground_airspeed_sq) / (2.0 * crate::frames::GRAVITY)
     }
@@ -272,7 +307,13 @@ impl PaperGuidance {
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
         // Plan with the density halfway down: the mean over what is left to fly.
-        self.planner.performance = self.canopy.performance(self.wind.density(0.5 * h));
+        let rho = self.wind.density(0.5 * h);
+        self.planner.performance = self.canopy.performance(rho);
+        if !self.additions.eta_at_planning_rate {
+            // Eq. 65: τ_360 of one full turn at the maximum turn rate (ψ̇max, Table 2).
+            self.planner.margin_tau_360 =
+                Some(self.canopy.performance_with_fraction(rho, 1.0).tau_360());
+        }
         let tau_f = self.energy_height(h);
         if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
             core::mem::swap(&mut self.plan, &mut self.scratch);
@@ -480,9 +521,10 @@ impl GuidanceLaw for PaperGuidance {
         let rho = self.wind.density(h);
         let wind = self.wind.wind(h);
         let energy = self.energy_height_at(h, rho);
-        let wind_fixed = nav.position
-            + self.drift_at(h)
-            + self.wind_error * self.wind_error_horizon(energy, rho);
+        let mut wind_fixed = nav.position + self.drift_at(h);
+        if self.additions.wind_error_estimate {
+            wind_fixed += self.wind_error * self.wind_error_horizon(energy, rho);
+        }
         let mut start = {
             let p = self.frame.to_planning(wind_fixed);
             Config {
@@ -491,29 +533,33 @@ impl GuidanceLaw for PaperGuidance {
                 psi: self.frame.heading_to_planning(nav.heading),
             }
         };
-        let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.options.replan_rate_hz - 1e-9;
+        let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.settings.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
         let eta = self
             .planner
             .margin(start, energy)
             .map_or(f64::NAN, |m| m.eta);
-        let mut want = !self.has_plan || self.options.replan_every_cycle;
+        let mut want = !self.has_plan || self.settings.replan_every_cycle;
         if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
             // management (the first cycle with η ≤ 5, Sec. IV). With lateral control only,
             // also at the rate limit while a full turn's height is left (module docs).
-            let periodic = !self.longitudinal_control && h > self.planner.performance.tau_360();
+            let periodic = self.additions.periodic_replanning
+                && !self.longitudinal_control
+                && h > self.planner.performance.tau_360();
             want |= periodic
-                || self.errors.magnitude() > self.options.replan_threshold_m
+                || self.errors.magnitude() > self.settings.replan_threshold_m
                 || tau > self.plan.reference.tau_end()
                 || (self.plan.kind == PlanKind::EnergyManagement
-                    && eta <= self.options.energy_management_margin);
+                    && eta <= self.settings.energy_management_margin);
         }
         if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) {
             self.replan(nav, start);
-            if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
-                start = relaxed;
+            if self.additions.final_heading_relaxation {
+                if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
+                    start = relaxed;
+                }
             }
         }
         if !self.has_plan {
@@ -529,7 +575,12 @@ impl GuidanceLaw for PaperGuidance {
         // density: feed the bank forward at the density the canopy is in now.
         let mut perf = self.planner.performance;
         perf.straight_airspeed = self.canopy.straight_airspeed(rho);
-        let bank_here = bank_near(&perf, reference.curvature, reference.bank);
+        let bank_here = if self.additions.bank_feed_forward {
+            bank_near(&perf, reference.curvature, reference.bank)
+        } else {
+            // Eq. 103's σ*: the reference's own (planning-model) bank.
+            reference.bank
+        };
         let (speed, sink) = {
             let (v, gamma) = (perf.airspeed(bank_here), perf.glide_angle(bank_here));
             (v * libm::cos(gamma), -v * libm::sin(gamma))
@@ -537,18 +588,24 @@ impl GuidanceLaw for PaperGuidance {
         // The bank follows its command with the lag τ_σ (eq. 7): command now the curvature the
         // reference asks for τ_σ seconds ahead (τ_σ × sink rate further down in τ), so the canopy's
         // bank arrives on time (the inverse of a first-order lag to first order).
-        let lead = self.canopy.bank_time_constant * sink;
-        let reference_bank = self
-            .plan
-            .reference
-            .at_tau(tau + lead)
-            .map_or(bank_here, |r| bank_near(&perf, r.curvature, r.bank));
+        let reference_bank = if self.additions.bank_feed_forward {
+            let lead = self.canopy.bank_time_constant * sink;
+            self.plan
+                .reference
+                .at_tau(tau + lead)
+                .map_or(bank_here, |r| bank_near(&perf, r.curvature, r.bank))
+        } else {
+            bank_here
+        };
         let wind = self.frame.to_planning(wind);
-        self.estimate_wind_error(nav, &perf, rho, h);
+        if self.additions.wind_error_estimate {
+            self.estimate_wind_error(nav, &perf, rho, h);
+        }
         let wind_error = self.frame.to_planning(self.wind_error);
         // Wind-fixed velocity: measured ground velocity less the a priori wind and the estimated
-        // wind error (d/dt of eq. 30).
-        let velocity = (nav.ground_velocity != DVec2::ZERO)
+        // wind error (d/dt of eq. 30), for eq. 101; eq. 102 (`None`) needs no velocity.
+        let velocity = (self.additions.measured_cross_track_rate
+            && nav.ground_velocity != DVec2::ZERO)
             .then(|| self.frame.to_planning(nav.ground_velocity) - wind - wind_error);
         self.errors = tracking_errors(
             DVec2::new(start.x, start.y),

@@ -5,24 +5,22 @@
 use crate::error::Result;
 use crate::guidance::baseline::{DirectHoming, TApproach, TApproachConfig};
 use crate::guidance::paper::{PaperGuidance, PaperGuidanceConfig};
+use crate::guidance::variant::Law;
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation};
 use crate::model::canopy::Canopy;
-use crate::scenario::{GuidanceKind, Options};
 use crate::wind::profile::WindProfile;
 
 /// What every guidance law is told before release.
 #[derive(Debug, Clone)]
 pub struct GuidanceConfig {
-    /// Which law.
-    pub kind: GuidanceKind,
+    /// Which law (with the paper guidance's settings and additions).
+    pub law: Law,
     /// The canopy as known (nominal).
     pub canopy: Canopy,
     /// The a priori wind.
     pub wind: WindProfile,
     /// Required final heading, radians (ground frame).
     pub final_heading: f64,
-    /// Options (the paper guidance's thresholds and replanning).
-    pub options: Options,
     /// Longitudinal control available.
     pub longitudinal_control: bool,
 }
@@ -41,20 +39,20 @@ pub enum Guidance {
 impl Guidance {
     /// Builds the law (validates the configuration).
     pub fn new(config: GuidanceConfig) -> Result<Self> {
-        Ok(match config.kind {
-            GuidanceKind::Paper => {
+        Ok(match config.law {
+            Law::Paper(settings) => {
                 Guidance::Paper(Box::new(PaperGuidance::new(PaperGuidanceConfig {
                     canopy: config.canopy,
                     wind: config.wind,
                     final_heading: config.final_heading,
-                    options: config.options,
+                    settings,
                     longitudinal_control: config.longitudinal_control,
                 })?))
             }
-            GuidanceKind::Homing => {
+            Law::Homing => {
                 Guidance::Homing(Box::new(DirectHoming::new(&config.canopy, &config.wind)))
             }
-            GuidanceKind::TApproach => Guidance::TApproach(Box::new(TApproach::new(
+            Law::TApproach => Guidance::TApproach(Box::new(TApproach::new(
                 &config.canopy,
                 &config.wind,
                 config.final_heading,

@@ -10,6 +10,18 @@
 //! σ_ref/σ̇max the time to reach it at the rate limit. Parafoil 1: ω ≈ 0.36 rad/s; Parafoil 2:
 //! ω ≈ 0.14 rad/s.
 //!
+//! **With eq. 102** (the paper's equilibrium estimate of ė_x, [`TrackingGains::for_equilibrium_rate`])
+//! a wind error W̃ the guidance does not know leaves a steady cross-track offset: to hold the
+//! track the canopy crabs by e_ψ with V sin e_ψ = W̃_cross, eq. 102 then reads ė_x = −W̃_cross
+//! although the canopy is not drifting, and eq. 103 balances k_p e_x = k_d W̃_cross, so
+//! e_x = (k_d/k_p) W̃_cross = (2ζ/ω) W̃_cross. The paper gives no gains; our rule bounds that
+//! offset: keep ω (it is set by the lag) and lower ζ until the offset at the paper's wind-error
+//! bound W̃ = 0.2 V0 (Sec. VI) is a quarter of the planning turn radius,
+//! ζ = ω (R_min/4) / (2 · 0.2 V0), but not below ζ = 0.5 (16 % overshoot; less damping rings in
+//! the bank lag) nor above 0.8. The bound is therefore e_x ≤ max(R_min/4, 2·0.5·0.2 V0/ω):
+//! Parafoil 1 ζ = 0.5, e_x ≤ 5.1 m (was 8.2 m at ζ = 0.8); Parafoil 2 ζ ≈ 0.58, e_x ≤ 30 m
+//! (was 41 m). With eq. 101 (measured velocity) there is no such offset and ζ stays 0.8.
+//!
 //! Along track, ε changes the glide ratio by dL/D/dε (the nominal brake curve's slope at trim):
 //! the along-track error grows by ΔL/D metres per metre of height lost. Closing an error over a
 //! height H_c needs ε = −e_a / (H_c · dL/D/dε); we take H_c = τ_360 / 12 (the height a 30° turn
@@ -38,6 +50,10 @@ use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
 use crate::planning::reference::ReferencePoint;
 
+/// The paper's wind-error bound as a fraction of V0 (Sec. VI, eq. 107): the size of error the
+/// eq. 102 gain rule bounds the cross-track offset for.
+pub const PAPER_WIND_ERROR_FRACTION: f64 = 0.2;
+
 /// Controller gains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackingGains {
@@ -49,7 +65,7 @@ pub struct TrackingGains {
     pub along_track: f64,
     /// H_c, the height over which an along-track error is closed, m.
     pub correction_height: f64,
-    /// dL/D/dε at trim (positive: brake raises L/D).
+    /// dL/D/dε at trim (positive: brake raises L/D, [`crate::model::aero::BrakeModel`]).
     pub glide_ratio_slope: f64,
     /// d(1/ḣ)/dε at trim and the reference density, s/m per unit brake.
     pub inverse_sink_slope: f64,
@@ -58,11 +74,42 @@ pub struct TrackingGains {
 }
 
 impl TrackingGains {
-    /// Gains from the canopy's parameters by the rule in the module documentation.
+    /// Gains from the canopy's parameters by the rule in the module documentation, for a
+    /// cross-track rate from eq. 101 (measured velocity): ζ = 0.8.
     pub fn for_canopy(canopy: &Canopy, perf: &Performance) -> Self {
-        let damping = 0.8;
+        Self::with_damping(canopy, perf, 0.8)
+    }
+
+    /// Gains for the paper's eq. 102 (cross-track rate from the equilibrium glide): the damping
+    /// lowered so that the steady offset (2ζ/ω)·W̃_cross at the paper's wind-error bound is at
+    /// most a quarter of the planning turn radius, ζ in [0.5, 0.8] (module documentation).
+    pub fn for_equilibrium_rate(canopy: &Canopy, perf: &Performance) -> Self {
+        let omega = Self::natural_frequency(canopy, perf);
+        let bound = 0.25 * perf.min_radius;
+        let wind_error = PAPER_WIND_ERROR_FRACTION * canopy.airspeed;
+        let damping = (omega * bound / (2.0 * wind_error)).clamp(0.5, 0.8);
+        Self::with_damping(
+            canopy,
+            perf,
+            if damping.is_finite() { damping } else { 0.8 },
+        )
+    }
+
+    /// The steady cross-track offset eq. 102 leaves under a crosswind error `wind_error`, m:
+    /// (k_d / k_p) · W̃_cross.
+    pub fn equilibrium_rate_offset(&self, wind_error: f64) -> f64 {
+        self.cross_track_rate / self.cross_track * wind_error
+    }
+
+    /// ω = 1 / (2 τ_σ + σ_ref/σ̇max) (module documentation).
+    fn natural_frequency(canopy: &Canopy, perf: &Performance) -> f64 {
         let rate_time = perf.max_bank / canopy.max_bank_rate;
-        let omega = 1.0 / (2.0 * canopy.bank_time_constant + rate_time);
+        1.0 / (2.0 * canopy.bank_time_constant + rate_time)
+    }
+
+    /// Gains with natural frequency by the lag rule and damping ζ = `damping`.
+    fn with_damping(canopy: &Canopy, perf: &Performance, damping: f64) -> Self {
+        let omega = Self::natural_frequency(canopy, perf);
         let aero = Aerodynamics::for_canopy(canopy);
         let h = 1e-3;
         let (lo, hi) = (canopy.trim_brake - h, canopy.trim_brake + h);
@@ -78,12 +125,12 @@ impl TrackingGains {
             cross_track: omega * omega / GRAVITY,
             cross_track_rate: 2.0 * damping * omega / GRAVITY,
             along_track: if ld_slope.abs() > 1e-6 {
-                1.0 / (correction_height * ld_slope.abs())
+                1.0 / (correction_height * ld_slope)
             } else {
                 0.0
             },
             correction_height,
-            glide_ratio_slope: ld_slope.abs(),
+            glide_ratio_slope: ld_slope,
             inverse_sink_slope: if inverse_sink_slope.is_finite() {
                 inverse_sink_slope
             } else {
@@ -99,7 +146,7 @@ impl TrackingGains {
     pub fn along_track_gain(&self, along_wind: f64, rho: f64, height: f64) -> f64 {
         let scale = libm::sqrt((rho / self.reference_density).max(0.0));
         let s = self.glide_ratio_slope + along_wind * self.inverse_sink_slope * scale;
-        let s0 = 0.25 * self.glide_ratio_slope;
+        let s0 = 0.25 * self.glide_ratio_slope.abs();
         let d = self.correction_height.min(height.max(1.0)) * (s * s + s0 * s0);
         if d > 0.0 && d.is_finite() {
             s / d
@@ -242,6 +289,37 @@ mod tests {
         let g2 = TrackingGains::for_canopy(&p2, &p2.performance(1.2));
         assert!(g1.cross_track > g2.cross_track && g1.along_track > g2.along_track);
         assert!(g1.cross_track.is_finite() && g2.along_track > 0.0);
+    }
+
+    #[test]
+    fn equilibrium_rate_gains_bound_the_steady_offset() {
+        for p in [Preset::Parafoil1, Preset::Parafoil2] {
+            let c = p.canopy();
+            let perf = c.performance(1.2);
+            let measured = TrackingGains::for_canopy(&c, &perf);
+            let paper = TrackingGains::for_equilibrium_rate(&c, &perf);
+            let w = PAPER_WIND_ERROR_FRACTION * c.airspeed;
+            let (before, after) = (
+                measured.equilibrium_rate_offset(w),
+                paper.equilibrium_rate_offset(w),
+            );
+            // Same natural frequency (k_p), less damping (k_d), a smaller offset.
+            assert_eq!(paper.cross_track, measured.cross_track);
+            assert!(paper.cross_track_rate < measured.cross_track_rate);
+            assert!(after < before, "{p:?}: {after} vs {before}");
+            // The bound: a quarter of the turn radius, unless the ζ = 0.5 floor holds it.
+            let omega = libm::sqrt(paper.cross_track * GRAVITY);
+            let floor = 2.0 * 0.5 * w / omega;
+            assert!(after <= (0.25 * perf.min_radius).max(floor) * (1.0 + 1e-12));
+            // Steady state of eq. 103 with eq. 102: k_p e + k_d (−W̃) = 0 at e = the offset.
+            let e = TrackingErrors {
+                cross_track: after,
+                cross_track_rate: -w,
+                ..Default::default()
+            };
+            assert!(bank_command(&paper, 0.0, &e, 1.0).abs() < 1e-12);
+            println!("{p:?}: offset at 0.2 V0 {before:.2} → {after:.2} m");
+        }
     }
 
     #[test]

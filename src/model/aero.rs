@@ -9,6 +9,15 @@
 //! - more brake gives more lift: C_L(δ) = C_L,trim (1 + (δ − δ_trim)) (+20 % at 90 % brake), so the
 //!   glide slows as the brake goes on while L/D rises (a shallow-rigged canopy flying below its best
 //!   L/D angle of attack, as the notes explain);
+//!
+//! **The direction of the L/D change is a reading** ([`BrakeModel`]): Sec. VI gives the range
+//! (50–90 % brake, L/D 1.7–2.9) but not which end is which. [`BrakeModel::RisingLd`] (default)
+//! reads "more brake → higher L/D" (1.7 / 2.1 / 2.9 at 50 / 70 / 90 %): with C_L rising ~20 %,
+//! brake then mostly changes the sink rate (Parafoil 1: 5.1 → 2.8 m/s) and hardly the horizontal
+//! speed (8.8 → 8.2 m/s). [`BrakeModel::FallingLd`] reads the opposite (2.9 / 2.1 / 1.7; the
+//! parabola mirrored about trim), which eq. 104's sign (ε_com = k e_atrack, k > 0) weakly
+//! suggests. C_L(δ) is the same in both. The guidance's longitudinal gain takes its sign from
+//! the curve's slope, so it is right for either.
 //! - C_D = C_L / (L/D);
 //! - the trim resultant C_R = √(C_L² + C_D²) is set so that the straight equilibrium glide at the
 //!   canopy's reference density is exactly V0: C_R = 2 (m g / S) / (ρ₀ V0²). For Parafoil 1 and 2 this
@@ -25,6 +34,36 @@ fn paper_ld(brake: f64) -> f64 {
     2.45 - 4.0 * brake + 5.0 * brake * brake
 }
 
+/// Which way L/D changes with brake (a reading of Sec. VI; module documentation).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, tsify::Tsify,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum BrakeModel {
+    /// More brake, higher L/D: 1.7 / 2.1 / 2.9 at 50 / 70 / 90 % (default).
+    #[default]
+    RisingLd,
+    /// More brake, lower L/D: 2.9 / 2.1 / 1.7 at 50 / 70 / 90 %.
+    FallingLd,
+}
+
+impl BrakeModel {
+    /// True for the default (serialisation skips it).
+    pub fn is_default(&self) -> bool {
+        *self == BrakeModel::default()
+    }
+
+    /// The brake fraction at which the paper's parabola is read for brake `brake` about trim
+    /// `trim`.
+    #[inline]
+    fn curve_brake(self, brake: f64, trim: f64) -> f64 {
+        match self {
+            BrakeModel::RisingLd => brake,
+            BrakeModel::FallingLd => 2.0 * trim - brake,
+        }
+    }
+}
+
 /// Lift and drag coefficients versus symmetric brake.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aerodynamics {
@@ -36,6 +75,8 @@ pub struct Aerodynamics {
     pub trim_brake: f64,
     /// Multiplier on the paper curve so that L/D(trim) = the canopy's L/D.
     ld_scale: f64,
+    /// Direction of the L/D change.
+    model: BrakeModel,
 }
 
 impl Aerodynamics {
@@ -51,13 +92,14 @@ impl Aerodynamics {
             drag_trim: lift_trim / ld,
             trim_brake: canopy.trim_brake,
             ld_scale: ld / paper_ld(canopy.trim_brake),
+            model: canopy.brake_model,
         }
     }
 
     /// L/D at brake fraction δ.
     #[inline]
     pub fn lift_to_drag(&self, brake: f64) -> f64 {
-        self.ld_scale * paper_ld(brake)
+        self.ld_scale * paper_ld(self.model.curve_brake(brake, self.trim_brake))
     }
 
     /// (C_L, C_D) at brake fraction δ (eqs. 9–10 with δC_L, δC_D from the brake increment).
@@ -74,6 +116,7 @@ impl Aerodynamics {
             drag_trim: self.drag_trim * drag_factor,
             trim_brake: self.trim_brake,
             ld_scale: self.ld_scale * lift_factor / drag_factor,
+            model: self.model,
         }
     }
 
@@ -114,6 +157,24 @@ mod tests {
         }
         let a = Aerodynamics::for_canopy(&Preset::Parafoil1.canopy());
         assert!((a.lift_trim - 0.84).abs() < 0.01 && (a.drag_trim - 0.40).abs() < 0.01);
+    }
+
+    #[test]
+    fn falling_ld_mirrors_the_brake_points() {
+        for p in [Preset::Parafoil1, Preset::Parafoil2] {
+            let mut c = p.canopy();
+            c.brake_model = BrakeModel::FallingLd;
+            let a = Aerodynamics::for_canopy(&c);
+            for (brake, ld) in [(0.5, 2.9), (0.7, 2.1), (0.9, 1.7)] {
+                let got = a.lift_to_drag(brake);
+                assert!((got - ld).abs() < 0.05, "{p:?} δ {brake}: L/D {got}");
+            }
+            // Same trim glide, steeper with brake.
+            let (v, g) = a.equilibrium_glide(c.trim_brake, c.reference_density, c.mass, c.area);
+            assert!((v - c.airspeed).abs() < 1e-9 && (g - c.glide_angle()).abs() < 1e-12);
+            let (_, g90) = a.equilibrium_glide(0.9, 1.225, c.mass, c.area);
+            assert!(g90 < g, "more brake, steeper glide");
+        }
     }
 
     #[test]

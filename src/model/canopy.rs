@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, rad_to_deg, GRAVITY};
+use crate::model::aero::BrakeModel;
 use crate::model::atmosphere::isa_density;
 
 /// The canopy as users and JSON describe it (degrees, per-second fractions).
@@ -52,6 +53,10 @@ pub struct CanopySpec {
     /// Most symmetric brake the longitudinal controller may command. Default 0.9.
     #[serde(default = "default_max_brake")]
     pub max_brake: f64,
+    /// How C_L and C_D change with brake in the truth model (a reading of Sec. VI; see
+    /// [`BrakeModel`]). Default `rising-ld`.
+    #[serde(default, skip_serializing_if = "BrakeModel::is_default")]
+    pub brake_model: BrakeModel,
 }
 
 fn default_planning_fraction() -> f64 {
@@ -100,6 +105,8 @@ pub struct Canopy {
     pub min_brake: f64,
     /// Brake range for longitudinal control.
     pub max_brake: f64,
+    /// C_L, C_D against brake (truth model and the guidance's nominal brake curve).
+    pub brake_model: BrakeModel,
 }
 
 impl CanopySpec {
@@ -170,6 +177,7 @@ impl CanopySpec {
             trim_brake: self.trim_brake,
             min_brake: self.min_brake,
             max_brake: self.max_brake,
+            brake_model: self.brake_model,
         };
         // The planning turn rate must be reachable below 85° of bank at the reference density.
         let perf = canopy.performance(canopy.reference_density);
@@ -207,6 +215,7 @@ impl Canopy {
             trim_brake: self.trim_brake,
             min_brake: self.min_brake,
             max_brake: self.max_brake,
+            brake_model: self.brake_model,
         }
     }
 
@@ -503,6 +512,7 @@ impl Preset {
                 trim_brake: 0.7,
                 min_brake: 0.5,
                 max_brake: 0.9,
+                brake_model: BrakeModel::RisingLd,
             },
             // Paper Table 2 and Sec. VI: 560 m² at 20 kg/m², V0 18.5 m/s, ψ̇max 10°/s.
             Preset::Parafoil2 => CanopySpec {
@@ -521,6 +531,7 @@ impl Preset {
                 trim_brake: 0.7,
                 min_brake: 0.5,
                 max_brake: 0.9,
+                brake_model: BrakeModel::RisingLd,
             },
             // Snowflake (NPS micro-parafoil, ≈2 kg): published sink 3.66 m/s and forward speed
             // 7.2 m/s (L/D ≈ 1.97, airspeed 8.08 m/s), minimum turn radius ≈ 15.2 m, which at
@@ -542,6 +553,7 @@ impl Preset {
                 trim_brake: 0.7,
                 min_brake: 0.5,
                 max_brake: 0.9,
+                brake_model: BrakeModel::RisingLd,
             },
             // X-38 parafoil (7,500 ft² ≈ 697 m², ≈10 t): flight data sink 5.73 m/s, horizontal
             // 17.37 m/s, L/D 3.0 (Cerimele et al.). Turn rate and control limits assumed like
@@ -562,6 +574,7 @@ impl Preset {
                 trim_brake: 0.7,
                 min_brake: 0.5,
                 max_brake: 0.9,
+                brake_model: BrakeModel::RisingLd,
             },
         }
     }

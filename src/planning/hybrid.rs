@@ -10,7 +10,7 @@
 //! | η < 0 | homing: straight toward the target (unreachable, minimise the miss) |
 //!
 //! When both methods fail the caller keeps its last good reference (the guidance does that).
-//! Thresholds are [`crate::scenario::Options`] fields with the paper's defaults.
+//! Thresholds are [`crate::guidance::variant::PaperSettings`] fields with the paper's defaults.
 
 use serde::{Deserialize, Serialize};
 
@@ -144,6 +144,17 @@ pub struct Planner {
     pub thresholds: Thresholds,
     /// Samples per reference.
     pub samples: usize,
+    /// Modified Dubins also tries the short-middle CCC branch after the paper's six words
+    /// ([`modified_dubins::Options::short_middle_ccc`]; default true).
+    pub short_middle_ccc: bool,
+    /// Minimum-control-energy plans prefer the winding nearest the target
+    /// ([`Preference::StayNearTarget`], falling back on the least-energy one when its reference
+    /// does not replay onto the target); false: the least control energy (Sec. III.D–E).
+    /// Default true.
+    pub stay_near_target: bool,
+    /// τ_360 for η (eq. 65) when it is not the planning limit's (e.g. at the full turn rate);
+    /// `None` (default): the planning limit's.
+    pub margin_tau_360: Option<f64>,
     warm_start: Option<Coefficients>,
     solver: MinEnergySolver,
 }
@@ -156,12 +167,17 @@ impl Planner {
             performance,
             thresholds,
             samples,
+            short_middle_ccc: true,
+            stay_near_target: true,
+            margin_tau_360: None,
             warm_start: None,
             solver: {
                 let mut solver = MinEnergySolver::new(performance);
                 solver.set_continuation(false);
                 solver.set_budget(PLANNING_STARTS, 1);
                 solver.set_preference(Preference::StayNearTarget);
+                // In flight a replan must not allocate, whatever its size.
+                solver.reserve_for_flight();
                 solver
             },
         }
@@ -174,7 +190,12 @@ impl Planner {
 
     /// The altitude margin of `start` with `tau_f` to lose (Sec. III.C).
     pub fn margin(&self, start: Config, tau_f: f64) -> crate::Result<dubins::Margin> {
-        dubins::altitude_margin_for(&self.performance, start, tau_f)
+        let mut margin = dubins::altitude_margin_for(&self.performance, start, tau_f)?;
+        if let Some(t360) = self.margin_tau_360 {
+            margin.eta = dubins::altitude_margin(tau_f, margin.tau_min, t360);
+            margin.tau_360 = t360;
+        }
+        Ok(margin)
     }
 
     /// Minimum-control-energy reference (Sec. III.D–E), warm-started from the previous solution.
@@ -192,6 +213,11 @@ impl Planner {
             tau_f,
             perf: self.performance,
         };
+        self.solver.set_preference(if self.stay_near_target {
+            Preference::StayNearTarget
+        } else {
+            Preference::LeastEnergy
+        });
         // The solver writes the samples straight into the reference (only on success).
         match self.solver.solve(
             &problem,
@@ -203,10 +229,11 @@ impl Planner {
                 // The winding nearest the target can be a far less stable law on long offsets,
                 // whose sampled reference no longer replays onto the target: then take the
                 // least-energy winding (the solver's default) instead.
-                let replays = self
-                    .solver
-                    .replay(problem.start, &out.points)
-                    .is_ok_and(|check| check.reaches_target());
+                let replays = !self.stay_near_target
+                    || self
+                        .solver
+                        .replay(problem.start, &out.points)
+                        .is_ok_and(|check| check.reaches_target());
                 if replays {
                     self.warm_start = Some(path.coefficients);
                     return Ok(());
@@ -238,8 +265,18 @@ impl Planner {
         tau_f: f64,
         out: &mut Reference,
     ) -> Result<(), MethodFailure> {
-        let md = modified_dubins::modified_dubins_to_target(&self.performance, start, tau_f)
-            .map_err(MethodFailure::ModifiedDubins)?;
+        let opts = modified_dubins::Options {
+            short_middle_ccc: self.short_middle_ccc,
+            ..modified_dubins::Options::default()
+        };
+        let md = modified_dubins::modified_dubins_with(
+            &self.performance,
+            start,
+            Config::ORIGIN,
+            tau_f,
+            &opts,
+        )
+        .map_err(MethodFailure::ModifiedDubins)?;
         out.points.clear();
         push_word_path(&self.performance, &md.path, 0.0, self.samples, false, out);
         Ok(())
@@ -397,5 +434,107 @@ pub fn homing_reference(
             curvature: 0.0,
             bank: 0.0,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::canopy::Preset;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn planner(short_middle_ccc: bool, stay_near_target: bool) -> Planner {
+        let c = Preset::Parafoil1.canopy();
+        let mut p = Planner::new(
+            c.performance(c.reference_density),
+            Thresholds::default(),
+            200,
+        );
+        p.short_middle_ccc = short_middle_ccc;
+        p.stay_near_target = stay_near_target;
+        p
+    }
+
+    /// Random starts within `radius` of the target with η in `band`: (start, τ_f).
+    fn starts(seed: u64, radius: f64, band: (f64, f64), n: usize) -> Vec<(Config, f64)> {
+        let p = planner(true, true);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| {
+                let start = Config::new(
+                    rng.random_range(-radius..radius),
+                    rng.random_range(-radius..radius),
+                    rng.random_range(0.0..crate::frames::TWO_PI),
+                );
+                let m = p.margin(start, 0.0).unwrap();
+                (
+                    start,
+                    m.tau_min + rng.random_range(band.0..band.1) * m.tau_360,
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn short_middle_switch_adds_the_ccc_branch() {
+        // Near the target with η ≤ 1 some starts are reached only by the short-middle branch:
+        // with the switch off those plans fall back to minimum control energy (or fail).
+        let mut found = 0;
+        for (start, tau_f) in starts(5, 60.0, (0.0, 1.0), 400) {
+            let c = Preset::Parafoil1.canopy();
+            let perf = c.performance(c.reference_density);
+            let with = modified_dubins::modified_dubins(&perf, start, Config::ORIGIN, tau_f);
+            let Ok(md) = with else { continue };
+            if !md.short_middle {
+                continue;
+            }
+            found += 1;
+            let mut on = Plan::with_capacity(200);
+            let mut off = Plan::with_capacity(200);
+            assert!(planner(true, true).try_plan(start, tau_f, tau_f, &mut on));
+            assert_eq!(on.kind, PlanKind::ModifiedDubins);
+            let planned = planner(false, true).try_plan(start, tau_f, tau_f, &mut off);
+            assert!(
+                !planned || off.kind != PlanKind::ModifiedDubins,
+                "{start:?}"
+            );
+        }
+        assert!(found > 0, "no start needed the short-middle branch");
+    }
+
+    #[test]
+    fn stay_near_switch_changes_the_winding() {
+        // 1 < η ≤ 5 near the target: several windings converge, and the preference picks one.
+        let (mut differ, mut total, mut nearer) = (0, 0, 0);
+        for (start, tau_f) in starts(9, 150.0, (1.5, 4.5), 30) {
+            let mut near = Plan::with_capacity(200);
+            let mut least = Plan::with_capacity(200);
+            let a = planner(true, true).try_plan(start, tau_f, tau_f, &mut near);
+            let b = planner(true, false).try_plan(start, tau_f, tau_f, &mut least);
+            if !(a && b)
+                || near.kind != PlanKind::MinimumControlEnergy
+                || least.kind != PlanKind::MinimumControlEnergy
+            {
+                continue;
+            }
+            total += 1;
+            let far = |p: &Plan| {
+                p.reference
+                    .points
+                    .iter()
+                    .map(|q| libm::hypot(q.x, q.y))
+                    .fold(0.0, f64::max)
+            };
+            if near.reference.points != least.reference.points {
+                differ += 1;
+                // The stay-near winding is ranked by its farthest point: mostly the nearer one.
+                if far(&near) <= far(&least) + 1.0 {
+                    nearer += 1;
+                }
+            }
+        }
+        println!("{differ} of {total} minimum-control-energy plans differ, {nearer} nearer");
+        assert!(total > 10 && differ > 0 && 2 * nearer > differ);
     }
 }

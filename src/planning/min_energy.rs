@@ -502,6 +502,17 @@ impl MinEnergySolver {
         }
     }
 
+    /// Reserves the solver's buffers for the largest problem it accepts (the direct
+    /// transcription at [`DIRECT_MAX_SEGMENTS`], the multiple-shooting Newton matrix at its most
+    /// intervals), so that an in-flight planner never allocates on a problem larger than the
+    /// ones before it.
+    pub fn reserve_for_flight(&mut self) {
+        self.direct.reserve_max();
+        let n = 3 * SHOOTING_INTERVALS_MAX;
+        self.dense
+            .reserve_exact((n * (n + 1)).saturating_sub(self.dense.len()));
+    }
+
     /// The performance the table was built for.
     pub fn performance(&self) -> &Performance {
         &self.perf
@@ -1897,6 +1908,29 @@ struct DirectResult {
 }
 
 impl Transcription {
+    /// Reserves room for the largest transcription ([`DIRECT_MAX_SEGMENTS`]), so that no later
+    /// [`Transcription::resize`] allocates.
+    fn reserve_max(&mut self) {
+        let n = DIRECT_MAX_SEGMENTS + 1;
+        for v in [
+            &mut self.psi,
+            &mut self.trial,
+            &mut self.diag,
+            &mut self.off,
+            &mut self.arrow,
+            &mut self.factor_d,
+            &mut self.factor_l,
+            &mut self.arrow_solved,
+            &mut self.step,
+        ]
+        .into_iter()
+        .chain(self.grads.iter_mut())
+        .chain(self.solved.iter_mut())
+        {
+            v.reserve_exact(n.saturating_sub(v.len()));
+        }
+    }
+
     fn resize(&mut self, segments: usize) {
         self.segments = segments;
         let n = segments - 1;

@@ -11,7 +11,7 @@ import {
 } from './inputs.js';
 import {
   MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, defaultState, sanitizeState, toScenario, fromScenario,
-  encodeHash, decodeHash, saveLocal, loadLocal, clearLocal,
+  encodeHash, decodeHash, saveLocal, loadLocal, clearLocal, baseAdditions,
 } from './state.js';
 import {
   trackLayers, altitudeLayers, controlLayers, marginLayers, windLayers, releaseMapLayers, windLevels,
@@ -225,6 +225,9 @@ function wire() {
   }
   $('guidance').addEventListener('change', (e) => {
     state.guidance = e.target.value;
+    // Paper and adaptive differ only in their additions: choosing one sets them all.
+    state.additions = baseAdditions(state.guidance);
+    refreshInputs(state);
     changed('guidance');
   });
 

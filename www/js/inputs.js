@@ -33,6 +33,19 @@ export const OPTION_FIELDS = [
   { key: 'replan_every_cycle', label: 'Replan every cycle (closed loop)', type: 'checkbox' },
 ];
 
+/** The paper guidance's additions (README, "Departures from the paper"); all on = adaptive. */
+export const ADDITION_FIELDS = [
+  { key: 'wind_error_estimate', label: 'Wind-error estimate booked ahead (60 s filter on GPS velocity)', type: 'checkbox' },
+  { key: 'periodic_replanning', label: 'Lateral-only: replan every 5 s above one turn’s height', type: 'checkbox' },
+  { key: 'final_heading_relaxation', label: 'Give up the final heading instead of homing (η < 0)', type: 'checkbox' },
+  { key: 'measured_cross_track_rate', label: 'Cross-track rate from GPS velocity (eq. 101, not 102)', type: 'checkbox' },
+  { key: 'short_middle_ccc', label: 'Modified Dubins: short-middle CCC words', type: 'checkbox' },
+  { key: 'stay_near_min_energy', label: 'Min-control-energy: winding nearest the target', type: 'checkbox' },
+  { key: 'bank_feed_forward', label: 'Bank feed-forward (current density, τσ lead)', type: 'checkbox' },
+  { key: 'energy_height', label: 'Plan in energy height, not height', type: 'checkbox' },
+  { key: 'eta_at_planning_rate', label: 'η with τ360 at 80 % turn rate (eq. 65: full rate)', type: 'checkbox' },
+];
+
 export const ERROR_FIELDS = [
   { key: 'navigation', label: 'Navigation errors', type: 'checkbox' },
   { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 2 },
@@ -220,6 +233,13 @@ export function buildForms(getState, onChange) {
     const f = makeField(spec, 'opt', `options.${spec.key}`, `options.${spec.key}`);
     optionBox.appendChild(f.el);
     bind(f.input, f.spec, getState, onChange).label = f.label;
+  }
+  const additionBox = $('addition-fields');
+  additionBox.appendChild(h('h4', { class: 'group', text: 'Additions to the paper (all on = adaptive, all off = paper)' }));
+  for (const spec of ADDITION_FIELDS) {
+    const f = makeField(spec, 'add', `additions.${spec.key}`, `guidance_options.${spec.key}`);
+    additionBox.appendChild(f.el);
+    bind(f.input, f.spec, getState, onChange);
   }
   const errorBox = $('error-fields');
   errorBox.appendChild(h('h4', { class: 'group', text: 'Simulated errors' }));

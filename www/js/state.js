@@ -31,6 +31,19 @@ export const DEFAULT_ERRORS = {
   lift_factor: 1,
   drag_factor: 1,
 };
+/** The paper guidance's additions (`adaptive`: all on; `paper`: all off). */
+export const ADDITION_KEYS = [
+  'wind_error_estimate', 'periodic_replanning', 'final_heading_relaxation', 'measured_cross_track_rate',
+  'short_middle_ccc', 'stay_near_min_energy', 'bank_feed_forward', 'energy_height', 'eta_at_planning_rate',
+];
+const PAPER_GUIDANCES = ['paper', 'adaptive'];
+const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];
+/** The additions a guidance starts from. */
+export function baseAdditions(guidance) {
+  const on = guidance !== 'paper';
+  return Object.fromEntries(ADDITION_KEYS.map((k) => [k, on]));
+}
+
 export const DEFAULT_CAMPAIGN = {
   runs: 100,
   seed: 1,
@@ -54,7 +67,8 @@ export function defaultState(presetSpec) {
     target: { mode: 'local', latitude_deg: null, longitude_deg: null, elevation_m: null },
     final_heading: { auto: true, deg: 90 },
     release: { north_m: -300, east_m: -200, altitude_agl_m: 600, heading_deg: 0 },
-    guidance: 'paper',
+    guidance: 'adaptive',
+    additions: baseAdditions('adaptive'),
     longitudinal_control: true,
     options: { ...DEFAULT_OPTIONS },
     errors: { ...DEFAULT_ERRORS },
@@ -122,7 +136,8 @@ export function sanitizeState(raw, presetSpecs) {
   }
   if (isObj(raw.final_heading)) mergeTyped(s.final_heading, raw.final_heading);
   mergeTyped(s.release, raw.release);
-  if (['paper', 'homing', 't-approach'].includes(raw.guidance)) s.guidance = raw.guidance;
+  if (GUIDANCES.includes(raw.guidance)) s.guidance = raw.guidance;
+  s.additions = mergeTyped(baseAdditions(s.guidance), raw.additions);
   if (typeof raw.longitudinal_control === 'boolean') s.longitudinal_control = raw.longitudinal_control;
   mergeTyped(s.options, raw.options);
   mergeTyped(s.errors, raw.errors);
@@ -174,6 +189,11 @@ export function toScenario(state, presetSpecs) {
   doc.final_heading_deg = state.final_heading.auto ? null : state.final_heading.deg;
   doc.release = { ...state.release };
   doc.guidance = state.guidance;
+  if (PAPER_GUIDANCES.includes(state.guidance)) {
+    const base = baseAdditions(state.guidance);
+    const changedKeys = ADDITION_KEYS.filter((k) => state.additions[k] !== base[k]);
+    if (changedKeys.length) doc.guidance_options = Object.fromEntries(changedKeys.map((k) => [k, state.additions[k]]));
+  }
   doc.longitudinal_control = state.longitudinal_control;
   doc.options = { ...state.options };
   doc.errors = { ...state.errors };
@@ -190,7 +210,7 @@ export function toScenario(state, presetSpecs) {
 export function fromScenario(doc, current, presetSpecs) {
   if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
   const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
-  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
+  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'guidance_options', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
   for (const k of Object.keys(doc)) if (!known.includes(k)) throw new Error(`scenario.${k}: unknown field`);
   if (doc.canopy !== undefined) {
     if (!isObj(doc.canopy)) throw new Error('scenario.canopy: expected an object');
@@ -249,8 +269,19 @@ export function fromScenario(doc, current, presetSpecs) {
     mergeTyped(s.release, doc.release);
   }
   if (doc.guidance !== undefined) {
-    if (!['paper', 'homing', 't-approach'].includes(doc.guidance)) throw new Error('scenario.guidance: expected paper, homing or t-approach');
+    if (!GUIDANCES.includes(doc.guidance)) throw new Error('scenario.guidance: expected paper, adaptive, homing or t-approach');
     s.guidance = doc.guidance;
+  } else {
+    s.guidance = 'adaptive';
+  }
+  s.additions = baseAdditions(s.guidance);
+  if (doc.guidance_options !== undefined) {
+    if (!isObj(doc.guidance_options)) throw new Error('scenario.guidance_options: expected an object');
+    for (const [k, v] of Object.entries(doc.guidance_options)) {
+      if (!ADDITION_KEYS.includes(k)) throw new Error(`scenario.guidance_options.${k}: unknown guidance option`);
+      if (typeof v !== 'boolean') throw new Error(`scenario.guidance_options.${k}: expected true or false`);
+      s.additions[k] = v;
+    }
   }
   if (typeof doc.longitudinal_control === 'boolean') s.longitudinal_control = doc.longitudinal_control;
   if (doc.options !== undefined) mergeTyped(s.options, doc.options);

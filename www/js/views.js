@@ -149,7 +149,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
   const shownPlan = flight?.initial_plan || plan;
   const rmin = shownPlan?.min_turn_radius_m ?? plan?.min_turn_radius_m;
   const finalDeg = flight?.required_heading_deg ?? shownPlan?.final_heading_deg;
-  const planLabel = (kind) => (state.guidance === 'paper' ? `planned (${phaseLabel(kind)})` : `paper planner's plan (${phaseLabel(kind)}), for comparison`);
+  const planLabel = (kind) => (['paper', 'adaptive'].includes(state.guidance) ? `planned (${phaseLabel(kind)})` : `paper planner's plan (${phaseLabel(kind)}), for comparison`);
   if (rmin > 0) {
     layers.push({ type: 'circle', cx: 0, cy: 0, r: rmin * L, color: '#555', dash: [4, 3], width: 1, label: 'R_min' });
     layers.push({ type: 'circle', cx: 0, cy: 0, r: 2 * rmin * L, color: '#999', dash: [8, 4], width: 1, label: '2 R_min' });

@@ -81,9 +81,13 @@ enum Command {
     Simulate {
         /// The scenario JSON.
         scenario: PathBuf,
-        /// Guidance law (overrides the scenario's).
-        #[arg(long, value_parser = ["paper", "homing", "t-approach"])]
+        /// Guidance law (overrides the scenario's; the scenario's default is adaptive).
+        #[arg(long, value_parser = ["paper", "adaptive", "homing", "t-approach"])]
         guidance: Option<String>,
+        /// Switch one addition of the paper guidance, NAME=on|off (repeatable; README,
+        /// "Departures from the paper").
+        #[arg(long = "guidance-option", value_name = "NAME=on|off")]
+        guidance_options: Vec<String>,
         /// Print JSON (with the time histories).
         #[arg(long)]
         json: bool,
@@ -101,6 +105,12 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Guidance law (overrides the scenario's and its campaign's).
+        #[arg(long, value_parser = ["paper", "adaptive", "homing", "t-approach"])]
+        guidance: Option<String>,
+        /// Switch one addition of the paper guidance, NAME=on|off (repeatable).
+        #[arg(long = "guidance-option", value_name = "NAME=on|off")]
+        guidance_options: Vec<String>,
         /// Print the JSON report.
         #[arg(long)]
         json: bool,
@@ -202,15 +212,25 @@ pub fn run() -> ExitCode {
         Command::Simulate {
             scenario,
             guidance,
+            guidance_options,
             json,
-        } => sim::simulate(&scenario, guidance.as_deref(), json),
+        } => sim::simulate(&scenario, guidance.as_deref(), &guidance_options, json),
         Command::Montecarlo {
             scenario,
             runs,
             seed,
             threads: t,
+            guidance,
+            guidance_options,
             json,
-        } => sim::montecarlo(&scenario, runs, seed, threads(t), json),
+        } => sim::montecarlo(
+            &scenario,
+            runs,
+            seed,
+            threads(t),
+            (guidance.as_deref(), &guidance_options),
+            json,
+        ),
         Command::Paper {
             soundings,
             runs,

@@ -13,12 +13,40 @@ use parafoil_planner::Error;
 
 use super::{print_json_with, read_scenario, to_json};
 
-/// `parafoil simulate SCENARIO.json [--guidance G] [--json]`.
-pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), Error> {
-    let mut prepared = read_scenario(path)?;
+/// Applies `--guidance` and `--guidance-option NAME=on|off` to the scenario.
+fn choose_guidance(
+    scenario: &mut parafoil_planner::scenario::Scenario,
+    guidance: Option<&str>,
+    options: &[String],
+) -> Result<(), Error> {
     if let Some(g) = guidance {
-        prepared.scenario.guidance = GuidanceKind::from_id(g)?;
+        scenario.guidance = GuidanceKind::from_id(g)?;
     }
+    for o in options {
+        let bad = || Error::InvalidParameter {
+            field: "--guidance-option".into(),
+            message: format!("expected NAME=on|off, got {o:?}"),
+        };
+        let (name, value) = o.split_once('=').ok_or_else(bad)?;
+        let on = match value {
+            "on" | "true" => true,
+            "off" | "false" => false,
+            _ => return Err(bad()),
+        };
+        scenario.guidance_options.set(name, on)?;
+    }
+    Ok(())
+}
+
+/// `parafoil simulate SCENARIO.json [--guidance G] [--guidance-option NAME=on|off]… [--json]`.
+pub fn simulate(
+    path: &Path,
+    guidance: Option<&str>,
+    guidance_options: &[String],
+    json: bool,
+) -> Result<(), Error> {
+    let mut prepared = read_scenario(path)?;
+    choose_guidance(&mut prepared.scenario, guidance, guidance_options)?;
     let start = Instant::now();
     let out = api::simulate(&prepared)?;
     let elapsed = start.elapsed();
@@ -128,10 +156,15 @@ pub fn montecarlo(
     runs: Option<usize>,
     seed: Option<u64>,
     threads: usize,
+    (guidance, guidance_options): (Option<&str>, &[String]),
     json: bool,
 ) -> Result<(), Error> {
-    let prepared = read_scenario(path)?;
+    let mut prepared = read_scenario(path)?;
+    choose_guidance(&mut prepared.scenario, guidance, guidance_options)?;
     let mut spec: CampaignSpec = prepared.scenario.campaign.unwrap_or_default();
+    if guidance.is_some() {
+        spec.guidance = None;
+    }
     if let Some(r) = runs {
         spec.runs = r;
     }

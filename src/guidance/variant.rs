@@ -1,0 +1,224 @@
+//! The paper guidance's own configuration: its Sec. IV/VI settings and one named switch per
+//! departure from the published algorithm, so that `paper` (every switch off) is the algorithm
+//! of Secs. IV–VI and `adaptive` (every switch on) is ours. The scenario layer maps its JSON
+//! document onto these types (`crate::api`); the guidance never sees the document.
+//!
+//! Readings the paper forces on us (kept in both variants, each stated where it is made):
+//! - Tracking gains (Sec. V gives none): the rule in [`crate::guidance::tracking`]; with eq. 102
+//!   the damping is lowered so that the steady cross-track offset eq. 102 leaves under the
+//!   paper's wind-error bound is bounded ([`crate::guidance::tracking::TrackingGains`]).
+//! - Bank command limit: the full ψ̇max of Table 2 (Sec. VI plans at 80 % "to allow sufficient
+//!   control margin for the tracking controller", so the controller may use the rest).
+//! - Longitudinal sign: ε = −k e_a with our brake model's direction (Sec. V, eq. 104 and
+//!   `crate::model::aero`).
+//! - Planning density: the density halfway down (Sec. II gives V_G(ρ) but not the ρ to plan at).
+//! - Reference indexing by τ = height lost (Sec. II.B); the target configuration at τ_f.
+
+use crate::error::{check_range, Error, Result};
+
+/// One switch per departure of `adaptive` from the published algorithm (README, "Departures
+/// from the paper"). `false` everywhere is the paper ([`Additions::PAPER`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Additions {
+    /// Estimate the wind error W̃ (eq. 36) from the measured ground velocity (60 s low-pass)
+    /// and book it ahead into the wind-fixed position of eq. 30 (paper: a priori wind only).
+    pub wind_error_estimate: bool,
+    /// With lateral control only, replan at the rate limit (0.2 Hz) while more than τ_360 of
+    /// height is left (paper: replan only on the 10 m tracking-error threshold, Sec. VI).
+    pub periodic_replanning: bool,
+    /// When a plan would be homing (η < 0), give up the final heading for one the planner can
+    /// still fly (paper Sec. IV step 4d: track directly toward the target).
+    pub final_heading_relaxation: bool,
+    /// Cross-track rate from eq. 101 on the measured ground velocity (paper: eq. 102, the
+    /// equilibrium-glide estimate, no velocity measurement).
+    pub measured_cross_track_rate: bool,
+    /// Modified Dubins also tries the short-middle branch of LRL/RLR after the six words
+    /// (paper Sec. III.F: the six words only).
+    pub short_middle_ccc: bool,
+    /// Minimum-control-energy plans prefer the winding that stays nearest the target (paper
+    /// Sec. III.D–E: the least control energy).
+    pub stay_near_min_energy: bool,
+    /// Bank feed-forward at the current density and τ_σ ahead along the reference (paper
+    /// eq. 103: σ* of the reference as planned).
+    pub bank_feed_forward: bool,
+    /// Plan and index the reference in energy height h + ΔV²/2g (paper: τ = height).
+    pub energy_height: bool,
+    /// η's τ_360 at the planning limit (80 % of ψ̇max) instead of eq. 65's "one full turn at
+    /// maximum turn rate" (ψ̇max of Table 2).
+    pub eta_at_planning_rate: bool,
+}
+
+impl Additions {
+    /// The published algorithm: every addition off.
+    pub const PAPER: Additions = Additions {
+        wind_error_estimate: false,
+        periodic_replanning: false,
+        final_heading_relaxation: false,
+        measured_cross_track_rate: false,
+        short_middle_ccc: false,
+        stay_near_min_energy: false,
+        bank_feed_forward: false,
+        energy_height: false,
+        eta_at_planning_rate: false,
+    };
+
+    /// Ours: every addition on.
+    pub const ADAPTIVE: Additions = Additions {
+        wind_error_estimate: true,
+        periodic_replanning: true,
+        final_heading_relaxation: true,
+        measured_cross_track_rate: true,
+        short_middle_ccc: true,
+        stay_near_min_energy: true,
+        bank_feed_forward: true,
+        energy_height: true,
+        eta_at_planning_rate: true,
+    };
+
+    /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
+    pub const NAMES: [&'static str; 9] = [
+        "wind_error_estimate",
+        "periodic_replanning",
+        "final_heading_relaxation",
+        "measured_cross_track_rate",
+        "short_middle_ccc",
+        "stay_near_min_energy",
+        "bank_feed_forward",
+        "energy_height",
+        "eta_at_planning_rate",
+    ];
+
+    /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
+    pub fn switch_mut(&mut self, name: &str) -> Result<&mut bool> {
+        Ok(match name {
+            "wind_error_estimate" => &mut self.wind_error_estimate,
+            "periodic_replanning" => &mut self.periodic_replanning,
+            "final_heading_relaxation" => &mut self.final_heading_relaxation,
+            "measured_cross_track_rate" => &mut self.measured_cross_track_rate,
+            "short_middle_ccc" => &mut self.short_middle_ccc,
+            "stay_near_min_energy" => &mut self.stay_near_min_energy,
+            "bank_feed_forward" => &mut self.bank_feed_forward,
+            "energy_height" => &mut self.energy_height,
+            "eta_at_planning_rate" => &mut self.eta_at_planning_rate,
+            other => {
+                return Err(Error::InvalidParameter {
+                    field: "guidance_options".into(),
+                    message: format!(
+                        "unknown guidance option {other:?}; known: {}",
+                        Self::NAMES.join(", ")
+                    ),
+                })
+            }
+        })
+    }
+
+    /// Whether the guidance reads the navigation's ground velocity (Table 3 lists no such
+    /// channel; the GPS velocity sensor of `crate::sim::navigation` supplies it).
+    pub fn uses_ground_velocity(&self) -> bool {
+        self.wind_error_estimate || self.measured_cross_track_rate
+    }
+}
+
+/// The paper guidance's settings (Sec. IV and VI) and its additions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperSettings {
+    /// Above this altitude margin the planner manages energy (Sec. IV: 5).
+    pub energy_management_margin: f64,
+    /// Above this margin minimum-control-energy paths are planned, below it modified Dubins
+    /// (Sec. IV: 1).
+    pub min_control_energy_margin: f64,
+    /// Replan when the tracking error exceeds this, m (Sec. VI: 10).
+    pub replan_threshold_m: f64,
+    /// Replan at most this often, Hz (Sec. VI: 0.2).
+    pub replan_rate_hz: f64,
+    /// Replan every guidance cycle instead (closed-loop guidance, Sec. IV).
+    pub replan_every_cycle: bool,
+    /// Samples in a planned reference trajectory.
+    pub reference_samples: usize,
+    /// The departures from the published algorithm.
+    pub additions: Additions,
+}
+
+impl PaperSettings {
+    /// The paper's Sec. IV/VI values with `additions`.
+    pub fn with_additions(additions: Additions) -> Self {
+        Self {
+            energy_management_margin: 5.0,
+            min_control_energy_margin: 1.0,
+            replan_threshold_m: 10.0,
+            replan_rate_hz: 0.2,
+            replan_every_cycle: false,
+            reference_samples: 400,
+            additions,
+        }
+    }
+
+    /// Validates the settings, naming the field at fault (`options.` as in the scenario).
+    pub fn validate(&self) -> Result<()> {
+        check_range(
+            "options.min_control_energy_margin",
+            self.min_control_energy_margin,
+            0.0,
+            100.0,
+        )?;
+        check_range(
+            "options.energy_management_margin",
+            self.energy_management_margin,
+            self.min_control_energy_margin,
+            1000.0,
+        )?;
+        check_range(
+            "options.replan_threshold_m",
+            self.replan_threshold_m,
+            0.0,
+            1e6,
+        )?;
+        check_range("options.replan_rate_hz", self.replan_rate_hz, 1e-3, 100.0)?;
+        if !(20..=20_000).contains(&self.reference_samples) {
+            return Err(Error::InvalidParameter {
+                field: "options.reference_samples".into(),
+                message: format!("must be 20 to 20000, got {}", self.reference_samples),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Which guidance law flies, with the paper guidance's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// The paper's planner and tracking controller (published or with additions).
+    Paper(PaperSettings),
+    /// Direct homing (baseline).
+    Homing,
+    /// Jann-style T-approach (baseline).
+    TApproach,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_reach_every_switch_once() {
+        let mut a = Additions::PAPER;
+        for name in Additions::NAMES {
+            let s = a.switch_mut(name).unwrap();
+            assert!(!*s, "{name} starts off");
+            *s = true;
+        }
+        assert_eq!(a, Additions::ADAPTIVE);
+        assert!(a.switch_mut("no_such_switch").is_err());
+    }
+
+    #[test]
+    fn only_two_switches_read_ground_velocity() {
+        assert!(!Additions::PAPER.uses_ground_velocity());
+        for name in Additions::NAMES {
+            let mut a = Additions::PAPER;
+            *a.switch_mut(name).unwrap() = true;
+            let expected = matches!(name, "wind_error_estimate" | "measured_cross_track_rate");
+            assert_eq!(a.uses_ground_velocity(), expected, "{name}");
+        }
+    }
+}

@@ -1,0 +1,357 @@
+//! The paper guidance's variants (issue 17): `paper` is the published algorithm, `adaptive` is
+//! the paper plus every addition, and each addition is a switch (`guidance_options`) that
+//! changes what it says it changes. Whole flights through `api::simulate` for the equality and
+//! the flight-level effects; single guidance cycles of `PaperGuidance` for the cycle-level ones.
+
+use glam::DVec2;
+use parafoil_planner::api::{self, FlightOutput, Prepared};
+use parafoil_planner::guidance::paper::{PaperGuidance, PaperGuidanceConfig};
+use parafoil_planner::guidance::variant::{Additions, PaperSettings};
+use parafoil_planner::guidance::{GuidanceLaw, Navigation};
+use parafoil_planner::model::canopy::Preset;
+use parafoil_planner::wind::profile::WindProfile;
+
+/// A scenario with every error on, so that every addition has something to do.
+fn scenario(guidance: &str, options: &str, lateral_only: bool) -> String {
+    format!(
+        r#"{{ "canopy": {{ "preset": "parafoil-1" }}, "guidance": "{guidance}",
+             "guidance_options": {{ {options} }},
+             "wind": {{ "kind": "constant", "from_deg": 270, "speed_ms": 5 }},
+             "release": {{ "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 }},
+             "longitudinal_control": {},
+             "errors": {{ "navigation": true, "wind_error_fraction": 0.2, "mass_factor": 1.05 }},
+             "seed": 7 }}"#,
+        !lateral_only
+    )
+}
+
+fn fly(json: &str) -> FlightOutput {
+    api::simulate(&Prepared::from_json(json).unwrap()).unwrap()
+}
+
+fn all_switches(on: bool) -> String {
+    Additions::NAMES
+        .iter()
+        .map(|n| format!("\"{n}\": {on}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn same_flight(a: &FlightOutput, b: &FlightOutput) -> bool {
+    a.hash == b.hash
+        && a.t_s.len() == b.t_s.len()
+        && a.north_m
+            .iter()
+            .zip(&b.north_m)
+            .chain(a.east_m.iter().zip(&b.east_m))
+            .all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+#[test]
+fn all_switches_on_is_adaptive_and_all_off_is_paper() {
+    for lateral_only in [false, true] {
+        let adaptive = fly(&scenario("adaptive", "", lateral_only));
+        let paper = fly(&scenario("paper", "", lateral_only));
+        let paper_all_on = fly(&scenario("paper", &all_switches(true), lateral_only));
+        let adaptive_all_off = fly(&scenario("adaptive", &all_switches(false), lateral_only));
+        assert!(
+            same_flight(&adaptive, &paper_all_on),
+            "lateral only {lateral_only}"
+        );
+        assert!(
+            same_flight(&paper, &adaptive_all_off),
+            "lateral only {lateral_only}"
+        );
+        assert!(!same_flight(&adaptive, &paper));
+        // The default guidance is adaptive.
+        let default =
+            fly(&scenario("adaptive", "", lateral_only).replace(r#""guidance": "adaptive","#, ""));
+        assert!(same_flight(&default, &adaptive));
+        println!(
+            "lateral only {lateral_only}: adaptive miss {:.2} m, paper miss {:.2} m",
+            adaptive.miss_m, paper.miss_m
+        );
+    }
+}
+
+#[test]
+fn every_switch_changes_the_flight_it_applies_to() {
+    // Each switch, toggled alone from adaptive, changes the flight (in the lateral-only mode for
+    // the switch that only acts there).
+    for name in Additions::NAMES {
+        let lateral_only = name == "periodic_replanning";
+        let base = fly(&scenario("adaptive", "", lateral_only));
+        let off = fly(&scenario(
+            "adaptive",
+            &format!("\"{name}\": false"),
+            lateral_only,
+        ));
+        // Modified Dubins' short-middle words, the heading relaxation and the stay-near winding
+        // act only in the geometries that need them (this drop has none); their own tests show
+        // them acting (below, and in `planning::hybrid`).
+        if matches!(
+            name,
+            "short_middle_ccc" | "final_heading_relaxation" | "stay_near_min_energy"
+        ) {
+            continue;
+        }
+        assert!(!same_flight(&base, &off), "{name} off flies the same drop");
+    }
+}
+
+#[test]
+fn unknown_guidance_options_are_rejected_by_name() {
+    let err = Prepared::from_json(&scenario("adaptive", "\"no_such\": true", false))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("guidance_options") && err.contains("no_such"),
+        "{err}"
+    );
+    let err = Prepared::from_json(&scenario("adaptive", "\"energy_height\": 1", false))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("energy_height"), "{err}");
+}
+
+#[test]
+fn periodic_replanning_adds_replans_above_one_turn() {
+    let on = fly(&scenario("paper", "\"periodic_replanning\": true", true));
+    let off = fly(&scenario("paper", "", true));
+    let perf = Preset::Parafoil1.canopy().performance(1.2);
+    let tau_360 = perf.tau_360();
+    let above = |f: &FlightOutput| {
+        f.plans
+            .iter()
+            .filter(|p| p.height_agl_m.first().is_some_and(|&h| h > tau_360))
+            .count()
+    };
+    println!(
+        "plans above τ_360 = {tau_360:.0} m: {} with, {} without",
+        above(&on),
+        above(&off)
+    );
+    // At 0.2 Hz from 600 m down to τ_360 (~60 s of flight): several times the threshold replans.
+    assert!(above(&on) >= above(&off) + 5);
+    // Consecutive periodic replans are the rate limit apart.
+    let times: Vec<f64> = on.plans.iter().map(|p| p.time_s).collect();
+    assert!(times.windows(2).all(|w| w[1] - w[0] >= 5.0 - 1e-6));
+    // With longitudinal control it does nothing.
+    assert!(same_flight(
+        &fly(&scenario("paper", "\"periodic_replanning\": true", false)),
+        &fly(&scenario("paper", "", false))
+    ));
+}
+
+/// Out of reach with the final heading (P2, 300 m short of the target at 300 m, told to land
+/// heading south, behind it): the paper homes, the relaxation plans a path that is not homing.
+#[test]
+fn heading_relaxation_replaces_homing() {
+    let json = |options: &str| {
+        format!(
+            r#"{{ "canopy": {{ "preset": "parafoil-2" }}, "guidance": "paper",
+                 "guidance_options": {{ {options} }},
+                 "wind": {{ "kind": "constant", "from_deg": 0, "speed_ms": 0 }},
+                 "final_heading_deg": 180,
+                 "release": {{ "north_m": -300, "east_m": 0, "altitude_agl_m": 300, "heading_deg": 0 }} }}"#
+        )
+    };
+    let off = fly(&json(""));
+    let on = fly(&json("\"final_heading_relaxation\": true"));
+    assert_eq!(off.plans[0].kind, "homing");
+    assert!(on.plans.iter().any(|p| p.kind != "homing"));
+    println!(
+        "miss: homing {:.1} m, relaxed {:.1} m",
+        off.miss_m, on.miss_m
+    );
+    assert!(on.miss_m < off.miss_m);
+}
+
+#[test]
+fn eta_turn_rate_switch_sets_tau_360() {
+    let off = fly(&scenario("paper", "", false));
+    let on = fly(&scenario("paper", "\"eta_at_planning_rate\": true", false));
+    let (a, b) = (
+        off.initial_plan.as_ref().unwrap(),
+        on.initial_plan.as_ref().unwrap(),
+    );
+    let canopy = Preset::Parafoil1.canopy();
+    // Both at the density halfway down (the planning density), full rate vs 80 %.
+    let prepared = Prepared::from_json(&scenario("paper", "", false)).unwrap();
+    let rho = prepared.wind.density(300.0);
+    let full = canopy.performance_with_fraction(rho, 1.0).tau_360();
+    let planning = canopy.performance(rho).tau_360();
+    // (The plan's density is at half the *measured* height: the ≤ 1.7 m altitude error moves
+    // τ_360 by ≲ 1e-4 relative.)
+    assert!(
+        (a.tau_360_m - full).abs() < 5e-4 * full,
+        "{} {full}",
+        a.tau_360_m
+    );
+    assert!((b.tau_360_m - planning).abs() < 5e-4 * planning);
+    assert!(a.tau_360_m < 0.9 * b.tau_360_m);
+    // η = (τ_f − τ_min)/τ_360: same τ_min and τ_f, so η scales with 1/τ_360.
+    assert!((a.tau_min_m - b.tau_min_m).abs() < 1e-9 && (a.tau_f_m - b.tau_f_m).abs() < 1e-9);
+    let ratio = a.altitude_margin / b.altitude_margin;
+    assert!((ratio - b.tau_360_m / a.tau_360_m).abs() < 1e-9, "{ratio}");
+}
+
+/// A guidance for single cycles: P1 in a 6 m/s west wind, final heading north.
+fn guidance(additions: Additions, longitudinal: bool) -> PaperGuidance {
+    PaperGuidance::new(PaperGuidanceConfig {
+        canopy: Preset::Parafoil1.canopy(),
+        wind: WindProfile::constant(270.0, 6.0, 0.0).unwrap(),
+        final_heading: 0.0,
+        settings: PaperSettings::with_additions(additions),
+        longitudinal_control: longitudinal,
+    })
+    .unwrap()
+}
+
+fn nav(t: f64, ground_velocity: DVec2) -> Navigation {
+    Navigation {
+        time: t,
+        position: DVec2::new(-150.0, -100.0),
+        height: 300.0 - 3.0 * t,
+        heading: 0.3,
+        ground_velocity,
+    }
+}
+
+fn with(name: &str) -> Additions {
+    let mut a = Additions::PAPER;
+    *a.switch_mut(name).unwrap() = true;
+    a
+}
+
+#[test]
+fn wind_error_estimate_learns_from_ground_velocity_and_moves_the_wind_fixed_position() {
+    // The canopy flies heading 0.3 rad at ~8.5 m/s in the a priori 6 m/s eastward wind, but the
+    // GPS says 3 m/s more to the north: an unknown wind error.
+    let (s, c) = libm::sincos(0.3);
+    let truth = DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0) + DVec2::new(3.0, 0.0);
+    for (additions, learns) in [
+        (Additions::PAPER, false),
+        (with("wind_error_estimate"), true),
+    ] {
+        let mut g = guidance(additions, true);
+        let mut starts = Vec::new();
+        for k in 0..600 {
+            let n = nav(0.1 * k as f64, truth);
+            g.update(&n);
+            starts.push(g.plan().reference.points.first().map(|p| (p.x, p.y)));
+        }
+        let w = g.wind_error_estimate();
+        if learns {
+            // After a minute (one filter time constant) most of the 3 m/s, toward the north.
+            assert!(w.x > 1.0 && w.x < 3.5 && w.y.abs() < 1.5, "{w}");
+        } else {
+            assert_eq!(w, DVec2::ZERO);
+        }
+    }
+    // The estimate is booked ahead into the wind-fixed position the planner starts from.
+    let mut a = guidance(Additions::PAPER, true);
+    let mut b = guidance(with("wind_error_estimate"), true);
+    let (mut pa, mut pb) = (None, None);
+    for k in 0..600 {
+        let n = nav(0.1 * k as f64, truth);
+        a.update(&n);
+        b.update(&n);
+        if k == 599 {
+            pa = Some(a.wind_fixed_config(&n));
+            pb = Some(b.wind_fixed_config(&n));
+        }
+    }
+    // `wind_fixed_config` is the a priori mapping (eq. 30) for both; the estimate enters the
+    // planning start, which differs: the plans made in the last minute differ.
+    assert_eq!(pa, pb);
+    assert_ne!(a.plan().reference.points, b.plan().reference.points);
+}
+
+#[test]
+fn eq_101_reads_the_ground_velocity_and_eq_102_does_not() {
+    let v1 = DVec2::new(8.0, 8.0);
+    let v2 = DVec2::new(8.0, 4.0);
+    for (additions, reads) in [
+        (Additions::PAPER, false),
+        (with("measured_cross_track_rate"), true),
+    ] {
+        let mut a = guidance(additions, true);
+        let mut b = guidance(additions, true);
+        a.update(&nav(0.0, v1));
+        b.update(&nav(0.0, v1));
+        let (ca, cb) = (a.update(&nav(0.1, v1)), b.update(&nav(0.1, v2)));
+        assert_eq!(ca != cb, reads, "{additions:?}: {ca:?} {cb:?}");
+    }
+    assert!(!Additions::PAPER.uses_ground_velocity());
+}
+
+#[test]
+fn energy_height_switch_sets_tau() {
+    let paper = guidance(Additions::PAPER, true);
+    let energy = guidance(with("energy_height"), true);
+    assert_eq!(paper.energy_height(300.0), 300.0);
+    // Aloft the canopy flies faster (thinner air): the kinetic energy it gives back on the way
+    // down adds glide height.
+    let e = energy.energy_height(300.0);
+    assert!(e > 300.0 && e < 303.0, "{e}");
+    assert_eq!(energy.energy_height(0.0), 0.0);
+}
+
+#[test]
+fn bank_feed_forward_changes_the_bank_in_turns_only() {
+    // Calm air, final heading north: the ground frame is the planning frame. Fly exactly on the
+    // reference (τ indexed by height, energy height off) in a turn and on a straight.
+    let run = |additions: Additions| {
+        let mut g = PaperGuidance::new(PaperGuidanceConfig {
+            canopy: Preset::Parafoil1.canopy(),
+            wind: WindProfile::calm(),
+            final_heading: 0.0,
+            settings: PaperSettings::with_additions(additions),
+            longitudinal_control: true,
+        })
+        .unwrap();
+        let start = Navigation {
+            time: 0.0,
+            position: DVec2::new(-200.0, 150.0),
+            height: 200.0,
+            heading: 2.0,
+            ground_velocity: DVec2::ZERO,
+        };
+        g.update(&start);
+        let plan = g.plan().clone();
+        let mut out = Vec::new();
+        for (k, p) in plan.reference.points.iter().enumerate().skip(1).step_by(7) {
+            let n = Navigation {
+                time: 0.01 * k as f64,
+                position: DVec2::new(p.x, p.y),
+                height: plan.tau_f - p.tau,
+                heading: p.psi.rem_euclid(core::f64::consts::TAU),
+                ground_velocity: DVec2::ZERO,
+            };
+            if n.height < 10.0 {
+                break;
+            }
+            let c = g.update(&n);
+            out.push((p.bank, c.bank));
+        }
+        out
+    };
+    let paper = run(Additions::PAPER);
+    let ff = run(with("bank_feed_forward"));
+    // On the reference the paper commands σ* itself (eq. 103 with zero errors).
+    for &(reference, command) in &paper {
+        assert!((command - reference).abs() < 0.02, "{reference} {command}");
+    }
+    assert!(paper.iter().zip(&ff).any(|(a, b)| (a.1 - b.1).abs() > 1e-3));
+}
+
+#[test]
+fn planner_switches_reach_the_planner() {
+    let g = guidance(Additions::PAPER, true);
+    assert_eq!(*g.additions(), Additions::PAPER);
+    let g = guidance(Additions::ADAPTIVE, true);
+    assert_eq!(*g.additions(), Additions::ADAPTIVE);
+}
