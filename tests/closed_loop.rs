@@ -13,7 +13,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
+pub const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
 
 fn scenario(preset: Preset, wind: WindSource) -> Scenario {
     let json = format!(

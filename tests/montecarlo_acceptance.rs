@@ -22,7 +22,7 @@ pub fn landing_digest(results: &[RunResult]) -> u64 {
 }
 
 /// Golden digest of [`GOLDEN_CAMPAIGN`]: 5 runs, all the paper's dispersions, seed 1.
-pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
+pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5e07_5416_bd9e_b611;
 
 /// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
 pub const GOLDEN_CAMPAIGN: &str = r#"{

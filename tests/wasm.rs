@@ -125,9 +125,9 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
+const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5e07_5416_bd9e_b611;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },

@@ -11,6 +11,7 @@
 //! | altitude | Gauss–Markov bias + white noise | 0.5 m + 0.15 m | 60 s | ±1.7 m |
 //! | heading (air-relative) | Gauss–Markov | 2° | 10 s | none |
 //! | ground-track direction of the reported ground velocity | Gauss–Markov | 2° | 10 s | none |
+//! | ground velocity (GPS; **not in Table 3**) | white noise per axis, 0.2 s latency | 0.1 m/s | – | none |
 //!
 //! Why: a bias of about a third of the bound keeps the table's "< 1 m" / "< 1.7 m" true at the
 //! 3σ level, and the hard bound (saturation) makes it true always. Sixty seconds is typical of GPS
@@ -19,6 +20,16 @@
 //! table says; we correlate them over 10 s because an IMU/GPS heading is a filtered estimate whose
 //! error wanders rather than jumps (white 2° noise at 10 Hz would be mostly filtered by τ_σ and is
 //! the easier case for the guidance).
+//!
+//! **Ground velocity is not a Table 3 channel.** The paper's guidance (eq. 102) needs none; the
+//! `adaptive` additions that read it (the wind-error estimate, eq. 101:
+//! `crate::guidance::variant::Additions::uses_ground_velocity`) get it from a GPS velocity
+//! sensor modelled here: the truth ground velocity of `velocity_latency_s` ago (linearly
+//! interpolated between measurements; the velocity solution of a low-cost receiver is a few
+//! tenths of a second old), plus white noise of `velocity_noise_sigma_ms` per axis (0.1 m/s 1σ:
+//! the order of the speed accuracy low-cost GPS receivers quote, ~0.05 m/s, doubled for a
+//! swinging payload's antenna), turned by the second angle channel. Its noise comes from a random
+//! stream of its own, so switching the sensor changes no other channel's draws.
 //!
 //! Every process is propagated exactly for the elapsed time between measurements
 //! (x ← a·x + σ√(1−a²)·n, a = e^(−Δt/T)) and starts from its stationary distribution.
@@ -32,6 +43,9 @@ use crate::frames::{deg_to_rad, wrap_two_pi};
 use crate::guidance::Navigation;
 use crate::sim::truth::TruthState;
 use crate::sim::wind_error::Gaussian;
+
+/// Stream offset of the GPS velocity noise (XORed into the navigation stream).
+const VELOCITY_STREAM: u64 = 0x5650_4753;
 
 /// Settings of the navigation errors (see the module table for the defaults and why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -61,7 +75,18 @@ pub struct NavigationErrorConfig {
     pub track_sigma_deg: f64,
     /// Correlation time of both angle channels, s.
     pub angle_correlation_time_s: f64,
+    /// 1σ white noise of the GPS ground velocity per axis, m/s (not a Table 3 channel).
+    pub velocity_noise_sigma_ms: f64,
+    /// Age of the GPS ground velocity, s (at most [`MAX_VELOCITY_LATENCY_S`]).
+    pub velocity_latency_s: f64,
 }
+
+/// Largest GPS velocity latency accepted, s.
+pub const MAX_VELOCITY_LATENCY_S: f64 = 2.0;
+
+/// Velocity history kept for the latency: enough for [`MAX_VELOCITY_LATENCY_S`] at the highest
+/// guidance rate (100 Hz).
+const VELOCITY_HISTORY: usize = 256;
 
 impl Default for NavigationErrorConfig {
     fn default() -> Self {
@@ -78,6 +103,8 @@ impl Default for NavigationErrorConfig {
             heading_sigma_deg: 2.0,
             track_sigma_deg: 2.0,
             angle_correlation_time_s: 10.0,
+            velocity_noise_sigma_ms: 0.1,
+            velocity_latency_s: 0.2,
         }
     }
 }
@@ -147,6 +174,18 @@ impl NavigationErrorConfig {
             self.angle_correlation_time_s,
             1e6,
         )?;
+        check_range(
+            &f("velocity_noise_sigma_ms"),
+            self.velocity_noise_sigma_ms,
+            0.0,
+            100.0,
+        )?;
+        check_range(
+            &f("velocity_latency_s"),
+            self.velocity_latency_s,
+            0.0,
+            MAX_VELOCITY_LATENCY_S,
+        )?;
         Ok(())
     }
 }
@@ -162,6 +201,8 @@ pub struct NavigationErrors {
     pub heading: f64,
     /// Rotation of the reported ground velocity's direction, radians.
     pub track: f64,
+    /// GPS velocity noise (north, east) of the latest measurement, m/s.
+    pub velocity_noise: DVec2,
 }
 
 /// One first-order Gauss–Markov process.
@@ -215,12 +256,21 @@ pub struct NavigationModel {
     track: GaussMarkov,
     last_time: Option<f64>,
     errors: NavigationErrors,
+    /// The GPS velocity's own noise stream.
+    velocity_rng: Gaussian,
+    /// Ring of (time, truth ground velocity) for the latency; `history_len` entries ending at
+    /// `history_head` (allocated once).
+    history: Box<[(f64, DVec2); VELOCITY_HISTORY]>,
+    history_head: usize,
+    history_len: usize,
 }
 
 impl NavigationModel {
     /// Builds the model; all randomness comes from `rng` (use a stream of its own).
     pub fn new(config: &NavigationErrorConfig, rng: ChaCha8Rng) -> Result<Self> {
         config.validate("navigation")?;
+        let mut velocity_rng = rng.clone();
+        velocity_rng.set_stream(rng.get_stream() ^ VELOCITY_STREAM);
         let mut rng = Gaussian::new(rng);
         let c = config;
         let north = GaussMarkov::new(
@@ -258,7 +308,37 @@ impl NavigationModel {
             track,
             last_time: None,
             errors: NavigationErrors::default(),
+            velocity_rng: Gaussian::new(velocity_rng),
+            history: Box::new([(f64::NAN, DVec2::ZERO); VELOCITY_HISTORY]),
+            history_head: 0,
+            history_len: 0,
         })
+    }
+
+    /// Records the truth ground velocity at `t` and returns the one `latency` earlier, linearly
+    /// interpolated between records (the oldest record before the history reaches that far).
+    fn delayed_velocity(&mut self, t: f64, v: DVec2, latency: f64) -> DVec2 {
+        self.history_head = (self.history_head + 1) % VELOCITY_HISTORY;
+        self.history[self.history_head] = (t, v);
+        self.history_len = (self.history_len + 1).min(VELOCITY_HISTORY);
+        if latency <= 0.0 {
+            return v;
+        }
+        let at = t - latency;
+        let mut newer = (t, v);
+        for k in 1..self.history_len {
+            let older = self.history[(self.history_head + VELOCITY_HISTORY - k) % VELOCITY_HISTORY];
+            if older.0 <= at {
+                let span = newer.0 - older.0;
+                if span <= 0.0 {
+                    return older.1;
+                }
+                let w = (at - older.0) / span;
+                return older.1 + (newer.1 - older.1) * w;
+            }
+            newer = older;
+        }
+        newer.1
     }
 
     /// The errors applied by the latest [`NavigationModel::measure`].
@@ -289,16 +369,29 @@ impl NavigationModel {
             }
             let height = (self.altitude.value + c.altitude_noise_sigma_m * rng.normal())
                 .clamp(-c.altitude_bound_m, c.altitude_bound_m);
+            let sigma = c.velocity_noise_sigma_ms;
+            let velocity_noise = if sigma > 0.0 {
+                let vr = &mut self.velocity_rng;
+                DVec2::new(sigma * vr.normal(), sigma * vr.normal())
+            } else {
+                DVec2::ZERO
+            };
             self.errors = NavigationErrors {
                 position,
                 height,
                 heading: self.heading.value,
                 track: self.track.value,
+                velocity_noise,
             };
         }
         let e = self.errors;
         let (s, c) = (libm::sin(e.track), libm::cos(e.track));
-        let v = ground_velocity;
+        let v = if self.config.enabled {
+            let latency = self.config.velocity_latency_s;
+            self.delayed_velocity(t, ground_velocity, latency) + e.velocity_noise
+        } else {
+            ground_velocity
+        };
         Navigation {
             time: t,
             position: truth.position() + e.position,
@@ -347,12 +440,16 @@ mod tests {
         )
         .unwrap();
         let (mut sum_h2, mut sum_track2, mut lag_corr, mut prev) = (0.0, 0.0, 0.0, 0.0);
+        let (mut sum_v, mut sum_v2) = (0.0, 0.0);
         let n = 200_000;
         for k in 0..n {
             let m = nav.measure(k as f64 * 0.1, &truth(), DVec2::new(5.0, 0.0));
             let e = nav.errors();
             assert!(e.position.length() <= 1.0 + 1e-12 && e.height.abs() <= 1.7 + 1e-12);
-            assert!((m.ground_velocity.length() - 5.0).abs() < 1e-9);
+            // The GPS velocity is noisy (not the exact magnitude any more).
+            let dv = m.ground_velocity.length() - 5.0;
+            sum_v += dv;
+            sum_v2 += dv * dv;
             sum_h2 += e.heading * e.heading;
             sum_track2 += e.track * e.track;
             lag_corr += e.heading * prev;
@@ -366,5 +463,51 @@ mod tests {
         );
         // One-step autocorrelation e^(−0.1/10) ≈ 0.99: time-correlated, not white.
         assert!(lag_corr / sum_h2 > 0.95);
+        // Speed error: unbiased, 1σ ≈ the per-axis 0.1 m/s (the track rotation adds ~1e-3).
+        let (mean, sd_v) = (sum_v / n as f64, libm::sqrt(sum_v2 / n as f64));
+        assert!(
+            mean.abs() < 2e-3 && (sd_v - 0.1).abs() < 0.01,
+            "{mean} {sd_v}"
+        );
+    }
+
+    #[test]
+    fn gps_velocity_lags_by_its_latency() {
+        let config = NavigationErrorConfig {
+            velocity_noise_sigma_ms: 0.0,
+            track_sigma_deg: 0.0,
+            ..NavigationErrorConfig::table3()
+        };
+        let mut nav = NavigationModel::new(&config, ChaCha8Rng::seed_from_u64(3)).unwrap();
+        // A velocity ramp v(t) = (t, 0): the reported one is v(t − 0.2 s).
+        for k in 0..50 {
+            let t = k as f64 * 0.1;
+            let m = nav.measure(t, &truth(), DVec2::new(t, 0.0));
+            if k >= 2 {
+                assert!((m.ground_velocity.x - (t - 0.2)).abs() < 1e-9, "{t}");
+            }
+        }
+        // The other channels draw the same numbers with or without the velocity noise.
+        let quiet = NavigationErrorConfig {
+            velocity_noise_sigma_ms: 0.0,
+            ..NavigationErrorConfig::table3()
+        };
+        let mut a = NavigationModel::new(&quiet, ChaCha8Rng::seed_from_u64(9)).unwrap();
+        let mut b = NavigationModel::new(
+            &NavigationErrorConfig::table3(),
+            ChaCha8Rng::seed_from_u64(9),
+        )
+        .unwrap();
+        for k in 0..100 {
+            let t = k as f64 * 0.1;
+            let (ma, mb) = (
+                a.measure(t, &truth(), DVec2::X),
+                b.measure(t, &truth(), DVec2::X),
+            );
+            assert_eq!(
+                (ma.position, ma.height, ma.heading),
+                (mb.position, mb.height, mb.heading)
+            );
+        }
     }
 }
