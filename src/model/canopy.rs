@@ -55,7 +55,7 @@ pub struct CanopySpec {
     pub max_brake: f64,
     /// How C_L and C_D change with brake in the truth model (a reading of Sec. VI; see
     /// [`BrakeModel`]). Default `rising-ld`.
-    #[serde(default, skip_serializing_if = "BrakeModel::is_default")]
+    #[serde(default)]
     pub brake_model: BrakeModel,
 }
 
