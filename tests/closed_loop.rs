@@ -13,7 +13,7 @@ use parafoil_planner::wind::source::WindSource;
 
 /// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
 /// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
+pub const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
 
 fn scenario(preset: Preset, wind: WindSource) -> Scenario {
     let json = format!(
@@ -254,6 +254,7 @@ fn same_scenario_and_seed_give_bit_identical_flights() {
 /// the wind error on, seed 7. tests/wasm.rs builds the same JSON.
 pub const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
   "errors": { "navigation": true, "wind_error_fraction": 0.2 },

@@ -137,12 +137,13 @@ fn malformed_input_is_an_error_not_a_panic() {
 // same scenarios, so both platforms are held to one value.
 
 /// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "5fe1f06678f07586";
+const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
 /// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0xac7a_446b_b584_447d;
+const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5e07_5416_bd9e_b611;
 
 const GOLDEN_SCENARIO: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
   "errors": { "navigation": true, "wind_error_fraction": 0.2 },
@@ -151,6 +152,7 @@ const GOLDEN_SCENARIO: &str = r#"{
 
 const GOLDEN_CAMPAIGN: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
+  "guidance": "adaptive",
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
   "campaign": { "runs": 5, "seed": 1 }
