@@ -445,6 +445,7 @@ pub fn drop_setup(prepared: &Prepared) -> crate::sim::drop::DropSetup {
         setup.wind_error = crate::sim::wind_error::WindErrorConfig {
             enabled: true,
             bound_fraction: s.errors.wind_error_fraction,
+            model: s.errors.wind_error_model,
             gust_sigma_ms: s.errors.gust_ms,
             ..Default::default()
         };

@@ -18,7 +18,7 @@ use crate::scenario::GuidanceKind;
 use crate::sim::drop::{fly, DropSetup, FlightRecord};
 use crate::sim::navigation::NavigationErrorConfig;
 use crate::sim::truth::Dispersions;
-use crate::sim::wind_error::WindErrorConfig;
+use crate::sim::wind_error::{WindErrorConfig, WindErrorModel};
 use crate::wind::profile::WindProfile;
 
 /// Most runs one campaign may hold.
@@ -45,6 +45,10 @@ pub struct CampaignSpec {
     pub drag_sigma: f64,
     /// Bound of the wind-error random walk as a fraction of V0 (eq. 107: 0.2).
     pub wind_error_fraction: f64,
+    /// Reading of the wind-error walk (`soft`, the default, or `bound`: |W̃| held at the bound,
+    /// the paper experiment's reading of Fig. 13; see [`crate::sim::wind_error`]).
+    #[serde(skip_serializing_if = "WindErrorModel::is_soft")]
+    pub wind_error_model: WindErrorModel,
     /// Navigation errors of Table 3.
     pub navigation: bool,
     /// Gust 1σ, m/s.
@@ -66,6 +70,7 @@ impl Default for CampaignSpec {
             lift_sigma: 0.05,
             drag_sigma: 0.05,
             wind_error_fraction: 0.2,
+            wind_error_model: WindErrorModel::Soft,
             navigation: true,
             gust_ms: 0.0,
             longitudinal_control: None,
@@ -461,6 +466,11 @@ impl Campaign {
         &self.prepared
     }
 
+    /// The wind profiles the runs draw from.
+    pub fn winds(&self) -> &[WindProfile] {
+        &self.winds
+    }
+
     /// Draws run `run`: a pure function of (campaign seed, run index).
     pub fn draw(&self, run: usize) -> RunDraw {
         let seed = run_seed(self.spec.seed, run as u64);
@@ -569,6 +579,7 @@ impl Campaign {
             setup.wind_error = WindErrorConfig {
                 enabled: true,
                 bound_fraction: self.spec.wind_error_fraction,
+                model: self.spec.wind_error_model,
                 gust_sigma_ms: self.spec.gust_ms,
                 ..WindErrorConfig::default()
             };
@@ -856,6 +867,7 @@ impl Campaign {
         s.errors = crate::scenario::Dispersions {
             navigation: self.spec.navigation,
             wind_error_fraction: self.spec.wind_error_fraction,
+            wind_error_model: self.spec.wind_error_model,
             gust_ms: self.spec.gust_ms,
             mass_factor: d.dispersions.mass_factor,
             lift_factor: d.dispersions.lift_factor,

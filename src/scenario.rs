@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::model::canopy::{Canopy, CanopySpec, Preset};
+use crate::sim::wind_error::WindErrorModel;
 
 /// Most bytes a scenario document may have (a pasted sounding rides inside it).
 pub const MAX_SCENARIO_BYTES: usize = 8 * 1024 * 1024;
@@ -221,6 +222,9 @@ pub struct Dispersions {
     pub navigation: bool,
     /// Bound of the wind-error random walk as a fraction of V0 (paper: 0.2; 0 = off).
     pub wind_error_fraction: f64,
+    /// Reading of the walk: `soft` (default) or `bound` (|W̃| held at the bound, Fig. 13).
+    #[serde(skip_serializing_if = "WindErrorModel::is_soft")]
+    pub wind_error_model: WindErrorModel,
     /// Gust standard deviation, m/s (0 = off).
     pub gust_ms: f64,
     /// True mass / nominal mass.
@@ -236,6 +240,7 @@ impl Default for Dispersions {
         Self {
             navigation: false,
             wind_error_fraction: 0.0,
+            wind_error_model: WindErrorModel::Soft,
             gust_ms: 0.0,
             mass_factor: 1.0,
             lift_factor: 1.0,

@@ -38,7 +38,7 @@ export interface Scenario {
   guidance?: GuidanceKind;
   longitudinal_control?: boolean;
   options?: Partial<{ energy_management_margin: number; min_control_energy_margin: number; replan_threshold_m: number; replan_rate_hz: number; replan_every_cycle: boolean; guidance_rate_hz: number; reference_samples: number }>;
-  errors?: Partial<{ navigation: boolean; wind_error_fraction: number; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;
+  errors?: Partial<{ navigation: boolean; wind_error_fraction: number; wind_error_model: 'soft' | 'bound'; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;
   seed?: number;
 }
 export interface GlidePerformance { glide_angle_deg: number; sink_rate_ms: number; min_turn_radius_m: number; planning_turn_radius_m: number; altitude_per_turn_m: number }
@@ -64,7 +64,7 @@ export interface MarginMapSpec { half_width_m: number; resolution: number }
 export interface MarginMap { resolution: number; half_width_m: number; altitude_agl_m: number; heading_deg: number; feasible_fraction: number; eta: Float64Array }
 export interface Track { through_north_m: number; through_east_m: number; heading_deg: number; half_length_m: number }
 export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
-export interface CampaignSpec { runs?: number; seed?: number; position_square_m?: number; random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
+export interface CampaignSpec { runs?: number; seed?: number; position_square_m?: number; random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; wind_error_model?: 'soft' | 'bound'; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
 export interface Progress { done: number; total: number; finished: boolean }
 export interface RunRecord {
   run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;

@@ -2,9 +2,19 @@
 //!
 //! Truth wind = a priori profile W_ap(h) + unknown error W̃(t) (eq. 36). The error has two parts:
 //!
-//! 1. **Bounded random walk** in magnitude and direction, |W̃| ≤ k·V0 (eq. 107, default k = 0.2).
-//!    At construction the initial magnitude is drawn uniform in [0, k·V0] and the direction uniform
-//!    in [0, 2π). At every knot (default every 1 s) the magnitude takes a Gaussian step of 1σ =
+//! 1. **Random walk bounded by |W̃| ≤ k·V0** (eq. 107, default k = 0.2), in one of two readings
+//!    ([`WindErrorModel`]):
+//!    - `bound` (the experiment's default, [`WindErrorConfig::paper`]): |W̃| = k·V0 throughout, the
+//!      direction uniform in [0, 2π) at release and then a random walk. This is how we read Fig. 13's
+//!      caption ("the wind profile magnitude is in error by 20 % of the nominal vehicle airspeed and
+//!      the direction varies from 0 to 360 deg"): the error *is* 20 % of V0, the walk is in
+//!      direction. It is the harder reading: no drop gets a small error.
+//!    - `soft` ([`WindErrorConfig::default`], what a scenario's `errors.wind_error_fraction` gets
+//!      unless it says otherwise): the walk in magnitude and direction described next, which
+//!      starts at a magnitude uniform in [0, k·V0], so the mean error is half the bound.
+//!
+//!    Soft walk: at construction the initial magnitude is drawn uniform in [0, k·V0] and the
+//!    direction uniform in [0, 2π). At every knot (default every 1 s) the magnitude takes a Gaussian step of 1σ =
 //!    `magnitude_step_fraction`·k·V0 (default 5 % of the bound, so about ±0.6 of the bound over a
 //!    150 s descent) and the direction a Gaussian step of 1σ = `direction_step_deg` (default 3°,
 //!    about ±37° over 150 s). Reflection at the bounds: a magnitude above the bound B becomes
@@ -75,6 +85,45 @@ impl Gaussian {
     }
 }
 
+/// Which reading of eq. 107's bounded random walk (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindErrorModel {
+    /// Magnitude uniform in [0, k·V0] at release, then a reflected walk in magnitude and direction.
+    #[default]
+    Soft,
+    /// Magnitude held at the bound k·V0, direction uniform at release and then a walk (Fig. 13).
+    Bound,
+}
+
+impl WindErrorModel {
+    /// Parses `soft` or `bound`.
+    pub fn from_id(id: &str) -> Result<Self> {
+        match id {
+            "soft" => Ok(Self::Soft),
+            "bound" => Ok(Self::Bound),
+            other => Err(invalid(
+                "wind_error_model",
+                format!("unknown wind-error model {other:?}; use bound or soft"),
+            )),
+        }
+    }
+
+    /// `soft` or `bound`.
+    pub fn id(self) -> &'static str {
+        match self {
+            Self::Soft => "soft",
+            Self::Bound => "bound",
+        }
+    }
+
+    /// Whether this is the soft reading (serde skips the field then, so that documents and
+    /// campaign fingerprints written before the field existed are unchanged).
+    pub fn is_soft(&self) -> bool {
+        *self == Self::Soft
+    }
+}
+
 /// Settings of the unknown wind error.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -83,6 +132,8 @@ pub struct WindErrorConfig {
     pub enabled: bool,
     /// k of eq. 107: the random walk stays within k·V0. Default 0.2.
     pub bound_fraction: f64,
+    /// Reading of the walk: at the bound, or soft (default; the experiment uses the bound).
+    pub model: WindErrorModel,
     /// 1σ magnitude step per knot as a fraction of the bound k·V0. Default 0.05.
     pub magnitude_step_fraction: f64,
     /// 1σ direction step per knot, degrees. Default 3.
@@ -100,6 +151,7 @@ impl Default for WindErrorConfig {
         Self {
             enabled: true,
             bound_fraction: 0.2,
+            model: WindErrorModel::Soft,
             magnitude_step_fraction: 0.05,
             direction_step_deg: 3.0,
             knot_interval_s: 1.0,
@@ -118,9 +170,13 @@ impl WindErrorConfig {
         }
     }
 
-    /// The paper's Monte Carlo setting: random walk bounded by 0.2·V0, no gusts.
+    /// The paper's Monte Carlo setting as we read Fig. 13: |W̃| = 0.2·V0, direction uniform and
+    /// walking, no gusts.
     pub fn paper() -> Self {
-        Self::default()
+        Self {
+            model: WindErrorModel::Bound,
+            ..Self::default()
+        }
     }
 
     /// Checks every field; `prefix` names the place in the input (e.g. `drop.wind_error`).
@@ -190,7 +246,11 @@ impl WindError {
         let gust_a = libm::exp(-interval / config.gust_correlation_time_s);
         let gust_b = config.gust_sigma_ms * libm::sqrt(1.0 - gust_a * gust_a);
 
-        let mut magnitude = bound * rng.uniform();
+        let at_bound = config.model == WindErrorModel::Bound;
+        // Both readings draw the same two uniforms first, so a seed gives the same initial
+        // direction in either.
+        let soft_magnitude = bound * rng.uniform();
+        let mut magnitude = if at_bound { bound } else { soft_magnitude };
         let mut direction = TWO_PI * rng.uniform();
         let mut gust = if config.gust_sigma_ms > 0.0 {
             DVec2::new(rng.normal(), rng.normal()) * config.gust_sigma_ms
@@ -200,7 +260,9 @@ impl WindError {
         let mut knots = Vec::with_capacity(n);
         for _ in 0..n {
             knots.push(heading_unit(direction) * magnitude + gust);
-            magnitude += magnitude_step * rng.normal();
+            if !at_bound {
+                magnitude += magnitude_step * rng.normal();
+            }
             direction += direction_step * rng.normal();
             if magnitude > bound {
                 magnitude = 2.0 * bound - magnitude;
@@ -366,8 +428,57 @@ mod tests {
     use rand_core::SeedableRng;
 
     #[test]
-    fn walk_respects_bound_and_moves() {
+    fn bound_reading_holds_the_magnitude_at_the_bound() {
         let cfg = WindErrorConfig::paper();
+        assert_eq!(cfg.model, WindErrorModel::Bound);
+        let mut directions = Vec::new();
+        for seed in 0..50 {
+            let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(seed));
+            let e = WindError::new(&cfg, 9.27, 150.0, &mut rng).unwrap();
+            let b = 0.2 * 9.27;
+            assert!(e.knots().iter().all(|k| (k.length() - b).abs() < 1e-12));
+            // The direction walks.
+            let (k0, k1) = (e.knots()[0], *e.knots().last().unwrap());
+            assert!((k1 - k0).length() > 1e-3, "seed {seed}");
+            directions.push(libm::atan2(k0.y, k0.x));
+        }
+        // Initial directions spread over the circle: mean resultant length well below 1
+        // (0.28 is about 2/√50, twice its expected size for uniform directions).
+        let (s, c) = directions.iter().fold((0.0, 0.0), |(s, c), &a| {
+            let (sa, ca) = libm::sincos(a);
+            (s + sa, c + ca)
+        });
+        assert!(libm::hypot(s, c) / 50.0 < 0.28);
+        // The soft reading of the same seeds starts below the bound, at a mean near half of it.
+        let soft = WindErrorConfig::default();
+        assert_eq!(soft.model, WindErrorModel::Soft);
+        let mean0: f64 = (0..50)
+            .map(|seed| {
+                let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(seed));
+                WindError::new(&soft, 9.27, 150.0, &mut rng)
+                    .unwrap()
+                    .knots()[0]
+                    .length()
+            })
+            .sum::<f64>()
+            / 50.0;
+        assert!(
+            mean0 > 0.3 * 0.2 * 9.27 && mean0 < 0.7 * 0.2 * 9.27,
+            "{mean0}"
+        );
+        assert_eq!(
+            WindErrorModel::from_id("bound").unwrap(),
+            WindErrorModel::Bound
+        );
+        assert!(WindErrorModel::from_id("hard")
+            .unwrap_err()
+            .to_string()
+            .contains("wind_error_model"));
+    }
+
+    #[test]
+    fn walk_respects_bound_and_moves() {
+        let cfg = WindErrorConfig::default();
         for seed in 0..20 {
             let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(seed));
             let e = WindError::new(&cfg, 9.27, 200.0, &mut rng).unwrap();
@@ -383,7 +494,7 @@ mod tests {
     #[test]
     fn interpolates_and_holds() {
         let mut rng = Gaussian::new(ChaCha8Rng::seed_from_u64(3));
-        let e = WindError::new(&WindErrorConfig::paper(), 10.0, 10.0, &mut rng).unwrap();
+        let e = WindError::new(&WindErrorConfig::default(), 10.0, 10.0, &mut rng).unwrap();
         let k = e.knots();
         let mid = e.at(2.5);
         assert!((mid - (k[2] + k[3]) * 0.5).length() < 1e-12);
