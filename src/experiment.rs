@@ -1,25 +1,91 @@
-//! The paper's Monte Carlo experiment (Sec. VI, Figs. 10–15), run side by side with the baseline
-//! guidance laws: six cases × two control modes × three guidance laws, 100 drops each by default.
+//! The paper's Monte Carlo experiment (Sec. VI, Figs. 10–15), run side by side with other guidance
+//! laws: six cases × two control modes × the guidance kinds asked for (default `paper`, `homing`,
+//! `t-approach`), 100 drops each by default. Report keys are `case/mode/guidance`, e.g.
+//! `p1-all/lateral-longitudinal/paper`; the statistics are [`stats::CellStatistics`].
 //!
-//! Protocol (Sec. VI): release at 600 m (Parafoil 1) or 1200 m (Parafoil 2), initial position
-//! uniform in an 800 m square centred on the target in the wind-fixed frame, heading uniform, final
-//! heading into the surface wind, replanning at 10 m / 0.2 Hz, winds drawn at random from a set of
-//! soundings scaled to ≤ 30 m/s. Report keys are `case/mode/guidance`, e.g.
-//! `p1-all/lateral-longitudinal/paper` (see the README).
+//! # The protocol, and the readings it takes (Sec. VI)
+//!
+//! Stated by the paper and kept: initial position uniform in an 800 m square centred on the target
+//! in the wind-fixed frame (eqs. 30–31 with the a priori profile), initial heading uniform in
+//! [0, 2π), final heading into the surface wind, replanning at 10 m / 0.2 Hz, mass N(0, 10 %) (eq.
+//! 105), C_L and C_D each N(0, 5 %) independently (eq. 106), navigation errors of Table 3, winds
+//! drawn at random from a set of soundings, scaled so that they do not exceed 30 m/s.
+//!
+//! Readings, each a named option ([`ExperimentOptions`]):
+//!
+//! - **Release height: the η regime** ([`ReleaseHeights::Eta`], default). The paper states 600 m
+//!   (P1) and 1200 m (P2) and that this "gives an altitude margin range of 0.9 to 5.0 for parafoil 1
+//!   and 0.8 to 2.5 for parafoil 2". With our canopy model the two cannot both hold: at 600 m the
+//!   800 m square gives P1 η 3.9–8.8 (98 % of drops start in energy management), at 1200 m P2
+//!   1.4–3.0 (4,000 draws over the shared soundings, τ_360 at the planning turn rate). For P1,
+//!   η = 5.0 at the top needs τ_360 ≥ 600 m / 5 = 120 m (the turn costs 65.8 m at 80 % of ψ̇max,
+//!   55.4 m at the full rate) or τ_min ≥ 270 m from every release, which no square centred on the
+//!   target gives. The other readings were measured and do not reproduce the ranges: τ_360 at the
+//!   full turn rate (P1 4.8–10.5, P2 1.9–3.6), the square in the ground frame (P1 −11.9–8.9,
+//!   39 % unreachable; P2 −0.9–3.0), an 800 m half-side (P1 0.3–8.7, P2 0.7–2.9). Releasing at
+//!   360 m (P1) and 1000 m (P2) AGL with everything else as stated gives P1 0.5–5.2 (1st–99th
+//!   percentile 1.3–4.6) and P2 0.9–2.5 (1.1–2.3): the paper's regime. We take the η ranges as
+//!   the paper's own measure of difficulty and fly them; [`ReleaseHeights::Stated`] flies 600 /
+//!   1200 m. Every cell reports the η range flown.
+//! - **τ_360 in η**: at the planning turn rate (80 % of ψ̇max), as the planner uses it.
+//! - **Wind cap: the column the drop flies through** ([`WindCap::DropColumn`], default). "Scaled so
+//!   that they do not exceed 30 m/s" is read as concerning the winds the drop meets: a profile
+//!   whose greatest speed at or below the release height (levels up to it, and the interpolated
+//!   wind at it) exceeds 30 m/s is scaled by 30 m/s ÷ that speed; the jet stream above does not
+//!   scale the low-level winds. [`WindCap::WholeColumn`] scales by the whole sounding's maximum
+//!   (the reading before; mean factor 0.71 on the shared set).
+//! - **Wind error at the bound** ([`WindErrorModel::Bound`], default): |W̃| = 0.2 V0 with the
+//!   direction uniform and walking (Fig. 13's caption); [`WindErrorModel::Soft`] starts the
+//!   magnitude uniform in [0, 0.2 V0] (see [`crate::sim::wind_error`]).
+//! - **η at release** is computed with the a priori wind and the nominal canopy, as the planner
+//!   sees the first cycle.
+
+pub mod stats;
 
 use serde::Serialize;
 
 use crate::api::Prepared;
-use crate::error::Result;
-use crate::frames::wind_toward;
+use crate::error::{invalid, Result};
+use crate::frames::{heading_from_deg, wind_toward};
 use crate::model::canopy::Preset;
-use crate::montecarlo::{Campaign, CampaignSpec, RunResult, Statistics};
+use crate::montecarlo::{Campaign, CampaignSpec, RunFailure, RunResult};
 use crate::scenario::{CanopyChoice, GuidanceKind, Release, Scenario};
+use crate::sim::wind_error::WindErrorModel;
 use crate::wind::profile::{WindLevel, WindProfile};
 use crate::wind::source::WindSource;
 
-/// Speed cap applied to every wind profile, m/s (Sec. VI).
+use self::stats::CellStatistics;
+
+/// Speed cap applied to the wind profiles, m/s (Sec. VI).
 pub const WIND_CAP: f64 = 30.0;
+
+/// What the paper published for one case and control mode (Sec. VI, 100 drops).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Published {
+    /// Mean miss, m.
+    pub mean_m: f64,
+    /// Largest miss of the 100 drops, m.
+    pub max_m: f64,
+    /// Landings outside R_min, when the text gives the count.
+    pub outside_rmin: Option<u32>,
+    /// Landings outside 2 R_min, when the text gives the count.
+    pub outside_2rmin: Option<u32>,
+}
+
+const fn published(mean_m: f64, max_m: f64, outside: Option<(u32, u32)>) -> Published {
+    Published {
+        mean_m,
+        max_m,
+        outside_rmin: match outside {
+            Some((a, _)) => Some(a),
+            None => None,
+        },
+        outside_2rmin: match outside {
+            Some((_, b)) => Some(b),
+            None => None,
+        },
+    }
+}
 
 /// One case of the paper's table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,10 +104,58 @@ pub struct PaperCase {
     pub aero: bool,
     /// Wind error on.
     pub wind_error: bool,
-    /// The paper's (mean, max) miss with lateral + longitudinal control, m.
-    pub paper_lateral_longitudinal: (f64, f64),
-    /// The paper's (mean, max) miss with lateral control only, m.
-    pub paper_lateral: (f64, f64),
+    /// What the paper published with lateral + longitudinal control.
+    pub paper_lateral_longitudinal: Published,
+    /// What the paper published with lateral control only.
+    pub paper_lateral: Published,
+}
+
+impl PaperCase {
+    /// The release height the paper states, m AGL (Sec. VI).
+    pub fn stated_release_m(&self) -> f64 {
+        if self.canopy == Preset::Parafoil2 {
+            1200.0
+        } else {
+            600.0
+        }
+    }
+
+    /// The release height at which the paper's η range comes out with our model, m AGL (see the
+    /// module docs).
+    pub fn eta_release_m(&self) -> f64 {
+        if self.canopy == Preset::Parafoil2 {
+            1000.0
+        } else {
+            360.0
+        }
+    }
+
+    /// The η range at release the paper states for this canopy (Sec. VI).
+    pub fn paper_eta_range(&self) -> (f64, f64) {
+        if self.canopy == Preset::Parafoil2 {
+            (0.8, 2.5)
+        } else {
+            (0.9, 5.0)
+        }
+    }
+
+    /// The release height under `heights`, m AGL.
+    pub fn release_m(&self, heights: ReleaseHeights) -> f64 {
+        match heights {
+            ReleaseHeights::Eta => self.eta_release_m(),
+            ReleaseHeights::Stated => self.stated_release_m(),
+        }
+    }
+
+    /// What the paper published for this case in the mode with (`true`) or without
+    /// longitudinal control.
+    pub fn published(&self, longitudinal: bool) -> Published {
+        if longitudinal {
+            self.paper_lateral_longitudinal
+        } else {
+            self.paper_lateral
+        }
+    }
 }
 
 /// The six cases of the paper's result table.
@@ -54,8 +168,8 @@ pub const CASES: [PaperCase; 6] = [
         mass: false,
         aero: false,
         wind_error: false,
-        paper_lateral_longitudinal: (1.8, 4.5),
-        paper_lateral: (2.2, 10.4),
+        paper_lateral_longitudinal: published(1.8, 4.5, Some((0, 0))),
+        paper_lateral: published(2.2, 10.4, Some((0, 0))),
     },
     PaperCase {
         id: "p1-mass",
@@ -65,8 +179,8 @@ pub const CASES: [PaperCase; 6] = [
         mass: true,
         aero: false,
         wind_error: false,
-        paper_lateral_longitudinal: (0.6, 22.9),
-        paper_lateral: (4.3, 26.2),
+        paper_lateral_longitudinal: published(0.6, 22.9, None),
+        paper_lateral: published(4.3, 26.2, Some((2, 0))),
     },
     PaperCase {
         id: "p1-aero",
@@ -76,8 +190,8 @@ pub const CASES: [PaperCase; 6] = [
         mass: false,
         aero: true,
         wind_error: false,
-        paper_lateral_longitudinal: (0.7, 2.5),
-        paper_lateral: (14.6, 75.2),
+        paper_lateral_longitudinal: published(0.7, 2.5, Some((0, 0))),
+        paper_lateral: published(14.6, 75.2, Some((21, 9))),
     },
     PaperCase {
         id: "p1-wind",
@@ -87,8 +201,8 @@ pub const CASES: [PaperCase; 6] = [
         mass: false,
         aero: false,
         wind_error: true,
-        paper_lateral_longitudinal: (0.88, 3.45),
-        paper_lateral: (8.0, 51.5),
+        paper_lateral_longitudinal: published(0.88, 3.45, Some((0, 0))),
+        paper_lateral: published(8.0, 51.5, Some((10, 4))),
     },
     PaperCase {
         id: "p1-all",
@@ -98,8 +212,8 @@ pub const CASES: [PaperCase; 6] = [
         mass: true,
         aero: true,
         wind_error: true,
-        paper_lateral_longitudinal: (2.0, 5.8),
-        paper_lateral: (18.8, 206.0),
+        paper_lateral_longitudinal: published(2.0, 5.8, Some((0, 0))),
+        paper_lateral: published(18.8, 206.0, Some((30, 17))),
     },
     PaperCase {
         id: "p2-all",
@@ -109,20 +223,154 @@ pub const CASES: [PaperCase; 6] = [
         mass: true,
         aero: true,
         wind_error: true,
-        paper_lateral_longitudinal: (12.5, 351.0),
-        paper_lateral: (51.1, 557.0),
+        paper_lateral_longitudinal: published(12.5, 351.0, Some((2, 1))),
+        paper_lateral: published(51.1, 557.0, Some((10, 2))),
     },
 ];
 
 /// The two control modes, with their report names.
 pub const MODES: [(&str, bool); 2] = [("lateral-longitudinal", true), ("lateral", false)];
 
-/// The three guidance laws, with their report names.
-pub const GUIDANCES: [(&str, GuidanceKind); 3] = [
-    ("paper", GuidanceKind::Paper),
-    ("homing", GuidanceKind::Homing),
-    ("t-approach", GuidanceKind::TApproach),
+/// The guidance kinds flown when none are asked for.
+pub const DEFAULT_GUIDANCES: [GuidanceKind; 3] = [
+    GuidanceKind::Paper,
+    GuidanceKind::Homing,
+    GuidanceKind::TApproach,
 ];
+
+/// The report name of a guidance kind (its JSON spelling, so that a new kind needs no table here).
+pub fn guidance_id(kind: GuidanceKind) -> String {
+    serde_json::to_value(kind)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| format!("{kind:?}"))
+}
+
+/// Parses a comma-separated list of guidance kinds (`paper,homing,...`), each as the scenario
+/// spells it; repeated kinds are flown once.
+pub fn parse_guidances(list: &str) -> Result<Vec<GuidanceKind>> {
+    let mut out = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let kind: GuidanceKind = serde_json::from_value(serde_json::Value::String(item.into()))
+            .map_err(|_| {
+                invalid(
+                    "--guidance",
+                    format!("unknown guidance {item:?} in {list:?}"),
+                )
+            })?;
+        if !out.contains(&kind) {
+            out.push(kind);
+        }
+    }
+    if out.is_empty() {
+        return Err(invalid("--guidance", "no guidance kind given"));
+    }
+    Ok(out)
+}
+
+/// Where the experiment releases (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReleaseHeights {
+    /// 360 m (P1) / 1000 m (P2) AGL: the paper's η ranges at release.
+    #[default]
+    Eta,
+    /// 600 m / 1200 m AGL as stated (P1 starts at η 3.9–8.8).
+    Stated,
+}
+
+/// Which part of a sounding the 30 m/s cap looks at (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindCap {
+    /// The levels up to the release height and the wind at it.
+    #[default]
+    DropColumn,
+    /// The whole sounding.
+    WholeColumn,
+}
+
+impl WindCap {
+    /// Parses `drop-column` or `whole-column`.
+    pub fn from_id(id: &str) -> Result<Self> {
+        match id {
+            "drop-column" => Ok(Self::DropColumn),
+            "whole-column" => Ok(Self::WholeColumn),
+            other => Err(invalid(
+                "--cap",
+                format!("unknown cap {other:?}; use drop-column or whole-column"),
+            )),
+        }
+    }
+}
+
+impl ReleaseHeights {
+    /// Parses `eta` or `stated`.
+    pub fn from_id(id: &str) -> Result<Self> {
+        match id {
+            "eta" => Ok(Self::Eta),
+            "stated" => Ok(Self::Stated),
+            other => Err(invalid(
+                "--release",
+                format!("unknown release heights {other:?}; use eta or stated"),
+            )),
+        }
+    }
+}
+
+/// The experiment's settings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExperimentOptions {
+    /// Drops per cell.
+    pub runs: usize,
+    /// Campaign seed (the same for every cell: cells differ by case, mode and guidance only).
+    pub seed: u64,
+    /// Guidance kinds, in table order.
+    pub guidances: Vec<GuidanceKind>,
+    /// Reading of the wind error.
+    pub wind_error: WindErrorModel,
+    /// Reading of the wind cap.
+    pub cap: WindCap,
+    /// Release heights.
+    pub release: ReleaseHeights,
+}
+
+impl Default for ExperimentOptions {
+    fn default() -> Self {
+        Self {
+            runs: 100,
+            seed: 1,
+            guidances: DEFAULT_GUIDANCES.to_vec(),
+            wind_error: WindErrorModel::Bound,
+            cap: WindCap::DropColumn,
+            release: ReleaseHeights::Eta,
+        }
+    }
+}
+
+/// The greatest wind speed a drop from `release_m` m AGL meets in `profile` (the levels up to that
+/// height and the interpolated wind at it), m/s.
+pub fn drop_column_max_speed(profile: &WindProfile, release_m: f64) -> f64 {
+    profile
+        .levels()
+        .filter(|l| l.height_agl <= release_m)
+        .map(|l| l.toward.length())
+        .fold(profile.wind(release_m).length(), f64::max)
+}
+
+/// `profile` scaled (as a whole, directions kept) so that the part `cap` looks at does not
+/// exceed [`WIND_CAP`]; unchanged when it is within the cap.
+pub fn capped_wind(profile: &WindProfile, release_m: f64, cap: WindCap) -> WindProfile {
+    let m = match cap {
+        WindCap::DropColumn => drop_column_max_speed(profile, release_m),
+        WindCap::WholeColumn => profile.max_speed(),
+    };
+    if m > WIND_CAP {
+        profile.scaled(WIND_CAP / m)
+    } else {
+        profile.clone()
+    }
+}
 
 /// Built-in synthetic wind profiles used when no soundings are given: (surface from-direction °,
 /// surface speed m/s, speed at 1500 m AGL m/s, veer over 1500 m °). Between the surface and 1500 m
@@ -160,7 +408,7 @@ pub fn synthetic_winds() -> Vec<WindProfile> {
                     }
                 })
                 .collect();
-            WindProfile::new(levels, Vec::new(), 0.0).map(|p| p.with_speed_cap(WIND_CAP))
+            WindProfile::new(levels, Vec::new(), 0.0)
         })
         .filter_map(|p| p.ok())
         .collect()
@@ -176,35 +424,50 @@ pub struct CellReport {
     /// Control mode.
     pub mode: &'static str,
     /// Guidance.
-    pub guidance: &'static str,
+    pub guidance: String,
+    /// Release height flown, m AGL.
+    pub release_height_m: f64,
+    /// The paper's η range at release for this canopy.
+    pub paper_eta_range: (f64, f64),
     /// Statistics.
-    #[serde(flatten)]
-    pub statistics: Statistics,
-    /// The paper's (mean, max) miss for this case and mode (paper guidance rows only).
-    pub paper_mean_m: Option<f64>,
-    /// The paper's max miss.
-    pub paper_max_m: Option<f64>,
-    /// Per-run landings.
+    pub statistics: CellStatistics,
+    /// What the paper published for this case and mode (the paper flew its own guidance: compare
+    /// it with the `paper` rows).
+    pub published: Published,
+    /// Per-run landings, in run order.
     pub landings: Vec<RunResult>,
+    /// Runs that produced no landing, with the reason.
+    pub failures: Vec<RunFailure>,
+}
+
+/// The whole experiment.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentReport {
+    /// The settings.
+    pub options: ExperimentOptions,
+    /// Number of wind profiles drawn from.
+    pub wind_profiles: usize,
+    /// One report per case × mode × guidance, in table order.
+    pub cells: Vec<CellReport>,
 }
 
 /// The campaign specification of a case.
 pub fn case_spec(
     case: &PaperCase,
-    runs: usize,
-    seed: u64,
+    options: &ExperimentOptions,
     longitudinal: bool,
     guidance: GuidanceKind,
 ) -> CampaignSpec {
     CampaignSpec {
-        runs,
-        seed,
+        runs: options.runs,
+        seed: options.seed,
         position_square_m: 800.0,
         random_heading: true,
         mass_sigma: if case.mass { 0.1 } else { 0.0 },
         lift_sigma: if case.aero { 0.05 } else { 0.0 },
         drag_sigma: if case.aero { 0.05 } else { 0.0 },
         wind_error_fraction: if case.wind_error { 0.2 } else { 0.0 },
+        wind_error_model: options.wind_error,
         navigation: case.navigation,
         gust_ms: 0.0,
         longitudinal_control: Some(longitudinal),
@@ -212,8 +475,9 @@ pub fn case_spec(
     }
 }
 
-/// The base scenario of a case (the release point and heading are drawn per run).
-pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
+/// The base scenario of a case released from `release_m` m AGL (the release point and heading
+/// are drawn per run; `wind` only fills the scenario's wind field: the runs draw theirs).
+pub fn case_scenario(case: &PaperCase, wind: &WindProfile, release_m: f64) -> Scenario {
     let levels = wind
         .levels()
         .map(|l| {
@@ -234,17 +498,14 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
             levels,
             ground_elevation_m: Some(wind.ground_elevation()),
         },
-        wind_speed_cap_ms: Some(WIND_CAP),
+        // The winds come capped (see `capped_wind`).
+        wind_speed_cap_ms: None,
         target: None,
         final_heading_deg: None,
         release: Release {
             north_m: 0.0,
             east_m: 0.0,
-            altitude_agl_m: if case.canopy == Preset::Parafoil2 {
-                1200.0
-            } else {
-                600.0
-            },
+            altitude_agl_m: release_m,
             heading_deg: 0.0,
         },
         guidance: GuidanceKind::Paper,
@@ -256,46 +517,95 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
     }
 }
 
-/// Runs the whole experiment over `winds` (drawn at random per run). `threads` > 1 runs each
-/// cell's drops in parallel natively. `progress(done_cells, total_cells)` after each cell.
+/// The capped wind set of a case (see [`WindCap`]).
+pub fn case_winds(
+    case: &PaperCase,
+    winds: &[WindProfile],
+    options: &ExperimentOptions,
+) -> Vec<WindProfile> {
+    let h = case.release_m(options.release);
+    winds
+        .iter()
+        .map(|w| capped_wind(w, h, options.cap))
+        .collect()
+}
+
+/// The campaign of one cell over the raw (uncapped) `winds`, not yet flown.
+pub fn case_campaign(
+    case: &PaperCase,
+    winds: &[WindProfile],
+    options: &ExperimentOptions,
+    longitudinal: bool,
+    guidance: GuidanceKind,
+) -> Result<Campaign> {
+    if winds.is_empty() {
+        return Err(invalid("winds", "at least one wind profile is needed"));
+    }
+    let winds = case_winds(case, winds, options);
+    let base = Prepared::new(case_scenario(
+        case,
+        &winds[0],
+        case.release_m(options.release),
+    ))?;
+    Campaign::with_winds(
+        base,
+        case_spec(case, options, longitudinal, guidance),
+        winds,
+    )
+}
+
+/// The required final heading of a run of `campaign` (into its wind's surface wind), radians:
+/// the heading the run was flown to.
+pub fn run_final_heading(campaign: &Campaign, run: &RunResult) -> f64 {
+    let wind = &campaign.winds()[run.wind_index];
+    heading_from_deg(wind.wind_from_at(0.0).0)
+}
+
+/// Runs the whole experiment over the raw (uncapped) `winds`, drawn at random per run. `threads`
+/// > 1 runs each cell's drops in parallel natively. `progress(done_cells, total_cells)` after
+/// each cell.
 pub fn run(
     winds: &[WindProfile],
-    runs: usize,
-    seed: u64,
+    options: &ExperimentOptions,
     threads: usize,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<Vec<CellReport>> {
-    let mut out = Vec::new();
-    let total = CASES.len() * MODES.len() * GUIDANCES.len();
+) -> Result<ExperimentReport> {
+    if options.guidances.is_empty() {
+        return Err(invalid("guidance", "no guidance kind given"));
+    }
+    let mut cells = Vec::new();
+    let total = CASES.len() * MODES.len() * options.guidances.len();
     for case in &CASES {
-        let base = Prepared::new(case_scenario(case, &winds[0]))?;
         for &(mode, longitudinal) in &MODES {
-            for &(gname, guidance) in &GUIDANCES {
-                let spec = case_spec(case, runs, seed, longitudinal, guidance);
-                let mut campaign = Campaign::with_winds(base.clone(), spec, winds.to_vec())?;
+            for &guidance in &options.guidances {
+                let mut campaign = case_campaign(case, winds, options, longitudinal, guidance)?;
                 run_campaign(&mut campaign, threads)?;
-                let statistics = campaign.statistics();
-                let is_paper = guidance == GuidanceKind::Paper;
-                let reference = if longitudinal {
-                    case.paper_lateral_longitudinal
-                } else {
-                    case.paper_lateral
-                };
-                out.push(CellReport {
+                let rmin = campaign.prepared().canopy.min_turn_radius();
+                let statistics = CellStatistics::of(campaign.results(), rmin, &|r| {
+                    run_final_heading(&campaign, r)
+                });
+                let gname = guidance_id(guidance);
+                cells.push(CellReport {
                     key: format!("{}/{}/{}", case.id, mode, gname),
                     case: case.id,
                     mode,
                     guidance: gname,
+                    release_height_m: case.release_m(options.release),
+                    paper_eta_range: case.paper_eta_range(),
                     statistics,
-                    paper_mean_m: is_paper.then_some(reference.0),
-                    paper_max_m: is_paper.then_some(reference.1),
+                    published: case.published(longitudinal),
                     landings: campaign.results().to_vec(),
+                    failures: campaign.records().failures,
                 });
-                progress(out.len(), total);
+                progress(cells.len(), total);
             }
         }
     }
-    Ok(out)
+    Ok(ExperimentReport {
+        options: options.clone(),
+        wind_profiles: winds.len(),
+        cells,
+    })
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -314,4 +624,61 @@ fn run_campaign(campaign: &mut Campaign, _threads: usize) -> Result<()> {
     let n = campaign.spec().runs;
     campaign.step(n);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn profile(levels: &[(f64, f64)]) -> WindProfile {
+        WindProfile::new(
+            levels
+                .iter()
+                .map(|&(h, s)| WindLevel {
+                    height_agl: h,
+                    toward: wind_toward(270.0, s),
+                })
+                .collect(),
+            vec![],
+            0.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn the_drop_column_cap_ignores_the_jet_stream() {
+        // 8 m/s at the surface, 12 m/s at 500 m, 60 m/s at 10 km.
+        let p = profile(&[(0.0, 8.0), (500.0, 12.0), (10_000.0, 60.0)]);
+        // Drop from 360 m: the winds it meets are within the cap, nothing is scaled.
+        assert_eq!(capped_wind(&p, 360.0, WindCap::DropColumn), p);
+        // The whole-column reading halves the low-level winds.
+        let whole = capped_wind(&p, 360.0, WindCap::WholeColumn);
+        assert!((whole.wind(0.0).length() - 4.0).abs() < 1e-12);
+        // Winds above the cap inside the column scale it; the interpolated wind at the release
+        // height counts (36 m/s at 300 m between 0 and 40 m/s at 400 m).
+        let q = profile(&[(0.0, 20.0), (400.0, 40.0)]);
+        assert!((drop_column_max_speed(&q, 300.0) - 35.0).abs() < 1e-12);
+        let c = capped_wind(&q, 300.0, WindCap::DropColumn);
+        assert!((c.wind(300.0).length() - 30.0).abs() < 1e-12);
+        assert!((c.wind(0.0).length() - 20.0 * 30.0 / 35.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn guidance_lists_parse_generically() {
+        let g = parse_guidances("paper, t-approach,paper,homing").unwrap();
+        assert_eq!(
+            g,
+            vec![
+                GuidanceKind::Paper,
+                GuidanceKind::TApproach,
+                GuidanceKind::Homing
+            ]
+        );
+        assert_eq!(guidance_id(GuidanceKind::TApproach), "t-approach");
+        let e = parse_guidances("paper,sideways").unwrap_err().to_string();
+        assert!(e.contains("--guidance") && e.contains("sideways"), "{e}");
+        assert!(parse_guidances(" , ").is_err());
+        assert!(WindCap::from_id("whole-column").is_ok() && WindCap::from_id("x").is_err());
+        assert!(ReleaseHeights::from_id("stated").is_ok() && ReleaseHeights::from_id("").is_err());
+    }
 }

@@ -17,6 +17,7 @@ macro_rules! outln {
     }};
 }
 
+mod paper;
 mod plan;
 mod sim;
 mod wind;
@@ -105,8 +106,9 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The paper's Monte Carlo table (Sec. VI), side by side with the homing and T-approach
-    /// baselines.
+    /// The paper's Monte Carlo table (Sec. VI), side by side with other guidance kinds: per case
+    /// × mode × guidance the miss statistics, heading error, along/cross split, touchdown speeds,
+    /// failures and the η range at release, with the paper's published values.
     Paper {
         /// A directory of soundings (every sounding of every file is used); default: built-in
         /// synthetic wind profiles.
@@ -118,12 +120,33 @@ enum Command {
         /// Campaign seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Guidance kinds, comma-separated (as the scenario spells them).
+        #[arg(long, default_value = "paper,homing,t-approach")]
+        guidance: String,
+        /// Wind-error reading: `bound` (|W̃| = 0.2 V0, Fig. 13) or `soft` (uniform in [0, 0.2 V0]
+        /// at release, then a slow walk).
+        #[arg(long, default_value = "bound")]
+        wind_error: String,
+        /// What the 30 m/s cap scales by: `drop-column` (winds at and below the release height)
+        /// or `whole-column` (the whole sounding's maximum).
+        #[arg(long, default_value = "drop-column")]
+        cap: String,
+        /// Release heights: `eta` (360 / 1000 m AGL, the paper's η ranges) or `stated` (600 /
+        /// 1200 m AGL).
+        #[arg(long, default_value = "eta")]
+        release: String,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
-        /// Print one JSON report per case, mode and guidance.
-        #[arg(long)]
+        /// Print the full JSON report (every cell's statistics, landings and failures).
+        #[arg(long, conflicts_with = "markdown")]
         json: bool,
+        /// Print markdown tables (for the README).
+        #[arg(long)]
+        markdown: bool,
+        /// Also write the full JSON report to this file.
+        #[arg(long)]
+        json_out: Option<PathBuf>,
     },
 }
 
@@ -215,9 +238,30 @@ pub fn run() -> ExitCode {
             soundings,
             runs,
             seed,
+            guidance,
+            wind_error,
+            cap,
+            release,
             threads: t,
             json,
-        } => sim::paper(soundings.as_deref(), runs, seed, threads(t), json),
+            markdown,
+            json_out,
+        } => paper_options(runs, seed, &guidance, &wind_error, &cap, &release).and_then(|o| {
+            let format = if json {
+                paper::Format::Json
+            } else if markdown {
+                paper::Format::Markdown
+            } else {
+                paper::Format::Text
+            };
+            paper::paper(
+                soundings.as_deref(),
+                &o,
+                threads(t),
+                format,
+                json_out.as_deref(),
+            )
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -226,6 +270,26 @@ pub fn run() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+fn paper_options(
+    runs: usize,
+    seed: u64,
+    guidance: &str,
+    wind_error: &str,
+    cap: &str,
+    release: &str,
+) -> Result<parafoil_planner::experiment::ExperimentOptions, parafoil_planner::Error> {
+    use parafoil_planner::experiment::{self, ReleaseHeights, WindCap};
+    Ok(experiment::ExperimentOptions {
+        runs,
+        seed,
+        guidances: experiment::parse_guidances(guidance)?,
+        wind_error: parafoil_planner::sim::wind_error::WindErrorModel::from_id(wind_error)
+            .map_err(|e| parafoil_planner::error::invalid("--wind-error", e.to_string()))?,
+        cap: WindCap::from_id(cap)?,
+        release: ReleaseHeights::from_id(release)?,
+    })
 }
 
 fn canopies(json: bool) -> Result<(), parafoil_planner::Error> {

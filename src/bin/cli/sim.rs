@@ -1,14 +1,12 @@
-//! `parafoil simulate`, `parafoil montecarlo` and `parafoil paper`.
+//! `parafoil simulate` and `parafoil montecarlo`.
 
 use std::path::Path;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use parafoil_planner::api;
-use parafoil_planner::experiment::{self, CellReport, CASES, GUIDANCES, MODES};
 use parafoil_planner::montecarlo::{Campaign, CampaignSpec, Statistics};
 use parafoil_planner::scenario::GuidanceKind;
-use parafoil_planner::wind::profile::WindProfile;
 use parafoil_planner::Error;
 
 use super::{print_json_with, read_scenario, to_json};
@@ -68,7 +66,7 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
     Ok(())
 }
 
-fn progress_bar(total: u64, label: &str) -> ProgressBar {
+pub fn progress_bar(total: u64, label: &str) -> ProgressBar {
     let bar = ProgressBar::new(total);
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise} eta {eta}")
@@ -162,106 +160,4 @@ pub fn montecarlo(
         elapsed.as_secs_f64() * 1e3 / runs as f64
     );
     Ok(())
-}
-
-/// Every sounding in every file of `dir` as a capped wind profile.
-pub fn load_soundings(dir: &Path) -> Result<Vec<WindProfile>, Error> {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)
-        .map_err(|e| {
-            parafoil_planner::error::invalid("--soundings", format!("{}: {e}", dir.display()))
-        })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x != "md"))
-        .collect();
-    entries.sort();
-    let mut winds = Vec::new();
-    for p in entries {
-        let text = std::fs::read_to_string(&p).map_err(|e| {
-            parafoil_planner::error::invalid("--soundings", format!("{}: {e}", p.display()))
-        })?;
-        for profile in parafoil_planner::wind::source::all_profiles(&text) {
-            winds.push(profile.with_speed_cap(experiment::WIND_CAP));
-        }
-    }
-    if winds.is_empty() {
-        return Err(parafoil_planner::error::invalid(
-            "--soundings",
-            format!("no soundings found in {}", dir.display()),
-        ));
-    }
-    Ok(winds)
-}
-
-/// `parafoil paper [--soundings DIR] [--runs N] [--seed S] [--threads T] [--json]`.
-pub fn paper(
-    soundings: Option<&Path>,
-    runs: usize,
-    seed: u64,
-    threads: usize,
-    json: bool,
-) -> Result<(), Error> {
-    let winds = match soundings {
-        Some(dir) => load_soundings(dir)?,
-        None => experiment::synthetic_winds(),
-    };
-    let total = CASES.len() * MODES.len() * GUIDANCES.len();
-    let bar = progress_bar(total as u64, "cells");
-    let start = Instant::now();
-    let cells = experiment::run(&winds, runs, seed, threads, &mut |done, _| {
-        bar.set_position(done as u64)
-    })?;
-    bar.finish_and_clear();
-    let elapsed = start.elapsed();
-    if json {
-        let mut map = serde_json::Map::new();
-        for c in &cells {
-            map.insert(c.key.clone(), to_json(c)?);
-        }
-        outln!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::Value::Object(map)).unwrap_or_default()
-        );
-    } else {
-        print_table(&cells, winds.len(), runs);
-    }
-    eprintln!(
-        "timing: {} drops in {:.1} s on {} thread(s)",
-        cells.len() * runs,
-        elapsed.as_secs_f64(),
-        threads
-    );
-    Ok(())
-}
-
-fn print_table(cells: &[CellReport], winds: usize, runs: usize) {
-    outln!("Paper experiment: {runs} drops per cell, winds drawn from {winds} profiles (capped at 30 m/s)");
-    outln!(
-        "{:<14} {:<21} {:<11} {:>8} {:>8} {:>7} {:>7} {:>14}",
-        "case",
-        "mode",
-        "guidance",
-        "mean m",
-        "max m",
-        "<Rmin",
-        "<2Rmin",
-        "paper mean/max"
-    );
-    for c in cells {
-        let s = &c.statistics;
-        let paper = match (c.paper_mean_m, c.paper_max_m) {
-            (Some(a), Some(b)) => format!("{a}/{b}"),
-            _ => String::new(),
-        };
-        outln!(
-            "{:<14} {:<21} {:<11} {:>8.2} {:>8.1} {:>6.0}% {:>6.0}% {:>14}",
-            c.case,
-            c.mode,
-            c.guidance,
-            s.miss_mean_m,
-            s.miss_max_m,
-            100.0 * s.within_rmin,
-            100.0 * s.within_2rmin,
-            paper
-        );
-    }
 }
