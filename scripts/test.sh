@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test suite, in order, stopping at the first failure:
-#   fmt · clippy (native, and wasm32 for the wasm-only code) · native tests · wasm tests in Node · wasm tests in headless Chromium ·
+#   fmt · clippy (native, and wasm32 for the wasm-only code) · native tests · the 1,000-case
+#   planner acceptance gates and the experiment protocol tests (optimised: --profile fast) · wasm tests in Node · wasm tests in headless Chromium ·
 #   package build · npm consumer test · browser e2e test.
 # Runs scripts/setup.sh first (quick when everything is installed).
 set -euo pipefail
@@ -29,6 +30,7 @@ STAGES=(
   "clippy|cargo clippy --all-targets -- -D warnings"
   "clippy wasm32 (src/wasm.rs + tests/wasm.rs)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm -- -D warnings"
   "native tests|cargo test"
+  "acceptance gates + experiment protocol (fast profile)|cargo test --profile fast --test planner_acceptance --test min_energy --test experiment_protocol"
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"

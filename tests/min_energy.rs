@@ -320,11 +320,14 @@ fn convergence_rate(cases: usize) -> f64 {
 }
 
 /// Target ≥ 99 %: measured 99.5 % of the 1,000 (transcription + lifted multiple shooting +
-/// polish; see the module docs). Run on demand (about 15 s with optimisation):
-/// `CARGO_PROFILE_DEV_OPT_LEVEL=2 cargo test --test min_energy -- --ignored --nocapture`
-/// (`MCE_CASES=n` runs the first n cases).
+/// polish; see the module docs). Ignored in debug builds; `scripts/test.sh` runs it in its
+/// "acceptance gates" stage (`cargo test --profile fast --test min_energy`; `MCE_CASES=n` runs
+/// the first n cases).
 #[test]
-#[ignore]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "optimised build only: scripts/test.sh runs it with --profile fast"
+)]
 fn convergence_rate_on_thousand_random_cases() {
     let cases = std::env::var("MCE_CASES")
         .ok()

@@ -5,7 +5,8 @@
 //! the commanded curvature (eq. 18). Rates are printed (`-- --nocapture`).
 //!
 //! Debug builds run the crate at opt-level 0, so the default tests use 16 cases; the full
-//! 1,000-case runs are `#[ignore]`d and meant for `cargo test --profile fast --test planner_acceptance -- --ignored`.
+//! 1,000-case gates are ignored in debug builds and run by `scripts/test.sh` in its
+//! "acceptance gates" stage (`cargo test --profile fast --test planner_acceptance`).
 
 use parafoil_planner::api::{self, Prepared};
 use parafoil_planner::frames::wrap_pi;
@@ -227,7 +228,10 @@ fn hybrid_plans_are_valid_for_every_reachable_case() {
 }
 
 #[test]
-#[ignore = "1,000 cases: run with --profile fast (or --release) -- --ignored"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "optimised build only: scripts/test.sh runs it with --profile fast"
+)]
 fn hybrid_plans_are_valid_for_every_reachable_case_1000() {
     let t = hybrid_acceptance(1000);
     assert!(t.cases > 950);
@@ -288,7 +292,10 @@ fn min_energy_solver_convergence_rate() {
 }
 
 #[test]
-#[ignore = "1,000 cases: run with --profile fast (or --release) -- --ignored"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "optimised build only: scripts/test.sh runs it with --profile fast"
+)]
 fn min_energy_solver_convergence_rate_1000() {
     let (tried, converged, _) = min_energy_rate(1000);
     assert!(tried > 400);
