@@ -15,6 +15,7 @@ use crate::planning::release::{
     self, MarginMapSpec, ReleaseGeometry, ReleaseObjective, ReleasePoint, Track,
 };
 use crate::scenario::Scenario;
+use crate::wind::cap::{apply_cap, WindAdjustment};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 use crate::wind::source::ParseReport;
@@ -28,8 +29,10 @@ pub struct Prepared {
     pub canopy: Canopy,
     /// The a priori wind (capped when the scenario says so).
     pub wind: WindProfile,
-    /// What the wind parser understood.
+    /// What the wind parser understood (the winds as given, before any cap).
     pub wind_report: ParseReport,
+    /// What the scenario's wind speed cap changed (`None`: the winds are the input's).
+    pub wind_adjustment: Option<WindAdjustment>,
     /// Required final heading, radians (ground frame).
     pub final_heading: f64,
     /// Planning frame.
@@ -43,10 +46,7 @@ impl Prepared {
     pub fn new(scenario: Scenario) -> Result<Self> {
         scenario.validate()?;
         let canopy = scenario.canopy.build()?;
-        let (mut wind, wind_report) = scenario.wind.build()?;
-        if let Some(cap) = scenario.wind_speed_cap_ms {
-            wind = wind.with_speed_cap(cap);
-        }
+        let (wind, wind_report, wind_adjustment) = planning_wind(&scenario)?;
         let final_heading = match scenario.final_heading_deg {
             Some(deg) => heading_from_deg(deg),
             // Into the surface wind: the surface wind's from-direction (north in calm air).
@@ -58,6 +58,7 @@ impl Prepared {
             canopy,
             wind,
             wind_report,
+            wind_adjustment,
             final_heading,
             drift,
             scenario,
@@ -110,6 +111,76 @@ impl Prepared {
     }
 }
 
+/// The scenario's wind as the planner, the simulation and the Monte Carlo use it: the input
+/// parsed, then the scenario's speed cap (if any) applied by its rule for the release height.
+pub fn planning_wind(
+    scenario: &Scenario,
+) -> Result<(WindProfile, ParseReport, Option<WindAdjustment>)> {
+    let (wind, report) = scenario.wind.build()?;
+    match scenario.wind_speed_cap_ms {
+        Some(cap) => {
+            let (capped, adjustment) = apply_cap(
+                &wind,
+                cap,
+                scenario.wind_speed_cap_rule,
+                scenario.release.altitude_agl_m,
+            );
+            Ok((capped, report, adjustment))
+        }
+        None => Ok((wind, report, None)),
+    }
+}
+
+/// One wind level as the planner uses it, for the fronts' wind views.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UsedWindLevel {
+    /// Height, m AGL.
+    pub height_agl_m: f64,
+    /// From-direction, degrees true.
+    pub from_deg: f64,
+    /// Speed, m/s.
+    pub speed_ms: f64,
+    /// Toward component north, m/s.
+    pub toward_north_ms: f64,
+    /// Toward component east, m/s.
+    pub toward_east_ms: f64,
+}
+
+/// The winds the planner uses and what the cap changed (what the wind views draw).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindUsed {
+    /// Every wind level, ascending, after the cap.
+    pub levels: Vec<UsedWindLevel>,
+    /// Ground elevation, m MSL.
+    pub ground_elevation_m: f64,
+    /// What the cap changed (`None`: the winds are the input's).
+    pub adjustment: Option<WindAdjustment>,
+}
+
+/// [`WindUsed`] of a scenario.
+pub fn wind_used(scenario: &Scenario) -> Result<WindUsed> {
+    scenario.validate()?;
+    let (wind, _, adjustment) = planning_wind(scenario)?;
+    let levels = wind
+        .levels()
+        .map(|l| {
+            let (from_deg, speed_ms) = crate::frames::wind_from(l.toward);
+            UsedWindLevel {
+                height_agl_m: l.height_agl,
+                from_deg,
+                speed_ms,
+                toward_north_ms: l.toward.x,
+                toward_east_ms: l.toward.y,
+            }
+        })
+        .collect();
+    Ok(WindUsed {
+        levels,
+        ground_elevation_m: wind.ground_elevation(),
+        adjustment,
+    })
+}
+
 /// A plan as the fronts show it.
 #[derive(Debug, Clone, Serialize)]
 pub struct PlanOutput {
@@ -135,8 +206,10 @@ pub struct PlanOutput {
     pub min_turn_radius_m: f64,
     /// Surface wind from-direction, degrees.
     pub surface_wind_from_deg: f64,
-    /// Surface wind speed, m/s.
+    /// Surface wind speed, m/s (after the cap, if any: the wind planned with).
     pub surface_wind_ms: f64,
+    /// What the scenario's wind speed cap changed (`null`: the winds are the input's).
+    pub wind_adjustment: Option<WindAdjustment>,
     /// τ per sample, m.
     #[serde(skip)]
     pub tau_m: Vec<f64>,
@@ -199,6 +272,7 @@ impl PlanOutput {
             min_turn_radius_m: prepared.canopy.min_turn_radius(),
             surface_wind_from_deg: from,
             surface_wind_ms: speed,
+            wind_adjustment: prepared.wind_adjustment.clone(),
             tau_m: pts.iter().map(|p| p.tau).collect(),
             north_m: track.iter().map(|(g, _)| g.x).collect(),
             east_m: track.iter().map(|(g, _)| g.y).collect(),

@@ -199,8 +199,7 @@ pub fn case_spec(
     CampaignSpec {
         runs,
         seed,
-        position_square_m: 800.0,
-        random_heading: true,
+        release_dispersion: crate::montecarlo::ReleaseDispersion::PAPER,
         mass_sigma: if case.mass { 0.1 } else { 0.0 },
         lift_sigma: if case.aero { 0.05 } else { 0.0 },
         drag_sigma: if case.aero { 0.05 } else { 0.0 },
@@ -235,6 +234,7 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
             ground_elevation_m: Some(wind.ground_elevation()),
         },
         wind_speed_cap_ms: Some(WIND_CAP),
+        wind_speed_cap_rule: crate::wind::cap::CapRule::ScaleProfile,
         target: None,
         final_heading_deg: None,
         release: Release {

@@ -10,10 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::api::Prepared;
 use crate::error::{check_range, invalid, Result};
-use crate::frames::{heading_from_deg, rad_to_deg, wrap_pi, TWO_PI};
+use crate::frames::{heading_from_deg, rad_to_deg, wrap_pi};
 use crate::guidance::select::{Guidance, GuidanceConfig};
 use crate::planning::dubins::{self, Config};
-use crate::random::{run_seed, standard_normal, uniform};
+use crate::random::{run_seed, standard_normal};
 use crate::scenario::GuidanceKind;
 use crate::sim::drop::{fly, DropSetup, FlightRecord};
 use crate::sim::navigation::NavigationErrorConfig;
@@ -24,19 +24,23 @@ use crate::wind::profile::WindProfile;
 /// Most runs one campaign may hold.
 pub const MAX_RUNS: usize = 100_000;
 
-/// The dispersions and size of a campaign (defaults: the paper's all-dispersions case).
+pub mod dispersion;
+
+pub use dispersion::{DrawnStart, LegacyRelease, ReleaseDispersion};
+
+/// The dispersions and size of a campaign. Defaults: drops dispersed around the scenario's release
+/// ([`ReleaseDispersion::default`]) with the paper's model dispersions (mass, C_L, C_D, wind
+/// error, navigation). The paper's protocol is `release_dispersion` = [`ReleaseDispersion::PAPER`].
+/// Documents are read through [`CampaignDoc`] (which also takes the old release fields).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(try_from = "CampaignDoc")]
 pub struct CampaignSpec {
     /// Number of drops.
     pub runs: usize,
     /// Campaign seed.
     pub seed: u64,
-    /// Side of the square of initial positions centred on the target in the wind-fixed frame, m
-    /// (paper: 800). 0 keeps the scenario's release point.
-    pub position_square_m: f64,
-    /// Draw the initial heading uniformly in [0, 360°) (paper) instead of the scenario's.
-    pub random_heading: bool,
+    /// Where each drop starts: around the scenario's release, or the paper's square.
+    pub release_dispersion: ReleaseDispersion,
     /// 1σ of the mass dispersion, fraction (paper eq. 105: 0.1).
     pub mass_sigma: f64,
     /// 1σ of the C_L dispersion, fraction (eq. 106: 0.05).
@@ -60,8 +64,7 @@ impl Default for CampaignSpec {
         Self {
             runs: 100,
             seed: 1,
-            position_square_m: 800.0,
-            random_heading: true,
+            release_dispersion: ReleaseDispersion::default(),
             mass_sigma: 0.1,
             lift_sigma: 0.05,
             drag_sigma: 0.05,
@@ -75,7 +78,7 @@ impl Default for CampaignSpec {
 }
 
 impl CampaignSpec {
-    /// A campaign with no dispersion at all (each switched on by the caller).
+    /// A campaign with no dispersion at all, release included (each switched on by the caller).
     pub fn none(runs: usize, seed: u64) -> Self {
         Self {
             runs,
@@ -85,6 +88,7 @@ impl CampaignSpec {
             drag_sigma: 0.0,
             wind_error_fraction: 0.0,
             navigation: false,
+            release_dispersion: ReleaseDispersion::NONE,
             ..Self::default()
         }
     }
@@ -97,12 +101,7 @@ impl CampaignSpec {
                 format!("must be 1 to {MAX_RUNS}, got {}", self.runs),
             ));
         }
-        check_range(
-            "campaign.position_square_m",
-            self.position_square_m,
-            0.0,
-            100_000.0,
-        )?;
+        self.release_dispersion.validate()?;
         check_range("campaign.mass_sigma", self.mass_sigma, 0.0, 0.5)?;
         check_range("campaign.lift_sigma", self.lift_sigma, 0.0, 0.5)?;
         check_range("campaign.drag_sigma", self.drag_sigma, 0.0, 0.5)?;
@@ -114,6 +113,75 @@ impl CampaignSpec {
         )?;
         check_range("campaign.gust_ms", self.gust_ms, 0.0, 30.0)?;
         Ok(())
+    }
+}
+
+/// A campaign document as written: [`CampaignSpec`]'s fields, plus the two release fields of
+/// documents written before `release_dispersion` ([`LegacyRelease`] says what they mean). Naming
+/// both the old fields and `release_dispersion` is an error.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignDoc {
+    #[serde(default)]
+    runs: Option<usize>,
+    #[serde(default)]
+    seed: Option<u64>,
+    #[serde(default)]
+    release_dispersion: Option<ReleaseDispersion>,
+    #[serde(default)]
+    position_square_m: Option<f64>,
+    #[serde(default)]
+    random_heading: Option<bool>,
+    #[serde(default)]
+    mass_sigma: Option<f64>,
+    #[serde(default)]
+    lift_sigma: Option<f64>,
+    #[serde(default)]
+    drag_sigma: Option<f64>,
+    #[serde(default)]
+    wind_error_fraction: Option<f64>,
+    #[serde(default)]
+    navigation: Option<bool>,
+    #[serde(default)]
+    gust_ms: Option<f64>,
+    #[serde(default)]
+    longitudinal_control: Option<bool>,
+    #[serde(default)]
+    guidance: Option<GuidanceKind>,
+}
+
+impl TryFrom<CampaignDoc> for CampaignSpec {
+    type Error = crate::Error;
+
+    fn try_from(d: CampaignDoc) -> Result<Self> {
+        let legacy = LegacyRelease {
+            position_square_m: d.position_square_m,
+            random_heading: d.random_heading,
+        }
+        .dispersion()?;
+        let release_dispersion =
+            match (d.release_dispersion, legacy) {
+                (Some(_), Some(_)) => return Err(invalid(
+                    "campaign.release_dispersion",
+                    "give release_dispersion or the old position_square_m/random_heading, not both",
+                )),
+                (Some(r), None) | (None, Some(r)) => r,
+                (None, None) => ReleaseDispersion::default(),
+            };
+        let base = Self::default();
+        Ok(Self {
+            runs: d.runs.unwrap_or(base.runs),
+            seed: d.seed.unwrap_or(base.seed),
+            release_dispersion,
+            mass_sigma: d.mass_sigma.unwrap_or(base.mass_sigma),
+            lift_sigma: d.lift_sigma.unwrap_or(base.lift_sigma),
+            drag_sigma: d.drag_sigma.unwrap_or(base.drag_sigma),
+            wind_error_fraction: d.wind_error_fraction.unwrap_or(base.wind_error_fraction),
+            navigation: d.navigation.unwrap_or(base.navigation),
+            gust_ms: d.gust_ms.unwrap_or(base.gust_ms),
+            longitudinal_control: d.longitudinal_control,
+            guidance: d.guidance,
+        })
     }
 }
 
@@ -471,23 +539,18 @@ impl Campaign {
             0
         };
         let r = &self.prepared.scenario.release;
-        let release = if self.spec.position_square_m > 0.0 {
-            let half = 0.5 * self.spec.position_square_m;
-            let wind_fixed = DVec2::new(
-                uniform(&mut rng, -half, half),
-                uniform(&mut rng, -half, half),
-            );
+        let (start, heading_deg) = self.spec.release_dispersion.draw(
+            &mut rng,
+            DVec2::new(r.north_m, r.east_m),
+            r.heading_deg,
+        );
+        let release = match start {
+            DrawnStart::Ground(p) => p,
             // Uniform in the wind-fixed frame (Sec. VI): back to the ground with this run's wind.
-            let drift =
-                crate::wind::drift::DriftTable::new(&self.winds[wind_index], &self.prepared.canopy);
-            drift.to_ground(wind_fixed, r.altitude_agl_m)
-        } else {
-            DVec2::new(r.north_m, r.east_m)
-        };
-        let heading_deg = if self.spec.random_heading {
-            rad_to_deg(uniform(&mut rng, 0.0, TWO_PI))
-        } else {
-            r.heading_deg
+            DrawnStart::WindFixed(p) => {
+                crate::wind::drift::DriftTable::new(&self.winds[wind_index], &self.prepared.canopy)
+                    .to_ground(p, r.altitude_agl_m)
+            }
         };
         let mut factor = |sigma: f64| (1.0 + sigma * standard_normal(&mut rng)).clamp(0.5, 1.5);
         let dispersions = Dispersions {

@@ -270,9 +270,14 @@ pub struct Scenario {
     pub canopy: CanopyChoice,
     /// The a priori wind (also the truth wind, plus `errors`).
     pub wind: crate::wind::source::WindSource,
-    /// Scale the wind profile so that no level exceeds this speed, m/s (paper: 30). Optional.
+    /// Wind speed cap, m/s; `None` (the default) leaves the winds as given. How it applies is
+    /// `wind_speed_cap_rule` ([`crate::wind::cap`]).
     #[serde(default)]
     pub wind_speed_cap_ms: Option<f64>,
+    /// How the cap applies: clip the levels the drop flies through (default) or scale the whole
+    /// profile (the paper's Sec. VI protocol).
+    #[serde(default)]
+    pub wind_speed_cap_rule: crate::wind::cap::CapRule,
     /// Where the target is on Earth (optional).
     #[serde(default)]
     pub target: Option<TargetLocation>,
@@ -297,8 +302,9 @@ pub struct Scenario {
     /// Seed for every random draw of the simulation.
     #[serde(default)]
     pub seed: u64,
-    /// Monte Carlo campaign settings (dispersions and their sizes); absent = the paper's
-    /// all-dispersions case ([`crate::montecarlo::CampaignSpec::default`]).
+    /// Monte Carlo campaign settings (dispersions and their sizes); absent = drops dispersed
+    /// around this scenario's release with the paper's model dispersions
+    /// ([`crate::montecarlo::CampaignSpec::default`]).
     #[serde(default)]
     pub campaign: Option<crate::montecarlo::CampaignSpec>,
 }
@@ -358,7 +364,7 @@ impl Scenario {
             check_finite("final_heading_deg", h)?;
         }
         if let Some(c) = self.wind_speed_cap_ms {
-            check_range("wind_speed_cap_ms", c, 0.0, 200.0)?;
+            check_range("wind_speed_cap_ms", c, 0.1, 200.0)?;
         }
         if let Some(t) = &self.target {
             check_range("target.latitude_deg", t.latitude_deg, -90.0, 90.0)?;

@@ -27,11 +27,24 @@ export type WindSource =
   | { kind: "table"; levels: { height_agl_m: number; from_deg: number; speed_ms: number }[]; ground_elevation_m?: number | null };
 export type CanopyChoice = { preset: string; overrides?: Partial<CanopySpec> } | CanopySpec;
 export type GuidanceKind = "paper" | "homing" | "t-approach";
+export type WindCapRule = "clip-flown" | "scale-profile";
+export interface WindAdjustment {
+  rule: WindCapRule; cap_ms: number; factor: number | null; max_speed_before_ms: number; considered_up_to_m: number;
+  levels: { height_agl_m: number; speed_before_ms: number; speed_after_ms: number }[]; notice: string;
+}
+export interface WindUsed {
+  levels: { height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number }[];
+  ground_elevation_m: number; adjustment: WindAdjustment | null;
+}
+export type ReleaseDispersion =
+  | { kind: "around-release"; sigma_north_m?: number | null; sigma_east_m?: number | null; cep_m?: number | null; heading_sigma_deg?: number; random_heading?: boolean }
+  | { kind: "paper-square"; half_width_m?: number; random_heading?: boolean };
 export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
 export interface Scenario {
   canopy?: CanopyChoice;
   wind: WindSource;
   wind_speed_cap_ms?: number | null;
+  wind_speed_cap_rule?: WindCapRule;
   target?: { latitude_deg: number; longitude_deg: number; elevation_m?: number | null } | null;
   final_heading_deg?: number | null;
   release?: { north_m: number; east_m: number; altitude_agl_m: number; heading_deg: number };
@@ -50,7 +63,7 @@ export interface WindReport {
 }
 export interface Plan {
   kind: PlanKind; reachable: boolean; altitude_margin: number; tau_f_m: number; tau_min_m: number; tau_360_m: number; word: string | null;
-  final_heading_deg: number; planning_turn_radius_m: number; min_turn_radius_m: number; surface_wind_from_deg: number; surface_wind_ms: number;
+  final_heading_deg: number; planning_turn_radius_m: number; min_turn_radius_m: number; surface_wind_from_deg: number; surface_wind_ms: number; wind_adjustment: WindAdjustment | null;
   tau_m: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; wind_fixed_x_m: Float64Array; wind_fixed_y_m: Float64Array;
 }
 export interface InFlightPlan { time_s: number; kind: PlanKind; altitude_margin: number; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array }
@@ -64,7 +77,7 @@ export interface MarginMapSpec { half_width_m: number; resolution: number }
 export interface MarginMap { resolution: number; half_width_m: number; altitude_agl_m: number; heading_deg: number; feasible_fraction: number; eta: Float64Array }
 export interface Track { through_north_m: number; through_east_m: number; heading_deg: number; half_length_m: number }
 export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
-export interface CampaignSpec { runs?: number; seed?: number; position_square_m?: number; random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
+export interface CampaignSpec { runs?: number; seed?: number; release_dispersion?: ReleaseDispersion; /** old documents: use release_dispersion */ position_square_m?: number; /** old documents */ random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
 export interface Progress { done: number; total: number; finished: boolean }
 export interface RunRecord {
   run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;
@@ -182,6 +195,17 @@ pub fn parse_wind(
     to_js(&report)
 }
 
+/// The winds the planner, simulation and Monte Carlo use for this scenario (after its wind speed
+/// cap, if any) and what the cap changed: what wind views should draw.
+#[wasm_bindgen(js_name = windUsed, unchecked_return_type = "WindUsed")]
+pub fn wind_used(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+) -> Result<JsValue, JsError> {
+    let text = json_text(&scenario, "scenario")?;
+    let s = crate::scenario::Scenario::from_json(&text).map_err(js_error)?;
+    to_js(&api::wind_used(&s).map_err(js_error)?)
+}
+
 /// Plans the drop from the release (the first plan the guidance would make).
 #[wasm_bindgen(unchecked_return_type = "Plan")]
 pub fn plan(
@@ -265,7 +289,9 @@ pub struct MonteCarlo {
 
 #[wasm_bindgen]
 impl MonteCarlo {
-    /// A campaign of `campaign` (defaults: the paper's all-dispersions case) over `scenario`.
+    /// A campaign of `campaign` over `scenario` (defaults: drops dispersed around the scenario's
+    /// release with the paper's model dispersions; `release_dispersion: {kind: "paper-square"}`
+    /// for the paper's protocol).
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,

@@ -29,7 +29,7 @@ pub const GOLDEN_CAMPAIGN: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
-  "campaign": { "runs": 5, "seed": 1 }
+  "campaign": { "runs": 5, "seed": 1, "release_dispersion": { "kind": "paper-square", "half_width_m": 400 } }
 }"#;
 
 fn campaign(runs: usize, seed: u64) -> Campaign {

@@ -141,7 +141,7 @@ const GOLDEN_CAMPAIGN: &str = r#"{
   "canopy": { "preset": "parafoil-1" },
   "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
   "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
-  "campaign": { "runs": 5, "seed": 1 }
+  "campaign": { "runs": 5, "seed": 1, "release_dispersion": { "kind": "paper-square", "half_width_m": 400 } }
 }"#;
 
 #[wasm_bindgen_test]
@@ -217,4 +217,42 @@ fn sharded_campaign_merges_through_js_records() {
     let mut third = MonteCarlo::new(scenario, spec()).expect("campaign");
     let err = error_message(third.shard(2, 2).unwrap_err());
     assert!(err.contains("shard.index"), "{err}");
+}
+
+/// `windUsed`: the winds as planned with. No cap, no change; a cap clips only the levels the
+/// drop flies through, and says so; a campaign of the old shape still builds.
+#[wasm_bindgen_test]
+fn wind_used_and_old_campaign_documents() {
+    use parafoil_planner::wasm::{wind_used, MonteCarlo};
+    let table = r#""wind": { "kind": "table", "levels": [
+        { "height_agl_m": 0, "from_deg": 270, "speed_ms": 4 },
+        { "height_agl_m": 300, "from_deg": 270, "speed_ms": 20 },
+        { "height_agl_m": 5000, "from_deg": 270, "speed_ms": 70 } ] },
+      "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 }"#;
+    let raw = wind_used(JsValue::from_str(&format!("{{ {table} }}"))).expect("wind");
+    assert!(Reflect::get(&raw, &"adjustment".into())
+        .expect("adjustment")
+        .is_null());
+    let capped = wind_used(JsValue::from_str(&format!(
+        "{{ {table}, \"wind_speed_cap_ms\": 10 }}"
+    )))
+    .expect("wind");
+    let levels = js_sys::Array::from(&Reflect::get(&capped, &"levels".into()).expect("levels"));
+    let speeds: Vec<f64> = levels.iter().map(|l| number(&l, "speed_ms")).collect();
+    // 300 m is below the release, 5000 m brackets it: both clipped; the surface is kept.
+    assert_eq!(speeds.len(), 3);
+    assert!((speeds[0] - 4.0).abs() < 1e-12, "{speeds:?}");
+    assert!((speeds[1] - 10.0).abs() < 1e-12 && (speeds[2] - 10.0).abs() < 1e-12);
+    let adjustment = Reflect::get(&capped, &"adjustment".into()).expect("adjustment");
+    assert_eq!(number(&adjustment, "cap_ms"), 10.0);
+    let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
+    let old = js_sys::JSON::parse(r#"{"runs": 2, "position_square_m": 800}"#).expect("json");
+    let mut mc = MonteCarlo::new(scenario.clone(), old).expect("old campaign shape");
+    mc.step(2).expect("step");
+    let both = js_sys::JSON::parse(
+        r#"{"position_square_m": 800, "release_dispersion": {"kind": "paper-square"}}"#,
+    )
+    .expect("json");
+    let err = error_message(MonteCarlo::new(scenario, both).err().expect("refused"));
+    assert!(err.contains("not both"), "{err}");
 }

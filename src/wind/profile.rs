@@ -213,8 +213,20 @@ impl WindProfile {
         p
     }
 
+    /// The same profile with these winds at its own heights (one per level, in the order
+    /// [`Self::levels`] gives them; only their toward-vectors are taken).
+    pub(crate) fn with_wind_levels(&self, levels: Vec<WindLevel>) -> Self {
+        let mut p = self.clone();
+        for (w, l) in p.winds.iter_mut().zip(levels) {
+            *w = l.toward;
+        }
+        p
+    }
+
     /// The profile scaled so that no level exceeds `cap` m/s (the paper scales soundings to
-    /// ≤ 30 m/s, Sec. VI). Profiles already within the cap are returned unchanged.
+    /// ≤ 30 m/s, Sec. VI): every level, the surface wind too. This is the paper's protocol
+    /// ([`crate::wind::cap::CapRule::ScaleProfile`]); scenarios clip only the levels a drop flies
+    /// through unless they ask for it. Profiles already within the cap are returned unchanged.
     pub fn with_speed_cap(&self, cap: f64) -> Self {
         let m = self.max_speed();
         if m > cap && m > 0.0 {

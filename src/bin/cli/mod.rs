@@ -88,7 +88,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// A Monte Carlo campaign of the scenario with the paper's dispersions.
+    /// A Monte Carlo campaign: drops dispersed around the scenario's release (or the paper's square,
+    /// `campaign.release_dispersion`) with the paper's model dispersions.
     Montecarlo {
         /// The scenario JSON.
         scenario: PathBuf,

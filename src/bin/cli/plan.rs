@@ -74,6 +74,9 @@ fn print_wind_line(prepared: &Prepared) {
         speed,
         prepared.scenario.release.altitude_agl_m
     );
+    if let Some(a) = &prepared.wind_adjustment {
+        outln!("{}", a.notice);
+    }
 }
 
 /// `parafoil margin-map SCENARIO.json [--half-width M] [--resolution N] [--json]`.

@@ -86,6 +86,10 @@ pub fn campaign_report(
 ) -> Result<serde_json::Value, Error> {
     let mut v = to_json(stats)?;
     if let Some(obj) = v.as_object_mut() {
+        obj.insert(
+            "release_dispersion".into(),
+            to_json(&campaign.spec().release_dispersion)?,
+        );
         obj.insert("landings".into(), to_json(&campaign.results())?);
         let failed: Vec<serde_json::Value> = campaign
             .failures()
@@ -152,6 +156,13 @@ pub fn montecarlo(
             serde_json::to_string_pretty(&campaign_report(&stats, &campaign)?).unwrap_or_default()
         );
     } else {
+        if let Some(a) = &campaign.prepared().wind_adjustment {
+            outln!("{}", a.notice);
+        }
+        outln!(
+            "release dispersion: {}",
+            serde_json::to_string(&campaign.spec().release_dispersion).unwrap_or_default()
+        );
         print_stats(&stats);
     }
     eprintln!(
