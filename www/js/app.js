@@ -1,7 +1,7 @@
 // The page: state, persistence (localStorage + URL hash), wiring of inputs, views, exports and the
 // Monte Carlo panel to the wasm package.
 
-import { h, $, replaceChildren, fmt } from './dom.js';
+import { h, $, replaceChildren, fmt, markStale } from './dom.js';
 import { loadPackage } from './pkg.js';
 import { Plot } from './plot.js';
 import * as units from './units.js';
@@ -10,7 +10,7 @@ import {
   buildForms, refreshInputs, invalidFields, showCoreError, clearCoreErrors, clearError,
 } from './inputs.js';
 import {
-  MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, defaultState, sanitizeState, toScenario, fromScenario,
+  MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, defaultState, sanitizeState, toScenario, fromScenario, toCampaign,
   encodeHash, decodeHash, saveLocal, loadLocal, clearLocal,
 } from './state.js';
 import {
@@ -23,6 +23,7 @@ let pp = null;
 const presets = new Map();
 let state = null;
 let report = null; // wind parse report of the current sounding
+let usedWind = null; // the winds the planner uses (windUsed: after the cap), what the views draw
 let windError = null;
 let plan = null;
 let flight = null;
@@ -76,7 +77,7 @@ async function main() {
   wire();
   mc = new MonteCarloPanel({
     getScenario: scenarioOrThrow,
-    getCampaign: () => ({ ...state.campaign }),
+    getCampaign: () => toCampaign(state.campaign),
     onReplay: showReplay,
   });
   computeWorker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
@@ -227,6 +228,10 @@ function wire() {
     state.guidance = e.target.value;
     changed('guidance');
   });
+  $('wind-cap-rule').addEventListener('change', (e) => {
+    state.wind_speed_cap_rule = e.target.value;
+    changed('wind_speed_cap_rule');
+  });
 
   $('btn-plan').addEventListener('click', () => planNow(true));
   $('btn-simulate').addEventListener('click', () => simulateNow());
@@ -283,6 +288,7 @@ function wire() {
       if (raw) {
         state = sanitizeState(raw, presets);
         units.setUnits(state.units);
+        markScenarioStale();
         refreshAll();
         parseWindNow();
         planNow();
@@ -379,11 +385,34 @@ function groundElevation() {
   return null;
 }
 
+/**
+ * Marks the results shown for the scenario as it was (plan, flight, release map, Monte Carlo)
+ * out of date after an edit of `path` (none: everything). The release map is η over release
+ * points at the release altitude and heading: moving the release point leaves it current.
+ */
+function markScenarioStale(path = '') {
+  if (plan || flight) {
+    markStale('panel-track', true);
+    markStale('results', true);
+  }
+  const movesRelease = path === 'release' || path === 'release.north_m' || path === 'release.east_m';
+  if (releaseMap && !movesRelease) markStale('panel-release', true);
+  if (mc?.stats) markStale('panel-mc', true);
+}
+
 /** After every valid edit of a scenario input. */
 function changed(path) {
   persistSoon();
-  if (path.startsWith('map')) debounce('map', 300, computeMap);
-  if (path.startsWith('campaign') || path.startsWith('map')) return;
+  if (path.startsWith('map')) {
+    if (releaseMap) markStale('panel-release', true);
+    debounce('map', 300, computeMap);
+  }
+  if (path.startsWith('campaign')) {
+    if (mc?.stats) markStale('panel-mc', true);
+    return;
+  }
+  if (path.startsWith('map')) return;
+  markScenarioStale(path);
   clearCoreErrors();
   if (path === 'final_heading.auto') {
     // Unticking starts from the heading the planner chose (into the surface wind).
@@ -400,7 +429,10 @@ function changed(path) {
   if (path.startsWith('canopy')) checkCanopy();
   if (state.wind.kind === 'sounding' && (path === 'target.elevation_m')) parseWindNow();
   renderReleaseGeo();
-  if (path.startsWith('wind') || path === 'target.elevation_m' || path === 'wind_speed_cap_ms' || path === 'release.altitude_agl_m') drawWind();
+  if (path.startsWith('wind') || path === 'target.elevation_m' || path === 'release.altitude_agl_m') {
+    refreshUsedWind();
+    drawWind();
+  }
   debounce('plan', 250, () => planNow());
 }
 
@@ -447,10 +479,37 @@ function parseWindNow() {
     }
   }
   renderReport();
+  refreshUsedWind();
   drawWind();
   renderReleaseGeo();
   // What was parsed, for tests and assistive tools: the text length and the outcome.
   $('wind-fieldset').dataset.parsed = `${state.wind.kind}:${state.wind.text.length}:${report ? 'ok' : 'error'}`;
+}
+
+/**
+ * The winds the planner uses (the core's windUsed: the input after the scenario's wind speed cap)
+ * for the wind views, and the notice saying what the cap changed. Without a valid scenario the
+ * views fall back to the winds as given and the notice is hidden.
+ */
+function refreshUsedWind() {
+  usedWind = null;
+  try {
+    if (!(state.wind.kind !== 'constant' && windError)) usedWind = pp.windUsed(toScenario(state, presets));
+  } catch {
+    usedWind = null; // the plan reports the error next to its input
+  }
+  const notice = $('wind-notice');
+  const a = usedWind?.adjustment;
+  notice.hidden = !a;
+  notice.textContent = a ? `${a.notice} Every view, plan, simulation, release map and Monte Carlo uses these winds.` : '';
+  const fs = $('wind-fieldset');
+  if (a) {
+    fs.dataset.windAdjusted = a.rule;
+    fs.dataset.windAdjustedLevels = String(a.levels.length);
+  } else {
+    delete fs.dataset.windAdjusted;
+    delete fs.dataset.windAdjustedLevels;
+  }
 }
 
 function parseTable(text) {
@@ -607,10 +666,14 @@ async function planNow(userAsked = false) {
 
 function showResults() {
   delete $('panel-track').dataset.busy;
+  markStale('panel-track', false);
+  markStale('results', false);
   renderSummaries();
   drawAll();
   markFlight();
   $('panel-track').dataset.plan = plan ? plan.kind : '';
+  const p = flight?.initial_plan || plan;
+  $('panel-track').dataset.surfaceWindMs = p ? String(p.surface_wind_ms) : '';
 }
 
 async function simulateNow() {
@@ -692,7 +755,8 @@ function renderSummaries() {
       ['Shortest path needs τ_min', showLength(p.tau_min_m)],
       ['One turn costs τ_360', showLength(p.tau_360_m)],
       ['Final heading', `${fmt(p.final_heading_deg, 0)}° true${state.final_heading.auto ? ' (into the surface wind)' : ''}`],
-      ['Surface wind', `from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_ms)}`],
+      ['Surface wind', `from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_ms)}${p.wind_adjustment ? ' (after the wind speed cap)' : ''}`],
+      p.wind_adjustment ? ['Winds changed', p.wind_adjustment.notice] : null,
       ['R_min / planning radius', `${showLength(p.min_turn_radius_m, 1)} / ${showLength(p.planning_turn_radius_m, 1)}`],
     ]);
   } else replaceChildren($('plan-summary'));
@@ -712,7 +776,7 @@ function renderSummaries() {
 // ---- views --------------------------------------------------------------------------------------
 
 function levels() {
-  return windLevels(state, report);
+  return windLevels(state, report, usedWind);
 }
 
 function drawTrack() {
@@ -745,7 +809,12 @@ function drawMargin() {
 
 function drawWind() {
   if (!plots.wind) return;
-  const v = windLayers({ levels: levels(), mode: state.view.windView, state, groundMsl: groundElevation() });
+  const lv = levels();
+  // What the view draws, for the end-to-end tests: the surface speed and the fastest level.
+  const panel = $('panel-wind');
+  panel.dataset.surfaceSpeedMs = lv.length ? String(lv[0].speed) : '';
+  panel.dataset.maxSpeedMs = lv.length ? String(Math.max(...lv.map((l) => l.speed))) : '';
+  const v = windLayers({ levels: lv, mode: state.view.windView, state, groundMsl: groundElevation() });
   plots.wind.opts.equalAspect = Boolean(v.equal);
   plots.wind.set(v.layers, { title: v.title, xLabel: v.xLabel, yLabel: v.yLabel, bounds: v.bounds, include: v.include, empty: 'No wind profile (the sounding did not parse)' });
 }
@@ -806,6 +875,7 @@ async function computeMap() {
     const answer = await compute('map', { scenario, params: { half_width_m: mapHalfWidth(), resolution: state.map.resolution } });
     if (id !== mapId) return;
     releaseMap = answer.map;
+    markStale('panel-release', false);
     const feasible = Array.from(releaseMap.eta).filter((v) => v >= 0).length;
     $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(answer.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
     $('panel-release').dataset.map = 'true';
@@ -868,6 +938,7 @@ async function loadScenarioFile(e) {
   try {
     const doc = JSON.parse(await file.text());
     state = fromScenario(doc, state, presets);
+    markScenarioStale();
     units.setUnits(state.units);
     refreshAll();
     parseWindNow();
@@ -894,6 +965,7 @@ function resetAll() {
   clearLocal();
   state = defaultState(presets.get('parafoil-1'));
   units.setUnits(state.units);
+  markScenarioStale();
   releaseMap = null;
   refreshAll();
   parseWindNow();

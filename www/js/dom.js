@@ -52,3 +52,24 @@ export function fmt(value, decimals = 1) {
   if (value === null || value === undefined || !Number.isFinite(value)) return '–';
   return value.toFixed(decimals);
 }
+
+/**
+ * Marks a panel's results out of date (an input they depend on changed) or current again: the
+ * panel gets `data-stale="true"` and a visible "Out of date — re-run" banner until they are
+ * recomputed.
+ */
+export function markStale(panelId, stale) {
+  const panel = document.getElementById(panelId);
+  if (!panel) return;
+  let banner = panel.querySelector(':scope > .stale-banner');
+  if (stale) {
+    panel.dataset.stale = 'true';
+    if (!banner) {
+      banner = h('p', { class: 'stale-banner', role: 'status', text: 'Out of date — re-run: an input these results depend on has changed.' });
+      panel.prepend(banner);
+    }
+  } else {
+    delete panel.dataset.stale;
+    banner?.remove();
+  }
+}

@@ -45,13 +45,16 @@ export const ERROR_FIELDS = [
 export const CAMPAIGN_FIELDS = [
   { key: 'runs', label: 'Runs', min: 1, max: 100000, integer: true },
   { key: 'seed', label: 'Seed', min: 0, max: 2 ** 53 - 1, integer: true },
-  { key: 'position_square_m', label: 'Release square side', kind: 'length', min: 0, max: 1e5 },
+  { key: 'sigma_north_m', label: 'Release error σ north', kind: 'length', min: 0, max: 50000, release: 'around-release' },
+  { key: 'sigma_east_m', label: 'Release error σ east', kind: 'length', min: 0, max: 50000, release: 'around-release' },
+  { key: 'heading_sigma_deg', label: 'Heading scatter σ (°)', min: 0, max: 180, release: 'around-release' },
+  { key: 'half_width_m', label: 'Paper square half-width', kind: 'length', min: 0, max: 50000, release: 'paper-square' },
   { key: 'mass_sigma', label: 'Mass σ (fraction)', min: 0, max: 0.5 },
   { key: 'lift_sigma', label: 'Lift σ (fraction)', min: 0, max: 0.5 },
   { key: 'drag_sigma', label: 'Drag σ (fraction)', min: 0, max: 0.5 },
   { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 2 },
   { key: 'gust_ms', label: 'Gusts', kind: 'speed', min: 0, max: 30 },
-  { key: 'random_heading', label: 'Random release heading', type: 'checkbox' },
+  { key: 'random_heading', label: 'Random release heading (uniform)', type: 'checkbox' },
   { key: 'navigation', label: 'Navigation errors', type: 'checkbox' },
 ];
 
@@ -141,8 +144,20 @@ export function bind(input, spec, getState, onChange) {
   return b;
 }
 
+/** Shows the campaign fields of one release dispersion kind. */
+export function showReleaseFields(kind) {
+  for (const el of document.querySelectorAll('#mc-form [data-release]')) el.hidden = el.dataset.release !== kind;
+}
+
 /** Writes every bound input from the state (after a load, a preset change or a unit change). */
 export function refreshInputs(state) {
+  const kind = document.getElementById('mc-release-kind');
+  if (kind) {
+    kind.value = state.campaign.release_kind;
+    showReleaseFields(state.campaign.release_kind);
+  }
+  const rule = document.getElementById('wind-cap-rule');
+  if (rule) rule.value = state.wind_speed_cap_rule;
   for (const { input, spec, label } of bindings) {
     if (label) label.textContent = labelText(spec);
     const v = getPath(state, spec.statePath);
@@ -233,8 +248,24 @@ export function buildForms(getState, onChange) {
   bind(seed.input, seed.spec, getState, onChange).label = seed.label;
 
   const mcBox = $('mc-form');
+  // Where drops start: around the scenario's release (default) or the paper's protocol.
+  const kind = h('select', { id: 'mc-release-kind', dataset: { path: 'campaign.release_dispersion' } },
+    h('option', { value: 'around-release', text: 'around the release (release error, heading scatter)' }),
+    h('option', { value: 'paper-square', text: "paper protocol: square about the target, wind-fixed" }));
+  kind.addEventListener('change', () => {
+    const c = getState().campaign;
+    c.release_kind = kind.value;
+    // The paper's protocol draws the heading at random; around the release it is scattered.
+    c.random_heading = kind.value === 'paper-square';
+    refreshInputs(getState());
+    onChange('campaign.release_kind');
+  });
+  mcBox.appendChild(h('div', { class: 'field' }, h('label', { htmlFor: 'mc-release-kind', text: 'Drops start' }), kind));
   for (const spec of CAMPAIGN_FIELDS) {
-    const f = makeField(spec, 'mc', `campaign.${spec.key}`, `campaign.${spec.key}`);
+    // Errors name campaign.release_dispersion.<field> for the release fields.
+    const errorPath = spec.release ? `campaign.release_dispersion.${spec.key}` : `campaign.${spec.key}`;
+    const f = makeField(spec, 'mc', `campaign.${spec.key}`, errorPath);
+    if (spec.release) f.el.dataset.release = spec.release;
     mcBox.appendChild(f.el);
     bind(f.input, f.spec, getState, onChange).label = f.label;
   }
@@ -243,7 +274,7 @@ export function buildForms(getState, onChange) {
   const simple = [
     ['wind-from', { key: 'from_deg', min: -360, max: 720 }, 'wind.from_deg'],
     ['wind-speed', { key: 'speed_ms', kind: 'speed', min: 0, max: 150 }, 'wind.speed_ms'],
-    ['wind-cap', { key: 'cap', kind: 'speed', min: 0, max: 200, optional: true }, 'wind_speed_cap_ms'],
+    ['wind-cap', { key: 'cap', kind: 'speed', min: 0.1, max: 200, optional: true }, 'wind_speed_cap_ms'],
     ['target-lat', { key: 'lat', min: -90, max: 90, optional: true }, 'target.latitude_deg'],
     ['target-lon', { key: 'lon', min: -180, max: 180, optional: true }, 'target.longitude_deg'],
     ['ground-elev', { key: 'elev', kind: 'length', min: -500, max: 9000, optional: true }, 'target.elevation_m'],

@@ -4,7 +4,7 @@
 // (those whose package has loaded): each flies a shard, worker 0 merges the others' records, and
 // the result is the unsplit campaign's exactly (runs depend only on the seed and run number).
 
-import { h, $, replaceChildren } from './dom.js';
+import { h, $, replaceChildren, markStale } from './dom.js';
 import { Plot } from './plot.js';
 import { factor, unitLabel } from './units.js';
 
@@ -35,6 +35,14 @@ export function landings(s) {
 
 export function failedCount(s) {
   return s.failed_runs;
+}
+
+/** What a campaign's release_dispersion means, in words. */
+function releaseText(r, len) {
+  if (!r) return '–';
+  const heading = r.random_heading ? 'random heading' : null;
+  if (r.kind === 'paper-square') return `paper protocol: square ±${len(r.half_width_m)} about the target (wind-fixed)${heading ? `, ${heading}` : ''}`;
+  return `around the release: σ ${len(r.sigma_north_m)} north, ${len(r.sigma_east_m)} east, ${heading || `heading σ ${r.heading_sigma_deg}°`}`;
 }
 
 /** Most campaign workers, and the smallest campaign worth splitting. */
@@ -113,7 +121,9 @@ export class MonteCarloPanel {
       shard0Done: false,
     };
     this.stats = null;
+    this.campaign = campaign;
     this.selected = null;
+    markStale('panel-mc', false);
     $('btn-mc-run').disabled = true;
     $('btn-mc-cancel').disabled = false;
     $('btn-mc-csv').disabled = true;
@@ -254,6 +264,7 @@ export class MonteCarloPanel {
       this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${on}${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
       $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
       $('panel-mc').dataset.state = 'done';
+      $('panel-mc').dataset.unreachable = String(msg.stats.unreachable_runs);
       $('btn-mc-csv').disabled = false;
       $('btn-mc-replay').disabled = false;
       $('mc-replay-run').max = String(msg.stats.run.length);
@@ -318,9 +329,10 @@ export class MonteCarloPanel {
     const degs = (v) => (Number.isFinite(v) ? `${v.toFixed(1)}°` : '–');
     const speed = (v) => (Number.isFinite(v) ? `${(v * factor('speed')).toFixed(2)} ${unitLabel('speed')}` : '–');
     const rows = [
+      ['Drops start', releaseText(this.campaign?.release_dispersion, len)],
       ['Runs', String(s.runs)],
       ['Failed', String(failedCount(s))],
-      ['Target out of reach at release', String(s.unreachable_runs)],
+      ['Target out of reach at release (η < 0)', `${s.unreachable_runs} of ${s.run.length}`],
       ['Miss distance, mean', len(s.miss_mean_m)],
       ['Miss distance, median', len(s.miss_median_m)],
       ['Miss distance, 90th percentile', len(s.miss_p90_m)],

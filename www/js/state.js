@@ -1,7 +1,9 @@
 // The page state (always SI), its conversion to and from the scenario document the wasm package
 // and the CLI read, and its persistence in localStorage and the URL hash (versioned, size-bounded).
 
-export const STATE_VERSION = 1;
+export const STATE_VERSION = 2;
+/** Older page states still read (v1: wind cap 30 m/s and the paper's release square by default). */
+const READ_VERSIONS = [1, 2];
 /** Most characters of sounding text the page accepts (the core's scenario limit is 8 MiB). */
 export const MAX_TEXT_CHARS = 8 * 1024 * 1024;
 /** Most bytes of a scenario JSON file. */
@@ -34,8 +36,14 @@ export const DEFAULT_ERRORS = {
 export const DEFAULT_CAMPAIGN = {
   runs: 100,
   seed: 1,
-  position_square_m: 800,
-  random_heading: true,
+  // Where drops start (src/montecarlo/dispersion.rs): around the release by default, or the
+  // paper's square (Sec. VI) as a named protocol.
+  release_kind: 'around-release',
+  sigma_north_m: 50,
+  sigma_east_m: 50,
+  heading_sigma_deg: 15,
+  half_width_m: 400,
+  random_heading: false,
   mass_sigma: 0.1,
   lift_sigma: 0.05,
   drag_sigma: 0.05,
@@ -50,7 +58,8 @@ export function defaultState(presetSpec) {
     units: { length: 'm', speed: 'ms' },
     canopy: { preset: 'parafoil-1', spec: presetSpec ? { ...presetSpec } : null },
     wind: { kind: 'constant', text: '', pick: 0, from_deg: 270, speed_ms: 5, levels: [] },
-    wind_speed_cap_ms: 30,
+    wind_speed_cap_ms: null,
+    wind_speed_cap_rule: 'clip-flown',
     target: { mode: 'local', latitude_deg: null, longitude_deg: null, elevation_m: null },
     final_heading: { auto: true, deg: 90 },
     release: { north_m: -300, east_m: -200, altitude_agl_m: 600, heading_deg: 0 },
@@ -94,7 +103,7 @@ function mergeTyped(base, src, nullable = new Set()) {
 export function sanitizeState(raw, presetSpecs) {
   const firstSpec = presetSpecs.get('parafoil-1') || presetSpecs.values().next().value;
   const s = defaultState(firstSpec);
-  if (!isObj(raw) || raw.v !== STATE_VERSION) return s;
+  if (!isObj(raw) || !READ_VERSIONS.includes(raw.v)) return s;
   if (isObj(raw.units)) {
     s.units.length = raw.units.length === 'ft' ? 'ft' : 'm';
     s.units.speed = raw.units.speed === 'kt' ? 'kt' : 'ms';
@@ -116,6 +125,9 @@ export function sanitizeState(raw, presetSpecs) {
     s.wind.levels = sanitizeLevels(w.levels);
   }
   if (raw.wind_speed_cap_ms === null || isNum(raw.wind_speed_cap_ms)) s.wind_speed_cap_ms = raw.wind_speed_cap_ms;
+  // A v1 state's 30 m/s was the page's old default (scaling the whole sounding), not a choice.
+  if (raw.v === 1 && raw.wind_speed_cap_ms === 30) s.wind_speed_cap_ms = null;
+  if (['clip-flown', 'scale-profile'].includes(raw.wind_speed_cap_rule)) s.wind_speed_cap_rule = raw.wind_speed_cap_rule;
   if (isObj(raw.target)) {
     s.target.mode = raw.target.mode === 'geo' ? 'geo' : 'local';
     mergeTyped(s.target, raw.target, new Set(['latitude_deg', 'longitude_deg', 'elevation_m']));
@@ -128,6 +140,9 @@ export function sanitizeState(raw, presetSpecs) {
   mergeTyped(s.errors, raw.errors);
   if (Number.isInteger(raw.seed) && raw.seed >= 0) s.seed = raw.seed;
   mergeTyped(s.campaign, raw.campaign);
+  if (isObj(raw.campaign) && ['around-release', 'paper-square'].includes(raw.campaign.release_kind)) s.campaign.release_kind = raw.campaign.release_kind;
+  // v1 states held the paper's square as their (default) release fields.
+  if (raw.v === 1 && isObj(raw.campaign)) applyLegacyRelease(s.campaign, raw.campaign, true);
   if (isObj(raw.view)) {
     if (typeof raw.view.windFixed === 'boolean') s.view.windFixed = raw.view.windFixed;
     if (['distance', 'time'].includes(raw.view.altitudeAxis)) s.view.altitudeAxis = raw.view.altitudeAxis;
@@ -146,6 +161,65 @@ function sanitizeLevels(levels) {
     }
   }
   return out;
+}
+
+/**
+ * Old campaign release fields (`position_square_m`, `random_heading`) into the page's, with the
+ * core's meaning (src/montecarlo/dispersion.rs, LegacyRelease): a square of side > 0 is the
+ * paper's square (half-width = side / 2), 0 keeps the release point; the one absent takes its
+ * old default (800 m, random heading). `always` applies the old defaults even when both are absent.
+ */
+function applyLegacyRelease(c, old, always = false) {
+  const hasSquare = isNum(old.position_square_m);
+  const hasHeading = typeof old.random_heading === 'boolean';
+  if (!hasSquare && !hasHeading && !always) return;
+  const side = hasSquare ? old.position_square_m : 800;
+  c.random_heading = hasHeading ? old.random_heading : true;
+  if (side > 0) {
+    c.release_kind = 'paper-square';
+    c.half_width_m = side / 2;
+  } else {
+    c.release_kind = 'around-release';
+    c.sigma_north_m = 0;
+    c.sigma_east_m = 0;
+    c.heading_sigma_deg = 0;
+  }
+}
+
+/** The page's campaign fields as the core's campaign document (CampaignSpec). */
+export function toCampaign(c) {
+  const release_dispersion = c.release_kind === 'paper-square'
+    ? { kind: 'paper-square', half_width_m: c.half_width_m, random_heading: c.random_heading }
+    : { kind: 'around-release', sigma_north_m: c.sigma_north_m, sigma_east_m: c.sigma_east_m, heading_sigma_deg: c.heading_sigma_deg, random_heading: c.random_heading };
+  return {
+    runs: c.runs, seed: c.seed, release_dispersion,
+    mass_sigma: c.mass_sigma, lift_sigma: c.lift_sigma, drag_sigma: c.drag_sigma,
+    wind_error_fraction: c.wind_error_fraction, navigation: c.navigation, gust_ms: c.gust_ms,
+  };
+}
+
+/** A core campaign document (new or old shape) into the page's campaign fields. */
+function campaignFromDoc(c, doc) {
+  mergeTyped(c, doc);
+  const r = doc.release_dispersion;
+  if (isObj(r)) {
+    if (r.kind === 'paper-square') {
+      c.release_kind = 'paper-square';
+      c.half_width_m = isNum(r.half_width_m) ? r.half_width_m : 400;
+      c.random_heading = typeof r.random_heading === 'boolean' ? r.random_heading : true;
+    } else if (r.kind === 'around-release') {
+      c.release_kind = 'around-release';
+      const sigma = isNum(r.cep_m) ? r.cep_m / 1.1774100225154747 : 50;
+      c.sigma_north_m = isNum(r.sigma_north_m) ? r.sigma_north_m : sigma;
+      c.sigma_east_m = isNum(r.sigma_east_m) ? r.sigma_east_m : sigma;
+      c.heading_sigma_deg = isNum(r.heading_sigma_deg) ? r.heading_sigma_deg : 15;
+      c.random_heading = typeof r.random_heading === 'boolean' ? r.random_heading : false;
+    } else {
+      throw new Error('scenario.campaign.release_dispersion.kind: expected "around-release" or "paper-square"');
+    }
+  } else {
+    applyLegacyRelease(c, doc);
+  }
 }
 
 /** The scenario document (the JSON the CLI reads and the wasm functions take). */
@@ -167,7 +241,10 @@ export function toScenario(state, presetSpecs) {
   else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })), ground_elevation_m: elevation ?? null };
   else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms, ground_elevation_m: elevation ?? null };
   const doc = { canopy, wind };
-  if (state.wind_speed_cap_ms !== null) doc.wind_speed_cap_ms = state.wind_speed_cap_ms;
+  if (state.wind_speed_cap_ms !== null) {
+    doc.wind_speed_cap_ms = state.wind_speed_cap_ms;
+    doc.wind_speed_cap_rule = state.wind_speed_cap_rule;
+  }
   if (state.target.mode === 'geo' && isNum(state.target.latitude_deg) && isNum(state.target.longitude_deg)) {
     doc.target = { latitude_deg: state.target.latitude_deg, longitude_deg: state.target.longitude_deg, elevation_m: elevation ?? null };
   }
@@ -178,7 +255,7 @@ export function toScenario(state, presetSpecs) {
   doc.options = { ...state.options };
   doc.errors = { ...state.errors };
   doc.seed = state.seed;
-  doc.campaign = { ...state.campaign };
+  doc.campaign = toCampaign(state.campaign);
   return doc;
 }
 
@@ -190,7 +267,7 @@ export function toScenario(state, presetSpecs) {
 export function fromScenario(doc, current, presetSpecs) {
   if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
   const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
-  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
+  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'wind_speed_cap_rule', 'target', 'final_heading_deg', 'release', 'guidance', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
   for (const k of Object.keys(doc)) if (!known.includes(k)) throw new Error(`scenario.${k}: unknown field`);
   if (doc.canopy !== undefined) {
     if (!isObj(doc.canopy)) throw new Error('scenario.canopy: expected an object');
@@ -232,7 +309,12 @@ export function fromScenario(doc, current, presetSpecs) {
       throw new Error('scenario.wind.kind: expected "sounding", "constant" or "table"');
     }
   }
-  if (doc.wind_speed_cap_ms !== undefined) s.wind_speed_cap_ms = isNum(doc.wind_speed_cap_ms) ? doc.wind_speed_cap_ms : null;
+  // A document without a cap has none (the core's default), whatever the page had.
+  s.wind_speed_cap_ms = isNum(doc.wind_speed_cap_ms) ? doc.wind_speed_cap_ms : null;
+  if (doc.wind_speed_cap_rule !== undefined) {
+    if (!['clip-flown', 'scale-profile'].includes(doc.wind_speed_cap_rule)) throw new Error('scenario.wind_speed_cap_rule: expected "clip-flown" or "scale-profile"');
+    s.wind_speed_cap_rule = doc.wind_speed_cap_rule;
+  } else s.wind_speed_cap_rule = 'clip-flown';
   if (doc.target !== undefined && doc.target !== null) {
     if (!isObj(doc.target)) throw new Error('scenario.target: expected an object');
     s.target.mode = 'geo';
@@ -256,7 +338,7 @@ export function fromScenario(doc, current, presetSpecs) {
   if (doc.options !== undefined) mergeTyped(s.options, doc.options);
   if (doc.errors !== undefined) mergeTyped(s.errors, doc.errors);
   if (Number.isInteger(doc.seed) && doc.seed >= 0) s.seed = doc.seed;
-  if (isObj(doc.campaign)) mergeTyped(s.campaign, doc.campaign);
+  if (isObj(doc.campaign)) campaignFromDoc(s.campaign, doc.campaign);
   return s;
 }
 

@@ -37,17 +37,23 @@ const deg = Math.PI / 180;
 
 /**
  * The wind as levels sorted by height: [{ h, north, east, speed, from }], SI (toward-vectors).
- * From the parse report of a sounding, the constant wind or the table.
+ * `used` is the core's `windUsed(scenario)`: the levels the planner flies, after the scenario's
+ * wind speed cap, so the views draw exactly what is planned with. Without it (an input the core
+ * does not accept yet) the levels come from the parse report, the constant wind or the table,
+ * as given.
  */
-export function windLevels(state, report) {
+export function windLevels(state, report, used) {
   const w = state.wind;
-  const cap = state.wind_speed_cap_ms;
-  const mk = (h, from, speed) => {
-    const s = cap !== null && cap !== undefined ? Math.min(speed, cap) : speed;
-    return { h, from, speed: s, north: -s * Math.cos(from * deg), east: -s * Math.sin(from * deg) };
-  };
+  const mk = (h, from, speed) => ({ h, from, speed, north: -speed * Math.cos(from * deg), east: -speed * Math.sin(from * deg) });
   let levels = [];
-  if (w.kind === 'sounding' && report) {
+  if (used && Array.isArray(used.levels)) {
+    levels = used.levels.map((l) => ({ h: l.height_agl_m, from: l.from_deg, speed: l.speed_ms, north: l.toward_north_ms, east: l.toward_east_ms }));
+    if (levels.length === 1) {
+      // One level holds at every height: draw it up past the release.
+      const top = Math.max(state.release.altitude_agl_m * 1.1, 100, levels[0].h + 1);
+      levels.push({ ...levels[0], h: top });
+    }
+  } else if (w.kind === 'sounding' && report) {
     for (const l of report.levels || []) {
       if (Number.isFinite(l.height_agl_m) && Number.isFinite(l.speed_ms) && Number.isFinite(l.from_deg)) {
         levels.push(mk(l.height_agl_m, l.from_deg, l.speed_ms));
