@@ -30,8 +30,11 @@ fn benches(c: &mut Criterion) {
         })
     });
 
+    // The paper's protocol (800 m square, random heading), as these figures were always taken;
+    // campaigns now default to dispersing around the release (`ReleaseDispersion::default`).
     let spec = CampaignSpec {
         runs: 100,
+        release_dispersion: parafoil_planner::montecarlo::ReleaseDispersion::PAPER,
         ..CampaignSpec::default()
     };
     let mut group = c.benchmark_group("campaign_100");
