@@ -461,8 +461,7 @@ pub fn case_spec(
     CampaignSpec {
         runs: options.runs,
         seed: options.seed,
-        position_square_m: 800.0,
-        random_heading: true,
+        release_dispersion: crate::montecarlo::ReleaseDispersion::PAPER,
         mass_sigma: if case.mass { 0.1 } else { 0.0 },
         lift_sigma: if case.aero { 0.05 } else { 0.0 },
         drag_sigma: if case.aero { 0.05 } else { 0.0 },
@@ -500,6 +499,7 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile, release_m: f64) -> Sc
         },
         // The winds come capped (see `capped_wind`).
         wind_speed_cap_ms: None,
+        wind_speed_cap_rule: Default::default(),
         target: None,
         final_heading_deg: None,
         release: Release {

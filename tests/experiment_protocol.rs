@@ -143,8 +143,14 @@ fn dispersions_have_the_papers_sigma_and_nothing_else() {
     let options = ExperimentOptions::default();
     for c in &CASES {
         let spec = experiment::case_spec(c, &options, true, GuidanceKind::Paper);
-        assert_eq!(spec.position_square_m, 800.0);
-        assert!(spec.random_heading);
+        // The paper's 800 m square (half-width 400 m) with random heading.
+        assert_eq!(
+            spec.release_dispersion,
+            parafoil_planner::montecarlo::ReleaseDispersion::PaperSquare {
+                half_width_m: 400.0,
+                random_heading: true
+            }
+        );
         assert_eq!(spec.navigation, c.navigation, "{}", c.id);
         assert_eq!(spec.mass_sigma, if c.mass { 0.1 } else { 0.0 });
         assert_eq!(spec.lift_sigma, if c.aero { 0.05 } else { 0.0 });
