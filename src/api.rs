@@ -36,6 +36,9 @@ pub struct Prepared {
     pub frame: PlanningFrame,
     /// Drift table of the a priori wind for the nominal canopy.
     pub drift: DriftTable,
+    /// The aircraft, deployment and opening state when the scenario has an `aircraft`
+    /// ([`crate::drop_plan`]); the guided flight then starts at the opening.
+    pub drop: Option<crate::drop_plan::DropConfig>,
 }
 
 impl Prepared {
@@ -53,7 +56,9 @@ impl Prepared {
             None => heading_from_deg(wind.wind_from_at(0.0).0),
         };
         let drift = DriftTable::new(&wind, &canopy);
+        let drop = crate::drop_plan::DropConfig::new(&scenario, &wind, &canopy)?;
         Ok(Self {
+            drop,
             frame: PlanningFrame::new(final_heading),
             canopy,
             wind,
@@ -74,19 +79,34 @@ impl Prepared {
         self.canopy.performance(self.wind.density(0.5 * height))
     }
 
-    /// The release configuration in the wind-fixed planning frame.
+    /// Where the guided flight starts: (ground position, height AGL, heading radians) — the
+    /// opening state when the scenario has an `aircraft`, else the release.
+    pub fn canopy_start(&self) -> (DVec2, f64, f64) {
+        match &self.drop {
+            Some(d) => (
+                d.opening.position(),
+                d.opening.height_agl_m,
+                d.opening.heading,
+            ),
+            None => {
+                let r = &self.scenario.release;
+                (
+                    DVec2::new(r.north_m, r.east_m),
+                    r.altitude_agl_m,
+                    heading_from_deg(r.heading_deg),
+                )
+            }
+        }
+    }
+
+    /// The canopy start ([`Self::canopy_start`]) in the wind-fixed planning frame.
     pub fn release_config(&self) -> Config {
-        let r = &self.scenario.release;
-        let ground = DVec2::new(r.north_m, r.east_m);
-        let p = self
-            .frame
-            .to_planning(self.drift.to_wind_fixed(ground, r.altitude_agl_m));
+        let (ground, h, heading) = self.canopy_start();
+        let p = self.frame.to_planning(self.drift.to_wind_fixed(ground, h));
         Config {
             x: p.x,
             y: p.y,
-            psi: self
-                .frame
-                .heading_to_planning(heading_from_deg(r.heading_deg)),
+            psi: self.frame.heading_to_planning(heading),
         }
     }
 
@@ -216,7 +236,7 @@ impl PlanOutput {
 
 /// Plans the drop from the release (the first plan the guidance would make).
 pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
-    let h = prepared.scenario.release.altitude_agl_m;
+    let h = prepared.canopy_start().1;
     let samples = prepared.scenario.options.reference_samples;
     let mut planner = Planner::new(prepared.performance(h), prepared.thresholds(), samples);
     let mut plan = Plan::with_capacity(samples);
@@ -322,6 +342,9 @@ pub struct FlightOutput {
     pub initial_plan: Option<PlanOutput>,
     /// The plans made in flight (paper guidance), in order.
     pub plans: Vec<InFlightPlan>,
+    /// The deployment when the scenario has an `aircraft`: where and when the canopy flies
+    /// (the flight's times and `flight_time_s` count from this opening, not from the exit).
+    pub opening: Option<crate::sim::deployment::Opening>,
     /// Time, s.
     #[serde(skip)]
     pub t_s: Vec<f64>,
@@ -428,13 +451,13 @@ impl crate::guidance::GuidanceLaw for PlanRecorder<'_> {
 pub fn drop_setup(prepared: &Prepared) -> crate::sim::drop::DropSetup {
     use crate::sim::drop::DropSetup;
     let s = &prepared.scenario;
-    let r = &s.release;
+    let (start, height, heading) = prepared.canopy_start();
     let mut setup = DropSetup::nominal(
         prepared.canopy.clone(),
         prepared.wind.clone(),
-        DVec2::new(r.north_m, r.east_m),
-        r.altitude_agl_m,
-        heading_from_deg(r.heading_deg),
+        start,
+        height,
+        heading,
     );
     setup.dispersions = crate::sim::truth::Dispersions {
         mass_factor: s.errors.mass_factor,
@@ -518,6 +541,7 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
         phases: PHASE_NAMES.to_vec(),
         initial_plan,
         plans: in_flight,
+        opening: prepared.drop.as_ref().map(|d| d.opening),
         t_s: record.t.clone(),
         north_m: record.north.clone(),
         east_m: record.east.clone(),

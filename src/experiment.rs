@@ -253,6 +253,10 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile) -> Scenario {
         errors: Default::default(),
         seed: 0,
         campaign: None,
+        aircraft: None,
+        deployment: None,
+        run_in: None,
+        reach_map: None,
     }
 }
 

@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod drop_plan;
 pub mod error;
 pub mod experiment;
 pub mod frames;

@@ -519,7 +519,6 @@ impl Campaign {
             .longitudinal_control
             .unwrap_or(scenario.longitudinal_control);
         let kind = self.spec.guidance.unwrap_or(scenario.guidance);
-        let h0 = scenario.release.altitude_agl_m;
         let heading = heading_from_deg(draw.heading_deg);
         let mut result = RunResult {
             run,
@@ -546,18 +545,23 @@ impl Campaign {
             Ok(g) => g,
             Err(e) => return (result, Some(e.to_string())),
         };
-        result.release_margin = release_margin(
+        // With an `aircraft`, the guided flight starts where this run's deployment opens.
+        let (start, h0, heading) = match crate::drop_plan::canopy_start_for(
             &self.prepared,
             wind,
-            final_heading,
             draw.release,
-            h0,
             heading,
-        );
+            self.spec.random_heading,
+        ) {
+            Ok(s) => s,
+            Err(e) => return (result, Some(e.to_string())),
+        };
+        result.release_margin =
+            release_margin(&self.prepared, wind, final_heading, start, h0, heading);
         let mut setup = DropSetup::nominal(
             self.prepared.canopy.clone(),
             wind.clone(),
-            draw.release,
+            start,
             h0,
             heading,
         );

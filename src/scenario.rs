@@ -301,6 +301,19 @@ pub struct Scenario {
     /// all-dispersions case ([`crate::montecarlo::CampaignSpec::default`]).
     #[serde(default)]
     pub campaign: Option<crate::montecarlo::CampaignSpec>,
+    /// The aircraft at release (drop planning, [`crate::drop_plan`]); absent: the canopy flies
+    /// at trim at `release`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aircraft: Option<crate::sim::deployment::AircraftSpec>,
+    /// The deployment from exit to a flying canopy (needs `aircraft`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployment: Option<crate::sim::deployment::DeploymentChoice>,
+    /// The aircraft's run-in for the CARP and release window (needs `aircraft`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_in: Option<crate::planning::carp::RunInSpec>,
+    /// Grid and dispersions of the probability-of-reach map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_map: Option<crate::planning::reach::ReachMapSpec>,
 }
 
 fn default_true() -> bool {
@@ -381,6 +394,7 @@ impl Scenario {
         if let Some(c) = &self.campaign {
             c.validate()?;
         }
+        crate::drop_plan::validate_fields(self)?;
         Ok(())
     }
 }

@@ -40,7 +40,23 @@ export interface Scenario {
   options?: Partial<{ energy_management_margin: number; min_control_energy_margin: number; replan_threshold_m: number; replan_rate_hz: number; replan_every_cycle: boolean; guidance_rate_hz: number; reference_samples: number }>;
   errors?: Partial<{ navigation: boolean; wind_error_fraction: number; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;
   seed?: number;
+  aircraft?: { ground_speed_ms: number; heading_deg: number; altitude_agl_m?: number | null; altitude_msl_m?: number | null } | null;
+  deployment?: { preset: "static-line" | "drogue-delayed"; overrides?: Partial<DeploymentSpec> } | DeploymentSpec | null;
+  run_in?: RunInSpec | null;
+  reach_map?: ReachMapSpec | null;
 }
+export interface DeploymentSpec { exit_velocity_ms?: number; fall_drag_area_m2: number; fall_time_s: number; inflate_below_agl_m?: number | null; inflation_time_s: number; inflation_exponent?: number; opening_heading?: "air-relative" | "aircraft" }
+export interface RunInSpec { entry_north_m?: number; entry_east_m?: number; length_m?: number; through_north_m?: number; through_east_m?: number; half_length_m?: number; reserve?: number; objective?: { objective: "largest-margin" } | { objective: "closest-margin"; altitude_margin: number } }
+export interface ReachMapSpec { realisations?: number; seed?: number; centre_north_m?: number; centre_east_m?: number; half_width_m?: number; resolution?: number; reserve?: number; wind_error_ms?: number; mass_sigma?: number; lift_sigma?: number; deployment_time_sigma?: number; ground_speed_sigma_ms?: number; heading_sigma_deg?: number; release_sigma_m?: number }
+export interface Opening { north_m: number; east_m: number; height_agl_m: number; heading_deg: number; time_s: number; altitude_loss_m: number; inflation_start_s: number; ground_speed_ms: number; sink_ms: number }
+export interface CarpPoint { distance_m: number; time_s: number; north_m: number; east_m: number; altitude_margin: number; latitude_deg: number | null; longitude_deg: number | null; opening_north_m: number; opening_east_m: number }
+export interface CarpWindow { green: CarpPoint; red: CarpPoint; open_at_entry: boolean; open_at_end: boolean; duration_s: number }
+export interface Carp {
+  carp: CarpPoint | null; windows: CarpWindow[]; reserve: number; entry_north_m: number; entry_east_m: number; heading_deg: number; length_m: number; ground_speed_ms: number; altitude_agl_m: number;
+  opening_offset_north_m: number; opening_offset_east_m: number; opening_height_agl_m: number; opening_heading_deg: number; deployment_time_s: number; evaluations: number;
+}
+export interface ReachProgress { rows_done: number; rows: number; finished: boolean }
+export interface ReachMapResult { spec: Required<ReachMapSpec>; failed_realisations: number; max_probability: number; contours: { level: number; segments: [number, number, number, number][] }[]; probability: Float64Array }
 export interface GlidePerformance { glide_angle_deg: number; sink_rate_ms: number; min_turn_radius_m: number; planning_turn_radius_m: number; altitude_per_turn_m: number }
 export interface WindReport {
   format: string; station: Record<string, string | number | null>; time: string | null; wind_units: string | null;
@@ -390,5 +406,61 @@ impl Guidance {
         let command = self.inner.update(&nav);
         let status = self.inner.status();
         to_js(&api::CommandOutput::new(command, status))
+    }
+}
+
+/// The CARP and release windows of the scenario's run-in (needs `aircraft` and `run_in`).
+#[wasm_bindgen(unchecked_return_type = "Carp")]
+pub fn carp(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+) -> Result<JsValue, JsError> {
+    let p = prepared(&scenario)?;
+    to_js(&crate::drop_plan::carp(&p).map_err(js_error)?)
+}
+
+/// A probability-of-reach map computed in chunks of rows (`step(rows)`), for a Web Worker;
+/// several workers can each compute `rows(start, count)` of the same map. Holds wasm memory:
+/// call `free()` when done.
+#[wasm_bindgen]
+pub struct ReachMap {
+    job: crate::drop_plan::ReachMapJob,
+}
+
+#[wasm_bindgen]
+impl ReachMap {
+    /// The map of `spec` (absent fields: the scenario's `reach_map`, else the defaults).
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ReachMapSpec | undefined")] spec: JsValue,
+    ) -> Result<ReachMap, JsError> {
+        let p = prepared(&scenario)?;
+        let spec: Option<crate::planning::reach::ReachMapSpec> =
+            if spec.is_undefined() || spec.is_null() {
+                None
+            } else {
+                Some(parse_json(&spec, "reach_map")?)
+            };
+        Ok(Self {
+            job: crate::drop_plan::ReachMapJob::new(&p, spec).map_err(js_error)?,
+        })
+    }
+
+    /// Computes the next `rows` rows.
+    #[wasm_bindgen(unchecked_return_type = "ReachProgress")]
+    pub fn step(&mut self, rows: usize) -> Result<JsValue, JsError> {
+        to_js(&self.job.step(rows))
+    }
+
+    /// Probabilities of rows `start..start + count`, row-major (for splitting over workers).
+    pub fn rows(&self, start: usize, count: usize) -> Float64Array {
+        Float64Array::from(self.job.rows(start, count).as_slice())
+    }
+
+    /// The finished map (any rows left are computed first): probabilities and contours.
+    #[wasm_bindgen(unchecked_return_type = "ReachMapResult")]
+    pub fn result(&mut self) -> Result<JsValue, JsError> {
+        let out = self.job.result();
+        with_series(to_js(&out)?, &[("probability", &out.probability)])
     }
 }

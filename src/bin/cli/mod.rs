@@ -17,6 +17,7 @@ macro_rules! outln {
     }};
 }
 
+mod carp;
 mod plan;
 mod sim;
 mod wind;
@@ -74,6 +75,23 @@ enum Command {
         #[arg(long, default_value_t = 200)]
         resolution: usize,
         /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The CARP and release window of the scenario's run-in (needs `aircraft` and `run_in`).
+    Carp {
+        /// The scenario JSON.
+        scenario: PathBuf,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Probability of reaching the target over a grid of release points (the scenario's
+    /// `reach_map`; needs `aircraft`).
+    ReachMap {
+        /// The scenario JSON.
+        scenario: PathBuf,
+        /// Print JSON (with the probability grid).
         #[arg(long)]
         json: bool,
     },
@@ -199,6 +217,8 @@ pub fn run() -> ExitCode {
             resolution,
             json,
         } => plan::margin_map(&scenario, half_width, resolution, json),
+        Command::Carp { scenario, json } => carp::carp(&scenario, json),
+        Command::ReachMap { scenario, json } => carp::reach_map(&scenario, json),
         Command::Simulate {
             scenario,
             guidance,

@@ -33,6 +33,12 @@ pub fn simulate(path: &Path, guidance: Option<&str>, json: bool) -> Result<(), E
         out.flight_time_s,
         elapsed.as_secs_f64() * 1e3
     );
+    if let Some(o) = &out.opening {
+        outln!(
+            "deployment: canopy flying {:.1} s after release at {:.1} m N, {:.1} m E, {:.0} m AGL, heading {:.1}° (times below count from here)",
+            o.time_s, o.north_m, o.east_m, o.height_agl_m, o.heading_deg
+        );
+    }
     if let Some(p) = &out.initial_plan {
         outln!(
             "initial plan: {}  η = {:.2}  ({})",
@@ -146,12 +152,25 @@ pub fn montecarlo(
     bar.finish_and_clear();
     let elapsed = start.elapsed();
     let stats = campaign.statistics();
+    // The nominal deployment (a priori wind, the scenario's release); each run deploys in its
+    // own wind from its own release.
+    let opening = campaign.prepared().drop.as_ref().map(|d| d.opening);
     if json {
+        let mut report = campaign_report(&stats, &campaign)?;
+        if let (Some(o), Some(obj)) = (opening, report.as_object_mut()) {
+            obj.insert("opening".into(), to_json(&o)?);
+        }
         outln!(
             "{}",
-            serde_json::to_string_pretty(&campaign_report(&stats, &campaign)?).unwrap_or_default()
+            serde_json::to_string_pretty(&report).unwrap_or_default()
         );
     } else {
+        if let Some(o) = opening {
+            outln!(
+                "deployment (nominal): canopy flying {:.1} s after release at {:.1} m N, {:.1} m E, {:.0} m AGL",
+                o.time_s, o.north_m, o.east_m, o.height_agl_m
+            );
+        }
         print_stats(&stats);
     }
     eprintln!(

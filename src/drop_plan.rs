@@ -1,0 +1,581 @@
+//! Drop planning at the fronts (beyond the paper): the scenario's `aircraft`, `deployment`,
+//! `run_in` and `reach_map` mapped onto the core ([`crate::sim::deployment`],
+//! [`crate::planning::carp`], [`crate::planning::reach`]); the CLI and wasm bindings call these.
+//!
+//! With `aircraft` the release point is `release.north_m`/`east_m` (where the aircraft is when
+//! it releases) and the aircraft's altitude and heading replace `release.altitude_agl_m` and
+//! `release.heading_deg`. With `deployment` as well the guided flight (plan, simulate, Monte
+//! Carlo) starts at the opening state; without it the canopy flies at trim at the release
+//! point. Documents with neither load and fly as before.
+
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::api::Prepared;
+use crate::error::{invalid, Result};
+use crate::frames::PlanningFrame;
+use crate::model::canopy::Canopy;
+use crate::planning::carp::{self, CarpResult, RunIn, TrackPoint};
+use crate::planning::reach::{self, ReachMapSpec, ReachSetup, Realisation, Segment};
+use crate::scenario::{Scenario, TargetLocation};
+use crate::sim::deployment::{self, DeploymentSpec, Opening, ReleaseState};
+use crate::wind::drift::DriftTable;
+use crate::wind::profile::WindProfile;
+
+/// The drop-planning part of a prepared scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DropConfig {
+    /// The aircraft at the scenario's release point.
+    pub aircraft: ReleaseState,
+    /// The deployment, when the scenario has one.
+    pub deployment: Option<DeploymentSpec>,
+    /// The opening state of the scenario's release (a priori wind, nominal canopy); without a
+    /// deployment, the release itself.
+    pub opening: Opening,
+}
+
+/// Field checks that need no wind (called by [`Scenario::validate`]).
+pub fn validate_fields(s: &Scenario) -> Result<()> {
+    if let Some(d) = &s.deployment {
+        if s.aircraft.is_none() {
+            return Err(invalid(
+                "deployment",
+                "needs `aircraft` (ground speed, heading, altitude)",
+            ));
+        }
+        d.build()?;
+    }
+    if s.run_in.is_some() && s.aircraft.is_none() {
+        return Err(invalid(
+            "run_in",
+            "needs `aircraft` (ground speed, heading, altitude)",
+        ));
+    }
+    if let Some(a) = &s.aircraft {
+        // The MSL form is checked against the ground elevation in `DropConfig::new`.
+        if a.altitude_agl_m.is_some() {
+            a.altitude_agl(0.0)?;
+        }
+        crate::error::check_range("aircraft.ground_speed_ms", a.ground_speed_ms, 0.0, 400.0)?;
+        crate::error::check_finite("aircraft.heading_deg", a.heading_deg)?;
+    }
+    if let Some(r) = &s.reach_map {
+        r.validate()?;
+    }
+    Ok(())
+}
+
+fn no_deployment_opening(release: &ReleaseState) -> Opening {
+    Opening {
+        north_m: release.position.x,
+        east_m: release.position.y,
+        height_agl_m: release.height,
+        heading: release.heading,
+        heading_deg: crate::frames::heading_to_deg(release.heading),
+        time_s: 0.0,
+        altitude_loss_m: 0.0,
+        inflation_start_s: 0.0,
+        ground_speed_ms: release.ground_speed,
+        sink_ms: 0.0,
+    }
+}
+
+impl DropConfig {
+    /// `None` when the scenario has no `aircraft`.
+    pub fn new(s: &Scenario, wind: &WindProfile, canopy: &Canopy) -> Result<Option<Self>> {
+        let Some(a) = &s.aircraft else {
+            return Ok(None);
+        };
+        let position = DVec2::new(s.release.north_m, s.release.east_m);
+        let aircraft = ReleaseState::from_aircraft(a, position, wind.ground_elevation())?;
+        let deployment = s.deployment.as_ref().map(|d| d.build()).transpose()?;
+        let opening = open(deployment.as_ref(), canopy, wind, &aircraft)?;
+        Ok(Some(Self {
+            aircraft,
+            deployment,
+            opening,
+        }))
+    }
+}
+
+/// The opening state of a release (`deployment` `None`: the release itself).
+pub fn open(
+    deployment: Option<&DeploymentSpec>,
+    canopy: &Canopy,
+    wind: &WindProfile,
+    release: &ReleaseState,
+) -> Result<Opening> {
+    match deployment {
+        Some(d) => deployment::deploy(
+            d,
+            canopy.mass,
+            deployment::canopy_drag_area(canopy),
+            wind,
+            release,
+        ),
+        None => Ok(no_deployment_opening(release)),
+    }
+}
+
+/// Where the guided flight of a Monte Carlo run starts: (position, height AGL, heading) for a
+/// release at `release` in `wind`; `heading` overrides the aircraft's (a drawn heading).
+/// Without `aircraft`: the release itself at the scenario's release height.
+pub fn canopy_start_for(
+    prepared: &Prepared,
+    wind: &WindProfile,
+    release: DVec2,
+    heading: f64,
+    heading_drawn: bool,
+) -> Result<(DVec2, f64, f64)> {
+    let Some(cfg) = &prepared.drop else {
+        return Ok((release, prepared.scenario.release.altitude_agl_m, heading));
+    };
+    let mut aircraft = cfg.aircraft;
+    aircraft.position = release;
+    if heading_drawn {
+        aircraft.heading = heading;
+    }
+    let o = open(cfg.deployment.as_ref(), &prepared.canopy, wind, &aircraft)?;
+    Ok((o.position(), o.height_agl_m, o.heading))
+}
+
+/// A local tangent-plane position → (latitude, longitude) degrees, about the target
+/// (equirectangular, spherical Earth of [`crate::model::atmosphere::EARTH_RADIUS`]: metre-level
+/// within tens of kilometres).
+pub fn lat_lon(target: &TargetLocation, north_east: DVec2) -> (f64, f64) {
+    let r = crate::model::atmosphere::EARTH_RADIUS;
+    let lat = target.latitude_deg + crate::frames::rad_to_deg(north_east.x / r);
+    let coslat = libm::cos(crate::frames::deg_to_rad(target.latitude_deg)).max(1e-6);
+    let lon = target.longitude_deg + crate::frames::rad_to_deg(north_east.y / (r * coslat));
+    (lat, lon)
+}
+
+fn require(prepared: &Prepared, what: &str) -> Result<DropConfig> {
+    prepared.drop.clone().ok_or_else(|| {
+        invalid(
+            "aircraft",
+            format!("{what} needs the scenario's `aircraft`"),
+        )
+    })
+}
+
+/// η at the opening state for releases along a run: the deployment offset is the same for
+/// every release point (the wind depends on height only).
+struct OpeningMargin {
+    offset: DVec2,
+    height: f64,
+    psi: f64,
+    perf: crate::model::canopy::Performance,
+    drift: DVec2,
+    frame: PlanningFrame,
+}
+
+impl OpeningMargin {
+    fn new(prepared: &Prepared, cfg: &DropConfig) -> Self {
+        let o = &cfg.opening;
+        Self {
+            offset: o.position() - cfg.aircraft.position,
+            height: o.height_agl_m,
+            psi: prepared.frame.heading_to_planning(o.heading),
+            perf: prepared.performance(o.height_agl_m),
+            drift: prepared.drift.drift(o.height_agl_m),
+            frame: prepared.frame,
+        }
+    }
+
+    fn eta(&self, release: DVec2) -> f64 {
+        let p = self.frame.to_planning(release + self.offset + self.drift);
+        crate::planning::dubins::altitude_margin_for(
+            &self.perf,
+            crate::planning::dubins::Config {
+                x: p.x,
+                y: p.y,
+                psi: self.psi,
+            },
+            self.height,
+        )
+        .map_or(f64::NAN, |m| m.eta)
+    }
+}
+
+/// A track point with its opening point and, when the target is located, lat/lon.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TrackPointOutput {
+    /// The point on the run-in.
+    #[serde(flatten)]
+    pub point: TrackPoint,
+    /// Latitude of the release point, degrees (when the target is located).
+    pub latitude_deg: Option<f64>,
+    /// Longitude, degrees.
+    pub longitude_deg: Option<f64>,
+    /// Where the canopy flies (opening point), m north.
+    pub opening_north_m: f64,
+    /// Opening point, m east.
+    pub opening_east_m: f64,
+}
+
+/// A release window at the fronts.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct WindowOutput {
+    /// Green light.
+    pub green: TrackPointOutput,
+    /// Red light.
+    pub red: TrackPointOutput,
+    /// The window holds at the entry point already.
+    pub open_at_entry: bool,
+    /// The window still holds at the run-in's end.
+    pub open_at_end: bool,
+    /// Red − green, s.
+    pub duration_s: f64,
+}
+
+/// CARP and release windows of the scenario's run-in.
+#[derive(Debug, Clone, Serialize)]
+pub struct CarpOutput {
+    /// The CARP (null when nothing on the run-in reaches the target with the reserve).
+    pub carp: Option<TrackPointOutput>,
+    /// Every window, in track order.
+    pub windows: Vec<WindowOutput>,
+    /// η required at opening.
+    pub reserve: f64,
+    /// Run-in entry point, m north / east.
+    pub entry_north_m: f64,
+    /// Entry, m east.
+    pub entry_east_m: f64,
+    /// Run-in heading, degrees true.
+    pub heading_deg: f64,
+    /// Run-in length, m.
+    pub length_m: f64,
+    /// Ground speed, m/s.
+    pub ground_speed_ms: f64,
+    /// Release height AGL, m.
+    pub altitude_agl_m: f64,
+    /// The deployment of any release on this run-in: opening point minus release point, m.
+    pub opening_offset_north_m: f64,
+    /// Opening offset east, m.
+    pub opening_offset_east_m: f64,
+    /// Opening height AGL, m.
+    pub opening_height_agl_m: f64,
+    /// Opening heading, degrees true.
+    pub opening_heading_deg: f64,
+    /// Deployment time, s.
+    pub deployment_time_s: f64,
+    /// η evaluations made.
+    pub evaluations: usize,
+}
+
+/// The validated run-in of a prepared scenario.
+pub fn run_in(prepared: &Prepared) -> Result<(RunIn, DropConfig, carp::RunInSpec)> {
+    let cfg = require(prepared, "carp")?;
+    let spec = prepared
+        .scenario
+        .run_in
+        .ok_or_else(|| invalid("run_in", "carp needs the scenario's `run_in`"))?;
+    let r = spec.build(cfg.aircraft.heading, cfg.aircraft.ground_speed)?;
+    Ok((r, cfg, spec))
+}
+
+/// CARP and window in the core's form, with the η function it used (for tests).
+pub fn carp_core(prepared: &Prepared) -> Result<(CarpResult, RunIn, impl Fn(DVec2) -> f64)> {
+    let (r, cfg, spec) = run_in(prepared)?;
+    let m = OpeningMargin::new(prepared, &cfg);
+    let result = carp::carp(&r, spec.reserve, spec.objective, |p| m.eta(p));
+    Ok((result, r, move |p| m.eta(p)))
+}
+
+/// CARP and release windows of the scenario's run-in (aircraft altitude, heading and ground
+/// speed; η at the opening state ≥ `run_in.reserve`).
+pub fn carp(prepared: &Prepared) -> Result<CarpOutput> {
+    let (r, cfg, spec) = run_in(prepared)?;
+    let m = OpeningMargin::new(prepared, &cfg);
+    let result = carp::carp(&r, spec.reserve, spec.objective, |p| m.eta(p));
+    let target = prepared.scenario.target;
+    let out = |p: TrackPoint| {
+        let ne = DVec2::new(p.north_m, p.east_m);
+        let ll = target.map(|t| lat_lon(&t, ne));
+        TrackPointOutput {
+            point: p,
+            latitude_deg: ll.map(|x| x.0),
+            longitude_deg: ll.map(|x| x.1),
+            opening_north_m: p.north_m + m.offset.x,
+            opening_east_m: p.east_m + m.offset.y,
+        }
+    };
+    Ok(CarpOutput {
+        carp: result.carp.map(out),
+        windows: result
+            .windows
+            .iter()
+            .map(|w| WindowOutput {
+                green: out(w.green),
+                red: out(w.red),
+                open_at_entry: w.open_at_entry,
+                open_at_end: w.open_at_end,
+                duration_s: w.red.time_s - w.green.time_s,
+            })
+            .collect(),
+        reserve: spec.reserve,
+        entry_north_m: r.entry.x,
+        entry_east_m: r.entry.y,
+        heading_deg: crate::frames::heading_to_deg(r.heading),
+        length_m: r.length,
+        ground_speed_ms: r.ground_speed,
+        altitude_agl_m: cfg.aircraft.height,
+        opening_offset_north_m: m.offset.x,
+        opening_offset_east_m: m.offset.y,
+        opening_height_agl_m: cfg.opening.height_agl_m,
+        opening_heading_deg: cfg.opening.heading_deg,
+        deployment_time_s: cfg.opening.time_s,
+        evaluations: result.evaluations,
+    })
+}
+
+/// A probability-of-reach map being computed row by row (a Web Worker steps it).
+#[derive(Debug, Clone)]
+pub struct ReachMapJob {
+    spec: ReachMapSpec,
+    frame: PlanningFrame,
+    realisations: Vec<Realisation>,
+    /// Realisations whose deployment failed (ground first): counted as not reaching.
+    failed_realisations: usize,
+    probability: Vec<f64>,
+    rows_done: usize,
+}
+
+/// Progress of a [`ReachMapJob`].
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ReachProgress {
+    /// Rows done.
+    pub rows_done: usize,
+    /// Rows in all.
+    pub rows: usize,
+    /// All rows done.
+    pub finished: bool,
+}
+
+/// A finished reach map.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReachMapOutput {
+    /// The grid and dispersions used.
+    pub spec: ReachMapSpec,
+    /// Realisations whose deployment reached the ground first (counted as not reaching).
+    pub failed_realisations: usize,
+    /// Largest probability on the grid.
+    pub max_probability: f64,
+    /// Contour pieces per level ("0.5", "0.9", "0.99"): [north, east, north, east] each.
+    pub contours: Vec<ContourOutput>,
+    /// Probability per point, index `i_north * resolution + i_east` (points include the edges).
+    #[serde(skip)]
+    pub probability: Vec<f64>,
+}
+
+/// The contour of one probability level.
+#[derive(Debug, Clone, Serialize)]
+pub struct ContourOutput {
+    /// Probability level.
+    pub level: f64,
+    /// Pieces, each [north₁, east₁, north₂, east₂], m.
+    pub segments: Vec<[f64; 4]>,
+}
+
+/// The contour levels reported.
+pub const CONTOUR_LEVELS: [f64; 3] = [0.5, 0.9, 0.99];
+
+impl ReachMapJob {
+    /// Prepares the realisations (`spec` overrides the scenario's `reach_map`; both absent: the
+    /// defaults of [`ReachMapSpec`]).
+    pub fn new(prepared: &Prepared, spec: Option<ReachMapSpec>) -> Result<Self> {
+        let spec = spec.or(prepared.scenario.reach_map).unwrap_or_default();
+        spec.validate()?;
+        let cfg = require(prepared, "reach-map")?;
+        Self::with(
+            &prepared.canopy,
+            &prepared.wind,
+            &prepared.drift,
+            &prepared.frame,
+            &cfg,
+            spec,
+        )
+    }
+
+    /// From the parts.
+    pub fn with(
+        canopy: &Canopy,
+        wind: &WindProfile,
+        drift: &DriftTable,
+        frame: &PlanningFrame,
+        cfg: &DropConfig,
+        spec: ReachMapSpec,
+    ) -> Result<Self> {
+        spec.validate()?;
+        let mut aircraft = cfg.aircraft;
+        aircraft.position = DVec2::ZERO;
+        let setup = ReachSetup {
+            canopy,
+            wind,
+            drift,
+            frame,
+            deployment: cfg.deployment.as_ref(),
+            aircraft,
+        };
+        let mut realisations = Vec::with_capacity(spec.realisations);
+        let mut failed = 0;
+        for k in 0..spec.realisations {
+            match reach::realisation(&setup, &spec, k) {
+                Ok(r) => realisations.push(r),
+                Err(_) => failed += 1,
+            }
+        }
+        Ok(Self {
+            spec,
+            frame: *frame,
+            realisations,
+            failed_realisations: failed,
+            probability: Vec::with_capacity(spec.resolution * spec.resolution),
+            rows_done: 0,
+        })
+    }
+
+    /// Probability at one release point.
+    pub fn probability_at(&self, point: DVec2) -> f64 {
+        let n = self.spec.realisations as f64;
+        reach::probability(&self.realisations, &self.frame, point) * self.realisations.len() as f64
+            / n
+    }
+
+    /// The realisations (for checks).
+    pub fn realisations(&self) -> &[Realisation] {
+        &self.realisations
+    }
+
+    /// Computes the next `rows` rows (north index) of the grid.
+    pub fn step(&mut self, rows: usize) -> ReachProgress {
+        let n = self.spec.resolution;
+        let end = (self.rows_done + rows).min(n);
+        for i in self.rows_done..end {
+            for j in 0..n {
+                let p = self.probability_at(self.spec.point(i, j));
+                self.probability.push(p);
+            }
+        }
+        self.rows_done = end;
+        self.progress()
+    }
+
+    /// Probabilities of rows `start..start + count` (clamped to the grid), row-major: what one
+    /// of several workers computes; it does not change the job's progress.
+    pub fn rows(&self, start: usize, count: usize) -> Vec<f64> {
+        let n = self.spec.resolution;
+        let end = start.saturating_add(count).min(n);
+        let mut out = Vec::with_capacity(end.saturating_sub(start) * n);
+        for i in start.min(end)..end {
+            for j in 0..n {
+                out.push(self.probability_at(self.spec.point(i, j)));
+            }
+        }
+        out
+    }
+
+    /// Progress so far.
+    pub fn progress(&self) -> ReachProgress {
+        let rows = self.spec.resolution;
+        ReachProgress {
+            rows_done: self.rows_done,
+            rows,
+            finished: self.rows_done >= rows,
+        }
+    }
+
+    /// The map (computing any rows left).
+    pub fn result(&mut self) -> ReachMapOutput {
+        self.step(usize::MAX);
+        let spec = self.spec;
+        let mut segments: Vec<Segment> = Vec::new();
+        let contours = CONTOUR_LEVELS
+            .iter()
+            .map(|&level| {
+                reach::contour(
+                    &self.probability,
+                    spec.resolution,
+                    level,
+                    |i, j| spec.point(i, j),
+                    &mut segments,
+                );
+                ContourOutput {
+                    level,
+                    segments: segments
+                        .iter()
+                        .map(|s| [s[0].x, s[0].y, s[1].x, s[1].y])
+                        .collect(),
+                }
+            })
+            .collect();
+        ReachMapOutput {
+            spec,
+            failed_realisations: self.failed_realisations,
+            max_probability: self.probability.iter().copied().fold(0.0, f64::max),
+            contours,
+            probability: self.probability.clone(),
+        }
+    }
+}
+
+/// The scenario's probability-of-reach map in one call.
+pub fn reach_map(prepared: &Prepared, spec: Option<ReachMapSpec>) -> Result<ReachMapOutput> {
+    Ok(ReachMapJob::new(prepared, spec)?.result())
+}
+
+/// One closed-loop drop of realisation `index` of `spec` from a release at `release` (the check
+/// of the reach map against the full flight): the realisation's deployment in its biased wind,
+/// then the truth model with its mass and C_L factors and the constant wind bias (no random-walk
+/// wind error, no navigation errors), flown by the scenario's guidance told the a priori wind
+/// and the nominal canopy. Returns the miss distance, m (`Err` when the deployment or the
+/// flight fails).
+pub fn closed_loop_miss(
+    prepared: &Prepared,
+    spec: &ReachMapSpec,
+    index: usize,
+    release: DVec2,
+    record: &mut crate::sim::drop::FlightRecord,
+) -> Result<f64> {
+    let cfg = require(prepared, "reach check")?;
+    let d = reach::draw(spec, index);
+    let setup = ReachSetup {
+        canopy: &prepared.canopy,
+        wind: &prepared.wind,
+        drift: &prepared.drift,
+        frame: &prepared.frame,
+        deployment: cfg.deployment.as_ref(),
+        aircraft: cfg.aircraft,
+    };
+    let (_, start, height, heading) = reach::realisation_opening(&setup, &d, release)?;
+    let levels: Vec<_> = prepared
+        .wind
+        .levels()
+        .map(|mut l| {
+            l.toward += d.wind_bias;
+            l
+        })
+        .collect();
+    let truth_wind = WindProfile::new(
+        levels,
+        prepared.wind.density_levels().collect(),
+        prepared.wind.ground_elevation(),
+    )?;
+    let mut drop = crate::api::drop_setup(prepared);
+    drop.wind = truth_wind;
+    drop.release_north = start.x;
+    drop.release_east = start.y;
+    drop.release_height = height;
+    drop.release_heading = heading;
+    drop.dispersions = crate::sim::truth::Dispersions {
+        mass_factor: d.mass_factor,
+        lift_factor: d.lift_factor,
+        drag_factor: 1.0,
+    };
+    drop.wind_error = crate::sim::wind_error::WindErrorConfig::none();
+    drop.navigation = crate::sim::navigation::NavigationErrorConfig::none();
+    let mut law = crate::guidance::select::Guidance::new(crate::api::guidance_config(prepared))?;
+    let outcome = crate::sim::drop::fly(&drop, &mut law, record)?;
+    Ok(outcome.miss_distance)
+}
