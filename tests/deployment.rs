@@ -205,9 +205,13 @@ fn static_line_from_1000_m_in_10_ms_from_270_opens_east_by_the_documented_amount
     );
     assert!(o.east_m > 0.0, "downwind");
     assert!(
-        (o.east_m - 20.0).abs() < 3.0,
-        "documented ≈ 20 m east, got {}",
+        (o.east_m - 22.0).abs() < 3.0,
+        "documented ≈ 22 m east, got {}",
         o.east_m
+    );
+    assert!(
+        (o.north_m - 109.0).abs() < 3.0 && (o.altitude_loss_m - 36.0).abs() < 2.0,
+        "{o:?}"
     );
 }
 

@@ -49,11 +49,16 @@
 //! deployment speed; we do not reproduce their scaling law.
 //!
 //! # Checked figure (tests/deployment.rs)
-//! Parafoil 1 (130 kg), static-line preset, released at 1,000 m AGL heading north at 60 m/s
-//! ground speed in a constant 10 m/s wind from 270°: the canopy flies 4.0 s after release,
-//! ≈ 28 m below the aircraft and ≈ 20 m east of the release point — the wind's 40 m (10 m/s ×
-//! 4.0 s) less the 20 m westward air-relative throw (the aircraft crabs 10 m/s into the wind).
-//! The test checks the decomposition east = w t + throw exactly and the amount to ±3 m.
+//! Parafoil 1 (125 kg, C_D S_canopy = 23.3 m²), static-line preset, released at 1,000 m AGL
+//! heading north at 60 m/s ground speed in a constant 10 m/s wind from 270°: the canopy flies
+//! 4.0 s after release, 36 m below the aircraft, 109 m north (forward throw) and 22 m east of
+//! the release point — the wind's 40 m (10 m/s × 4.0 s) less an 18 m westward air-relative
+//! throw (the aircraft crabs 10 m/s into the wind); heading 350.5° (air-relative). (Figures
+//! from an independent re-implementation of the same equations; the test checks the
+//! decomposition east = w t + throw and the 22 m to ±3 m.) At that moment the payload still
+//! sinks at 9.9 m/s against a trim sink of about 4 m/s: the switch to the trimmed glide drops
+//! this transient (a known simplification: the inflation time should end when the canopy
+//! flies, which is the user's parameter).
 
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
