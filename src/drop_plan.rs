@@ -451,7 +451,7 @@ impl ReachMapJob {
     /// Computes the next `rows` rows (north index) of the grid.
     pub fn step(&mut self, rows: usize) -> ReachProgress {
         let n = self.spec.resolution;
-        let end = (self.rows_done + rows).min(n);
+        let end = self.rows_done.saturating_add(rows).min(n);
         for i in self.rows_done..end {
             for j in 0..n {
                 let p = self.probability_at(self.spec.point(i, j));
