@@ -515,6 +515,10 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile, release_m: f64) -> Sc
         errors: Default::default(),
         seed: 0,
         campaign: None,
+        aircraft: None,
+        deployment: None,
+        run_in: None,
+        reach_map: None,
     }
 }
 

@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::guidance::variant::{Additions, Law, PaperSettings};
 use crate::model::canopy::{Canopy, CanopySpec, Preset};
-use crate::wind::source::WindSource;
 use crate::sim::wind_error::WindErrorModel;
+use crate::wind::source::WindSource;
 
 /// Most bytes a scenario document may have (a pasted sounding rides inside it).
 pub const MAX_SCENARIO_BYTES: usize = 8 * 1024 * 1024;
@@ -512,6 +512,19 @@ pub struct Scenario {
     /// ([`crate::montecarlo::CampaignSpec::default`]).
     #[serde(default, deserialize_with = "de::optional_object")]
     pub campaign: Option<crate::montecarlo::CampaignSpec>,
+    /// The aircraft at release (drop planning, [`crate::drop_plan`]); absent: the canopy flies
+    /// at trim at `release`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aircraft: Option<crate::sim::deployment::AircraftSpec>,
+    /// The deployment from exit to a flying canopy (needs `aircraft`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployment: Option<crate::sim::deployment::DeploymentChoice>,
+    /// The aircraft's run-in for the CARP and release window (needs `aircraft`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_in: Option<crate::planning::carp::RunInSpec>,
+    /// Grid and dispersions of the probability-of-reach map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_map: Option<crate::planning::reach::ReachMapSpec>,
 }
 
 fn default_true() -> bool {
@@ -635,6 +648,7 @@ impl Scenario {
         if let Some(c) = &self.campaign {
             c.validate()?;
         }
+        crate::drop_plan::validate_fields(self)?;
         Ok(())
     }
 }

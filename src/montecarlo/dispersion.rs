@@ -113,6 +113,15 @@ impl ReleaseDispersion {
         random_heading: false,
     };
 
+    /// Whether each run's heading is drawn uniformly (then it replaces the aircraft's heading
+    /// when the scenario has an `aircraft`).
+    pub fn random_heading(&self) -> bool {
+        match *self {
+            Self::AroundRelease { random_heading, .. }
+            | Self::PaperSquare { random_heading, .. } => random_heading,
+        }
+    }
+
     /// The 1σ (north, east) of [`Self::AroundRelease`], m (`None` for the square).
     pub fn sigmas(&self) -> Option<(f64, f64)> {
         match *self {
