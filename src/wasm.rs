@@ -244,10 +244,9 @@ pub fn parse_wind(
 #[wasm_bindgen(js_name = windUsed, unchecked_return_type = "WindUsed")]
 pub fn wind_used(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-) -> Result<JsValue, JsError> {
-    let text = json_text(&scenario, "scenario")?;
-    let s = crate::scenario::Scenario::from_json(&text).map_err(js_error)?;
-    to_js(&api::wind_used(&s).map_err(js_error)?)
+) -> Result<JsValue, JsValue> {
+    let p = prepared(&scenario)?;
+    to_js(&js(api::wind_used(&p.scenario))?)
 }
 
 /// Plans the drop from the release (the first plan the guidance would make).
@@ -518,9 +517,9 @@ impl Guidance {
 #[wasm_bindgen(unchecked_return_type = "Carp")]
 pub fn carp(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     let p = prepared(&scenario)?;
-    to_js(&crate::drop_plan::carp(&p).map_err(js_error)?)
+    to_js(&js(crate::drop_plan::carp(&p))?)
 }
 
 /// A probability-of-reach map computed in chunks of rows (`step(rows)`), for a Web Worker;
@@ -537,34 +536,48 @@ impl ReachMap {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "ReachMapSpec | undefined")] spec: JsValue,
-    ) -> Result<ReachMap, JsError> {
+        #[wasm_bindgen(unchecked_optional_param_type = "ReachMapSpec | null")] spec: Option<
+            JsValue,
+        >,
+    ) -> Result<ReachMap, JsValue> {
         let p = prepared(&scenario)?;
-        let spec: Option<crate::planning::reach::ReachMapSpec> =
-            if spec.is_undefined() || spec.is_null() {
-                None
-            } else {
-                Some(parse_json(&spec, "reach_map")?)
-            };
+        let spec: Option<crate::planning::reach::ReachMapSpec> = match spec {
+            Some(v) if !v.is_undefined() && !v.is_null() => Some(js(boundary::parse_arg(
+                &v,
+                "reach_map",
+                "a reach-map object",
+            ))?),
+            _ => None,
+        };
         Ok(Self {
-            job: crate::drop_plan::ReachMapJob::new(&p, spec).map_err(js_error)?,
+            job: js(crate::drop_plan::ReachMapJob::new(&p, spec))?,
         })
     }
 
     /// Computes the next `rows` rows.
     #[wasm_bindgen(unchecked_return_type = "ReachProgress")]
-    pub fn step(&mut self, rows: usize) -> Result<JsValue, JsError> {
+    pub fn step(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] rows: JsValue,
+    ) -> Result<JsValue, JsValue> {
+        let rows = js(boundary::integer_arg(&rows, "rows", 0, MAX_INDEX))?;
         to_js(&self.job.step(rows))
     }
 
     /// Probabilities of rows `start..start + count`, row-major (for splitting over workers).
-    pub fn rows(&self, start: usize, count: usize) -> Float64Array {
-        Float64Array::from(self.job.rows(start, count).as_slice())
+    pub fn rows(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "number")] start: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "number")] count: JsValue,
+    ) -> Result<Float64Array, JsValue> {
+        let start = js(boundary::integer_arg(&start, "start", 0, MAX_INDEX))?;
+        let count = js(boundary::integer_arg(&count, "count", 0, MAX_INDEX))?;
+        Ok(Float64Array::from(self.job.rows(start, count).as_slice()))
     }
 
     /// The finished map (any rows left are computed first): probabilities and contours.
     #[wasm_bindgen(unchecked_return_type = "ReachMapResult")]
-    pub fn result(&mut self) -> Result<JsValue, JsError> {
+    pub fn result(&mut self) -> Result<JsValue, JsValue> {
         let out = self.job.result();
         with_series(to_js(&out)?, &[("probability", &out.probability)])
     }

@@ -261,12 +261,16 @@ fn wind_used_and_old_campaign_documents() {
     assert_eq!(number(&adjustment, "cap_ms"), 10.0);
     let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
     let old = js_sys::JSON::parse(r#"{"runs": 2, "position_square_m": 800}"#).expect("json");
-    let mut mc = MonteCarlo::new(scenario.clone(), old).expect("old campaign shape");
-    mc.step(2).expect("step");
+    let mut mc = MonteCarlo::new(scenario.clone(), Some(old)).expect("old campaign shape");
+    mc.step(JsValue::from(2)).expect("step");
     let both = js_sys::JSON::parse(
         r#"{"position_square_m": 800, "release_dispersion": {"kind": "paper-square"}}"#,
     )
     .expect("json");
-    let err = error_message(MonteCarlo::new(scenario, both).err().expect("refused"));
+    let err = error_message(
+        MonteCarlo::new(scenario, Some(both))
+            .err()
+            .expect("refused"),
+    );
     assert!(err.contains("not both"), "{err}");
 }
