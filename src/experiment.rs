@@ -566,8 +566,8 @@ pub fn run_final_heading(campaign: &Campaign, run: &RunResult) -> f64 {
     heading_from_deg(wind.wind_from_at(0.0).0)
 }
 
-/// Runs the whole experiment over the raw (uncapped) `winds`, drawn at random per run. `threads`
-/// > 1 runs each cell's drops in parallel natively. `progress(done_cells, total_cells)` after
+/// Runs the whole experiment over the raw (uncapped) `winds`, drawn at random per run. With more
+/// than one of `threads`, each cell's drops run in parallel natively. `progress(done_cells, total_cells)` after
 /// each cell.
 pub fn run(
     winds: &[WindProfile],

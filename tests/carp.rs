@@ -87,13 +87,13 @@ fn window_ends_are_reach_boundaries_and_the_carp_is_inside() {
                     "case {case}: inside {inside} < {reserve} at {s_end}"
                 );
                 assert!(
-                    !(outside >= reserve),
+                    outside.is_nan() || outside < reserve,
                     "case {case}: outside {outside} ≥ {reserve} at {s_end}"
                 );
                 // And the end itself is within the bisection tolerance of the crossing.
                 let just_out = eta_released_at(&s, run_in.point(s_end + outward * 0.01 * v));
                 assert!(
-                    !(just_out >= reserve),
+                    just_out.is_nan() || just_out < reserve,
                     "case {case}: 0.01 s outside still reaches"
                 );
             }

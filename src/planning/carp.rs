@@ -240,7 +240,7 @@ pub fn carp(
     let mut windows = Vec::new();
     let mut best: Option<(f64, f64, f64)> = None; // (score, s, η)
     let score = |e: f64| match objective {
-        _ if !(e >= reserve) => f64::NEG_INFINITY,
+        _ if e.is_nan() || e < reserve => f64::NEG_INFINITY,
         ReleaseObjective::LargestMargin => e,
         ReleaseObjective::ClosestMargin { altitude_margin } => -libm::fabs(e - altitude_margin),
     };
