@@ -417,9 +417,19 @@ mod tests {
                 message: "m".into(),
             },
             Error::Internal("m".into()),
+            flight_failure(FlightFailure::Diverged, "m"),
         ];
-        let codes: Vec<&str> = all.iter().map(Error::code).collect();
-        assert_eq!(codes, CODES[..7]);
+        // Every variant's code is listed, and every listed code but the two of the JS glue is
+        // some variant's.
+        let mut codes: Vec<&str> = all.iter().map(Error::code).collect();
+        codes.sort_unstable();
+        let mut listed: Vec<&str> = CODES
+            .iter()
+            .copied()
+            .filter(|c| !matches!(*c, "not-initialised" | "object-freed"))
+            .collect();
+        listed.sort_unstable();
+        assert_eq!(codes, listed);
     }
 
     #[test]
