@@ -129,6 +129,16 @@ fn check_error(e: &Error) -> Result<(), TestCaseError> {
             prop_assert!(!field.is_empty() && !message.is_empty())
         }
         Error::Scenario { message, .. } => prop_assert!(!message.is_empty()),
+        // A document of the wrong shape: the JSON path at fault and, for text, where.
+        Error::Json {
+            message,
+            line,
+            column,
+            ..
+        } => {
+            prop_assert!(!message.is_empty());
+            prop_assert_eq!(line.is_some(), column.is_some());
+        }
         other => prop_assert!(false, "unexpected error kind: {other}"),
     }
     Ok(())
