@@ -3,8 +3,9 @@
 //! scenario; and a property test over random valid scenarios through the public API.
 //!
 //! The property test's case count comes from `ROBUSTNESS_CASES` (default 32, quick in the dev
-//! profile); CI runs `ROBUSTNESS_CASES=2000 cargo test --profile fast --test robustness` and
-//! the test prints the count and the share that fail, by reason.
+//! profile), its threads from `ROBUSTNESS_THREADS` (default 2); the long run is
+//! `ROBUSTNESS_CASES=2000 cargo test --profile fast --test robustness -- --nocapture`, which
+//! prints the count and the share that fail, by reason.
 #![cfg(not(target_arch = "wasm32"))]
 
 use std::collections::BTreeMap;
@@ -21,6 +22,7 @@ use parafoil_planner::sim::drop::{fly, DropSetup, FlightRecord, MAX_RECORD_ROWS}
 use parafoil_planner::wind::profile::WindProfile;
 use parafoil_planner::Error;
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use serde_json::{json, Value};
 
@@ -422,7 +424,11 @@ fn one_case_inner(doc: &Value, tally: &mut Tally) -> Result<(), TestCaseError> {
                 matches!(e, Error::InvalidParameter { .. } | Error::Scenario { .. }),
                 || format!("untyped refusal {e:?}"),
             )?;
-            *tally.refused.entry(e.reason().to_string()).or_insert(0) += 1;
+            let key = match &e {
+                Error::InvalidParameter { field, .. } => field.clone(),
+                other => other.reason().to_string(),
+            };
+            *tally.refused.entry(key).or_insert(0) += 1;
             return Ok(());
         }
     };
@@ -571,48 +577,116 @@ fn share(n: usize, of: usize) -> String {
     format!("{n} ({:.1} %)", 100.0 * n as f64 / of.max(1) as f64)
 }
 
+impl Tally {
+    fn add(&mut self, o: Tally) {
+        self.cases += o.cases;
+        self.plan_failed += o.plan_failed;
+        self.runs += o.runs;
+        for (mine, theirs) in [
+            (&mut self.refused, o.refused),
+            (&mut self.simulate_failed, o.simulate_failed),
+            (&mut self.runs_failed, o.runs_failed),
+        ] {
+            for (k, v) in theirs {
+                *mine.entry(k).or_insert(0) += v;
+            }
+        }
+    }
+}
+
+/// Draws `ROBUSTNESS_CASES` scenarios (default 32) from a fixed-seed proptest generator and
+/// checks them on `ROBUSTNESS_THREADS` threads (default 2); a failing case prints its scenario
+/// document, which reproduces it (`parafoil simulate`, or `one_case`).
 #[test]
 fn random_valid_scenarios_give_finite_answers_or_typed_failures() {
-    let cases: u32 = std::env::var("ROBUSTNESS_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(32);
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: 64,
-        ..Config::default()
+    let env = |name: &str, default: usize| -> usize {
+        std::env::var(name)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(default)
     };
+    let cases = env("ROBUSTNESS_CASES", 32);
+    let threads = env("ROBUSTNESS_THREADS", 2).max(1);
     let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
-    let mut runner = TestRunner::new_with_rng(config, rng);
-    let tally = std::cell::RefCell::new(Tally::default());
-    let result = runner.run(&scenario_strategy(), |doc| {
-        one_case(&doc, &mut tally.borrow_mut())
+    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
+    let strategy = scenario_strategy();
+    let docs: Vec<Value> = (0..cases)
+        .map(|_| strategy.new_tree(&mut runner).expect("a draw").current())
+        .collect();
+    let start = std::time::Instant::now();
+    let results: Vec<(Tally, Vec<String>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|k| {
+                let docs = &docs;
+                scope.spawn(move || {
+                    let mut tally = Tally::default();
+                    let mut failures = Vec::new();
+                    for doc in docs.iter().skip(k).step_by(threads) {
+                        let outcome =
+                            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                                let mut t = Tally::default();
+                                let r = one_case(doc, &mut t);
+                                (t, r)
+                            }));
+                        match outcome {
+                            Ok((t, Ok(()))) => tally.add(t),
+                            Ok((t, Err(e))) => {
+                                tally.add(t);
+                                failures.push(format!("{e}: {doc}"));
+                            }
+                            Err(_) => failures.push(format!("panic: {doc}")),
+                        }
+                    }
+                    (tally, failures)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a worker"))
+            .collect()
     });
-    let t = tally.into_inner();
+    let mut t = Tally::default();
+    let mut failures = Vec::new();
+    for (tally, f) in results {
+        t.add(tally);
+        failures.extend(f);
+    }
     let valid = t.cases - t.refused.values().sum::<usize>();
     println!(
-        "robustness: {} cases drawn (shrinking included), {} valid",
-        t.cases, valid
+        "robustness: {} cases in {:.1} s on {threads} threads, {} valid ({} refused at validation: {:?})",
+        t.cases,
+        start.elapsed().as_secs_f64(),
+        valid,
+        t.refused.values().sum::<usize>(),
+        t.refused
     );
-    println!("  refused at validation: {:?}", t.refused);
     println!(
         "  plan failed (typed planning error): {}",
         share(t.plan_failed, valid)
     );
+    let sim_failed: usize = t.simulate_failed.values().sum();
+    println!(
+        "  simulate failed: {} of the valid",
+        share(sim_failed, valid)
+    );
     for (reason, n) in &t.simulate_failed {
-        println!("  simulate failed, {reason}: {}", share(*n, valid));
+        println!("    {reason}: {}", share(*n, valid));
     }
     println!(
-        "  Monte Carlo runs {}, failed: {}",
+        "  Monte Carlo runs {}, failed {}: {}",
         t.runs,
+        share(t.runs_failed.values().sum(), t.runs),
         t.runs_failed
             .iter()
             .map(|(r, n)| format!("{r} {}", share(*n, t.runs)))
             .collect::<Vec<_>>()
             .join(", ")
     );
-    if let Err(e) = result {
-        panic!("{e}");
-    }
+    assert!(
+        failures.is_empty(),
+        "{} failing cases:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
