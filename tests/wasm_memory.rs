@@ -19,7 +19,7 @@ fn memory_bytes() -> f64 {
 
 fn simulate(scenario: &str) -> JsValue {
     parafoil_planner::wasm::simulate(JsValue::from_str(scenario))
-        .map_err(|e| JsValue::from(e))
+        .map_err(JsValue::from)
         .expect("simulate")
 }
 

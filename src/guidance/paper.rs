@@ -104,7 +104,7 @@ fn bank_near(perf: &crate::model::canopy::Performance, kappa: f64, guess: f64) -
     }
     // Far from the guess (a curvature planned at a denser level, flown in thin air) Newton can
     // leave (−π/2, π/2), where eqs. 19–22 have no airspeed: take the safeguarded inverse.
-    if !(sigma.abs() < limit) {
+    if sigma.is_nan() || sigma.abs() >= limit {
         return perf.bank_for_curvature(kappa);
     }
     sigma
