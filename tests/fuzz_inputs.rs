@@ -44,13 +44,10 @@ fn long_run() -> bool {
     std::env::var("FUZZ_CASES").is_ok()
 }
 
+mod common;
+
 fn sample(name: &str) -> Vec<u8> {
-    std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(name),
-    )
-    .unwrap()
+    std::fs::read(common::sample_path(name)).unwrap()
 }
 
 struct Corpus {

@@ -14,10 +14,10 @@ use parafoil_planner::scenario::Scenario;
 use parafoil_planner::wind::sounding::{parse_wind_text, text::decode, Sounding};
 use parafoil_planner::wind::source::{profiles_from_files, WindSource};
 
+mod common;
+
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
+    common::sample_path(name)
 }
 
 fn read(name: &str) -> String {
