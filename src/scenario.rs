@@ -308,39 +308,17 @@ impl Options {
         }
     }
 
-    /// Validates the options, naming the field at fault.
+    /// Validates the options, naming the field at fault. The planner's own settings are checked
+    /// by [`PaperSettings::validate`] (same field names); this adds the guidance rate and the
+    /// bound on replanning work.
     pub fn validate(&self) -> Result<()> {
-        check_range(
-            "options.min_control_energy_margin",
-            self.min_control_energy_margin,
-            0.0,
-            100.0,
-        )?;
-        check_range(
-            "options.energy_management_margin",
-            self.energy_management_margin,
-            self.min_control_energy_margin,
-            1000.0,
-        )?;
-        check_range(
-            "options.replan_threshold_m",
-            self.replan_threshold_m,
-            0.0,
-            1e6,
-        )?;
-        check_range("options.replan_rate_hz", self.replan_rate_hz, 1e-3, 100.0)?;
+        self.paper_settings(Additions::PAPER).validate()?;
         check_range(
             "options.guidance_rate_hz",
             self.guidance_rate_hz,
             0.5,
             100.0,
         )?;
-        if !(20..=20_000).contains(&self.reference_samples) {
-            return Err(Error::InvalidParameter {
-                field: "options.reference_samples".into(),
-                message: format!("must be 20 to 20000, got {}", self.reference_samples),
-            });
-        }
         // Replanning work: a plan costs ~8 ms natively plus ~1 µs per reference sample (the
         // hybrid planner's candidate solves), so both the replans and the samples planned per
         // second of flight bound what a scenario can ask for.
@@ -363,19 +341,13 @@ impl Options {
         }
         let work = replans_per_s * self.reference_samples as f64;
         if work > MAX_REPLAN_SAMPLES_PER_S {
-            let (field, what) = if self.replan_every_cycle {
-                (
-                    "options.reference_samples",
-                    "guidance_rate_hz (replan_every_cycle)",
-                )
+            let what = if self.replan_every_cycle {
+                "guidance_rate_hz (replan_every_cycle)"
             } else {
-                (
-                    "options.reference_samples",
-                    "min(replan_rate_hz, guidance_rate_hz)",
-                )
+                "min(replan_rate_hz, guidance_rate_hz)"
             };
             return Err(Error::InvalidParameter {
-                field: field.into(),
+                field: "options.reference_samples".into(),
                 message: format!(
                     "{} samples at {replans_per_s} replans/s ({what}) is {work} samples planned \
                      per second; at most {MAX_REPLAN_SAMPLES_PER_S} are accepted (the paper's \
