@@ -356,20 +356,23 @@ pub fn realisation(
     })
 }
 
+/// The planning-frame start of realisation `r` opening from `w` (the release point plus its
+/// offset).
+#[inline]
+fn start_config(r: &Realisation, frame: &PlanningFrame, w: DVec2) -> Config {
+    let p = frame.to_planning(w);
+    Config {
+        x: p.x,
+        y: p.y,
+        psi: r.psi,
+    }
+}
+
 /// η of realisation `r` for a release at `point`.
 #[inline]
 pub fn margin(r: &Realisation, frame: &PlanningFrame, point: DVec2) -> f64 {
-    let p = frame.to_planning(point + r.offset);
-    dubins::altitude_margin_for(
-        &r.performance,
-        Config {
-            x: p.x,
-            y: p.y,
-            psi: r.psi,
-        },
-        r.height,
-    )
-    .map_or(f64::NAN, |m| m.eta)
+    let start = start_config(r, frame, point + r.offset);
+    dubins::altitude_margin_for(&r.performance, start, r.height).map_or(f64::NAN, |m| m.eta)
 }
 
 /// Whether realisation `r` reaches the target (η ≥ reserve) from a release at `point`.
@@ -379,16 +382,7 @@ pub fn reaches(r: &Realisation, frame: &PlanningFrame, point: DVec2) -> bool {
     if r.performance.glide_slope * w.length() > r.tau_budget {
         return false;
     }
-    let p = frame.to_planning(w);
-    match dubins::altitude_margin_for(
-        &r.performance,
-        Config {
-            x: p.x,
-            y: p.y,
-            psi: r.psi,
-        },
-        r.height,
-    ) {
+    match dubins::altitude_margin_for(&r.performance, start_config(r, frame, w), r.height) {
         Ok(m) => m.tau_min <= r.tau_budget,
         Err(_) => false,
     }
