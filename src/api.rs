@@ -57,7 +57,7 @@ impl Prepared {
         };
         let drift = DriftTable::new(&wind, &canopy);
         let drop = crate::drop_plan::DropConfig::new(&scenario, &wind, &canopy)?;
-        Ok(Self {
+        let prepared = Self {
             drop,
             frame: PlanningFrame::new(final_heading),
             canopy,
@@ -67,7 +67,20 @@ impl Prepared {
             final_heading,
             drift,
             scenario,
-        })
+        };
+        // A descent longer than the simulator's bound is refused here, not after planning.
+        match crate::sim::drop::flight_time_bound(&drop_setup(&prepared)) {
+            Err(crate::Error::InvalidParameter { field, message })
+                if field == "drop.release_height_m" =>
+            {
+                Err(crate::Error::InvalidParameter {
+                    field: "release.altitude_agl_m".into(),
+                    message,
+                })
+            }
+            Err(e) => Err(e),
+            Ok(_) => Ok(prepared),
+        }
     }
 
     /// Parses JSON and prepares it.

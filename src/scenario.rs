@@ -426,10 +426,12 @@ impl Dispersions {
             2.0,
         )?;
         check_range("errors.gust_ms", self.gust_ms, 0.0, 30.0)?;
-        check_range("errors.mass_factor", self.mass_factor, 0.2, 5.0)?;
-        check_range("errors.lift_factor", self.lift_factor, 0.2, 5.0)?;
-        check_range("errors.drag_factor", self.drag_factor, 0.2, 5.0)?;
-        Ok(())
+        crate::sim::truth::Dispersions {
+            mass_factor: self.mass_factor,
+            lift_factor: self.lift_factor,
+            drag_factor: self.drag_factor,
+        }
+        .validate("errors")
     }
 }
 

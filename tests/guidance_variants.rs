@@ -355,3 +355,80 @@ fn planner_switches_reach_the_planner() {
     let g = guidance(Additions::ADAPTIVE, true);
     assert_eq!(*g.additions(), Additions::ADAPTIVE);
 }
+
+/// `parafoil simulate` with `--guidance` and `--guidance-option`: the flight hash it prints.
+fn cli_hash(scenario_path: &std::path::Path, args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_parafoil"))
+        .arg("simulate")
+        .arg(scenario_path)
+        .args(args)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text.lines()
+        .find_map(|l| l.strip_prefix("flight hash "))
+        .unwrap_or_else(|| panic!("no flight hash in {text}"))
+        .to_string()
+}
+
+/// The CLI's switches are the scenario's: every option off on `adaptive` flies `paper`, every
+/// option on on `paper` flies `adaptive`, one switch changes the flight, and an unknown name or
+/// value is refused (exit 2) naming it.
+#[test]
+fn cli_guidance_options_switch_the_additions() {
+    let dir = std::env::temp_dir().join(format!("parafoil-cli-options-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scenario.json");
+    std::fs::write(&path, scenario("paper", "", true)).unwrap();
+    let set = |on: &str| -> Vec<String> {
+        Additions::NAMES
+            .iter()
+            .flat_map(|n| ["--guidance-option".to_string(), format!("{n}={on}")])
+            .collect()
+    };
+    let off = set("off");
+    let on = set("on");
+    let paper = cli_hash(&path, &["--guidance", "paper"]);
+    let adaptive = cli_hash(&path, &["--guidance", "adaptive"]);
+    assert_ne!(paper, adaptive);
+    let mut args = vec!["--guidance", "adaptive"];
+    args.extend(off.iter().map(String::as_str));
+    assert_eq!(cli_hash(&path, &args), paper);
+    let mut args = vec!["--guidance", "paper"];
+    args.extend(on.iter().map(String::as_str));
+    assert_eq!(cli_hash(&path, &args), adaptive);
+    // The library flies the same bits as the CLI.
+    assert_eq!(fly(&scenario("paper", "", true)).hash, paper);
+    let one = cli_hash(
+        &path,
+        &[
+            "--guidance",
+            "paper",
+            "--guidance-option",
+            "wind_error_estimate=on",
+        ],
+    );
+    assert_ne!(one, paper);
+    for bad in [
+        "no_such_switch=on",
+        "wind_error_estimate=maybe",
+        "wind_error_estimate",
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_parafoil"))
+            .arg("simulate")
+            .arg(&path)
+            .args(["--guidance", "paper", "--guidance-option", bad])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        let named = bad.split('=').next().unwrap();
+        assert!(err.contains(named) || err.contains(bad), "{bad}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -236,12 +236,99 @@ fn item9_flight_time_limit_is_derived_from_the_scenario() {
     }
 }
 
+/// Found by the property test: truth factors far from 1 made another canopy (lift 3.5 and drag
+/// 0.24 on an L/D 12.5 canopy glided at 184 for 7.7 h, 46,000 plans, 34 s per flight). Each
+/// factor is accepted within [0.5, 2] and the glide ratio they imply within [0.5, 2] × nominal.
+#[test]
+fn truth_factors_beyond_another_canopy_are_refused() {
+    let with =
+        |errors: &str| Prepared::from_json(&readme_with(&format!(r#""errors": {{ {errors} }}"#)));
+    let e = with(r#""mass_factor": 3.46, "lift_factor": 3.51, "drag_factor": 0.238"#).unwrap_err();
+    assert!(e.to_string().contains("errors.mass_factor"), "{e}");
+    let e = with(r#""lift_factor": 1.9, "drag_factor": 0.6"#).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("errors.lift_factor") && msg.contains("glide ratio"),
+        "{msg}"
+    );
+    assert!(with(r#""mass_factor": 2.0, "lift_factor": 1.4, "drag_factor": 0.75"#).is_ok());
+}
+
+/// A full canopy of L/D 20 and airspeed `airspeed` (C_R 1) released at `altitude`.
+fn floater(airspeed: f64, altitude: f64, options: &str) -> Result<Prepared, Error> {
+    let mass = 1.225 * airspeed * airspeed * 30.0 / (2.0 * 9.80665);
+    Prepared::from_json(&format!(
+        r#"{{
+  "canopy": {{ "glide_ratio": 20, "airspeed_ms": {airspeed}, "reference_altitude_m": 0,
+               "max_turn_rate_deg_s": 20, "max_bank_rate_deg_s": 30, "max_brake_rate_per_s": 1,
+               "bank_time_constant_s": 1, "brake_time_constant_s": 1, "planning_turn_fraction": 0.5,
+               "area_m2": 30, "mass_kg": {mass}, "min_brake": 0, "trim_brake": 0.2, "max_brake": 1 }},
+  "wind": {{ "kind": "constant", "from_deg": 270, "speed_ms": 2 }},
+  "release": {{ "north_m": -300, "east_m": -200, "altitude_agl_m": {altitude}, "heading_deg": 45 }},
+  "guidance": "paper", "options": {{ {options} }}
+}}"#
+    ))
+}
+
+/// A descent whose flight-time bound exceeds `MAX_FLIGHT_TIME` (6 h) is refused at validation,
+/// naming the release height, instead of being flown for up to 27.8 h as before.
+#[test]
+fn descent_beyond_the_flight_time_bound_is_refused_before_flying() {
+    use parafoil_planner::sim::drop::{flight_time_bound, MAX_FLIGHT_TIME};
+    let e = floater(3.5, 15_000.0, "").unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("release.altitude_agl_m") && msg.contains("at most 6 h"),
+        "{msg}"
+    );
+    // Lower, the same canopy is accepted, and its bound is what `fly` uses.
+    let p = floater(3.5, 2_000.0, "").unwrap();
+    let bound = flight_time_bound(&api::drop_setup(&p)).unwrap();
+    assert!(bound > 3_600.0 && bound <= MAX_FLIGHT_TIME, "{bound}");
+}
+
+/// Replanning every 10 Hz cycle through a ~1.9 h descent asks for ~69,000 plans; a flight makes
+/// at most `MAX_PLAN_ATTEMPTS_PER_FLIGHT` attempts, spread over the descent, and still lands.
+#[test]
+fn a_long_descent_makes_a_bounded_number_of_plans() {
+    use parafoil_planner::guidance::paper::MAX_PLAN_ATTEMPTS_PER_FLIGHT;
+    let p = floater(
+        6.0,
+        2_000.0,
+        r#""replan_every_cycle": true, "reference_samples": 40"#,
+    )
+    .unwrap();
+    let f = api::simulate(&p).unwrap();
+    assert!(f.flight_time_s > 3_600.0, "{}", f.flight_time_s);
+    assert!(
+        f.plan_count <= MAX_PLAN_ATTEMPTS_PER_FLIGHT,
+        "{} plans",
+        f.plan_count
+    );
+    // Spread over the descent, not spent in its first ten minutes.
+    let last = f.plans.last().map_or(0.0, |p| p.time_s);
+    assert!(
+        last > 0.9 * f.flight_time_s - 60.0,
+        "last plan at {last} s of {}",
+        f.flight_time_s
+    );
+    assert!(f.miss_m.is_finite());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Property test.
 
 /// A value log-uniform in [lo, hi].
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     (0.0..=1.0f64).prop_map(move |u| lo * (hi / lo).powf(u))
+}
+
+/// Log-uniform in the typical band [typ_lo, typ_hi] four times in five, else over the whole
+/// accepted range [lo, hi]: every value of the range is drawn, while the cost of a case (which
+/// grows with flight time, guidance rate and 1 / time constant) stays that of real drops on
+/// average, so 2,000 cases fit in the test command.
+fn mixed(typ_lo: f64, typ_hi: f64, lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![4 => log_uniform(typ_lo, typ_hi), 1 => log_uniform(lo, hi)]
 }
 
 fn canopy_strategy() -> impl Strategy<Value = Value> {
@@ -257,23 +344,23 @@ fn canopy_strategy() -> impl Strategy<Value = Value> {
     // mass out of range), which the test counts as refused.
     let spec = (
         (
-            0.3..=20.0f64,
-            log_uniform(3.0, 100.0),
+            mixed(2.0, 6.0, 0.3, 20.0),
+            mixed(8.0, 25.0, 3.0, 100.0),
             0.3..=2.0f64,
-            -500.0..=20_000.0f64,
+            prop_oneof![4 => 0.0..=3_000.0f64, 1 => -500.0..=20_000.0f64],
         ),
         (
-            log_uniform(0.5, 180.0),
-            log_uniform(0.1, 360.0),
-            log_uniform(0.01, 10.0),
+            mixed(5.0, 40.0, 0.5, 180.0),
+            mixed(5.0, 60.0, 0.1, 360.0),
+            mixed(0.2, 2.0, 0.01, 10.0),
         ),
         (
-            log_uniform(0.01, 60.0),
-            log_uniform(0.01, 60.0),
+            mixed(0.3, 3.0, 0.01, 60.0),
+            mixed(0.3, 3.0, 0.01, 60.0),
             0.1..=1.0f64,
         ),
         (
-            log_uniform(0.05, 5_000.0),
+            mixed(5.0, 500.0, 0.05, 5_000.0),
             0.0..=1.0f64,
             0.0..=1.0f64,
             0.0..=1.0f64,
@@ -322,24 +409,38 @@ fn wind_strategy() -> impl Strategy<Value = Value> {
     prop_oneof![constant, table]
 }
 
+/// Replanning options; nine draws in ten are brought within the work bounds (at most 10
+/// replans and 4,000 reference samples per second flown), the tenth is left as drawn (most of
+/// those are refused, naming the option).
 fn options_strategy() -> impl Strategy<Value = Value> {
     (
         (0.0..=100.0f64, 0.0..=1.0f64, 0.0..=100.0f64),
         (
-            log_uniform(1e-3, 100.0),
-            any::<bool>(),
-            log_uniform(0.5, 100.0),
-            log_uniform(20.0, 20_000.0),
+            mixed(0.05, 2.0, 1e-3, 100.0),
+            prop::bool::weighted(0.25),
+            mixed(2.0, 20.0, 0.5, 100.0),
+            mixed(50.0, 600.0, 20.0, 20_000.0),
+            prop::bool::weighted(0.9),
         ),
     )
-        .prop_map(|((mce, em_extra, thr), (rate, every, grate, samples))| {
-            json!({
-                "min_control_energy_margin": mce,
-                "energy_management_margin": mce + em_extra * (1000.0 - mce) * em_extra,
-                "replan_threshold_m": thr, "replan_rate_hz": rate, "replan_every_cycle": every,
-                "guidance_rate_hz": grate, "reference_samples": samples.round() as usize
-            })
-        })
+        .prop_map(
+            |((mce, em_extra, thr), (mut rate, mut every, grate, mut samples, within))| {
+                if within {
+                    if every && grate > 10.0 {
+                        every = false;
+                    }
+                    rate = rate.min(10.0);
+                    let per_s = if every { grate } else { rate.min(grate) };
+                    samples = samples.min((4_000.0 / per_s).floor()).max(20.0);
+                }
+                json!({
+                    "min_control_energy_margin": mce,
+                    "energy_management_margin": mce + em_extra * (1000.0 - mce) * em_extra,
+                    "replan_threshold_m": thr, "replan_rate_hz": rate, "replan_every_cycle": every,
+                    "guidance_rate_hz": grate, "reference_samples": samples.round() as usize
+                })
+            },
+        )
 }
 
 fn scenario_strategy() -> impl Strategy<Value = Value> {
@@ -348,14 +449,15 @@ fn scenario_strategy() -> impl Strategy<Value = Value> {
             3 => (-3_000.0..=3_000.0f64, -3_000.0..=3_000.0f64),
             1 => (-200_000.0..=200_000.0f64, -200_000.0..=200_000.0f64)
         ],
-        log_uniform(1.0, 15_000.0),
+        mixed(100.0, 3_000.0, 1.0, 15_000.0),
         -720.0..=720.0f64,
     );
     let errors = (
         any::<bool>(),
         prop_oneof![Just(0.0), 0.0..=2.0f64],
         prop_oneof![Just(0.0), 0.0..=30.0f64],
-        (0.2..=5.0f64, 0.2..=5.0f64, 0.2..=5.0f64),
+        // Mass, lift and lift/drag: the drag factor follows from the last two.
+        (0.45..=2.1f64, 0.45..=2.1f64, 0.45..=2.1f64),
     );
     (
         (canopy_strategy(), wind_strategy(), prop_oneof![Just(None), (0.0..=200.0f64).prop_map(Some)]),
@@ -365,7 +467,8 @@ fn scenario_strategy() -> impl Strategy<Value = Value> {
     )
         .prop_map(
             |((canopy, wind, cap), (((n, e), h, psi), fh), (guidance, longitudinal), (options, err, seed))| {
-                let (nav, wef, gust, (mf, lf, df)) = err;
+                let (nav, wef, gust, (mf, lf, ratio)) = err;
+                let df = lf / ratio;
                 json!({
                     "canopy": canopy, "wind": wind, "wind_speed_cap_ms": cap,
                     "final_heading_deg": fh,
@@ -614,14 +717,18 @@ fn random_valid_scenarios_give_finite_answers_or_typed_failures() {
         .map(|_| strategy.new_tree(&mut runner).expect("a draw").current())
         .collect();
     let start = std::time::Instant::now();
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<(Tally, Vec<String>)> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
-            .map(|k| {
-                let docs = &docs;
+            .map(|_| {
+                let (docs, next) = (&docs, &next);
                 scope.spawn(move || {
                     let mut tally = Tally::default();
                     let mut failures = Vec::new();
-                    for doc in docs.iter().skip(k).step_by(threads) {
+                    // A shared queue: the costly cases do not pile up on one thread.
+                    while let Some(doc) =
+                        docs.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+                    {
                         let outcome =
                             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                                 let mut t = Tally::default();

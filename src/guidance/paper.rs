@@ -51,6 +51,15 @@ const MIN_REPLAN_HEIGHT: f64 = 5.0;
 /// Least interval between planning attempts while no plan has succeeded yet, s.
 const NO_PLAN_RETRY_S: f64 = 1.0;
 
+/// Most planning attempts (every `try_plan`, relaxation candidates included) in one flight: the
+/// paper's closed loop replanning every 10 Hz cycle over a 10-minute descent. The replanning
+/// rates of the options are bounded per second flown (`scenario::MAX_REPLANS_PER_S`); this
+/// bounds a long descent's total. When the attempts left would not last to the ground at the
+/// rate asked for, they are spread evenly over the expected time to go (height / straight sink
+/// rate), so a flight's planning work is bounded whatever its length; no drop of ten minutes or
+/// less at 10 Hz is affected.
+pub const MAX_PLAN_ATTEMPTS_PER_FLIGHT: usize = 6_000;
+
 /// Time constant of the wind-error estimate's low-pass filter, s.
 pub const WIND_ERROR_TIME: f64 = 60.0;
 
@@ -132,6 +141,8 @@ pub struct PaperGuidance {
     has_plan: bool,
     last_plan_time: f64,
     plan_count: usize,
+    /// Planning attempts so far (see [`MAX_PLAN_ATTEMPTS_PER_FLIGHT`]).
+    plan_attempts: usize,
     gains: TrackingGains,
     max_bank: f64,
     brake_limits: (f64, f64),
@@ -208,6 +219,7 @@ impl PaperGuidance {
             has_plan: false,
             last_plan_time: f64::NEG_INFINITY,
             plan_count: 0,
+            plan_attempts: 0,
             gains,
             errors: TrackingErrors::default(),
             status: GuidanceStatus {
@@ -311,6 +323,21 @@ impl PaperGuidance {
         d
     }
 
+    /// Whether a planning attempt now keeps the flight within [`MAX_PLAN_ATTEMPTS_PER_FLIGHT`]:
+    /// attempts left, and at least (expected time to go) / (attempts left) since the last one.
+    fn within_plan_budget(&self, nav: &Navigation, h: f64) -> bool {
+        let left = MAX_PLAN_ATTEMPTS_PER_FLIGHT.saturating_sub(self.plan_attempts);
+        if left == 0 {
+            return false;
+        }
+        let p = &self.planner.performance;
+        let sink = p.straight_airspeed * p.cos_glide_angle * p.glide_slope;
+        if sink.is_nan() || sink <= 0.0 {
+            return true;
+        }
+        nav.time - self.last_plan_time >= h / sink / left as f64 - 1e-9
+    }
+
     /// Plans from `nav` into the scratch plan and adopts it on success.
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
@@ -323,6 +350,7 @@ impl PaperGuidance {
                 Some(self.canopy.performance_with_fraction(rho, 1.0).tau_360());
         }
         let tau_f = self.energy_height(h);
+        self.plan_attempts += 1;
         if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
             core::mem::swap(&mut self.plan, &mut self.scratch);
             self.has_plan = true;
@@ -488,10 +516,11 @@ impl PaperGuidance {
             if repeated {
                 continue;
             }
-            if tried == RELAX_ATTEMPTS {
+            if tried == RELAX_ATTEMPTS || self.plan_attempts >= MAX_PLAN_ATTEMPTS_PER_FLIGHT {
                 break;
             }
             tried += 1;
+            self.plan_attempts += 1;
             let relaxed = relaxed_start(heading, wind_fixed, nav.heading);
             let ok = self.planner.try_plan(relaxed, h, tau_f, &mut self.scratch)
                 && self.scratch.kind != PlanKind::Homing;
@@ -570,7 +599,7 @@ impl GuidanceLaw for PaperGuidance {
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.settings.energy_management_margin);
         }
-        if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) {
+        if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) && self.within_plan_budget(nav, h) {
             self.replan(nav, start);
             if self.additions.final_heading_relaxation {
                 if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {

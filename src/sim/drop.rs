@@ -13,7 +13,10 @@
 //! of the flown altitude band, truth canopy) + 10 s has failed ([`FlightFailure::NoTouchdown`]):
 //! a gliding canopy sinks at least that fast, so the 50 % covers turns, phugoid swings and wind
 //! errors with room to spare. The wind error is drawn and the record reserved over that bound.
-//! The bound is capped at [`MAX_DURATION`] (27.8 h).
+//! The bound is capped at [`MAX_FLIGHT_TIME`] (6 h), and a drop that cannot land within it even
+//! at its fastest straight-glide sink (thinnest air of the band) is refused before it is flown
+//! ([`crate::Error::InvalidParameter`] naming `drop.release_height_m`): the work of a flight
+//! grows with its length, and no gliding parachute descends for longer.
 //!
 //! Failures are typed ([`crate::Error::Flight`] with a [`FlightFailure`]): a guidance law returning
 //! a non-finite command, a truth state that is non-finite (diverged) or outside what a gliding
@@ -42,6 +45,9 @@ use crate::model::canopy::Canopy;
 use crate::sim::navigation::{NavigationErrorConfig, NavigationModel};
 use crate::sim::truth::{Controls, Dispersions, TruthModel, TruthState, DEFAULT_STEP};
 use crate::sim::wind_error::{Gaussian, TruthWind, WindError, WindErrorConfig, MAX_DURATION};
+
+// The wind error is drawn over the flight-time bound.
+const _: () = assert!(MAX_FLIGHT_TIME <= MAX_DURATION);
 use crate::wind::profile::WindProfile;
 
 /// Default guidance rate, Hz.
@@ -127,11 +133,14 @@ impl DropSetup {
         check_range("drop.guidance_rate_hz", self.guidance_rate_hz, 0.1, 1_000.0)?;
         check_range("drop.max_step_s", self.max_step, 1e-4, 1.0)?;
         if let Some(t) = self.max_flight_time {
-            check_range("drop.max_flight_time_s", t, 1.0, MAX_DURATION)?;
+            check_range("drop.max_flight_time_s", t, 1.0, MAX_FLIGHT_TIME)?;
         }
         Ok(())
     }
 }
+
+/// Longest flight simulated, s (module docs): 6 h.
+pub const MAX_FLIGHT_TIME: f64 = 21_600.0;
 
 /// Time histories of one drop, one row per guidance cycle plus a touchdown row.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -260,6 +269,9 @@ struct FlightLimits {
     max_airspeed: f64,
     /// Highest possible height AGL, m.
     max_height: f64,
+    /// The least time the descent can take (straight glide at the fastest sink of the brake
+    /// range, in the thinnest air of the band), s.
+    min_descent_time: f64,
 }
 
 /// The limits of a drop: the densest and thinnest air of the band (nine levels from the ground
@@ -273,19 +285,26 @@ fn flight_limits(setup: &DropSetup, truth: &TruthModel, env: &TruthWind) -> Flig
         thin = thin.min(rho);
     }
     let mut min_sink = f64::INFINITY;
+    let mut max_sink = 0.0f64;
     let mut max_speed = 0.0f64;
     for i in 0..=10 {
         let brake = c.min_brake + (c.max_brake - c.min_brake) * i as f64 / 10.0;
         let aero = truth.aerodynamics();
         let (v, g) = aero.equilibrium_glide(brake, dense, truth.mass(), c.area);
         min_sink = min_sink.min(-v * libm::sin(g));
-        let (v_thin, _) = aero.equilibrium_glide(brake, thin, truth.mass(), c.area);
+        let (v_thin, g_thin) = aero.equilibrium_glide(brake, thin, truth.mass(), c.area);
         max_speed = max_speed.max(v_thin);
+        max_sink = max_sink.max(-v_thin * libm::sin(g_thin));
     }
     let derived = if min_sink > 0.0 && min_sink.is_finite() {
-        (1.5 * setup.release_height / min_sink + 10.0).min(MAX_DURATION)
+        (1.5 * setup.release_height / min_sink + 10.0).min(MAX_FLIGHT_TIME)
     } else {
-        MAX_DURATION
+        MAX_FLIGHT_TIME
+    };
+    let min_descent_time = if max_sink > 0.0 && max_sink.is_finite() {
+        setup.release_height / max_sink
+    } else {
+        f64::INFINITY
     };
     let max_airspeed = AIRSPEED_LIMIT_FACTOR * max_speed;
     FlightLimits {
@@ -295,6 +314,7 @@ fn flight_limits(setup: &DropSetup, truth: &TruthModel, env: &TruthWind) -> Flig
         max_height: setup.release_height
             + max_airspeed * max_airspeed / (2.0 * crate::frames::GRAVITY)
             + 10.0,
+        min_descent_time,
     }
 }
 
@@ -342,6 +362,35 @@ fn check_state(s: &TruthState, limits: &FlightLimits, t: f64) -> Result<()> {
     Ok(())
 }
 
+/// The flight-time bound of a drop (module docs), s: an error naming `drop.release_height_m`
+/// when even the fastest descent would outlast [`MAX_FLIGHT_TIME`]. Cheap (eleven equilibrium glides); [`fly`] checks it
+/// before flying, and a scenario layer can check it at validation.
+pub fn flight_time_bound(setup: &DropSetup) -> Result<f64> {
+    setup.validate()?;
+    let truth = TruthModel::new(&setup.canopy, &setup.dispersions)?;
+    let calm = TruthWind::new(setup.wind.clone(), WindError::none(), setup.release_height)?;
+    let limits = flight_limits(setup, &truth, &calm);
+    check_flight_time(setup, &limits)?;
+    Ok(limits.max_time)
+}
+
+fn check_flight_time(setup: &DropSetup, limits: &FlightLimits) -> Result<()> {
+    if limits.min_descent_time > MAX_FLIGHT_TIME {
+        return Err(crate::Error::InvalidParameter {
+            field: "drop.release_height_m".into(),
+            message: format!(
+                "{:.0} m above the ground with this canopy takes at least {:.1} h to descend (its \
+                 fastest straight-glide sink, in the thinnest air of the drop); at most {:.0} h \
+                 of flight are simulated: release lower, or give the canopy's real sink rate",
+                setup.release_height,
+                limits.min_descent_time / 3600.0,
+                MAX_FLIGHT_TIME / 3600.0
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Flies one drop of `setup` under `law`, writing the time histories into `record` (cleared
 /// first; its capacity is reused; at most [`MAX_RECORD_ROWS`] rows). Errors name the bad field;
 /// a flight that fails is an [`crate::Error::Flight`] with its [`FlightFailure`] (module docs).
@@ -366,6 +415,7 @@ pub fn fly(
     // The wind error is drawn over the flight-time bound (beyond it, it is held).
     let calm = TruthWind::new(setup.wind.clone(), WindError::none(), setup.release_height)?;
     let limits = flight_limits(setup, &truth, &calm);
+    check_flight_time(setup, &limits)?;
     let bound = limits.max_time;
     let error = WindError::new(
         &setup.wind_error,

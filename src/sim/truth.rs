@@ -62,11 +62,24 @@ impl Default for Dispersions {
 }
 
 impl Dispersions {
-    /// Checks the factors (each within [0.2, 5]); `prefix` names the place in the input.
+    /// Checks the factors, each within [0.5, 2], and the truth glide ratio within [0.5, 2] × the
+    /// nominal (lift_factor / drag_factor): a canopy flying outside that is another canopy, to be
+    /// given its own parameters (a lift factor of 3.5 with a drag factor of 0.24 once made an
+    /// L/D 12.5 canopy glide at 184 for 8 h). `prefix` names the place in the input.
     pub fn validate(&self, prefix: &str) -> Result<()> {
-        check_range(&format!("{prefix}.mass_factor"), self.mass_factor, 0.2, 5.0)?;
-        check_range(&format!("{prefix}.lift_factor"), self.lift_factor, 0.2, 5.0)?;
-        check_range(&format!("{prefix}.drag_factor"), self.drag_factor, 0.2, 5.0)?;
+        check_range(&format!("{prefix}.mass_factor"), self.mass_factor, 0.5, 2.0)?;
+        check_range(&format!("{prefix}.lift_factor"), self.lift_factor, 0.5, 2.0)?;
+        check_range(&format!("{prefix}.drag_factor"), self.drag_factor, 0.5, 2.0)?;
+        let ratio = self.lift_factor / self.drag_factor;
+        if !(0.5..=2.0).contains(&ratio) {
+            return Err(crate::Error::InvalidParameter {
+                field: format!("{prefix}.lift_factor"),
+                message: format!(
+                    "lift_factor / drag_factor = {ratio:.3} changes the glide ratio by more than \
+                     a factor of 2 (accepted: 0.5 to 2)"
+                ),
+            });
+        }
         Ok(())
     }
 }

@@ -50,9 +50,9 @@ export const ERROR_FIELDS = [
   { key: 'navigation', label: 'Navigation errors', type: 'checkbox' },
   { key: 'wind_error_fraction', label: 'Wind error fraction', min: 0, max: 2 },
   { key: 'gust_ms', label: 'Gusts', kind: 'speed', min: 0, max: 30 },
-  { key: 'mass_factor', label: 'Mass factor', min: 0.2, max: 5 },
-  { key: 'lift_factor', label: 'Lift factor', min: 0.2, max: 5 },
-  { key: 'drag_factor', label: 'Drag factor', min: 0.2, max: 5 },
+  { key: 'mass_factor', label: 'Mass factor', min: 0.5, max: 2 },
+  { key: 'lift_factor', label: 'Lift factor', min: 0.5, max: 2 },
+  { key: 'drag_factor', label: 'Drag factor', min: 0.5, max: 2 },
 ];
 
 export const CAMPAIGN_FIELDS = [
