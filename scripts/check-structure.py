@@ -25,7 +25,7 @@ import sys
 # The layers of the library, lowest first (ARCHITECTURE.md, "Layers"). A top-level module may
 # name modules of its own layer or below, never above; every top-level module must be listed.
 LAYERS = [
-    ("foundation", ["error", "frames", "interp", "random"]),
+    ("foundation", ["error", "frames", "interp", "random", "strict_json"]),
     ("physics", ["model"]),
     ("wind", ["wind"]),
     ("deployment", ["deployment"]),

@@ -1,5 +1,5 @@
 //! Drop planning at the fronts (beyond the paper): the scenario's `aircraft`, `deployment`,
-//! `run_in` and `reach_map` mapped onto the core ([`crate::sim::deployment`],
+//! `run_in` and `reach_map` mapped onto the core ([`crate::deployment`],
 //! [`crate::planning::carp`], [`crate::planning::reach`]); the CLI and wasm bindings call these.
 //!
 //! With `aircraft` the release point is `release.north_m`/`east_m` (where the aircraft is when
@@ -12,132 +12,17 @@ use glam::DVec2;
 use serde::Serialize;
 
 use crate::api::Prepared;
+/// The drop of a prepared scenario is built in [`crate::api`] (one builder for every front);
+/// re-exported here, where it was first written.
+pub use crate::api::{canopy_start_for, open, DropConfig};
 use crate::error::{invalid, Result};
 use crate::frames::PlanningFrame;
 use crate::model::canopy::Canopy;
 use crate::planning::carp::{self, CarpResult, RunIn, TrackPoint};
 use crate::planning::reach::{self, ReachMapSpec, ReachSetup, Realisation, Segment};
-use crate::scenario::{Scenario, TargetLocation};
-use crate::sim::deployment::{self, DeploymentSpec, Opening, ReleaseState};
+use crate::scenario::TargetLocation;
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
-
-/// The drop-planning part of a prepared scenario.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DropConfig {
-    /// The aircraft at the scenario's release point.
-    pub aircraft: ReleaseState,
-    /// The deployment, when the scenario has one.
-    pub deployment: Option<DeploymentSpec>,
-    /// The opening state of the scenario's release (a priori wind, nominal canopy); without a
-    /// deployment, the release itself.
-    pub opening: Opening,
-}
-
-/// Field checks that need no wind (called by [`Scenario::validate`]).
-pub fn validate_fields(s: &Scenario) -> Result<()> {
-    if let Some(d) = &s.deployment {
-        if s.aircraft.is_none() {
-            return Err(invalid(
-                "deployment",
-                "needs `aircraft` (ground speed, heading, altitude)",
-            ));
-        }
-        d.build()?;
-    }
-    if s.run_in.is_some() && s.aircraft.is_none() {
-        return Err(invalid(
-            "run_in",
-            "needs `aircraft` (ground speed, heading, altitude)",
-        ));
-    }
-    if let Some(a) = &s.aircraft {
-        // The MSL form is checked against the ground elevation in `DropConfig::new`.
-        if a.altitude_agl_m.is_some() {
-            a.altitude_agl(0.0)?;
-        }
-        crate::error::check_range("aircraft.ground_speed_ms", a.ground_speed_ms, 0.0, 400.0)?;
-        crate::error::check_finite("aircraft.heading_deg", a.heading_deg)?;
-    }
-    if let Some(r) = &s.reach_map {
-        r.validate()?;
-    }
-    Ok(())
-}
-
-fn no_deployment_opening(release: &ReleaseState) -> Opening {
-    Opening {
-        north_m: release.position.x,
-        east_m: release.position.y,
-        height_agl_m: release.height,
-        heading: release.heading,
-        heading_deg: crate::frames::heading_to_deg(release.heading),
-        time_s: 0.0,
-        altitude_loss_m: 0.0,
-        inflation_start_s: 0.0,
-        ground_speed_ms: release.ground_speed,
-        sink_ms: 0.0,
-    }
-}
-
-impl DropConfig {
-    /// `None` when the scenario has no `aircraft`.
-    pub fn new(s: &Scenario, wind: &WindProfile, canopy: &Canopy) -> Result<Option<Self>> {
-        let Some(a) = &s.aircraft else {
-            return Ok(None);
-        };
-        let position = DVec2::new(s.release.north_m, s.release.east_m);
-        let aircraft = ReleaseState::from_aircraft(a, position, wind.ground_elevation())?;
-        let deployment = s.deployment.as_ref().map(|d| d.build()).transpose()?;
-        let opening = open(deployment.as_ref(), canopy, wind, &aircraft)?;
-        Ok(Some(Self {
-            aircraft,
-            deployment,
-            opening,
-        }))
-    }
-}
-
-/// The opening state of a release (`deployment` `None`: the release itself).
-pub fn open(
-    deployment: Option<&DeploymentSpec>,
-    canopy: &Canopy,
-    wind: &WindProfile,
-    release: &ReleaseState,
-) -> Result<Opening> {
-    match deployment {
-        Some(d) => deployment::deploy(
-            d,
-            canopy.mass,
-            deployment::canopy_drag_area(canopy),
-            wind,
-            release,
-        ),
-        None => Ok(no_deployment_opening(release)),
-    }
-}
-
-/// Where the guided flight of a Monte Carlo run starts: (position, height AGL, heading) for a
-/// release at `release` in `wind`; `heading` overrides the aircraft's (a drawn heading).
-/// Without `aircraft`: the release itself at the scenario's release height.
-pub fn canopy_start_for(
-    prepared: &Prepared,
-    wind: &WindProfile,
-    release: DVec2,
-    heading: f64,
-    heading_drawn: bool,
-) -> Result<(DVec2, f64, f64)> {
-    let Some(cfg) = &prepared.drop else {
-        return Ok((release, prepared.scenario.release.altitude_agl_m, heading));
-    };
-    let mut aircraft = cfg.aircraft;
-    aircraft.position = release;
-    if heading_drawn {
-        aircraft.heading = heading;
-    }
-    let o = open(cfg.deployment.as_ref(), &prepared.canopy, wind, &aircraft)?;
-    Ok((o.position(), o.height_agl_m, o.heading))
-}
 
 /// A local tangent-plane position → (latitude, longitude) degrees, about the target
 /// (equirectangular, spherical Earth of [`crate::model::atmosphere::EARTH_RADIUS`]: metre-level

@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod deployment;
 pub mod drop_plan;
 pub mod error;
 pub mod experiment;
@@ -23,6 +24,7 @@ pub mod planning;
 pub mod random;
 pub mod scenario;
 pub mod sim;
+mod strict_json;
 pub mod wind;
 
 #[cfg(target_arch = "wasm32")]

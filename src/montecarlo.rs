@@ -9,189 +9,24 @@ use rand_core::{RngCore, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::api::Prepared;
-use crate::error::{check_range, invalid, Result};
+use crate::error::{invalid, Result};
 use crate::frames::{heading_from_deg, rad_to_deg, wrap_pi};
 use crate::guidance::select::{Guidance, GuidanceConfig};
 use crate::planning::dubins::{self, Config};
 use crate::random::{run_seed, standard_normal};
-use crate::scenario::GuidanceKind;
 use crate::sim::drop::{fly, DropSetup, FlightRecord};
 use crate::sim::navigation::NavigationErrorConfig;
 use crate::sim::truth::Dispersions;
-use crate::sim::wind_error::{WindErrorConfig, WindErrorModel};
+use crate::sim::wind_error::WindErrorConfig;
 use crate::wind::profile::WindProfile;
 
-/// Most runs one campaign may hold.
-pub const MAX_RUNS: usize = 100_000;
+mod statistics;
 
-pub mod dispersion;
-
-pub use dispersion::{DrawnStart, LegacyRelease, ReleaseDispersion};
-
-/// The dispersions and size of a campaign. Defaults: drops dispersed around the scenario's release
-/// ([`ReleaseDispersion::default`]) with the paper's model dispersions (mass, C_L, C_D, wind
-/// error, navigation). The paper's protocol is `release_dispersion` = [`ReleaseDispersion::PAPER`].
-/// Documents are read through [`CampaignDoc`] (which also takes the old release fields).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "CampaignDoc")]
-pub struct CampaignSpec {
-    /// Number of drops.
-    pub runs: usize,
-    /// Campaign seed.
-    pub seed: u64,
-    /// Where each drop starts: around the scenario's release, or the paper's square.
-    pub release_dispersion: ReleaseDispersion,
-    /// 1σ of the mass dispersion, fraction (paper eq. 105: 0.1).
-    pub mass_sigma: f64,
-    /// 1σ of the C_L dispersion, fraction (eq. 106: 0.05).
-    pub lift_sigma: f64,
-    /// 1σ of the C_D dispersion, fraction (eq. 106: 0.05).
-    pub drag_sigma: f64,
-    /// Bound of the wind-error random walk as a fraction of V0 (eq. 107: 0.2).
-    pub wind_error_fraction: f64,
-    /// Reading of the wind-error walk (`soft`, the default, or `bound`: |W̃| held at the bound,
-    /// the paper experiment's reading of Fig. 13; see [`crate::sim::wind_error`]).
-    #[serde(skip_serializing_if = "WindErrorModel::is_soft")]
-    pub wind_error_model: WindErrorModel,
-    /// Navigation errors of Table 3.
-    pub navigation: bool,
-    /// Gust 1σ, m/s.
-    pub gust_ms: f64,
-    /// Override the scenario's control mode.
-    pub longitudinal_control: Option<bool>,
-    /// Override the scenario's guidance.
-    pub guidance: Option<GuidanceKind>,
-}
-
-impl Default for CampaignSpec {
-    fn default() -> Self {
-        Self {
-            runs: 100,
-            seed: 1,
-            release_dispersion: ReleaseDispersion::default(),
-            mass_sigma: 0.1,
-            lift_sigma: 0.05,
-            drag_sigma: 0.05,
-            wind_error_fraction: 0.2,
-            wind_error_model: WindErrorModel::Soft,
-            navigation: true,
-            gust_ms: 0.0,
-            longitudinal_control: None,
-            guidance: None,
-        }
-    }
-}
-
-impl CampaignSpec {
-    /// A campaign with no dispersion at all, release included (each switched on by the caller).
-    pub fn none(runs: usize, seed: u64) -> Self {
-        Self {
-            runs,
-            seed,
-            mass_sigma: 0.0,
-            lift_sigma: 0.0,
-            drag_sigma: 0.0,
-            wind_error_fraction: 0.0,
-            navigation: false,
-            release_dispersion: ReleaseDispersion::NONE,
-            ..Self::default()
-        }
-    }
-
-    /// Validates, naming the field at fault.
-    pub fn validate(&self) -> Result<()> {
-        if !(1..=MAX_RUNS).contains(&self.runs) {
-            return Err(invalid(
-                "campaign.runs",
-                format!("must be 1 to {MAX_RUNS}, got {}", self.runs),
-            ));
-        }
-        self.release_dispersion.validate()?;
-        check_range("campaign.mass_sigma", self.mass_sigma, 0.0, 0.5)?;
-        check_range("campaign.lift_sigma", self.lift_sigma, 0.0, 0.5)?;
-        check_range("campaign.drag_sigma", self.drag_sigma, 0.0, 0.5)?;
-        check_range(
-            "campaign.wind_error_fraction",
-            self.wind_error_fraction,
-            0.0,
-            2.0,
-        )?;
-        check_range("campaign.gust_ms", self.gust_ms, 0.0, 30.0)?;
-        Ok(())
-    }
-}
-
-/// A campaign document as written: [`CampaignSpec`]'s fields, plus the two release fields of
-/// documents written before `release_dispersion` ([`LegacyRelease`] says what they mean). Naming
-/// both the old fields and `release_dispersion` is an error.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CampaignDoc {
-    #[serde(default)]
-    runs: Option<usize>,
-    #[serde(default)]
-    seed: Option<u64>,
-    #[serde(default)]
-    release_dispersion: Option<ReleaseDispersion>,
-    #[serde(default)]
-    position_square_m: Option<f64>,
-    #[serde(default)]
-    random_heading: Option<bool>,
-    #[serde(default)]
-    mass_sigma: Option<f64>,
-    #[serde(default)]
-    lift_sigma: Option<f64>,
-    #[serde(default)]
-    drag_sigma: Option<f64>,
-    #[serde(default)]
-    wind_error_fraction: Option<f64>,
-    #[serde(default)]
-    wind_error_model: Option<WindErrorModel>,
-    #[serde(default)]
-    navigation: Option<bool>,
-    #[serde(default)]
-    gust_ms: Option<f64>,
-    #[serde(default)]
-    longitudinal_control: Option<bool>,
-    #[serde(default)]
-    guidance: Option<GuidanceKind>,
-}
-
-impl TryFrom<CampaignDoc> for CampaignSpec {
-    type Error = crate::Error;
-
-    fn try_from(d: CampaignDoc) -> Result<Self> {
-        let legacy = LegacyRelease {
-            position_square_m: d.position_square_m,
-            random_heading: d.random_heading,
-        }
-        .dispersion()?;
-        let release_dispersion =
-            match (d.release_dispersion, legacy) {
-                (Some(_), Some(_)) => return Err(invalid(
-                    "campaign.release_dispersion",
-                    "give release_dispersion or the old position_square_m/random_heading, not both",
-                )),
-                (Some(r), None) | (None, Some(r)) => r,
-                (None, None) => ReleaseDispersion::default(),
-            };
-        let base = Self::default();
-        Ok(Self {
-            runs: d.runs.unwrap_or(base.runs),
-            seed: d.seed.unwrap_or(base.seed),
-            release_dispersion,
-            mass_sigma: d.mass_sigma.unwrap_or(base.mass_sigma),
-            lift_sigma: d.lift_sigma.unwrap_or(base.lift_sigma),
-            drag_sigma: d.drag_sigma.unwrap_or(base.drag_sigma),
-            wind_error_fraction: d.wind_error_fraction.unwrap_or(base.wind_error_fraction),
-            wind_error_model: d.wind_error_model.unwrap_or(base.wind_error_model),
-            navigation: d.navigation.unwrap_or(base.navigation),
-            gust_ms: d.gust_ms.unwrap_or(base.gust_ms),
-            longitudinal_control: d.longitudinal_control,
-            guidance: d.guidance,
-        })
-    }
-}
+pub use crate::scenario::campaign::{CampaignDoc, CampaignSpec, MAX_RUNS};
+/// The release dispersion is part of the campaign document ([`crate::scenario::dispersion`]);
+/// re-exported here, where it was first written.
+pub use crate::scenario::dispersion::{self, DrawnStart, LegacyRelease, ReleaseDispersion};
+pub use statistics::Statistics;
 
 /// One drop of a campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -636,7 +471,7 @@ impl Campaign {
             Err(e) => return (result, Some(e)),
         };
         // With an `aircraft`, the guided flight starts where this run's deployment opens.
-        let (start, h0, heading) = match crate::drop_plan::canopy_start_for(
+        let (start, h0, heading) = match crate::api::canopy_start_for(
             &self.prepared,
             wind,
             draw.release,
@@ -822,117 +657,6 @@ pub fn release_margin(
         psi: frame.heading_to_planning(heading),
     };
     dubins::altitude_margin_for(&perf, start, height).map_or(f64::NAN, |m| m.eta)
-}
-
-/// Landing statistics (miss distances about the target, not about the mean impact point), over
-/// the runs that landed; `failed_runs` says how many did not (and `failures_by_reason` why).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Statistics {
-    /// Runs counted (landed).
-    pub runs: usize,
-    /// Runs that failed (no landing; not in any figure below).
-    pub failed_runs: usize,
-    /// Failed runs by [`RunFailure::reason`] (filled by [`Campaign::statistics`]; empty from
-    /// [`Statistics::of`], which sees no reasons).
-    pub failures_by_reason: std::collections::BTreeMap<String, usize>,
-    /// Runs released with η < 0 (target unreachable from the start).
-    pub unreachable_runs: usize,
-    /// Mean miss, m.
-    pub miss_mean_m: f64,
-    /// Median miss, m.
-    pub miss_median_m: f64,
-    /// 90th percentile miss, m.
-    pub miss_p90_m: f64,
-    /// Largest miss, m.
-    pub miss_max_m: f64,
-    /// Radius about the target holding 50 % of the landings, m.
-    pub cep50_m: f64,
-    /// Radius about the target holding 90 % of the landings, m.
-    pub cep90_m: f64,
-    /// Minimum turn radius used for the next two, m.
-    pub rmin_m: f64,
-    /// Share of landings within R_min.
-    pub within_rmin: f64,
-    /// Share within 2 R_min.
-    pub within_2rmin: f64,
-    /// Mean |final-heading error|, degrees.
-    pub heading_error_mean_deg: f64,
-    /// Largest |final-heading error|, degrees.
-    pub heading_error_max_deg: f64,
-    /// Mean touchdown horizontal speed, m/s.
-    pub touchdown_horizontal_mean_ms: f64,
-    /// Mean touchdown sink speed, m/s.
-    pub touchdown_vertical_mean_ms: f64,
-    /// Mean landing point (north, east), m.
-    pub mean_landing_m: [f64; 2],
-    /// Landing covariance [nn, ne, ee], m².
-    pub landing_covariance_m2: [f64; 3],
-}
-
-/// Quantile by linear interpolation between order statistics (`sorted` ascending, non-empty).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let pos = q * (sorted.len() - 1) as f64;
-    let i = libm::floor(pos) as usize;
-    let j = (i + 1).min(sorted.len() - 1);
-    sorted[i] + (sorted[j] - sorted[i]) * (pos - i as f64)
-}
-
-impl Statistics {
-    /// Statistics of `results` with minimum turn radius `rmin`.
-    pub fn of(results: &[RunResult], rmin: f64) -> Self {
-        let landed: Vec<&RunResult> = results.iter().filter(|r| !r.failed).collect();
-        let n = landed.len();
-        let mut misses: Vec<f64> = landed.iter().map(|r| r.miss_m).collect();
-        misses.sort_by(f64::total_cmp);
-        let nf = n.max(1) as f64;
-        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(|r| f(r)).sum::<f64>() / nf;
-        let (q50, q90, max) = if n > 0 {
-            (
-                quantile(&misses, 0.5),
-                quantile(&misses, 0.9),
-                misses[n - 1],
-            )
-        } else {
-            (f64::NAN, f64::NAN, f64::NAN)
-        };
-        let mn = mean(&|r| r.north_m);
-        let me = mean(&|r| r.east_m);
-        let cov = |f: &dyn Fn(&RunResult) -> f64| {
-            if n > 1 {
-                landed.iter().map(|r| f(r)).sum::<f64>() / (n - 1) as f64
-            } else {
-                0.0
-            }
-        };
-        Self {
-            runs: n,
-            failed_runs: results.len() - n,
-            failures_by_reason: Default::default(),
-            unreachable_runs: results.iter().filter(|r| r.release_margin < 0.0).count(),
-            miss_mean_m: if n > 0 { mean(&|r| r.miss_m) } else { f64::NAN },
-            miss_median_m: q50,
-            miss_p90_m: q90,
-            miss_max_m: max,
-            cep50_m: q50,
-            cep90_m: q90,
-            rmin_m: rmin,
-            within_rmin: landed.iter().filter(|r| r.miss_m <= rmin).count() as f64 / nf,
-            within_2rmin: landed.iter().filter(|r| r.miss_m <= 2.0 * rmin).count() as f64 / nf,
-            heading_error_mean_deg: mean(&|r| r.heading_error_deg),
-            heading_error_max_deg: landed
-                .iter()
-                .map(|r| r.heading_error_deg)
-                .fold(0.0, f64::max),
-            touchdown_horizontal_mean_ms: mean(&|r| r.touchdown_horizontal_ms),
-            touchdown_vertical_mean_ms: mean(&|r| r.touchdown_vertical_ms),
-            mean_landing_m: [mn, me],
-            landing_covariance_m2: [
-                cov(&|r| (r.north_m - mn) * (r.north_m - mn)),
-                cov(&|r| (r.north_m - mn) * (r.east_m - me)),
-                cov(&|r| (r.east_m - me) * (r.east_m - me)),
-            ],
-        }
-    }
 }
 
 impl Campaign {

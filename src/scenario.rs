@@ -16,8 +16,9 @@ use crate::wind::source::WindSource;
 /// Most bytes a scenario document may have (a pasted sounding rides inside it).
 pub const MAX_SCENARIO_BYTES: usize = 8 * 1024 * 1024;
 
+pub mod campaign;
 mod de;
-pub(crate) use de::list_of_objects;
+pub mod dispersion;
 
 /// The canopy: a preset, optionally with some fields overridden, or a full specification.
 /// Read field by field (`de.rs`): an unknown field, a canopy field beside `preset`, or a value
@@ -441,7 +442,7 @@ pub struct Scenario {
     #[serde(default)]
     pub canopy: CanopyChoice,
     /// The a priori wind (also the truth wind, plus `errors`).
-    #[serde(deserialize_with = "de::object")]
+    #[serde(deserialize_with = "crate::strict_json::object")]
     pub wind: WindSource,
     /// Wind speed cap, m/s; `None` (the default) leaves the winds as given. How it applies is
     /// `wind_speed_cap_rule` ([`crate::wind::cap`]).
@@ -452,13 +453,13 @@ pub struct Scenario {
     #[serde(default)]
     pub wind_speed_cap_rule: crate::wind::cap::CapRule,
     /// Where the target is on Earth (optional).
-    #[serde(default, deserialize_with = "de::optional_object")]
+    #[serde(default, deserialize_with = "crate::strict_json::optional_object")]
     pub target: Option<TargetLocation>,
     /// Required final heading, degrees true; `null`/absent = into the surface wind.
     #[serde(default)]
     pub final_heading_deg: Option<f64>,
     /// The release.
-    #[serde(default, deserialize_with = "de::object")]
+    #[serde(default, deserialize_with = "crate::strict_json::object")]
     pub release: Release,
     /// Guidance law (default `adaptive`; `paper` is the published algorithm).
     #[serde(default)]
@@ -471,26 +472,26 @@ pub struct Scenario {
     #[serde(default = "default_true")]
     pub longitudinal_control: bool,
     /// Planner and guidance options.
-    #[serde(default, deserialize_with = "de::object")]
+    #[serde(default, deserialize_with = "crate::strict_json::object")]
     pub options: Options,
     /// Truth dispersions for a single simulated drop.
-    #[serde(default, deserialize_with = "de::object")]
+    #[serde(default, deserialize_with = "crate::strict_json::object")]
     pub errors: Dispersions,
     /// Seed for every random draw of the simulation.
     #[serde(default)]
     pub seed: u64,
     /// Monte Carlo campaign settings (dispersions and their sizes); absent = drops dispersed
     /// around this scenario's release with the paper's model dispersions
-    /// ([`crate::montecarlo::CampaignSpec::default`]).
-    #[serde(default, deserialize_with = "de::optional_object")]
-    pub campaign: Option<crate::montecarlo::CampaignSpec>,
+    /// ([`campaign::CampaignSpec::default`]).
+    #[serde(default, deserialize_with = "crate::strict_json::optional_object")]
+    pub campaign: Option<campaign::CampaignSpec>,
     /// The aircraft at release (drop planning, [`crate::drop_plan`]); absent: the canopy flies
     /// at trim at `release`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub aircraft: Option<crate::sim::deployment::AircraftSpec>,
+    pub aircraft: Option<crate::deployment::AircraftSpec>,
     /// The deployment from exit to a flying canopy (needs `aircraft`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub deployment: Option<crate::sim::deployment::DeploymentChoice>,
+    pub deployment: Option<crate::deployment::DeploymentChoice>,
     /// The aircraft's run-in for the CARP and release window (needs `aircraft`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run_in: Option<crate::planning::carp::RunInSpec>,
@@ -620,7 +621,39 @@ impl Scenario {
         if let Some(c) = &self.campaign {
             c.validate()?;
         }
-        crate::drop_plan::validate_fields(self)?;
+        validate_drop_fields(self)?;
         Ok(())
     }
+}
+
+/// The drop-planning fields' checks that need no wind (`aircraft`, `deployment`, `run_in`,
+/// `reach_map`; called by [`Scenario::validate`]).
+fn validate_drop_fields(s: &Scenario) -> Result<()> {
+    if let Some(d) = &s.deployment {
+        if s.aircraft.is_none() {
+            return Err(crate::error::invalid(
+                "deployment",
+                "needs `aircraft` (ground speed, heading, altitude)",
+            ));
+        }
+        d.build()?;
+    }
+    if s.run_in.is_some() && s.aircraft.is_none() {
+        return Err(crate::error::invalid(
+            "run_in",
+            "needs `aircraft` (ground speed, heading, altitude)",
+        ));
+    }
+    if let Some(a) = &s.aircraft {
+        // The MSL form is checked against the ground elevation in `DropConfig::new`.
+        if a.altitude_agl_m.is_some() {
+            a.altitude_agl(0.0)?;
+        }
+        crate::error::check_range("aircraft.ground_speed_ms", a.ground_speed_ms, 0.0, 400.0)?;
+        crate::error::check_finite("aircraft.heading_deg", a.heading_deg)?;
+    }
+    if let Some(r) = &s.reach_map {
+        r.validate()?;
+    }
+    Ok(())
 }

@@ -1,12 +1,12 @@
 //! The deployment phase against closed forms and the documented static-line figure.
 
 use glam::DVec2;
-use parafoil_planner::frames::{heading_from_deg, GRAVITY};
-use parafoil_planner::model::canopy::Preset;
-use parafoil_planner::sim::deployment::{
+use parafoil_planner::deployment::{
     canopy_drag_area, deploy, Air, DeploymentChoice, DeploymentPreset, DeploymentSpec,
     OpeningHeading, ReleaseState,
 };
+use parafoil_planner::frames::{heading_from_deg, GRAVITY};
+use parafoil_planner::model::canopy::Preset;
 use parafoil_planner::wind::profile::WindProfile;
 
 /// Constant wind and density (the closed forms need a constant density).

@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, rad_to_deg, GRAVITY};
-use crate::model::aero::BrakeModel;
 use crate::model::atmosphere::isa_density;
+use crate::model::brake::BrakeModel;
 
 /// Range of the trim resultant-force coefficient C_R = 2 (m g / S) / (ρ_ref V0²) that
 /// [`crate::model::aero`] is valid for: ram-air canopies fly at 0.6–1.2 (the presets 0.69–0.94);

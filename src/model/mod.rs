@@ -3,4 +3,5 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod brake;
 pub mod canopy;

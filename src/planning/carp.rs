@@ -3,7 +3,7 @@
 //!
 //! The aircraft flies a straight run-in at a constant ground speed, heading and altitude.
 //! Releasing at distance s along it gives an opening state (position, height, heading: the
-//! deployment phase, [`crate::sim::deployment`]) whose altitude margin η (eq. 65, the hybrid
+//! deployment phase, [`crate::deployment`]) whose altitude margin η (eq. 65, the hybrid
 //! planner's measure of Sec. III.C, as [`crate::planning::release`] computes it: wind-fixed
 //! start by eqs. 30–31, minimum-altitude Dubins path at the planning turn limit) says whether
 //! the guided flight can still reach the target and its final heading.

@@ -34,13 +34,13 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
+use crate::deployment::{self, BiasedAir, DeploymentSpec, ReleaseState};
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, PlanningFrame};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
 use crate::planning::dubins::{self, Config};
 use crate::random::standard_normal;
-use crate::sim::deployment::{self, BiasedAir, DeploymentSpec, ReleaseState};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 

@@ -57,7 +57,7 @@ pub enum WindSource {
     /// A table of winds by height AGL, over ISA density.
     Table {
         /// The levels (any order); each a JSON object.
-        #[serde(deserialize_with = "crate::scenario::list_of_objects")]
+        #[serde(deserialize_with = "crate::strict_json::list_of_objects")]
         levels: Vec<TableLevel>,
         /// Ground elevation, m MSL (default 0).
         #[serde(default)]
