@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Every test suite, in order, stopping at the first failure:
-#   fmt · clippy (native, and wasm32 for the wasm-only code) · native tests · the 1,000-case
-#   planner acceptance gates and the experiment protocol tests (optimised: --profile fast) · wasm tests in Node · wasm tests in headless Chromium ·
+#   structure check (module cycles, layers, file sizes: scripts/check-structure.sh) · setup ·
+#   fmt · clippy (native, and wasm32 for the wasm-only code) · rustdoc with -D warnings ·
+#   native tests · the 1,000-case planner acceptance gates and the experiment protocol tests
+#   (optimised: --profile fast) · wasm tests in Node · wasm tests in headless Chromium ·
 #   package build · npm consumer test · browser e2e test.
-# Runs scripts/setup.sh first (quick when everything is installed).
+# The structure check needs only python3 and runs first; then scripts/setup.sh (quick when
+# everything is installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -25,10 +28,12 @@ on_exit() {
 trap on_exit EXIT
 
 STAGES=(
+  "structure (module cycles, layers, file sizes)|bash scripts/check-structure.sh"
   "setup|bash scripts/setup.sh"
   "fmt|cargo fmt --check"
   "clippy|cargo clippy --all-targets -- -D warnings"
   "clippy wasm32 (src/wasm.rs + tests/wasm.rs)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm -- -D warnings"
+  "rustdoc warnings|env RUSTDOCFLAGS='-D warnings' cargo doc --no-deps"
   "native tests|cargo test"
   "acceptance gates + experiment protocol (fast profile)|cargo test --profile fast --test planner_acceptance --test min_energy --test experiment_protocol"
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"

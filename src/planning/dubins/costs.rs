@@ -124,7 +124,7 @@ impl WordSet {
         Word::ALL.map(|w| self.path(w))
     }
 
-    /// The word of least τ (ties go to the earlier word of [`Word::ALL`]; as [`least_tau`]).
+    /// The word of least τ (ties go to the earlier word of [`Word::ALL`]; as [`least_tau`](super::least_tau)).
     #[inline]
     pub fn least_tau(&self) -> WordPath {
         let mut best = 0; // RSR always exists.

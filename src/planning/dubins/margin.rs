@@ -22,7 +22,7 @@ impl Setup {
 
 /// The word of least τ among those that exist (τ_min, eq. 63). RSR always exists, so there is
 /// always one. Ties go to the earlier word of [`Word::ALL`]. Bit for bit the result of
-/// [`least_tau`] over [`all_words`], faster ([`Setup::least_tau_path`] skips words that cannot
+/// [`least_tau`] over [`all_words`](super::all_words), faster ([`Setup::least_tau_path`] skips words that cannot
 /// win).
 #[inline]
 pub fn min_altitude_path(
@@ -70,7 +70,7 @@ pub(super) fn check_bank(bank: f64) -> Result<()> {
     Ok(())
 }
 
-/// The least-τ word at bank σ for a canopy (see [`all_words_for`]).
+/// The least-τ word at bank σ for a canopy (see [`all_words_for`](super::all_words_for)).
 pub fn min_altitude_path_for(
     perf: &Performance,
     bank: f64,

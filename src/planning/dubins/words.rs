@@ -45,7 +45,7 @@ impl SegmentKind {
 }
 
 impl Word {
-    /// All six words; [`all_words`] returns its results in this order ([`Word::index`]).
+    /// All six words; [`all_words`](super::all_words) returns its results in this order ([`Word::index`]).
     pub const ALL: [Word; 6] = [
         Word::Rsr,
         Word::Lsl,

@@ -27,10 +27,10 @@ pub const MAX_ITERATIONS_PER_START: usize = 40;
 /// Levenberg–Marquardt iterations allowed from a warm start before the cold stages take over.
 pub const WARM_START_ITERATIONS: usize = 10;
 
-/// Position tolerance of [`ReplayCheck::reaches_target`], metres.
+/// Position tolerance of [`ReplayCheck::reaches_target`](super::ReplayCheck::reaches_target), metres.
 pub const REPLAY_POSITION_TOLERANCE: f64 = 0.5;
 
-/// Heading tolerance of [`ReplayCheck::reaches_target`], radians (0.5°).
+/// Heading tolerance of [`ReplayCheck::reaches_target`](super::ReplayCheck::reaches_target), radians (0.5°).
 pub const REPLAY_HEADING_TOLERANCE: f64 = 0.5 * core::f64::consts::PI / 180.0;
 
 /// Which converged solution the solver returns when several windings converge.

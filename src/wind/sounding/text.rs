@@ -1,6 +1,6 @@
 //! Text as users hand it over: files in UTF-8 with or without a byte-order mark, UTF-16 saved by
 //! Windows editors, classic-Mac CR-only line endings. [`decode`] turns file bytes into text;
-//! [`prepare`] normalises text every parser entry point receives (size limit, BOM, CR-only
+//! `prepare` normalises text every parser entry point receives (size limit, BOM, CR-only
 //! endings) and refuses text that is really UTF-16 or binary with a message that says so.
 
 use std::borrow::Cow;
