@@ -179,7 +179,7 @@ impl PlanLog<'_> {
         if index == 0 {
             self.initial = Some(PlanOutput::from_plan(self.prepared, plan));
         }
-        if index % self.stride != 0 {
+        if !index.is_multiple_of(self.stride) {
             return;
         }
         let mut entry = InFlightPlan {
@@ -190,7 +190,7 @@ impl PlanLog<'_> {
             east_m: Vec::new(),
             height_agl_m: Vec::new(),
         };
-        if index % self.track_stride == 0 {
+        if index.is_multiple_of(self.track_stride) {
             let track = plan
                 .reference
                 .ground_track(&self.prepared.frame, &self.prepared.drift);

@@ -259,7 +259,7 @@ pub fn carp(
         let s = if k == n { run_in.length } else { k as f64 * ds };
         let e = eval(s);
         let sc = score(e);
-        if sc > f64::NEG_INFINITY && best.map_or(true, |(b, _, _)| sc > b) {
+        if sc > f64::NEG_INFINITY && best.is_none_or(|(b, _, _)| sc > b) {
             best = Some((sc, s, e));
         }
         let (inside_prev, inside) = (prev_e >= reserve, e >= reserve);

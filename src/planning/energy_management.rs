@@ -80,7 +80,7 @@ pub fn plan(
             if let Ok(path) =
                 dubins::min_altitude_path(start, goal, r, turn_slope, perf.glide_slope)
             {
-                if best.as_ref().map_or(true, |(b, _)| path.tau < b.tau) {
+                if best.as_ref().is_none_or(|(b, _)| path.tau < b.tau) {
                     best = Some((path, direction));
                 }
             }

@@ -202,7 +202,7 @@ pub fn best_release(
     for k in 0..=n {
         let s = -track.half_length_m + k as f64 * step;
         let (v, eta) = score(s);
-        if v > f64::NEG_INFINITY && best.map_or(true, |(bv, _, _)| v > bv) {
+        if v > f64::NEG_INFINITY && best.is_none_or(|(bv, _, _)| v > bv) {
             best = Some((v, s, eta));
         }
     }

@@ -415,7 +415,7 @@ pub fn fly(
             ));
         }
         let status = law.status();
-        if cycle % stride == 0 {
+        if cycle.is_multiple_of(stride) {
             record.push(t, &state, &status);
         }
         let controls = truth.clamp_controls(Controls {

@@ -40,7 +40,7 @@ pub fn min_altitude_path(
 pub fn least_tau(words: &[Option<WordPath>]) -> Option<WordPath> {
     let mut best: Option<WordPath> = None;
     for w in words.iter().flatten() {
-        if best.map_or(true, |b| w.tau < b.tau) {
+        if best.is_none_or(|b| w.tau < b.tau) {
             best = Some(*w);
         }
     }
@@ -51,7 +51,7 @@ pub fn least_tau(words: &[Option<WordPath>]) -> Option<WordPath> {
 pub fn least_length(words: &[Option<WordPath>]) -> Option<WordPath> {
     let mut best: Option<WordPath> = None;
     for w in words.iter().flatten() {
-        if best.map_or(true, |b| w.length() < b.length()) {
+        if best.is_none_or(|b| w.length() < b.length()) {
             best = Some(*w);
         }
     }
@@ -171,7 +171,7 @@ pub fn free_heading_approach(
         let heading = libm::atan2(vy, vx) + side * libm::atan2(radius, tangent);
         let turn = wrap_angle(side * (heading - start.psi));
         let tau = radius * turn_slope * turn + glide_slope * tangent;
-        if best.map_or(true, |(t, _)| tau < t) {
+        if best.is_none_or(|(t, _)| tau < t) {
             best = Some((tau, heading));
         }
     }

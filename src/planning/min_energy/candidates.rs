@@ -15,10 +15,7 @@ use crate::frames::TWO_PI;
 
 /// Keeps in `slot` whichever failed attempt (with its winding) ends nearest the target.
 pub(super) fn keep_least_residual(slot: &mut Option<(Attempt, i32)>, att: Attempt, m: i32) {
-    if slot
-        .as_ref()
-        .map_or(true, |(w, _)| att.residual < w.residual)
-    {
+    if slot.as_ref().is_none_or(|(w, _)| att.residual < w.residual) {
         *slot = Some((att, m));
     }
 }
@@ -70,7 +67,7 @@ impl MinEnergySolver {
             if att.converged {
                 if best
                     .as_ref()
-                    .map_or(true, |(b, _): &(Attempt, i32)| att.energy < b.energy)
+                    .is_none_or(|(b, _): &(Attempt, i32)| att.energy < b.energy)
                 {
                     best = Some((att, m));
                 }
@@ -193,7 +190,7 @@ impl MinEnergySolver {
             let (att, its) = self.polish(setup, fitted, m, &mut nodes[index][..intervals]);
             iterations += its;
             if att.converged {
-                if best.as_ref().map_or(true, |(b, _)| att.energy < b.energy) {
+                if best.as_ref().is_none_or(|(b, _)| att.energy < b.energy) {
                     best = Some((att, m));
                 }
                 found += 1;

@@ -275,7 +275,7 @@ impl MinEnergySolver {
         let mut total_iterations = 0;
         let mut best_failure: Option<(f64, [f64; 3], i32)> = None;
         let note_failure = |att: &Attempt, m: i32, best: &mut Option<(f64, [f64; 3], i32)>| {
-            if best.map_or(true, |(r, _, _)| att.residual < r) {
+            if best.is_none_or(|(r, _, _)| att.residual < r) {
                 *best = Some((att.residual, att.scaled, m));
             }
         };

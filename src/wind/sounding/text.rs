@@ -15,7 +15,7 @@ use super::{parse_error, MAX_TEXT_BYTES};
 pub fn decode(bytes: &[u8], what: &str) -> Result<String> {
     let utf16 = |le: bool| -> Result<String> {
         let body = &bytes[2..];
-        if body.len() % 2 != 0 {
+        if !body.len().is_multiple_of(2) {
             return Err(invalid(
                 what,
                 "UTF-16 file with an odd number of bytes (cut short?): save it as UTF-8",

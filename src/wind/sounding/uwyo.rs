@@ -289,7 +289,7 @@ fn parse_row(
     }
     // Cells are right-aligned, so a row whose text ends inside a cell was cut there (a
     // truncated copy): `     45` cut to `     4` would read 4. That cell is missing instead.
-    let cut = (trimmed.len() % CELL != 0).then_some(trimmed.len() / CELL);
+    let cut = (!trimmed.len().is_multiple_of(CELL)).then_some(trimmed.len() / CELL);
     if let Some(c) = cut {
         warnings.push(Warning {
             line: line_no,
