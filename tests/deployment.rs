@@ -63,8 +63,8 @@ fn vertical_fall_with_constant_drag_is_the_analytic_solution() {
             &release(0.0, 0.0, 3000.0),
         )
         .unwrap();
-        let fall = vt * vt / GRAVITY * (GRAVITY * t / vt).cosh().ln();
-        let sink = vt * (GRAVITY * t / vt).tanh();
+        let fall = vt * vt / GRAVITY * libm::log(libm::cosh(GRAVITY * t / vt));
+        let sink = vt * libm::tanh(GRAVITY * t / vt);
         assert!(
             (o.altitude_loss_m - fall).abs() < 1e-6,
             "t {t}: {} vs {fall}",
@@ -164,7 +164,7 @@ fn constant_wind_drifts_by_wind_times_time() {
 
 #[test]
 fn static_line_from_1000_m_in_10_ms_from_270_opens_east_by_the_documented_amount() {
-    // The figure in src/sim/deployment.rs's module doc ("Checked figure").
+    // The figure in src/deployment.rs's module doc ("Checked figure").
     let canopy = Preset::Parafoil1.canopy();
     let spec = DeploymentChoice::Preset {
         preset: "static-line".into(),

@@ -241,7 +241,7 @@ fn item9_flight_time_limit_is_derived_from_the_scenario() {
 
 /// A value log-uniform in [lo, hi].
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
-    (0.0..=1.0f64).prop_map(move |u| lo * (hi / lo).powf(u))
+    (0.0..=1.0f64).prop_map(move |u| lo * libm::pow(hi / lo, u))
 }
 
 fn canopy_strategy() -> impl Strategy<Value = Value> {

@@ -116,7 +116,8 @@ pub fn reach_map(path: &Path, json: bool) -> Result<(), Error> {
         );
     }
     outln!("largest probability {:.3}", out.max_probability);
-    let cell_area = (2.0 * s.half_width_m / (s.resolution - 1) as f64).powi(2);
+    let cell_side = 2.0 * s.half_width_m / (s.resolution - 1) as f64;
+    let cell_area = cell_side * cell_side;
     for c in &out.contours {
         let cells = out.probability.iter().filter(|&&p| p >= c.level).count();
         outln!(
