@@ -4,16 +4,14 @@
 
 mod common;
 use common::soundings_dir;
+#[path = "common/goldens.rs"]
+mod goldens;
 
 use glam::DVec2;
 use parafoil_planner::api::{self, FlightOutput, Prepared};
 use parafoil_planner::model::canopy::Preset;
 use parafoil_planner::scenario::Scenario;
 use parafoil_planner::wind::source::WindSource;
-
-/// Golden flight hash of [`golden_scenario`] (navigation errors + wind error, seed 7); the wasm
-/// test `golden_flight_hash_matches_native` in tests/wasm.rs asserts the same constant.
-pub const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
 
 fn scenario(preset: Preset, wind: WindSource) -> Scenario {
     let json = format!(
@@ -250,22 +248,14 @@ fn same_scenario_and_seed_give_bit_identical_flights() {
     assert_ne!(a.hash, long_drop(true, 6).hash);
 }
 
-/// The scenario behind [`GOLDEN_FLIGHT_HASH`]: P1 from 600 m, 5 m/s wind, navigation errors and
-/// the wind error on, seed 7. tests/wasm.rs builds the same JSON.
-pub const GOLDEN_SCENARIO: &str = r#"{
-  "canopy": { "preset": "parafoil-1" },
-  "guidance": "adaptive",
-  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
-  "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
-  "errors": { "navigation": true, "wind_error_fraction": 0.2 },
-  "seed": 7
-}"#;
-
+/// The golden flight of tests/data/goldens.json (P1 from 600 m, 5 m/s wind, navigation errors
+/// and the wind error on, seed 7): its hash, which tests/wasm.rs asserts in wasm too.
+/// `scripts/update-goldens.sh` reads the line printed here.
 #[test]
 fn golden_flight_hash() {
-    let out = api::simulate(&Prepared::from_json(GOLDEN_SCENARIO).unwrap()).unwrap();
+    let out = api::simulate(&Prepared::from_json(&goldens::flight_scenario()).unwrap()).unwrap();
     println!("golden flight: hash {} miss {:.3} m", out.hash, out.miss_m);
-    assert_eq!(out.hash, GOLDEN_FLIGHT_HASH);
+    assert_eq!(out.hash, goldens::flight_hash());
 }
 
 /// Out of reach with the final heading, within reach without it: Parafoil 2 in calm air, 300 m

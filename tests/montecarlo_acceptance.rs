@@ -4,6 +4,9 @@
 //! in wasm by tests/wasm.rs, proving native and wasm builds agree bit for bit). A campaign split
 //! into shards and merged is the unsharded campaign exactly, and merge refuses foreign records.
 
+#[path = "common/goldens.rs"]
+mod goldens;
+
 use parafoil_planner::api::{self, Prepared};
 use parafoil_planner::montecarlo::{Campaign, CampaignSpec, Records, RunFailure, RunResult, Shard};
 
@@ -21,20 +24,15 @@ pub fn landing_digest(results: &[RunResult]) -> u64 {
     h
 }
 
-/// Golden digest of [`GOLDEN_CAMPAIGN`]: 5 runs, all the paper's dispersions, seed 1.
-pub const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5e07_5416_bd9e_b611;
-
-/// P1 from 600 m in a 5 m/s west wind; the campaign block is the paper's all-dispersions case.
-pub const GOLDEN_CAMPAIGN: &str = r#"{
-  "canopy": { "preset": "parafoil-1" },
-  "guidance": "adaptive",
-  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
-  "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
-  "campaign": { "runs": 5, "seed": 1, "release_dispersion": { "kind": "paper-square", "half_width_m": 400 } }
-}"#;
+/// The golden campaign of tests/data/goldens.json: P1 from 600 m in a 5 m/s west wind; its
+/// campaign block is the paper's all-dispersions case (5 runs, seed 1). The other campaigns here
+/// fly its scenario with their own specification.
+fn golden_campaign() -> String {
+    goldens::campaign_scenario()
+}
 
 fn campaign(runs: usize, seed: u64) -> Campaign {
-    let p = Prepared::from_json(GOLDEN_CAMPAIGN).unwrap();
+    let p = Prepared::from_json(&golden_campaign()).unwrap();
     let spec = CampaignSpec {
         runs,
         seed,
@@ -95,13 +93,13 @@ fn a_run_replayed_through_simulate_lands_where_the_campaign_says() {
 
 #[test]
 fn golden_campaign_digest() {
-    let p = Prepared::from_json(GOLDEN_CAMPAIGN).unwrap();
+    let p = Prepared::from_json(&golden_campaign()).unwrap();
     let spec = p.scenario.campaign.unwrap();
     let mut c = Campaign::new(p, spec).unwrap();
     c.step(spec.runs);
     let digest = landing_digest(c.results());
     println!("golden campaign digest {digest:#018x}");
-    assert_eq!(digest, GOLDEN_CAMPAIGN_DIGEST);
+    assert_eq!(digest, goldens::campaign_digest());
 }
 
 /// Three shards (one flown in parallel, one chunked), merged into the first in any order: the
@@ -280,7 +278,7 @@ fn shard_and_merge_errors_name_the_field() {
         .unwrap();
     assert_eq!(one_failure.failures().len(), 1);
     // Another campaign with the same seed but other dispersions is told apart too.
-    let p = Prepared::from_json(GOLDEN_CAMPAIGN).unwrap();
+    let p = Prepared::from_json(&golden_campaign()).unwrap();
     let spec = CampaignSpec {
         runs: 4,
         seed: 1,

@@ -132,44 +132,24 @@ fn malformed_input_is_an_error_not_a_panic() {
 }
 
 // ---- Determinism: the same numbers natively and in wasm ----------------------------------------
-// The golden constants below are also asserted natively by tests/closed_loop.rs
-// (`GOLDEN_FLIGHT_HASH`) and tests/montecarlo_acceptance.rs (`GOLDEN_CAMPAIGN_DIGEST`), on the
-// same scenarios, so both platforms are held to one value.
-
-/// Flight hash of `GOLDEN_SCENARIO` (tests/closed_loop.rs).
-const GOLDEN_FLIGHT_HASH: &str = "04da6aa906364e79";
-/// FNV-1a of the 5 landings of `GOLDEN_CAMPAIGN` (tests/montecarlo_acceptance.rs).
-const GOLDEN_CAMPAIGN_DIGEST: u64 = 0x5e07_5416_bd9e_b611;
-
-const GOLDEN_SCENARIO: &str = r#"{
-  "canopy": { "preset": "parafoil-1" },
-  "guidance": "adaptive",
-  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
-  "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
-  "errors": { "navigation": true, "wind_error_fraction": 0.2 },
-  "seed": 7
-}"#;
-
-const GOLDEN_CAMPAIGN: &str = r#"{
-  "canopy": { "preset": "parafoil-1" },
-  "guidance": "adaptive",
-  "wind": { "kind": "constant", "from_deg": 270, "speed_ms": 5 },
-  "release": { "north_m": 0, "east_m": 0, "altitude_agl_m": 600, "heading_deg": 0 },
-  "campaign": { "runs": 5, "seed": 1, "release_dispersion": { "kind": "paper-square", "half_width_m": 400 } }
-}"#;
+// The goldens fixture (tests/data/goldens.json, compiled in) is also asserted natively by
+// tests/closed_loop.rs and tests/montecarlo_acceptance.rs, so both platforms are held to one value.
+#[path = "common/goldens.rs"]
+mod goldens;
 
 #[wasm_bindgen_test]
 fn golden_flight_hash_matches_native() {
     use parafoil_planner::api::{simulate, Prepared};
-    let out = simulate(&Prepared::from_json(GOLDEN_SCENARIO).expect("scenario")).expect("flight");
-    assert_eq!(out.hash, GOLDEN_FLIGHT_HASH);
+    let out = simulate(&Prepared::from_json(&goldens::flight_scenario()).expect("scenario"))
+        .expect("flight");
+    assert_eq!(out.hash, goldens::flight_hash());
 }
 
 #[wasm_bindgen_test]
 fn golden_campaign_digest_matches_native() {
     use parafoil_planner::api::Prepared;
     use parafoil_planner::montecarlo::Campaign;
-    let p = Prepared::from_json(GOLDEN_CAMPAIGN).expect("scenario");
+    let p = Prepared::from_json(&goldens::campaign_scenario()).expect("scenario");
     let spec = p.scenario.campaign.expect("campaign block");
     let mut c = Campaign::new(p, spec).expect("campaign");
     c.step(spec.runs);
@@ -182,7 +162,7 @@ fn golden_campaign_digest_matches_native() {
             }
         }
     }
-    assert_eq!(h, GOLDEN_CAMPAIGN_DIGEST);
+    assert_eq!(h, goldens::campaign_digest());
 }
 
 /// A campaign split over two `MonteCarlo` shards, merged through the JS values of `records()`
@@ -191,7 +171,7 @@ fn golden_campaign_digest_matches_native() {
 #[wasm_bindgen_test]
 fn sharded_campaign_merges_through_js_records() {
     use parafoil_planner::wasm::MonteCarlo;
-    let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
+    let scenario = JsValue::from_str(&goldens::campaign_scenario());
     let spec = || js_sys::JSON::parse(r#"{"runs": 5, "seed": 1}"#).expect("spec");
     let mut whole = MonteCarlo::new(scenario.clone(), Some(spec())).expect("campaign");
     whole.step(JsValue::from_f64(5.0)).expect("step");
@@ -259,7 +239,7 @@ fn wind_used_and_old_campaign_documents() {
     assert!((speeds[1] - 10.0).abs() < 1e-12 && (speeds[2] - 10.0).abs() < 1e-12);
     let adjustment = Reflect::get(&capped, &"adjustment".into()).expect("adjustment");
     assert_eq!(number(&adjustment, "cap_ms"), 10.0);
-    let scenario = JsValue::from_str(GOLDEN_CAMPAIGN);
+    let scenario = JsValue::from_str(&goldens::campaign_scenario());
     let old = js_sys::JSON::parse(r#"{"runs": 2, "position_square_m": 800}"#).expect("json");
     let mut mc = MonteCarlo::new(scenario.clone(), Some(old)).expect("old campaign shape");
     mc.step(JsValue::from(2)).expect("step");
