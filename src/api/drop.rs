@@ -1,7 +1,9 @@
-//! The one drop of a prepared scenario: where the guided flight starts (the release, or the
-//! opening state after a deployment), the truth set-up ([`drop_setup`]) and the guidance
-//! configuration ([`guidance_config`]) that `simulate`, the stepping `Guidance` binding, the
-//! CARP check and the Monte Carlo replay all fly.
+//! The drop of a prepared scenario: where the guided flight starts (the release, or the opening
+//! state after a deployment), the truth set-up ([`drop_setup`]) and the guidance configuration
+//! ([`guidance_config`]) that `simulate`, the stepping `Guidance` binding and the CARP
+//! closed-loop check fly. A Monte Carlo run still assembles its own from the drawn dispersions
+//! (`montecarlo::Campaign`, with [`canopy_start_for`] from here); that its replay through
+//! `simulate` lands where the campaign says is held by tests/montecarlo_acceptance.rs.
 
 use glam::DVec2;
 

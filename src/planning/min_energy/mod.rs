@@ -33,6 +33,10 @@
 //!
 //! # Numerics
 //!
+//! One file per stage: `integration.rs` (table, RK4, Jacobian), `transcription.rs` (stage 1),
+//! `shooting.rs` (stage 2), `polish.rs` (stage 3), `candidates.rs` (initial paths, the choice
+//! among windings, fallbacks), `settings.rs` (every tunable), `status.rs`, `replay.rs`.
+//!
 //! * k(κ) comes from a cubic-Hermite table in |κ|/κ_max built once per [`Performance`]
 //!   ([`SLOPE_TABLE_NODES`] nodes from `slope_for_curvature`, relative error below 1e-9), because
 //!   `bank_for_curvature` is a Newton solve and the integrator needs k and dk/dκ four times a step.
