@@ -25,7 +25,10 @@ mod flight;
 
 use flight::phase_code;
 
-pub use drop::{canopy_start_for, drop_setup, guidance_config, open, DropConfig};
+pub use drop::{
+    canopy_start_for, drop_setup, guidance_config, guidance_config_for, open, truth_setup,
+    DropConfig, TruthErrors,
+};
 pub use flight::{
     simulate, FlightOutput, InFlightPlan, MAX_FLIGHT_PLANS, MAX_PLAN_TRACKS, MAX_TRACK_SAMPLES,
     PHASE_NAMES,

@@ -8,16 +8,14 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use crate::api::Prepared;
+use crate::api::{truth_setup, Prepared, TruthErrors};
 use crate::error::{invalid, Result};
 use crate::frames::{heading_from_deg, rad_to_deg, wrap_pi};
-use crate::guidance::select::{Guidance, GuidanceConfig};
+use crate::guidance::select::Guidance;
 use crate::planning::dubins::{self, Config};
 use crate::random::{run_seed, standard_normal};
-use crate::sim::drop::{fly, DropSetup, FlightRecord};
-use crate::sim::navigation::NavigationErrorConfig;
+use crate::sim::drop::{fly, FlightRecord};
 use crate::sim::truth::Dispersions;
-use crate::sim::wind_error::WindErrorConfig;
 use crate::wind::profile::WindProfile;
 
 mod statistics;
@@ -459,13 +457,13 @@ impl Campaign {
             wind_index: draw.wind_index,
             failed: true,
         };
-        let config = GuidanceConfig {
-            law: scenario.guidance_law(kind),
-            canopy: self.prepared.canopy.clone(),
-            wind: wind.clone(),
+        let config = crate::api::guidance_config_for(
+            &self.prepared,
+            wind,
             final_heading,
-            longitudinal_control: longitudinal,
-        };
+            kind,
+            longitudinal,
+        );
         let mut guidance = match Guidance::new(config) {
             Ok(g) => g,
             Err(e) => return (result, Some(e)),
@@ -483,29 +481,21 @@ impl Campaign {
         };
         result.release_margin =
             release_margin(&self.prepared, wind, final_heading, start, h0, heading);
-        let mut setup = DropSetup::nominal(
-            self.prepared.canopy.clone(),
-            wind.clone(),
-            start,
-            h0,
-            heading,
+        let errors = TruthErrors {
+            dispersions: draw.dispersions,
+            wind_error_fraction: self.spec.wind_error_fraction,
+            wind_error_model: self.spec.wind_error_model,
+            gust_ms: self.spec.gust_ms,
+            navigation: self.spec.navigation,
+            seed: draw.truth_seed,
+        };
+        let setup = truth_setup(
+            &self.prepared,
+            wind,
+            (start, h0, heading),
+            &errors,
+            longitudinal,
         );
-        setup.dispersions = draw.dispersions;
-        setup.seed = draw.truth_seed;
-        setup.longitudinal_control = longitudinal;
-        setup.guidance_rate_hz = scenario.options.guidance_rate_hz;
-        if self.spec.wind_error_fraction > 0.0 || self.spec.gust_ms > 0.0 {
-            setup.wind_error = WindErrorConfig {
-                enabled: true,
-                bound_fraction: self.spec.wind_error_fraction,
-                model: self.spec.wind_error_model,
-                gust_sigma_ms: self.spec.gust_ms,
-                ..WindErrorConfig::default()
-            };
-        }
-        if self.spec.navigation {
-            setup.navigation = NavigationErrorConfig::default();
-        }
         match fly(&setup, &mut guidance, record) {
             Ok(outcome) => {
                 result.north_m = outcome.landing.x;

@@ -1,17 +1,22 @@
 //! The drop of a prepared scenario: where the guided flight starts (the release, or the opening
 //! state after a deployment), the truth set-up ([`drop_setup`]) and the guidance configuration
 //! ([`guidance_config`]) that `simulate`, the stepping `Guidance` binding and the CARP
-//! closed-loop check fly. A Monte Carlo run still assembles its own from the drawn dispersions
-//! (`montecarlo::Campaign`, with [`canopy_start_for`] from here); that its replay through
-//! `simulate` lands where the campaign says is held by tests/montecarlo_acceptance.rs.
+//! closed-loop check fly; a Monte Carlo run builds its drop with the same [`truth_setup`],
+//! [`guidance_config_for`] and [`canopy_start_for`] from what it drew (a replay through
+//! `simulate` lands where the campaign says: tests/montecarlo_acceptance.rs).
 
 use glam::DVec2;
 
 use super::Prepared;
 use crate::deployment::{self, DeploymentSpec, Opening, ReleaseState};
 use crate::error::Result;
+use crate::guidance::select::GuidanceConfig;
 use crate::model::canopy::Canopy;
-use crate::scenario::Scenario;
+use crate::scenario::{GuidanceKind, Scenario};
+use crate::sim::drop::DropSetup;
+use crate::sim::navigation::NavigationErrorConfig;
+use crate::sim::truth::Dispersions;
+use crate::sim::wind_error::{WindErrorConfig, WindErrorModel};
 use crate::wind::profile::WindProfile;
 
 /// The drop-planning part of a prepared scenario.
@@ -100,48 +105,118 @@ pub fn canopy_start_for(
     Ok((o.position(), o.height_agl_m, o.heading))
 }
 
-/// The drop set-up of a scenario (truth = a priori wind + the scenario's errors).
-pub fn drop_setup(prepared: &Prepared) -> crate::sim::drop::DropSetup {
-    use crate::sim::drop::DropSetup;
-    let s = &prepared.scenario;
-    let (start, height, heading) = prepared.canopy_start();
+/// The truth errors of one drop: the scenario's `errors` block ([`drop_setup`]) or what a
+/// Monte Carlo run drew (`montecarlo::Campaign`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruthErrors {
+    /// True/nominal mass, C_L and C_D factors (eqs. 105–106).
+    pub dispersions: Dispersions,
+    /// Bound of the wind-error random walk as a fraction of V0 (eq. 107); 0 with no gusts: off.
+    pub wind_error_fraction: f64,
+    /// Reading of the wind-error walk.
+    pub wind_error_model: WindErrorModel,
+    /// Gust 1σ, m/s.
+    pub gust_ms: f64,
+    /// Navigation errors of Table 3.
+    pub navigation: bool,
+    /// Seed of every random draw of the flight.
+    pub seed: u64,
+}
+
+impl TruthErrors {
+    /// The scenario's own `errors` and `seed`.
+    pub fn of_scenario(s: &Scenario) -> Self {
+        Self {
+            dispersions: Dispersions {
+                mass_factor: s.errors.mass_factor,
+                lift_factor: s.errors.lift_factor,
+                drag_factor: s.errors.drag_factor,
+            },
+            wind_error_fraction: s.errors.wind_error_fraction,
+            wind_error_model: s.errors.wind_error_model,
+            gust_ms: s.errors.gust_ms,
+            navigation: s.errors.navigation,
+            seed: s.seed,
+        }
+    }
+}
+
+/// The truth set-up of one drop of `prepared`: its canopy in `wind` from `start` (position,
+/// height AGL, heading), with `errors`, at the scenario's guidance rate. Every drop the fronts
+/// fly is built here: [`drop_setup`] with the scenario's own values, a Monte Carlo run with the
+/// drawn ones.
+pub fn truth_setup(
+    prepared: &Prepared,
+    wind: &WindProfile,
+    start: (DVec2, f64, f64),
+    errors: &TruthErrors,
+    longitudinal_control: bool,
+) -> DropSetup {
+    let (position, height, heading) = start;
     let mut setup = DropSetup::nominal(
         prepared.canopy.clone(),
-        prepared.wind.clone(),
-        start,
+        wind.clone(),
+        position,
         height,
         heading,
     );
-    setup.dispersions = crate::sim::truth::Dispersions {
-        mass_factor: s.errors.mass_factor,
-        lift_factor: s.errors.lift_factor,
-        drag_factor: s.errors.drag_factor,
-    };
-    if s.errors.wind_error_fraction > 0.0 || s.errors.gust_ms > 0.0 {
-        setup.wind_error = crate::sim::wind_error::WindErrorConfig {
+    setup.dispersions = errors.dispersions;
+    if errors.wind_error_fraction > 0.0 || errors.gust_ms > 0.0 {
+        setup.wind_error = WindErrorConfig {
             enabled: true,
-            bound_fraction: s.errors.wind_error_fraction,
-            model: s.errors.wind_error_model,
-            gust_sigma_ms: s.errors.gust_ms,
+            bound_fraction: errors.wind_error_fraction,
+            model: errors.wind_error_model,
+            gust_sigma_ms: errors.gust_ms,
             ..Default::default()
         };
     }
-    if s.errors.navigation {
-        setup.navigation = crate::sim::navigation::NavigationErrorConfig::default();
+    if errors.navigation {
+        setup.navigation = NavigationErrorConfig::default();
     }
-    setup.seed = s.seed;
-    setup.longitudinal_control = s.longitudinal_control;
-    setup.guidance_rate_hz = s.options.guidance_rate_hz;
+    setup.seed = errors.seed;
+    setup.longitudinal_control = longitudinal_control;
+    setup.guidance_rate_hz = prepared.scenario.options.guidance_rate_hz;
     setup
 }
 
-/// The guidance configuration of a scenario.
-pub fn guidance_config(prepared: &Prepared) -> crate::guidance::select::GuidanceConfig {
-    crate::guidance::select::GuidanceConfig {
-        law: prepared.scenario.guidance_law(prepared.scenario.guidance),
+/// The guidance configuration of one drop of `prepared`: law `kind` (with the scenario's
+/// options and switches) told the nominal canopy, `wind` and `final_heading`.
+pub fn guidance_config_for(
+    prepared: &Prepared,
+    wind: &WindProfile,
+    final_heading: f64,
+    kind: GuidanceKind,
+    longitudinal_control: bool,
+) -> GuidanceConfig {
+    GuidanceConfig {
+        law: prepared.scenario.guidance_law(kind),
         canopy: prepared.canopy.clone(),
-        wind: prepared.wind.clone(),
-        final_heading: prepared.final_heading,
-        longitudinal_control: prepared.scenario.longitudinal_control,
+        wind: wind.clone(),
+        final_heading,
+        longitudinal_control,
     }
+}
+
+/// The drop set-up of a scenario (truth = a priori wind + the scenario's errors).
+pub fn drop_setup(prepared: &Prepared) -> DropSetup {
+    let s = &prepared.scenario;
+    truth_setup(
+        prepared,
+        &prepared.wind,
+        prepared.canopy_start(),
+        &TruthErrors::of_scenario(s),
+        s.longitudinal_control,
+    )
+}
+
+/// The guidance configuration of a scenario.
+pub fn guidance_config(prepared: &Prepared) -> GuidanceConfig {
+    let s = &prepared.scenario;
+    guidance_config_for(
+        prepared,
+        &prepared.wind,
+        prepared.final_heading,
+        s.guidance,
+        s.longitudinal_control,
+    )
 }
