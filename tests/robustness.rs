@@ -320,7 +320,7 @@ fn a_long_descent_makes_a_bounded_number_of_plans() {
 
 /// A value log-uniform in [lo, hi].
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
-    (0.0..=1.0f64).prop_map(move |u| lo * (hi / lo).powf(u))
+    (0.0..=1.0f64).prop_map(move |u| lo * libm::pow(hi / lo, u))
 }
 
 /// Log-uniform in the typical band [typ_lo, typ_hi] four times in five, else over the whole

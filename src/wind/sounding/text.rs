@@ -1,6 +1,6 @@
 //! Text as users hand it over: files in UTF-8 with or without a byte-order mark, UTF-16 saved by
 //! Windows editors, classic-Mac CR-only line endings. [`decode`] turns file bytes into text;
-//! [`prepare`] normalises text every parser entry point receives (size limit, BOM, CR-only
+//! `prepare` normalises text every parser entry point receives (size limit, BOM, CR-only
 //! endings) and refuses text that is really UTF-16 or binary with a message that says so.
 
 use std::borrow::Cow;
@@ -15,7 +15,7 @@ use super::{parse_error, MAX_TEXT_BYTES};
 pub fn decode(bytes: &[u8], what: &str) -> Result<String> {
     let utf16 = |le: bool| -> Result<String> {
         let body = &bytes[2..];
-        if body.len() % 2 != 0 {
+        if !body.len().is_multiple_of(2) {
             return Err(invalid(
                 what,
                 "UTF-16 file with an odd number of bytes (cut short?): save it as UTF-8",
