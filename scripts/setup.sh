@@ -33,7 +33,11 @@ done
 have=$("$TOOLS/bin/wasm-bindgen" --version 2>/dev/null | awk '{print $2}' || true)
 if [ "$have" != "$WASM_BINDGEN_VERSION" ] || [ ! -x "$TOOLS/bin/wasm-bindgen-test-runner" ]; then
   log "installing wasm-bindgen-cli $WASM_BINDGEN_VERSION into .tools/ (a few minutes, once)"
-  cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --root "$TOOLS" --force
+  # Without default features: no TLS stack (rustls and ring); the test runner only talks HTTP
+  # to a local WebDriver. opt-level 2 and no debug info: a shorter build on a fresh machine.
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=2 CARGO_PROFILE_RELEASE_DEBUG=false \
+    cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --root "$TOOLS" --force \
+    --no-default-features
 fi
 
 # 3. Node and npm (normally present; Debian's as a fallback), then the npm packages from the

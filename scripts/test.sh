@@ -2,9 +2,10 @@
 # Every test suite, in order, stopping at the first failure:
 #   structure check (module cycles, layers, file sizes: scripts/check-structure.sh) · setup ·
 #   fmt · clippy (native, and wasm32 for the wasm-only code) · rustdoc with -D warnings ·
-#   native tests · the 1,000-case planner acceptance gates and the experiment protocol tests
-#   (optimised: --profile fast) · wasm tests in Node · wasm tests in headless Chromium ·
-#   package build · npm consumer test · browser e2e test.
+#   native tests, optimised (--profile fast: one native build serves every test, the 1,000-case
+#   planner acceptance gates, the experiment protocol tests and the 2,000-case property test
+#   among them; `cargo test` in the dev profile skips the gates) · wasm tests in Node · wasm
+#   tests in headless Chromium · package build · npm consumer test · browser e2e test.
 # The structure check needs only python3 and runs first; then scripts/setup.sh (quick when
 # everything is installed).
 set -euo pipefail
@@ -34,8 +35,7 @@ STAGES=(
   "clippy|cargo clippy --all-targets -- -D warnings"
   "clippy wasm32 (src/wasm.rs + tests/wasm.rs)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm -- -D warnings"
   "rustdoc warnings|env RUSTDOCFLAGS='-D warnings' cargo doc --no-deps"
-  "native tests|cargo test"
-  "acceptance gates + experiment protocol (fast profile)|cargo test --profile fast --test planner_acceptance --test min_energy --test experiment_protocol"
+  "native tests, optimised (fast profile: with the acceptance gates, the experiment protocol and the 2,000-case property test)|env ROBUSTNESS_CASES=${ROBUSTNESS_CASES:-2000} cargo test --profile fast"
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"

@@ -456,8 +456,14 @@ fn scenario_strategy() -> impl Strategy<Value = Value> {
         any::<bool>(),
         prop_oneof![Just(0.0), 0.0..=2.0f64],
         prop_oneof![Just(0.0), 0.0..=30.0f64],
-        // Mass, lift and lift/drag: the drag factor follows from the last two.
-        (0.45..=2.1f64, 0.45..=2.1f64, 0.45..=2.1f64),
+        // Truth factors: nine draws in ten within the accepted set (each in [0.5, 2], lift/drag
+        // in [0.5, 2]), the tenth from [0.3, 3] each (mostly refused, naming the factor).
+        (
+            prop::bool::weighted(0.9),
+            0.0..=1.0f64,
+            0.0..=1.0f64,
+            0.0..=1.0f64,
+        ),
     );
     (
         (canopy_strategy(), wind_strategy(), prop_oneof![Just(None), (0.0..=200.0f64).prop_map(Some)]),
@@ -467,8 +473,14 @@ fn scenario_strategy() -> impl Strategy<Value = Value> {
     )
         .prop_map(
             |((canopy, wind, cap), (((n, e), h, psi), fh), (guidance, longitudinal), (options, err, seed))| {
-                let (nav, wef, gust, (mf, lf, ratio)) = err;
-                let df = lf / ratio;
+                let (nav, wef, gust, (within, u_m, u_l, u_d)) = err;
+                let (mf, lf, df) = if within {
+                    let lf = 0.5 + 1.5 * u_l;
+                    let (lo, hi) = ((0.5 * lf).max(0.5), (2.0 * lf).min(2.0));
+                    (0.5 + 1.5 * u_m, lf, lo + (hi - lo) * u_d)
+                } else {
+                    (0.3 + 2.7 * u_m, 0.3 + 2.7 * u_l, 0.3 + 2.7 * u_d)
+                };
                 json!({
                     "canopy": canopy, "wind": wind, "wind_speed_cap_ms": cap,
                     "final_heading_deg": fh,
