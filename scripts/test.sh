@@ -35,7 +35,7 @@ STAGES=(
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"
   "npm consumer test|node --test tests/consumer/consumer.test.mjs"
-  "browser e2e test|node --test tests/e2e/*.test.mjs || { echo '[e2e] a page test failed; running the suite once more (clicks on plots that redraw are timing-sensitive on a loaded machine)'; node --test tests/e2e/*.test.mjs; }"
+  "browser e2e test|node --test tests/e2e/*.test.mjs"
 )
 TOTAL=${#STAGES[@]}
 

@@ -92,3 +92,24 @@ export async function screenshot(page, name) {
   await page.screenshot({ path, fullPage: true });
   return path;
 }
+
+/**
+ * Waits until every result the page shows is for its current inputs: no debounce armed, no
+ * worker request pending, nothing being saved, no drop plan or Monte Carlo running (the page's
+ * `window.__parafoilTest.settled()`, www/js/testhook.js). The explicit state to wait on instead of
+ * a timeout.
+ */
+export async function settled(page) {
+  await page.waitForFunction(() => window.__parafoilTest?.settled() === true);
+}
+
+/**
+ * Clicks data point (x, y) (display units) of plot `name` (`track`, `release`, …) drawn on the
+ * canvas `selector`, through the plot's own data → pixel transform. Call on a settled page: the
+ * transform is the one of the picture being clicked. Returns the CSS pixel clicked.
+ */
+export async function clickPlot(page, name, selector, x, y) {
+  const [px, py] = await page.evaluate(([n, a, b]) => window.__parafoilTest.toPixel(n, a, b), [name, x, y]);
+  await page.locator(selector).click({ position: { x: px, y: py } });
+  return [px, py];
+}

@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launchBrowser, openPage as openHelperPage, OUTPUT_DIR } from './helpers.mjs';
+import { serve, launchBrowser, openPage as openHelperPage, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const OUT = path.join(OUTPUT_DIR, 'page');
@@ -66,6 +66,8 @@ async function pasteSounding(page, text) {
 async function simulate(page) {
   await page.click('#btn-simulate');
   await page.waitForSelector('#panel-track[data-flight="true"]:not([data-busy])');
+  // Nothing else pending either (no plan or map answer can redraw the views after this).
+  await settled(page);
 }
 
 async function downloadBytes(page, selector) {
@@ -77,8 +79,11 @@ const downloadText = async (page, selector) => (await downloadBytes(page, select
 
 const shot = (locator, name) => locator.screenshot({ path: path.join(OUT, `${name}.png`) });
 
+/** Every edit saved: the address bar holds a new link. */
 async function waitForHashUpdate(page, previous) {
-  await page.waitForFunction((prev) => location.hash.startsWith('#v1.') && location.hash !== prev, previous, { timeout: 5_000 });
+  await settled(page);
+  const hash = await page.evaluate(() => location.hash);
+  assert.ok(hash.startsWith('#v1.') && hash !== previous, `link updated: ${hash.slice(0, 20)}…`);
 }
 
 test('a real sounding: parse report shows its station; plan; simulate; the flown path ends near the target', async () => {
@@ -246,7 +251,6 @@ test('reload restores the scenario (localStorage), and the link alone restores i
   await page.selectOption('#canopy-preset', 'parafoil-2');
   await page.check('input[name="unit-length"][value="ft"]');
   await waitForHashUpdate(page, hash0);
-  await page.waitForTimeout(400);
   const link = page.url();
   assert.match(link, /#v1\./);
   const before = await formValues(page);
@@ -283,7 +287,8 @@ test('a station name holding <img src=x onerror=…> renders as text', async () 
   assert.match(station, /<img src=x onerror=/);
   assert.equal(await page.locator('#wind-report img').count(), 0);
   assert.equal(await page.locator('img').count(), 0);
-  await page.waitForTimeout(300);
+  // Everything the sounding triggers (plan, map, persistence) has run.
+  await settled(page);
   assert.equal(await page.evaluate(() => window.__xss), 0);
   await shot(page.locator('#wind-fieldset'), 'hostile-station-name');
   await done(s);
@@ -313,26 +318,28 @@ test('release map click sets the release point; exports download; units convert'
   const s = await openPage();
   const { page } = s;
   await page.click('#btn-map');
-  await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
-  const north0 = await page.inputValue('#release-north');
-  // The map re-draws itself after each plan; a click that lands mid-redraw is retried on the
-  // settled picture.
-  let moved = false;
-  for (let attempt = 0; attempt < 3 && !moved; attempt++) {
-    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    // `locator.click` scrolls the canvas into view and waits for it to be stable; a raw
-    // `mouse.click` at page coordinates misses when the map sits below the fold or the layout
-    // shifts as panels fill in.
-    const canvas = page.locator('#view-release');
-    const box = await canvas.boundingBox();
-    await canvas.click({ position: { x: box.width / 2 + 40, y: box.height / 2 - 60 } });
-    moved = await page
-      .waitForFunction((n) => document.querySelector('#release-north').value !== n, north0, { timeout: 15_000 })
-      .then(() => true, () => false);
-  }
-  assert.ok(moved, 'clicking the release map did not move the release point');
-  assert.ok(Number(await page.inputValue('#release-north')) > 0, 'clicked above the target: release north > 0');
-  assert.ok(Number(await page.inputValue('#release-east')) > 0, 'clicked right of the target: release east > 0');
+  // The map for the current inputs is drawn and nothing else is pending: the picture clicked is
+  // the one the transform describes (no redraw can come between).
+  await settled(page);
+  assert.equal(await page.getAttribute('#panel-release', 'data-map'), 'true');
+  assert.equal(await page.getAttribute('#panel-release', 'data-gen'), String(await page.evaluate(() => window.__parafoilTest.gen())));
+  // 300 m east and 400 m north of the target, through the plot's data → pixel transform.
+  await clickPlot(page, 'release', '#view-release', 300, 400);
+  // The click lands within a pixel of the point: the release is set there, to the metre's rounding
+  // of one pixel's width.
+  const m = await page.evaluate(() => {
+    const [x0] = window.__parafoilTest.toData('release', 0, 0);
+    const [x1] = window.__parafoilTest.toData('release', 1, 0);
+    return Math.abs(x1 - x0);
+  });
+  await page.waitForFunction(() => document.querySelector('#release-north').value !== '-300');
+  const north = Number(await page.inputValue('#release-north'));
+  const east = Number(await page.inputValue('#release-east'));
+  assert.ok(Math.abs(north - 400) <= m + 1 && Math.abs(east - 300) <= m + 1, `release set to ${north} north, ${east} east (one pixel = ${m} m)`);
+  // Moving the release point leaves the release map current (η over release points does not
+  // depend on it): it is not recomputed after the new plan.
+  await settled(page);
+  assert.equal(await page.getAttribute('#panel-release', 'data-stale'), null);
 
   await simulate(page);
   const csvText = await downloadText(page, '#btn-export-csv');

@@ -16,8 +16,11 @@ import {
 import {
   trackLayers, altitudeLayers, controlLayers, marginLayers, windLayers, releaseMapLayers, windLevels,
 } from './views.js';
-import { download, geojson, kml, csv, landingsCsv, canvasPng, compositePng, toLatLon } from './export.js';
+import { download, landingsCsv, toLatLon, exportActions } from './export.js';
 import { MonteCarloPanel } from './mc.js';
+import { DropPanel } from './drop.js';
+import { renderWindReport } from './report.js';
+import { installTestHook } from './testhook.js';
 
 let pp = null;
 const presets = new Map();
@@ -37,11 +40,24 @@ let shownMapHalf = null;
 let computeSeq = 0;
 const pendingCompute = new Map();
 let resultSeq = 0; // the latest plan/simulate request: older answers are dropped
+let drop = null; // the drop plan from the aircraft (run-in, CARP, reach map)
+let inputGen = 0; // generation of the inputs: +1 on every edit; results record the one they are for
+let mapKey = ''; // the inputs of the release map shown (the scenario without the release point)
+let persisting = 0;
 
 const timers = {};
+const armed = new Set(); // debounce timers not yet fired (the page is not settled while any is)
 function debounce(name, ms, fn) {
   clearTimeout(timers[name]);
-  timers[name] = setTimeout(fn, ms);
+  armed.add(name);
+  timers[name] = setTimeout(() => {
+    armed.delete(name);
+    fn();
+  }, ms);
+}
+function disarm(name) {
+  clearTimeout(timers[name]);
+  armed.delete(name);
 }
 
 function status(text, isError = false) {
@@ -80,12 +96,34 @@ async function main() {
     getCampaign: () => toCampaign(state.campaign),
     onReplay: showReplay,
   });
+  drop = new DropPanel({
+    getState: () => state,
+    getScenario: scenarioOrThrow,
+    changed,
+    setRelease,
+    runMonteCarlo: () => mc.run(),
+    mapHalfWidth,
+    geo: geoReference,
+    gen: () => inputGen,
+    redraw: () => {
+      drawTrack();
+      drawRelease();
+    },
+    showCoreError,
+  });
+  installTestHook({
+    plots,
+    gen: () => inputGen,
+    settled: () => !armed.size && !pendingCompute.size && !persisting && !drop.busy() && !mc.running,
+    drop,
+  });
   computeWorker = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
   computeWorker.onmessage = (e) => computeMessage(e.data);
   computeWorker.onerror = (e) => status(`The planner worker failed: ${e.message || 'unknown error'}`, true);
   refreshAll();
   parseWindNow();
   planNow();
+  drop.changed('');
   // A scenario restored from this browser gets its link in the address bar too.
   if (!location.hash && loadLocal()) persistSoon();
   $('version').textContent = `Planner ${pp.version()}.`;
@@ -127,7 +165,10 @@ function buildPresetSelect() {
 }
 
 function makePlots() {
-  plots.track = new Plot($('view-track'), { equalAspect: true, zoom: true, scaleBar: 'm', title: 'Ground track (north up)' });
+  plots.track = new Plot($('view-track'), {
+    equalAspect: true, zoom: true, scaleBar: 'm', title: 'Ground track (north up)',
+    onClick: (pt) => drop.click(plots.track, pt),
+  });
   plots.altitude = new Plot($('view-altitude'), { zoom: true, title: 'Altitude' });
   plots.controls = new Plot($('view-controls'), { zoom: true, title: 'Bank and brake' });
   plots.margin = new Plot($('view-margin'), { zoom: true, title: 'Altitude margin η' });
@@ -137,7 +178,7 @@ function makePlots() {
     zoom: true,
     scaleBar: 'm',
     title: 'Release map (η over release points)',
-    onClick: ({ x, y }) => setRelease(units.fromDisplay('length', y), units.fromDisplay('length', x)),
+    onClick: ({ x, y }) => drop.click(plots.release, { x, y }) || setRelease(units.fromDisplay('length', y), units.fromDisplay('length', x)),
   });
 }
 
@@ -148,6 +189,10 @@ function radios(name) {
 }
 
 function wire() {
+  const exports = exportActions({
+    current: () => ({ plan, flight, release: state.release, geo: geoReference(), name: exportName(), stats: mc?.stats }),
+    status: keepStatus,
+  });
   for (const r of radios('unit-length')) r.addEventListener('change', () => setUnits({ length: r.value }));
   for (const r of radios('unit-speed')) r.addEventListener('change', () => setUnits({ speed: r.value }));
 
@@ -264,23 +309,23 @@ function wire() {
     });
   }
   for (const b of document.querySelectorAll('[data-png]')) {
-    b.addEventListener('click', () => exportPng(b.dataset.png));
+    b.addEventListener('click', () => exports.png(b.dataset.png));
   }
   $('map-res').addEventListener('change', (e) => {
     state.map.resolution = Number(e.target.value);
     persistSoon();
     computeMap();
   });
-  $('btn-map').addEventListener('click', () => computeMap());
+  $('btn-map').addEventListener('click', () => computeMap(true));
 
   $('btn-save-scenario').addEventListener('click', saveScenarioFile);
   $('file-load-scenario').addEventListener('change', loadScenarioFile);
   $('btn-copy-link').addEventListener('click', copyLink);
   $('btn-reset').addEventListener('click', resetAll);
-  $('btn-export-geojson').addEventListener('click', () => exportGeo('geojson'));
-  $('btn-export-kml').addEventListener('click', () => exportGeo('kml'));
-  $('btn-export-csv').addEventListener('click', exportCsv);
-  $('btn-export-png').addEventListener('click', exportAllPng);
+  $('btn-export-geojson').addEventListener('click', () => exports.geo('geojson'));
+  $('btn-export-kml').addEventListener('click', () => exports.geo('kml'));
+  $('btn-export-csv').addEventListener('click', exports.csv);
+  $('btn-export-png').addEventListener('click', exports.allPng);
   $('btn-mc-csv').addEventListener('click', () => {
     if (mc.stats) download(new Blob([landingsCsv(mc.stats)], { type: 'text/csv' }), 'parafoil-landings.csv');
   });
@@ -292,6 +337,7 @@ function wire() {
         state = sanitizeState(raw, presets);
         units.setUnits(state.units);
         markScenarioStale();
+        newInputs();
         refreshAll();
         parseWindNow();
         planNow();
@@ -315,6 +361,7 @@ function setUnits(u) {
   checkCanopy();
   mc.draw();
   mc.table();
+  drop.unitsChanged();
   persistSoon();
 }
 
@@ -340,6 +387,7 @@ function refreshAll() {
   refreshInputs(state);
   showWindPanels();
   showTargetFields();
+  drop?.refresh();
   plots.track.opts.scaleBar = unitLabel('length');
   plots.release.opts.scaleBar = unitLabel('length');
 }
@@ -403,9 +451,19 @@ function markScenarioStale(path = '') {
   if (mc?.stats) markStale('panel-mc', true);
 }
 
+/** A whole new set of inputs (a loaded file or link, a reset): a new generation, the drop plan redone. */
+function newInputs() {
+  inputGen++;
+  document.body.dataset.inputGen = String(inputGen);
+  queueMicrotask(() => drop.changed(''));
+}
+
 /** After every valid edit of a scenario input. */
 function changed(path) {
+  inputGen++;
+  document.body.dataset.inputGen = String(inputGen);
   persistSoon();
+  drop.changed(path);
   if (path.startsWith('map')) {
     if (releaseMap) markStale('panel-release', true);
     debounce('map', 300, computeMap);
@@ -538,59 +596,8 @@ function parseTable(text) {
   return levels;
 }
 
-/** "72786 · OTX · Spokane" from a station object (or a string). */
-function stationText(st) {
-  if (!st) return '';
-  if (typeof st === 'string') return st;
-  return [st.number, st.identifier, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ');
-}
-
 function renderReport() {
-  const box = $('wind-report');
-  const pickRow = $('wind-pick-row');
-  if (!report) {
-    box.replaceChildren();
-    pickRow.hidden = true;
-    return;
-  }
-  const r = report;
-  const st = r.station || {};
-  const loc = [
-    Number.isFinite(st.latitude_deg) ? `${st.latitude_deg.toFixed(2)}°` : null,
-    Number.isFinite(st.longitude_deg) ? `${st.longitude_deg.toFixed(2)}°` : null,
-    Number.isFinite(st.elevation_m) ? `${showLength(st.elevation_m)} MSL` : null,
-  ].filter(Boolean).join(', ');
-  const windHeights = (r.levels || []).filter((l) => Number.isFinite(l.speed_ms)).map((l) => l.height_agl_m).filter(Number.isFinite);
-  const units = [r.wind_units, r.wind_units_header ? `(from “${r.wind_units_header}”)` : null].filter(Boolean).join(' ');
-  const ground = Number.isFinite(r.ground_elevation_m) ? `${showLength(r.ground_elevation_m)} MSL${r.ground_elevation_source ? ` (${r.ground_elevation_source})` : ''}` : '–';
-  const rows = [
-    ['Format', r.format_label || r.format],
-    ['Station', stationText(st) || 'unknown'],
-    ['Location', loc || '–'],
-    ['Time', r.time || '–'],
-    ['Wind units', units || '–'],
-    ['Ground', ground],
-    ['Levels', `${r.level_count} above ground (${r.wind_level_count} with wind, ${r.density_level_count} with density)`],
-    ['Winds', windHeights.length ? `${showLength(Math.min(...windHeights))} to ${showLength(Math.max(...windHeights))} AGL` : '–'],
-  ];
-  const dl = h('dl', {}, rows.map(([k, v]) => [h('dt', { text: k }), h('dd', { text: v ?? '–', dataset: { field: k.toLowerCase().replace(/ /g, '-') } })]));
-  const children = [h('h4', { text: 'Parse report' }), dl];
-  if (r.warnings?.length) {
-    children.push(h('p', { class: 'note', text: `${r.warnings.length} warning${r.warnings.length > 1 ? 's' : ''}:` }));
-    children.push(h('ul', {}, r.warnings.slice(0, 50).map((w) => h('li', { text: w.line ? `line ${w.line}: ${w.message}` : w.message }))));
-    if (r.warnings.length > 50) children.push(h('p', { class: 'note', text: `… and ${r.warnings.length - 50} more.` }));
-  }
-  replaceChildren(box, children);
-  const list = r.soundings || [];
-  pickRow.hidden = list.length < 2;
-  if (list.length > 1) {
-    const sel = $('wind-pick');
-    replaceChildren(
-      sel,
-      list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${stationText(x.station)} ${x.time || ''} (${x.level_count} levels)` })),
-    );
-    sel.value = String(state.wind.pick);
-  }
+  renderWindReport(report, state.wind.pick);
 }
 
 // ---- plan and simulate ------------------------------------------------------------------------
@@ -634,8 +641,9 @@ function computeMessage(msg) {
 }
 
 async function planNow(userAsked = false) {
-  clearTimeout(timers.plan);
+  disarm('plan');
   const seq = ++resultSeq;
+  const gen = inputGen;
   $('run-error').textContent = '';
   clearCoreErrors();
   let scenario;
@@ -656,7 +664,9 @@ async function planNow(userAsked = false) {
     flight = null;
     replay = null;
     checkCanopy();
-    // The release map is cheap (41 × 41 in milliseconds): keep it in step with the scenario.
+    $('panel-track').dataset.gen = String(gen);
+    // The release map is cheap (41 × 41 in milliseconds): keep it in step with the scenario
+    // (recomputed only when an input it depends on changed, not after every plan).
     computeMap();
   } catch (e) {
     if (seq !== resultSeq) return false;
@@ -681,7 +691,7 @@ function showResults() {
 }
 
 async function simulateNow() {
-  clearTimeout(timers.plan);
+  disarm('plan');
   const seq = ++resultSeq;
   $('run-error').textContent = '';
   let scenario;
@@ -785,6 +795,9 @@ function levels() {
 
 function drawTrack() {
   const layers = trackLayers({ state, plan, flight, levels: levels(), windFixed: state.view.windFixed });
+  // The run-in is drawn in the ground frame only (the wind-fixed frame moves with the air).
+  if (!state.view.windFixed) layers.push(...drop.layers());
+  describePlot('view-track', 'Ground track: planned and flown paths, top-down, north up. Drag or arrow keys pan, wheel or plus/minus zoom, 0 resets.');
   const u = unitLabel('length');
   const frame = state.view.windFixed ? 'wind-fixed frame, coincides with the ground at touchdown' : 'ground frame';
   plots.track.set(layers, {
@@ -825,8 +838,15 @@ function drawWind() {
 
 function drawRelease() {
   const v = releaseMapLayers({ map: releaseMap, state, plan });
+  v.layers.push(...drop.layers({ contours: true }));
+  describePlot('view-release', 'Release map: altitude margin η over release points (red infeasible, green feasible, black line η = 0), the target and the release point; click to set the release point.');
   const u = unitLabel('length');
   plots.release.set(v.layers, { xLabel: `release east of target (${u})`, yLabel: `release north of target (${u})`, keepView: true });
+}
+
+/** A canvas's text alternative: what it always shows, plus the drop plan drawn on it. */
+function describePlot(id, base) {
+  $(id).setAttribute('aria-label', [base, drop.description()].filter(Boolean).join(' '));
 }
 
 function drawAll() {
@@ -839,13 +859,13 @@ function drawAll() {
   drawRelease();
 }
 
-function setRelease(north, east) {
+function setRelease(north, east, how = '') {
   if (!Number.isFinite(north) || !Number.isFinite(east)) return;
   state.release.north_m = Math.round(north);
   state.release.east_m = Math.round(east);
   for (const id of ['release-north', 'release-east']) clearError($(id));
   refreshInputs(state);
-  $('map-status').textContent = `Release point set to ${showLength(state.release.north_m)} north, ${showLength(state.release.east_m)} east.`;
+  $('map-status').textContent = `Release point set${how ? ` ${how}` : ''}: ${showLength(state.release.north_m)} north, ${showLength(state.release.east_m)} east.`;
   changed('release');
   drawRelease();
 }
@@ -864,7 +884,7 @@ function mapHalfWidth() {
   return Math.max(200, Math.ceil((reach * 1.08) / 100) * 100);
 }
 
-async function computeMap() {
+async function computeMap(force = false) {
   let scenario;
   try {
     scenario = scenarioOrThrow();
@@ -872,13 +892,24 @@ async function computeMap() {
     $('map-status').textContent = describe(e);
     return;
   }
+  const gen = inputGen;
+  const params = { half_width_m: mapHalfWidth(), resolution: state.map.resolution };
+  // η over release points depends on neither the release point, the campaign nor the run-in.
+  const key = JSON.stringify({ ...scenario, release: { ...scenario.release, north_m: 0, east_m: 0 }, campaign: null, run_in: null, params });
+  if (!force && releaseMap && key === mapKey) {
+    markStale('panel-release', false);
+    $('panel-release').dataset.gen = String(gen);
+    return;
+  }
   const id = ++mapId;
   $('btn-map').disabled = true;
   $('map-status').textContent = `Computing ${state.map.resolution} × ${state.map.resolution} release points…`;
   try {
-    const answer = await compute('map', { scenario, params: { half_width_m: mapHalfWidth(), resolution: state.map.resolution } });
+    const answer = await compute('map', { scenario, params });
     if (id !== mapId) return;
     releaseMap = answer.map;
+    mapKey = key;
+    $('panel-release').dataset.gen = String(gen);
     markStale('panel-release', false);
     const feasible = Array.from(releaseMap.eta).filter((v) => v >= 0).length;
     $('map-status').textContent = `${feasible} of ${releaseMap.eta.length} release points feasible (η ≥ 0), computed in ${(answer.elapsed_ms / 1000).toFixed(2)} s. Click the map to move the release point.`;
@@ -907,6 +938,15 @@ function compactLevels() {
 }
 
 async function persistNow() {
+  persisting++;
+  try {
+    await persistOnce();
+  } finally {
+    persisting--;
+  }
+}
+
+async function persistOnce() {
   const levelsNow = compactLevels();
   if (!saveLocal(state, levelsNow)) keepStatus('This browser did not let the page save the scenario.', true);
   try {
@@ -943,6 +983,7 @@ async function loadScenarioFile(e) {
     const doc = JSON.parse(await file.text());
     state = fromScenario(doc, state, presets);
     markScenarioStale();
+    newInputs();
     units.setUnits(state.units);
     refreshAll();
     parseWindNow();
@@ -970,6 +1011,7 @@ function resetAll() {
   state = defaultState(presets.get('parafoil-1'));
   units.setUnits(state.units);
   markScenarioStale();
+  newInputs();
   releaseMap = null;
   refreshAll();
   parseWindNow();
@@ -987,52 +1029,6 @@ function geoReference() {
 function exportName() {
   const station = report?.station?.identifier || report?.station?.name || '';
   return [state.canopy.spec.name, station].filter(Boolean).join(' · ') || 'parafoil drop';
-}
-
-function exportGeo(kind) {
-  const geo = geoReference();
-  if (!geo) {
-    keepStatus('Set the target latitude and longitude (Drop) to export GeoJSON or KML.', true);
-    return;
-  }
-  if (!plan && !flight) {
-    keepStatus('Plan or simulate first.', true);
-    return;
-  }
-  const input = {
-    plan, flight, release: state.release, geo, name: exportName(),
-    landings: mc?.stats ? { north: mc.stats.north_m, east: mc.stats.east_m, failed: mc.stats.failed } : null,
-  };
-  if (kind === 'geojson') download(new Blob([geojson(input)], { type: 'application/geo+json' }), 'parafoil.geojson');
-  else download(new Blob([kml(input)], { type: 'application/vnd.google-earth.kml+xml' }), 'parafoil.kml');
-  keepStatus(`Exported ${kind === 'geojson' ? 'parafoil.geojson' : 'parafoil.kml'}.`);
-}
-
-function exportCsv() {
-  if (!plan && !flight) {
-    keepStatus('Plan or simulate first.', true);
-    return;
-  }
-  download(new Blob([csv({ plan, flight, geo: geoReference() })], { type: 'text/csv' }), 'parafoil-plan-flight.csv');
-  keepStatus('Exported parafoil-plan-flight.csv (series "plan" and "flight").');
-}
-
-async function exportPng(canvasId) {
-  try {
-    download(await canvasPng($(canvasId)), `parafoil-${canvasId.replace(/^view-/, '')}.png`);
-  } catch (e) {
-    keepStatus(describe(e), true);
-  }
-}
-
-async function exportAllPng() {
-  try {
-    const ids = ['view-track', 'view-altitude', 'view-controls', 'view-margin', 'view-wind', 'view-release', 'view-scatter'];
-    download(await compositePng(ids.map((id) => $(id))), 'parafoil-views.png');
-    keepStatus('Exported parafoil-views.png.');
-  } catch (e) {
-    keepStatus(describe(e), true);
-  }
 }
 
 main().catch((e) => {

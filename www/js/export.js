@@ -13,6 +13,13 @@ export function toLatLon(north, east, lat0, lon0) {
   return [lat, lon];
 }
 
+/** The inverse of `toLatLon`: (north, east) in metres of a latitude/longitude about the target. */
+export function fromLatLon(lat, lon, lat0, lon0) {
+  const north = ((lat - lat0) * Math.PI * EARTH_RADIUS_M) / 180;
+  const east = ((lon - lon0) * Math.PI * EARTH_RADIUS_M * Math.cos((lat0 * Math.PI) / 180)) / 180;
+  return [north, east];
+}
+
 /** Saves a blob under a file name. */
 export function download(blob, filename) {
   const url = URL.createObjectURL(blob);
@@ -160,4 +167,45 @@ export async function compositePng(canvases) {
     ctx.drawImage(c, x, y);
   });
   return canvasPng(out);
+}
+
+/**
+ * The export buttons' actions over what the page shows: `current()` → { plan, flight, release,
+ * geo, name, stats } (geo: the target's position or null); `status(text, isError)` reports.
+ */
+export function exportActions({ current, status }) {
+  const fail = (e) => status(e && e.message ? e.message : String(e), true);
+  return {
+    geo(kind) {
+      const { plan, flight, release, geo, name, stats } = current();
+      if (!geo) return status('Set the target latitude and longitude (Drop) to export GeoJSON or KML.', true);
+      if (!plan && !flight) return status('Plan or simulate first.', true);
+      const input = { plan, flight, release, geo, name, landings: stats ? { north: stats.north_m, east: stats.east_m, failed: stats.failed } : null };
+      if (kind === 'geojson') download(new Blob([geojson(input)], { type: 'application/geo+json' }), 'parafoil.geojson');
+      else download(new Blob([kml(input)], { type: 'application/vnd.google-earth.kml+xml' }), 'parafoil.kml');
+      status(`Exported ${kind === 'geojson' ? 'parafoil.geojson' : 'parafoil.kml'}.`);
+    },
+    csv() {
+      const { plan, flight, geo } = current();
+      if (!plan && !flight) return status('Plan or simulate first.', true);
+      download(new Blob([csv({ plan, flight, geo })], { type: 'text/csv' }), 'parafoil-plan-flight.csv');
+      status('Exported parafoil-plan-flight.csv (series "plan" and "flight").');
+    },
+    async png(canvasId) {
+      try {
+        download(await canvasPng(document.getElementById(canvasId)), `parafoil-${canvasId.replace(/^view-/, '')}.png`);
+      } catch (e) {
+        fail(e);
+      }
+    },
+    async allPng() {
+      try {
+        const ids = ['view-track', 'view-altitude', 'view-controls', 'view-margin', 'view-wind', 'view-release', 'view-scatter'];
+        download(await compositePng(ids.map((id) => document.getElementById(id))), 'parafoil-views.png');
+        status('Exported parafoil-views.png.');
+      } catch (e) {
+        fail(e);
+      }
+    },
+  };
 }

@@ -5,13 +5,17 @@
 // records, shard 0 waits for them ('shardDone'), merges them ('merge') and reports the result.
 // Messages in:  {type:'run', id, scenario, campaign, shard?} | {type:'merge', id, records} |
 //               {type:'cancel', id} | {type:'runScenario', id, run} |
-//               {type:'plan' | 'simulate', id, scenario} | {type:'map', id, scenario, params}
+//               {type:'plan' | 'simulate', id, scenario} | {type:'map', id, scenario, params} |
+//               {type:'carp', id, scenario} | {type:'reach', id, scenario, spec} (a newer
+//               'reach' or a 'cancel' of its id stops the one running)
 // Messages out: {type:'ready', version} | {type:'progress', id, done, total} |
 //               {type:'done', id, stats, elapsed_ms} | {type:'shardDone', id} |
 //               {type:'records', id, records} | {type:'cancelled', id, done, total} |
 //               {type:'scenario', id, scenario} | {type:'plan', id, plan, elapsed_ms} |
 //               {type:'flight', id, flight, elapsed_ms} | {type:'map', id, map, elapsed_ms} |
-//               {type:'error', id, message}
+//               {type:'carp', id, carp, elapsed_ms} |
+//               {type:'reachProgress', id, rows_done, rows} | {type:'reach', id, result, elapsed_ms} |
+//               {type:'reachCancelled', id} | {type:'error', id, message}
 
 import { loadPackage } from './pkg.js';
 
@@ -102,6 +106,33 @@ function merge({ id, records }) {
   postMessage({ type: 'done', id, stats: mc.result(), elapsed_ms: performance.now() - t0 });
 }
 
+let reachId = null; // the reach map being computed; a newer request or a cancel replaces it
+
+/** A probability-of-reach map in chunks of rows, with progress between them. */
+async function reach({ id, scenario, spec }) {
+  reachId = id;
+  const t0 = performance.now();
+  const job = new pp.ReachMap(scenario, spec);
+  try {
+    for (;;) {
+      const start = performance.now();
+      let p;
+      do p = job.step(1);
+      while (!p.finished && performance.now() - start < CHUNK_MS);
+      postMessage({ type: 'reachProgress', id, rows_done: p.rows_done, rows: p.rows });
+      if (p.finished) break;
+      await yieldToMessages();
+      if (reachId !== id || cancelId === id) {
+        postMessage({ type: 'reachCancelled', id });
+        return;
+      }
+    }
+    postMessage({ type: 'reach', id, result: job.result(), elapsed_ms: performance.now() - t0 });
+  } finally {
+    job.free();
+  }
+}
+
 onmessage = async (event) => {
   const msg = event.data;
   if (!msg || typeof msg !== 'object') return;
@@ -130,6 +161,12 @@ onmessage = async (event) => {
       const t0 = performance.now();
       const flight = pp.simulate(msg.scenario);
       postMessage({ type: 'flight', id: msg.id, flight, elapsed_ms: performance.now() - t0 });
+    } else if (msg.type === 'carp') {
+      const t0 = performance.now();
+      const carp = pp.carp(msg.scenario);
+      postMessage({ type: 'carp', id: msg.id, carp, elapsed_ms: performance.now() - t0 });
+    } else if (msg.type === 'reach') {
+      await reach(msg);
     } else if (msg.type === 'map') {
       const t0 = performance.now();
       const map = pp.marginMap(msg.scenario, msg.params);

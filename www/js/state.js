@@ -65,6 +65,24 @@ export const DEFAULT_CAMPAIGN = {
   gust_ms: 0,
 };
 
+/**
+ * The drop plan from the aircraft (issue 13; scenario fields `aircraft`, `deployment`, `run_in`,
+ * `reach_map`, README "Drop planning"). Off by default: the canopy then starts at trim at the
+ * release point. The aircraft's heading and altitude are the release's (one value each).
+ */
+export const DEFAULT_DROP = {
+  enabled: false,
+  ground_speed_ms: 60,
+  deployment: 'static-line',
+  entry_north_m: -3000,
+  entry_east_m: 0,
+  length_m: 6000,
+  reserve: 0,
+  reach_resolution: 41,
+  reach_realisations: 200,
+};
+const DEPLOYMENTS = ['none', 'static-line', 'drogue-delayed'];
+
 export function defaultState(presetSpec) {
   return {
     v: STATE_VERSION,
@@ -85,6 +103,7 @@ export function defaultState(presetSpec) {
     campaign: { ...DEFAULT_CAMPAIGN },
     view: { windFixed: false, altitudeAxis: 'distance', windView: 'speed' },
     map: { half_width_m: null, resolution: 41 },
+    drop: { ...DEFAULT_DROP },
   };
 }
 
@@ -164,6 +183,8 @@ export function sanitizeState(raw, presetSpecs) {
     if (['speed', 'direction', 'hodograph'].includes(raw.view.windView)) s.view.windView = raw.view.windView;
   }
   mergeTyped(s.map, raw.map, new Set(['half_width_m']));
+  mergeTyped(s.drop, raw.drop);
+  if (!DEPLOYMENTS.includes(s.drop.deployment)) s.drop.deployment = DEFAULT_DROP.deployment;
   return s;
 }
 
@@ -276,7 +297,60 @@ export function toScenario(state, presetSpecs) {
   doc.errors = { ...state.errors };
   doc.seed = state.seed;
   doc.campaign = toCampaign(state.campaign);
+  Object.assign(doc, dropFields(state));
   return doc;
+}
+
+/** The scenario's drop-plan fields for the page's drop state (none when the drop plan is off). */
+export function dropFields(state) {
+  const d = state.drop;
+  if (!d.enabled) return {};
+  const r = state.release;
+  const out = {
+    aircraft: { ground_speed_ms: d.ground_speed_ms, heading_deg: r.heading_deg, altitude_agl_m: r.altitude_agl_m },
+    run_in: { entry_north_m: d.entry_north_m, entry_east_m: d.entry_east_m, length_m: d.length_m, reserve: d.reserve },
+  };
+  if (d.deployment !== 'none') out.deployment = { preset: d.deployment };
+  return out;
+}
+
+/** A scenario document's drop-plan fields into the page's drop state (a loaded file). */
+function dropFromDoc(s, doc) {
+  const d = s.drop;
+  if (doc.aircraft === undefined || doc.aircraft === null) {
+    d.enabled = false;
+    return;
+  }
+  const a = doc.aircraft;
+  if (!isObj(a)) throw new Error('scenario.aircraft: expected an object');
+  if (!isNum(a.ground_speed_ms)) throw new Error('scenario.aircraft.ground_speed_ms: expected a number');
+  if (!isNum(a.heading_deg)) throw new Error('scenario.aircraft.heading_deg: expected a number');
+  if (!isNum(a.altitude_agl_m)) throw new Error('scenario.aircraft.altitude_agl_m: the page reads the AGL altitude (altitude_msl_m: use the CLI)');
+  d.enabled = true;
+  d.ground_speed_ms = a.ground_speed_ms;
+  s.release.heading_deg = a.heading_deg;
+  s.release.altitude_agl_m = a.altitude_agl_m;
+  const dep = doc.deployment;
+  if (dep === undefined || dep === null) d.deployment = 'none';
+  else if (isObj(dep) && DEPLOYMENTS.includes(dep.preset) && (dep.overrides === undefined || (isObj(dep.overrides) && !Object.keys(dep.overrides).length))) d.deployment = dep.preset;
+  else throw new Error('scenario.deployment: the page takes a preset without overrides ("static-line" or "drogue-delayed"; other deployments: use the CLI)');
+  const r = doc.run_in;
+  if (isObj(r)) {
+    if (isObj(r.objective) && r.objective.objective !== 'largest-margin') throw new Error('scenario.run_in.objective: the page plans the largest-margin CARP (closest-margin: use the CLI)');
+    if (isNum(r.through_north_m) && isNum(r.through_east_m) && isNum(r.half_length_m)) {
+      const h = (a.heading_deg * Math.PI) / 180;
+      d.entry_north_m = r.through_north_m - r.half_length_m * Math.cos(h);
+      d.entry_east_m = r.through_east_m - r.half_length_m * Math.sin(h);
+      d.length_m = 2 * r.half_length_m;
+    } else {
+      mergeTyped(d, r);
+    }
+    if (isNum(r.reserve)) d.reserve = r.reserve;
+  }
+  if (isObj(doc.reach_map)) {
+    if (Number.isInteger(doc.reach_map.resolution)) d.reach_resolution = doc.reach_map.resolution;
+    if (Number.isInteger(doc.reach_map.realisations)) d.reach_realisations = doc.reach_map.realisations;
+  }
 }
 
 /**
@@ -287,7 +361,7 @@ export function toScenario(state, presetSpecs) {
 export function fromScenario(doc, current, presetSpecs) {
   if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
   const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
-  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'wind_speed_cap_rule', 'target', 'final_heading_deg', 'release', 'guidance', 'guidance_options', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign'];
+  const known = ['canopy', 'wind', 'wind_speed_cap_ms', 'wind_speed_cap_rule', 'target', 'final_heading_deg', 'release', 'guidance', 'guidance_options', 'longitudinal_control', 'options', 'errors', 'seed', 'campaign', 'aircraft', 'deployment', 'run_in', 'reach_map'];
   for (const k of Object.keys(doc)) if (!known.includes(k)) throw new Error(`scenario.${k}: unknown field`);
   if (doc.canopy !== undefined) {
     if (!isObj(doc.canopy)) throw new Error('scenario.canopy: expected an object');
@@ -370,6 +444,7 @@ export function fromScenario(doc, current, presetSpecs) {
   if (doc.errors !== undefined) mergeTyped(s.errors, doc.errors);
   if (Number.isInteger(doc.seed) && doc.seed >= 0) s.seed = doc.seed;
   if (isObj(doc.campaign)) campaignFromDoc(s.campaign, doc.campaign);
+  dropFromDoc(s, doc);
   return s;
 }
 

@@ -1,0 +1,37 @@
+// What the end-to-end tests read instead of pixels or timeouts: `window.__parafoilTest`.
+//   gen()             the inputs' generation (+1 on every edit; results carry the one they are for
+//                     as data-gen on their panel)
+//   settled()         no debounce armed, no worker request pending, no persistence in flight, no
+//                     drop-plan computation and no Monte Carlo running: every result shown is for
+//                     the current inputs
+//   toPixel(plot, x, y) / toData(plot, px, py)   a plot's data → CSS pixel transform (and back),
+//                     relative to its canvas, data in display units (x east, y north on maps)
+//   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count)
+//   contours()        the reach-map contour pieces drawn per level ({"0.5": n, …})
+// Reading it changes nothing; the page works the same without it.
+
+export function installTestHook({ plots, gen, settled, drop }) {
+  const plot = (name) => {
+    const p = plots[name];
+    if (!p) throw new Error(`no plot ${name}`);
+    if (!p.frame) throw new Error(`plot ${name} is not drawn`);
+    return p;
+  };
+  window.__parafoilTest = Object.freeze({
+    gen,
+    settled,
+    toPixel: (name, x, y) => plot(name).toPixel(x, y),
+    toData: (name, px, py) => plot(name).toData(px, py),
+    layers: (name) =>
+      plot(name).layers.map((l) => ({
+        type: l.type,
+        label: l.label ?? null,
+        text: l.text ?? null,
+        dash: l.dash ?? [],
+        contour: l.contour ?? null,
+        segments: l.segments ? l.segments.length / 4 : null,
+        points: l.x && l.type === 'points' ? l.x.length : null,
+      })),
+    contours: () => drop.drawnContours(),
+  });
+}
