@@ -8,7 +8,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openPage as openHelperPage, ROOT, OUTPUT_DIR } from './helpers.mjs';
+import { serve, launchBrowser, openPage as openHelperPage, ROOT, OUTPUT_DIR, settled } from './helpers.mjs';
 
 const OUT = path.join(OUTPUT_DIR, 'defaults');
 const OTX = fs.readFileSync(path.join(ROOT, 'tests/data/soundings/uwyo-otx-2021021112.html'), 'utf8');
@@ -37,6 +37,7 @@ async function openPage() {
   await cdp.detach();
   await page.goto(server.url);
   await page.waitForSelector('body[data-ready="true"]');
+  await settled(page);
   return { page, problems };
 }
 
@@ -72,6 +73,7 @@ async function replanned(page, edit) {
   const marks = await staleMarks(page, ['panel-track'], edit);
   assert.match(marks['panel-track'] ?? 'not marked', /Out of date — re-run/, 'results marked out of date');
   await page.waitForSelector('#panel-track[data-plan]:not([data-plan=""]):not([data-stale]):not([data-busy])');
+  await settled(page);
 }
 
 const num = async (page, selector, attr) => Number(await page.getAttribute(selector, attr));

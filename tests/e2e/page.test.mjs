@@ -47,6 +47,8 @@ async function openPage({ width = 1280, height = 800, url = server.url, into = b
   }
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]');
+  // The first plan, map and save done: nothing moves under the first click.
+  await settled(page);
   return { page, problems };
 }
 
@@ -60,6 +62,7 @@ async function pasteSounding(page, text) {
   await page.fill('#wind-text', text);
   // Parsing is debounced; the report (or the error) follows.
   await page.waitForFunction((n) => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith(`sounding:${n}:`), text.length);
+  await settled(page);
 }
 
 /** Clicks Simulate and waits for the flight (the simulation runs in a worker). */
@@ -71,6 +74,8 @@ async function simulate(page) {
 }
 
 async function downloadBytes(page, selector) {
+  // Results of the last edit shown first: the buttons below them stay where they are.
+  await settled(page);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
   const file = await download.path();
   return fs.readFileSync(file);

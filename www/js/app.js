@@ -122,6 +122,9 @@ async function main() {
   computeWorker.onerror = (e) => status(`The planner worker failed: ${e.message || 'unknown error'}`, true);
   refreshAll();
   parseWindNow();
+  // The canopy's performance line is there from the start: its arrival with the first plan
+  // pushed the wind inputs down under a user's (or a test's) pointer.
+  checkCanopy();
   planNow();
   drop.changed('');
   // A scenario restored from this browser gets its link in the address bar too.
