@@ -133,6 +133,7 @@ test('run-in: CARP and window with lat/lon and times, contours drawn, click-to-r
   assert.equal(await page.locator('canvas:not([role="img"])').count(), 0, 'every canvas has role="img"');
   await page.locator('#panel-release').screenshot({ path: path.join(OUT, 'release-map-drop-plan.png') });
   await page.locator('#panel-drop').screenshot({ path: path.join(OUT, 'drop-list.png') });
+  await page.locator('#panel-track').screenshot({ path: path.join(OUT, 'ground-track-drop-plan.png') });
 
   // Click on the run-in (a third of the way into the window, on the release map): the release
   // moves there; the CARP and the reach map do not depend on it and stay current.
