@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the npm package into pkg/ (build output, git-ignored):
 #   cargo (release, wasm32) → wasm-bindgen (web + nodejs) → scripts/patch-glue.mjs (ParafoilError
-#   exported, glue errors as ParafoilErrors) → wasm-opt -Oz (npm binaryen) →
-#   pkg/package.json (dual exports) + pkg/README.md (from scripts/pkg-README.md).
+#   exported, glue errors as ParafoilErrors, DOM-free types) → wasm-opt -Oz (npm binaryen) →
+#   scripts/write-pkg-entries.mjs (Node init/initSync and ES-module face, inline/ with the wasm
+#   embedded) → pkg/package.json (conditional exports) + pkg/README.md (from scripts/pkg-README.md).
 # Needs scripts/setup.sh to have run (wasm-bindgen in .tools/bin, binaryen in node_modules).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -63,6 +64,7 @@ else
   done
 fi
 
+node "$ROOT/scripts/write-pkg-entries.mjs" "$OUT"
 node "$ROOT/scripts/write-pkg-json.mjs" "$OUT" "$version"
 sed "s/@VERSION@/$version/g" scripts/pkg-README.md >"$OUT/README.md"
 

@@ -6,6 +6,11 @@
 //     ("null pointer passed to rust") throws code `object-freed`, any other `internal`.
 //  3. Web build: a call before init() resolved throws code `not-initialised`, "parafoil-planner:
 //     call init() first", instead of "Cannot read properties of undefined".
+//  4. Types that compile under any `lib`: each .d.ts references lib `esnext.disposable` (the
+//     classes' `[Symbol.dispose]`, so `lib: ["es2022"]` works without `skipLibCheck`), and the
+//     web build's init types name no DOM type (`Response`, `WebAssembly.Module`, … resolve to
+//     `never` where the consumer's lib lacks them); `InitOutput` (the raw wasm exports, `any`
+//     typed) is an opaque record.
 // Each edit checks that the generated text it replaces is there exactly once, and fails the
 // build otherwise (a new wasm-bindgen version must be looked at, not patched blindly).
 // Usage: node patch-glue.mjs PKG_DIR
@@ -54,6 +59,42 @@ function __parafoil_glue_error(message) {
 }
 `;
 
+const DOM_FREE_TYPES = `
+/** The instance type of a global class, or \`never\` where the consumer's \`lib\` lacks it (no DOM). */
+type __Global<Name extends string> = typeof globalThis extends { [K in Name]: { prototype: infer T } } ? T : never;
+type __WebAssembly<Name extends string> = typeof globalThis extends { WebAssembly: { [K in Name]: { prototype: infer T } } } ? T : never;
+/** What \`init()\` accepts: a URL or request of the \`.wasm\` file, a fetch \`Response\`, its bytes or a compiled module. */
+export type InitInput = __Global<'Request'> | string | __Global<'URL'> | __Global<'Response'> | ArrayBuffer | ArrayBufferView | __WebAssembly<'Module'>;
+/** The raw wasm exports (internal: use the package's functions). */
+export type InitOutput = { readonly memory: __WebAssembly<'Memory'>; readonly [name: string]: unknown };
+/** What \`initSync()\` accepts: the \`.wasm\` bytes or a compiled module. */
+export type SyncInitInput = ArrayBuffer | ArrayBufferView | __WebAssembly<'Module'>;
+`;
+
+function patchTypes(build, file) {
+  let dts = readFileSync(file, 'utf8');
+  dts = `/// <reference lib="esnext.disposable" />\n${dts}`;
+  if (build === 'web') {
+    dts = replaceOnce(dts, 'export type InitInput = RequestInfo | URL | Response | BufferSource | WebAssembly.Module;\n', DOM_FREE_TYPES, 'web InitInput');
+    const output = dts.match(/\nexport interface InitOutput \{\n[^}]*\n\}\n/g) ?? [];
+    if (output.length !== 1) fail(`web types: expected one InitOutput interface, found ${output.length}`);
+    dts = dts.replace(output[0], '\n');
+    dts = replaceOnce(dts, 'export type SyncInitInput = BufferSource | WebAssembly.Module;\n', '', 'web SyncInitInput');
+  }
+  // tsify writes Option<T> as `T | undefined` (serde-wasm-bindgen's default reading); these
+  // bindings convert through JSON, where an absent value is `null` in outputs and `null` or
+  // absent in inputs (the page and the README write `"final_heading_deg": null`).
+  const optionals = dts.split(' | undefined').length - 1;
+  if (optionals === 0) fail(`${build} types: no tsify Option field (\` | undefined\`) found`);
+  dts = dts.replace(/ \| undefined(?=[;\s},])/g, ' | null');
+  if (/\bundefined\b/.test(dts.replace(/\/\*[\s\S]*?\*\//g, ''))) fail(`${build} types: an \`undefined\` is left`);
+  const code = dts.replace(/\/\*[\s\S]*?\*\//g, '').replace(/\/\/.*$/gm, '');
+  for (const dom of ['RequestInfo', 'BufferSource', 'WebAssembly.']) {
+    if (code.includes(dom)) fail(`${build} types still name the DOM type ${dom}`);
+  }
+  writeFileSync(file, dts);
+}
+
 for (const build of ['web', 'node']) {
   const dir = join(out, build);
   const entry = join(dir, 'parafoil_planner.js');
@@ -85,5 +126,6 @@ let wasmModule, wasmInstance, wasm = __parafoil_uninitialised;`,
     glue += `${GLUE_ERROR}const { ParafoilError: __ParafoilError } = require('${rel}');\nexports.ParafoilError = __ParafoilError;\n`;
   }
   writeFileSync(entry, glue);
+  patchTypes(build, join(dir, 'parafoil_planner.d.ts'));
   console.error(`[patch-glue] ${build}: ParafoilError exported from ${rel}`);
 }

@@ -2,7 +2,8 @@
 # Every test suite, in order, stopping at the first failure:
 #   fmt · clippy (native, and wasm32 for the wasm-only code) · native tests · the 1,000-case
 #   planner acceptance gates and the experiment protocol tests (optimised: --profile fast) · wasm tests in Node · wasm tests in headless Chromium ·
-#   package build · npm consumer test · browser e2e test.
+#   package build · npm consumer test · packaging tests (the tarball in fresh bundler, Node and
+#   TypeScript projects) · browser e2e test.
 # Runs scripts/setup.sh first (quick when everything is installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +36,7 @@ STAGES=(
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"
   "npm consumer test|node --test tests/consumer/consumer.test.mjs"
+  "packaging tests (bundlers + Node + tsc)|bash tests/packaging/run.sh"
   "browser e2e test|node --test tests/e2e/*.test.mjs || { echo '[e2e] a page test failed; running the suite once more (clicks on plots that redraw are timing-sensitive on a loaded machine)'; node --test tests/e2e/*.test.mjs; }"
 )
 TOTAL=${#STAGES[@]}

@@ -9,7 +9,14 @@ if (!out || !version) {
 }
 
 const web = { types: './web/parafoil_planner.d.ts', default: './web/parafoil_planner.js' };
-const node = { types: './node/parafoil_planner.d.ts', default: './node/parafoil_planner.js' };
+// Node: `import` gets the ES-module face of the CommonJS build (same instance), `require` the
+// CommonJS build itself; each with its own types (scripts/write-pkg-entries.mjs).
+const node = {
+  import: { types: './node/parafoil_planner.d.mts', default: './node/parafoil_planner.mjs' },
+  require: { types: './node/parafoil_planner.d.ts', default: './node/parafoil_planner.js' },
+  default: { types: './node/parafoil_planner.d.ts', default: './node/parafoil_planner.js' },
+};
+const inline = { types: './inline/parafoil_planner.d.ts', default: './inline/parafoil_planner.js' };
 
 const pkg = {
   name: 'parafoil-planner',
@@ -26,11 +33,14 @@ const pkg = {
     '.': { node: node, default: web },
     './web': web,
     './node': node,
+    './inline': inline,
     './web/parafoil_planner_bg.wasm': './web/parafoil_planner_bg.wasm',
     './package.json': './package.json',
   },
-  files: ['web/', 'node/', 'README.md'],
-  sideEffects: ['./web/parafoil_planner.js', './node/parafoil_planner.js'],
+  files: ['web/', 'node/', 'inline/', 'README.md'],
+  // The glue installs the panic hook and (Node) instantiates the wasm on load.
+  sideEffects: ['./web/parafoil_planner.js', './node/parafoil_planner.js', './node/parafoil_planner.mjs', './inline/parafoil_planner.js'],
+  engines: { node: '>=18' },
   keywords: ['parafoil', 'guidance', 'trajectory-planning', 'dubins', 'wasm'],
 };
 

@@ -59,10 +59,14 @@ test('the tarball holds both builds, the README and no stray files', async () =>
     'web/parafoil_planner.js',
     'web/parafoil_planner.d.ts',
     'web/parafoil_planner_bg.wasm',
+    'node/parafoil_planner.mjs',
+    'node/parafoil_planner.d.mts',
+    'inline/parafoil_planner.js',
+    'inline/parafoil_planner.d.ts',
   ]) {
     assert.ok(files.includes(f), `missing ${f} in ${files}`);
   }
-  assert.ok(files.every((f) => /^(README\.md|package\.json|node\/|web\/)/.test(f)), `stray files: ${files}`);
+  assert.ok(files.every((f) => /^(README\.md|package\.json|node\/|web\/|inline\/)/.test(f)), `stray files: ${files}`);
 });
 
 test('ESM import', async () => {

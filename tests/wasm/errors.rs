@@ -5,8 +5,8 @@
 use js_sys::Reflect;
 use parafoil_planner::error::CODES;
 use parafoil_planner::wasm::{
-    best_release, canopy_preset, glide_performance, is_parafoil_error, margin_map, parse_wind,
-    plan, simulate, Guidance, MonteCarlo,
+    best_release, canopy_preset, carp, glide_performance, is_parafoil_error, margin_map,
+    parse_wind, plan, simulate, wind_used, Guidance, MonteCarlo, ReachMap,
 };
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -307,6 +307,7 @@ fn every_bad_call_to_every_export_throws_a_parafoil_error() {
             n(3.0),
             json("[]"),
             s("not json"),
+            s(r#"{"wind": {"kind": "constant", "from_deg": 270, "speed_ms": 5}} trailing"#),
             json(r#"{"wind": {"kind": "constant", "from_deg": 270, "speed_ms": -5}}"#),
             json(r#"{"wind": {"kind": "breeze"}}"#),
             json(r#"{"wind": {"kind": "constant", "from_deg": 270, "speed_ms": 5}, "releas": {}}"#),
@@ -372,11 +373,53 @@ fn every_bad_call_to_every_export_throws_a_parafoil_error() {
             &format!("new MonteCarlo #{i}"),
             Box::new(move || ok(MonteCarlo::new(b.clone(), None))),
         );
+        let b = bad.clone();
+        add(
+            &format!("windUsed #{i}"),
+            Box::new(move || ok(wind_used(b.clone()))),
+        );
+        let b = bad.clone();
+        add(&format!("carp #{i}"), Box::new(move || ok(carp(b.clone()))));
+        let b = bad.clone();
+        add(
+            &format!("new ReachMap #{i}"),
+            Box::new(move || ok(ReachMap::new(b.clone(), None))),
+        );
         add(
             &format!("new Guidance #{i}"),
             Box::new(move || ok(Guidance::new(bad.clone()))),
         );
     }
+    // carp needs `aircraft` and `run_in`: a scenario without them is refused, not planned.
+    add("carp without run_in", Box::new(|| ok(carp(s(SCENARIO)))));
+    let reach = || {
+        ReachMap::new(
+            s(SCENARIO),
+            Some(json(r#"{"resolution": 3, "realisations": 2}"#)),
+        )
+    };
+    add(
+        "new ReachMap spec",
+        Box::new(|| ok(ReachMap::new(s(SCENARIO), Some(n(3.0))))),
+    );
+    add(
+        "new ReachMap resolution",
+        Box::new(|| {
+            ok(ReachMap::new(
+                s(SCENARIO),
+                Some(json(r#"{"resolution": -1}"#)),
+            ))
+        }),
+    );
+    add("ReachMap.step", Box::new(move || ok(reach()?.step(n(0.5)))));
+    add(
+        "ReachMap.rows start",
+        Box::new(move || ok(reach()?.rows(s("0"), n(1.0)))),
+    );
+    add(
+        "ReachMap.rows count",
+        Box::new(move || ok(reach()?.rows(n(0.0), n(f64::INFINITY)))),
+    );
     add(
         "marginMap spec",
         Box::new(|| ok(margin_map(s(SCENARIO), JsValue::UNDEFINED))),

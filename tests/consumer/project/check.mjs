@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 
 // The error codes of the package README's table (crate::error::CODES).
 const CODES = [
-  'invalid-value', 'malformed-input', 'invalid-scenario', 'parse-error', 'planning-failed',
+  'invalid-value', 'malformed-input', 'invalid-scenario', 'parse-error', 'planning-failed', 'flight-failed',
   'invalid-argument', 'internal', 'not-initialised', 'object-freed',
 ];
 

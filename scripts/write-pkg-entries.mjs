@@ -1,0 +1,120 @@
+// Writes the package's extra entry points (run by scripts/build-pkg.sh after patch-glue.mjs):
+//  1. Node: one init story with the web build. node/parafoil_planner.js (CommonJS, ready on
+//     require) gets `init()` (resolves at once), `initSync()` (returns at once) and `default` =
+//     init; node/parafoil_planner.mjs is its ES-module face (the same instance, so `import` and
+//     `require` in one program share one wasm memory and one ParafoilError class), with
+//     node/parafoil_planner.d.mts as its types (TypeScript `nodenext` reads a `.d.ts` under
+//     "type": "commonjs" as CommonJS, whose default import is the whole module: TS2349).
+//  2. inline/: the web build with the wasm embedded as base64, for bundlers that do not emit
+//     the `.wasm` of `new URL(…, import.meta.url)` (esbuild), server bundles (no file beside
+//     the bundle) and edge runtimes. `init()` / `initSync()` take no argument.
+// Usage: node write-pkg-entries.mjs PKG_DIR
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+const [out] = process.argv.slice(2);
+if (!out) {
+  console.error('usage: node write-pkg-entries.mjs PKG_DIR');
+  process.exit(2);
+}
+
+function fail(message) {
+  console.error(`[write-pkg-entries] error: ${message}`);
+  process.exit(1);
+}
+
+// --- 1. Node ---------------------------------------------------------------------------------
+const nodeDir = join(out, 'node');
+const nodeJs = join(nodeDir, 'parafoil_planner.js');
+let glue = readFileSync(nodeJs, 'utf8');
+if (/^exports\.(init|initSync|default) = /m.test(glue)) fail('the Node glue already exports init, initSync or default');
+glue += `
+// parafoil-planner (scripts/write-pkg-entries.mjs): the web build's init story in Node. This
+// build is ready once required; init() resolves and initSync() returns at once (arguments are
+// ignored), so code written for the web build (\`await init()\`) runs unchanged.
+function init() {
+  return Promise.resolve();
+}
+function initSync() {}
+exports.init = init;
+exports.initSync = initSync;
+exports.default = init;
+`;
+writeFileSync(nodeJs, glue);
+
+const names = [...glue.matchAll(/^exports\.([A-Za-z_$][\w$]*) = /gm)].map((m) => m[1]).filter((n) => n !== 'default');
+for (const required of ['plan', 'simulate', 'MonteCarlo', 'Guidance', 'ParafoilError', 'init', 'initSync']) {
+  if (!names.includes(required)) fail(`the Node glue does not export ${required} (found ${names.join(', ')})`);
+}
+writeFileSync(
+  join(nodeDir, 'parafoil_planner.mjs'),
+  `// parafoil-planner: the Node build as an ES module: the CommonJS build's exports (one instance
+// for import and require).
+import glue from './parafoil_planner.js';
+
+export const {\n${names.map((n) => `  ${n},`).join('\n')}\n} = glue;
+export default glue.default;
+`,
+);
+
+const NODE_INIT_TYPES = `
+/**
+ * Resolves at once: the Node build is ready on import. Present so that code written for the web
+ * build (\`await init()\`) runs unchanged; arguments are ignored.
+ */
+declare function init(module_or_path?: unknown): Promise<void>;
+export { init, init as default };
+/** Returns at once: the Node build is ready on import (arguments are ignored). */
+export function initSync(module?: unknown): void;
+`;
+const nodeDts = join(nodeDir, 'parafoil_planner.d.ts');
+const nodeTypes = readFileSync(nodeDts, 'utf8') + NODE_INIT_TYPES;
+writeFileSync(nodeDts, nodeTypes);
+writeFileSync(join(nodeDir, 'parafoil_planner.d.mts'), nodeTypes);
+
+// --- 2. inline -------------------------------------------------------------------------------
+const webDir = join(out, 'web');
+const wasm = readFileSync(join(webDir, 'parafoil_planner_bg.wasm'));
+const inlineDir = join(out, 'inline');
+mkdirSync(inlineDir, { recursive: true });
+writeFileSync(
+  join(inlineDir, 'parafoil_planner.js'),
+  `// parafoil-planner: the web build with its wasm embedded (base64), for bundlers that do not emit
+// the .wasm file, server bundles and edge runtimes. init() and initSync() take no argument.
+import webInit, { initSync as webInitSync } from '../web/parafoil_planner.js';
+
+export * from '../web/parafoil_planner.js';
+
+const WASM_BASE64 =
+  '${wasm.toString('base64')}';
+
+function wasmBytes() {
+  const text = atob(WASM_BASE64);
+  const bytes = new Uint8Array(text.length);
+  for (let i = 0; i < text.length; i++) bytes[i] = text.charCodeAt(i);
+  return bytes;
+}
+
+/** Instantiates the embedded wasm (asynchronously; resolves once, later calls at once). */
+export default function init() {
+  return webInit({ module_or_path: wasmBytes() });
+}
+
+/** Instantiates the embedded wasm synchronously (browsers allow this in workers and Node). */
+export function initSync() {
+  return webInitSync({ module: wasmBytes() });
+}
+`,
+);
+writeFileSync(
+  join(inlineDir, 'parafoil_planner.d.ts'),
+  `/* parafoil-planner: the web build with its wasm embedded. */
+export * from '../web/parafoil_planner.js';
+import type { InitOutput } from '../web/parafoil_planner.js';
+/** Instantiates the embedded wasm (asynchronously; resolves once, later calls at once). */
+export default function init(): Promise<InitOutput>;
+/** Instantiates the embedded wasm synchronously (browsers allow this in workers and Node). */
+export function initSync(): InitOutput;
+`,
+);
+console.error(`[write-pkg-entries] node: init/initSync, ESM face with ${names.length} exports; inline: ${wasm.length} wasm bytes`);
