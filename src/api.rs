@@ -765,7 +765,7 @@ pub struct WindParse {
 }
 
 /// A navigation fix as the JS API and hardware-in-the-loop rigs send it (edge units).
-#[derive(Debug, Clone, Copy, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, serde::Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct NavigationInput {
     /// Time since release, s.

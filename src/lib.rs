@@ -22,6 +22,7 @@ pub mod montecarlo;
 pub mod planning;
 pub mod random;
 pub mod scenario;
+pub mod schema;
 pub mod sim;
 pub mod wind;
 

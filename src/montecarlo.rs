@@ -124,35 +124,49 @@ impl CampaignSpec {
 /// A campaign document as written: [`CampaignSpec`]'s fields, plus the two release fields of
 /// documents written before `release_dispersion` ([`LegacyRelease`] says what they mean). Naming
 /// both the old fields and `release_dispersion` is an error.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct CampaignDoc {
+    /// Number of drops (default 100).
     #[serde(default)]
     runs: Option<usize>,
+    /// Campaign seed (default 1).
     #[serde(default)]
     seed: Option<u64>,
+    /// Where each drop starts (default `around-release`; `paper-square` is the paper's protocol).
     #[serde(default)]
     release_dispersion: Option<ReleaseDispersion>,
+    /// Old documents: the side of the paper's square, m (use `release_dispersion`).
     #[serde(default)]
     position_square_m: Option<f64>,
+    /// Old documents: a uniform random heading (use `release_dispersion`).
     #[serde(default)]
     random_heading: Option<bool>,
+    /// 1σ of the mass dispersion, fraction (eq. 105: 0.1).
     #[serde(default)]
     mass_sigma: Option<f64>,
+    /// 1σ of the C_L dispersion, fraction (eq. 106: 0.05).
     #[serde(default)]
     lift_sigma: Option<f64>,
+    /// 1σ of the C_D dispersion, fraction (eq. 106: 0.05).
     #[serde(default)]
     drag_sigma: Option<f64>,
+    /// Bound of the wind-error random walk as a fraction of V0 (eq. 107: 0.2).
     #[serde(default)]
     wind_error_fraction: Option<f64>,
+    /// Reading of the wind-error walk: `soft` (default) or `bound`.
     #[serde(default)]
     wind_error_model: Option<WindErrorModel>,
+    /// Navigation errors of Table 3 (default on).
     #[serde(default)]
     navigation: Option<bool>,
+    /// Gust 1σ, m/s (default 0).
     #[serde(default)]
     gust_ms: Option<f64>,
+    /// Override the scenario's control mode (`null` keeps it).
     #[serde(default)]
     longitudinal_control: Option<bool>,
+    /// Override the scenario's guidance (`null` keeps it).
     #[serde(default)]
     guidance: Option<GuidanceKind>,
 }

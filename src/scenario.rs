@@ -22,15 +22,17 @@ pub(crate) use de::list_of_objects;
 /// The canopy: a preset, optionally with some fields overridden, or a full specification.
 /// Read field by field (`de.rs`): an unknown field, a canopy field beside `preset`, or a value
 /// that is not an object is an error naming the field.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, tsify::Tsify)]
 #[serde(untagged)]
 pub enum CanopyChoice {
     /// `{"preset": "parafoil-1", "overrides": {"mass_kg": 140}}`.
     Preset {
         /// Preset identifier: `parafoil-1`, `parafoil-2`, `snowflake`, `x-38`.
+        #[tsify(type = "Preset")]
         preset: String,
         /// Fields of [`CanopySpec`] to replace (same names).
         #[serde(default)]
+        #[tsify(type = "Partial<CanopySpec>")]
         overrides: serde_json::Map<String, serde_json::Value>,
     },
     /// Every field of [`CanopySpec`].
@@ -83,7 +85,7 @@ impl CanopyChoice {
 }
 
 /// Where the target is on Earth (optional: used for display and GeoJSON/KML export only).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct TargetLocation {
     /// Latitude, degrees north.
@@ -96,7 +98,7 @@ pub struct TargetLocation {
 }
 
 /// The release: where, how high and which way the canopy starts.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct Release {
     /// Release point north of the target, m (ground frame).
@@ -121,7 +123,7 @@ impl Default for Release {
 }
 
 /// Which guidance flies the drop.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, tsify::Tsify)]
 #[serde(rename_all = "kebab-case")]
 pub enum GuidanceKind {
     /// The published algorithm (Secs. IV–VI): the paper's hybrid planner, tracking control and
@@ -181,7 +183,7 @@ impl GuidanceKind {
 /// Switches of the paper guidance's additions that override those of `guidance` (`paper`: all
 /// off, `adaptive`: all on); absent = the base's. Names and meanings:
 /// [`crate::guidance::variant::Additions`] (README, "Departures from the paper").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, tsify::Tsify)]
 #[serde(deny_unknown_fields, default)]
 pub struct GuidanceOptions {
     /// [`Additions::wind_error_estimate`].
@@ -260,7 +262,7 @@ impl GuidanceOptions {
 }
 
 /// Planner and guidance options; defaults are the paper's (Sec. IV and VI).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields, default)]
 pub struct Options {
     /// Above this altitude margin the planner manages energy (Sec. IV: 5).
@@ -382,7 +384,7 @@ pub const MAX_REPLANS_PER_S: f64 = 10.0;
 pub const MAX_REPLAN_SAMPLES_PER_S: f64 = 4_000.0;
 
 /// Errors the guidance does not know about (truth dispersions of one drop).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields, default)]
 pub struct Dispersions {
     /// Navigation errors of Table 3 on/off.
@@ -434,7 +436,7 @@ impl Dispersions {
 }
 
 /// A complete drop scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The canopy.
@@ -478,6 +480,7 @@ pub struct Scenario {
     pub errors: Dispersions,
     /// Seed for every random draw of the simulation.
     #[serde(default)]
+    #[tsify(type = "number | bigint")]
     pub seed: u64,
     /// Monte Carlo campaign settings (dispersions and their sizes); absent = drops dispersed
     /// around this scenario's release with the paper's model dispersions
@@ -535,9 +538,16 @@ impl Scenario {
                 ),
             });
         }
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let scenario: Scenario =
-            serde_path_to_error::deserialize(de).map_err(|e| crate::error::json_error("", e))?;
+        let mut de = serde_json::Deserializer::from_str(text);
+        let scenario: Scenario = serde_path_to_error::deserialize(&mut de)
+            .map_err(|e| crate::error::json_error("", e))?;
+        // Text after the document (`{…} trailing`) is an error, not ignored.
+        de.end().map_err(|e| Error::Json {
+            path: String::new(),
+            line: Some(e.line()),
+            column: Some(e.column()),
+            message: "text after the end of the document".into(),
+        })?;
         scenario.validate()?;
         Ok(scenario)
     }

@@ -27,16 +27,11 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
+// The output types the bindings build by hand (series set as typed arrays after serde). The
+// input types (Scenario and every object in it, CampaignSpec, NavigationInput, MarginMapSpec,
+// Track) are generated from the Rust types by tsify, doc comments included.
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &str = r#"
-export type WindSource =
-  | { kind: "sounding"; text: string; pick?: number | null; ground_elevation_m?: number | null }
-  | { kind: "constant"; from_deg: number; speed_ms: number; ground_elevation_m?: number | null }
-  | { kind: "table"; levels: { height_agl_m: number; from_deg: number; speed_ms: number }[]; ground_elevation_m?: number | null };
-export type CanopyChoice = { preset: string; overrides?: Partial<CanopySpec> } | CanopySpec;
-export type GuidanceKind = "paper" | "adaptive" | "homing" | "t-approach";
-export interface GuidanceOptions { wind_error_estimate?: boolean; periodic_replanning?: boolean; final_heading_relaxation?: boolean; measured_cross_track_rate?: boolean; short_middle_ccc?: boolean; stay_near_min_energy?: boolean; bank_feed_forward?: boolean; energy_height?: boolean; eta_at_planning_rate?: boolean }
-export type WindCapRule = "clip-flown" | "scale-profile";
 export interface WindAdjustment {
   rule: WindCapRule; cap_ms: number; factor: number | null; max_speed_before_ms: number; considered_up_to_m: number;
   levels: { height_agl_m: number; speed_before_ms: number; speed_after_ms: number }[]; notice: string;
@@ -45,32 +40,14 @@ export interface WindUsed {
   levels: { height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number }[];
   ground_elevation_m: number; adjustment: WindAdjustment | null;
 }
-export type ReleaseDispersion =
-  | { kind: "around-release"; sigma_north_m?: number | null; sigma_east_m?: number | null; cep_m?: number | null; heading_sigma_deg?: number; random_heading?: boolean }
-  | { kind: "paper-square"; half_width_m?: number; random_heading?: boolean };
+/** A Monte Carlo campaign (generated from the Rust `CampaignDoc`, the form documents are read in). */
+export type CampaignSpec = CampaignDoc;
+/** How a wind speed cap applies (the Rust `CapRule`). */
+export type WindCapRule = CapRule;
+/** What a plan is (`api::PlanOutput::kind`). */
 export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
-export interface Scenario {
-  canopy?: CanopyChoice;
-  wind: WindSource;
-  wind_speed_cap_ms?: number | null;
-  wind_speed_cap_rule?: WindCapRule;
-  target?: { latitude_deg: number; longitude_deg: number; elevation_m?: number | null } | null;
-  final_heading_deg?: number | null;
-  release?: { north_m: number; east_m: number; altitude_agl_m: number; heading_deg: number };
-  guidance?: GuidanceKind;
-  guidance_options?: GuidanceOptions;
-  longitudinal_control?: boolean;
-  options?: Partial<{ energy_management_margin: number; min_control_energy_margin: number; replan_threshold_m: number; replan_rate_hz: number; replan_every_cycle: boolean; guidance_rate_hz: number; reference_samples: number }>;
-  errors?: Partial<{ navigation: boolean; wind_error_fraction: number; wind_error_model: 'soft' | 'bound'; gust_ms: number; mass_factor: number; lift_factor: number; drag_factor: number }>;
-  seed?: number;
-  aircraft?: { ground_speed_ms: number; heading_deg: number; altitude_agl_m?: number | null; altitude_msl_m?: number | null } | null;
-  deployment?: { preset: "static-line" | "drogue-delayed"; overrides?: Partial<DeploymentSpec> } | DeploymentSpec | null;
-  run_in?: RunInSpec | null;
-  reach_map?: ReachMapSpec | null;
-}
-export interface DeploymentSpec { exit_velocity_ms?: number; fall_drag_area_m2: number; fall_time_s: number; inflate_below_agl_m?: number | null; inflation_time_s: number; inflation_exponent?: number; opening_heading?: "air-relative" | "aircraft" }
-export interface RunInSpec { entry_north_m?: number; entry_east_m?: number; length_m?: number; through_north_m?: number; through_east_m?: number; half_length_m?: number; reserve?: number; objective?: { objective: "largest-margin" } | { objective: "closest-margin"; altitude_margin: number } }
-export interface ReachMapSpec { realisations?: number; seed?: number; centre_north_m?: number; centre_east_m?: number; half_width_m?: number; resolution?: number; reserve?: number; wind_error_ms?: number; mass_sigma?: number; lift_sigma?: number; deployment_time_sigma?: number; ground_speed_sigma_ms?: number; heading_sigma_deg?: number; release_sigma_m?: number }
+/** A guidance phase (`api::PHASE_NAMES`; `Flight.phase` holds their indices). */
+export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare";
 export interface Opening { north_m: number; east_m: number; height_agl_m: number; heading_deg: number; time_s: number; altitude_loss_m: number; inflation_start_s: number; ground_speed_ms: number; sink_ms: number }
 export interface CarpPoint { distance_m: number; time_s: number; north_m: number; east_m: number; altitude_margin: number; latitude_deg: number | null; longitude_deg: number | null; opening_north_m: number; opening_east_m: number }
 export interface CarpWindow { green: CarpPoint; red: CarpPoint; open_at_entry: boolean; open_at_end: boolean; duration_s: number }
@@ -95,15 +72,12 @@ export interface Plan {
 export interface InFlightPlan { time_s: number; kind: PlanKind; altitude_margin: number; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array }
 export interface Flight {
   guidance: GuidanceKind; landing_north_m: number; landing_east_m: number; miss_m: number; final_heading_deg: number; required_heading_deg: number; heading_error_deg: number;
-  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: string[]; initial_plan: Plan | null; plan_count: number; plans: InFlightPlan[];
+  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: Phase[]; initial_plan: Plan | null; plan_count: number; plans: InFlightPlan[];
   t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; brake: Float64Array;
   altitude_margin: Float64Array; along_track_m: Float64Array; cross_track_m: Float64Array; phase: Uint8Array;
 }
-export interface MarginMapSpec { half_width_m: number; resolution: number }
 export interface MarginMap { resolution: number; half_width_m: number; altitude_agl_m: number; heading_deg: number; feasible_fraction: number; eta: Float64Array }
-export interface Track { through_north_m: number; through_east_m: number; heading_deg: number; half_length_m: number }
 export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
-export interface CampaignSpec { runs?: number; seed?: number; release_dispersion?: ReleaseDispersion; /** old documents: use release_dispersion */ position_square_m?: number; /** old documents */ random_heading?: boolean; mass_sigma?: number; lift_sigma?: number; drag_sigma?: number; wind_error_fraction?: number; wind_error_model?: 'soft' | 'bound'; navigation?: boolean; gust_ms?: number; longitudinal_control?: boolean | null; guidance?: GuidanceKind | null }
 export interface Progress { done: number; total: number; finished: boolean }
 export interface RunRecord {
   run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;
@@ -116,9 +90,8 @@ export interface Statistics {
   mean_landing_m: [number, number]; landing_covariance_m2: [number, number, number]; failures: { run: number; reason: string; error: string }[];
   run: Float64Array; seed: string[]; north_m: Float64Array; east_m: Float64Array; miss_m: Float64Array; heading_error_deg: Float64Array; failed: Uint8Array;
 }
-export interface NavigationInput { time_s: number; north_m: number; east_m: number; height_agl_m: number; heading_deg: number; ground_velocity_north_ms?: number; ground_velocity_east_ms?: number }
 /** The stable codes of a ParafoilError (the package README lists what each means). */
-export type ErrorCode = "invalid-value" | "malformed-input" | "invalid-scenario" | "parse-error" | "planning-failed" | "invalid-argument" | "internal" | "not-initialised" | "object-freed";
+export type ErrorCode = "invalid-value" | "malformed-input" | "invalid-scenario" | "parse-error" | "planning-failed" | "flight-failed" | "invalid-argument" | "internal" | "not-initialised" | "object-freed";
 /** Every error the package throws. `path` is the JSON path or argument at fault (`release.heading_deg`, `pick`), `line`/`column` the position in text input, `reason` the message without its location. */
 export class ParafoilError extends Error {
   constructor(message: string, details?: { code?: ErrorCode; path?: string | null; line?: number | null; column?: number | null; reason?: string });
@@ -130,7 +103,7 @@ export class ParafoilError extends Error {
   readonly reason: string;
   toJSON(): { name: "ParafoilError"; code: ErrorCode; path: string | null; line: number | null; column: number | null; reason: string; message: string };
 }
-export interface GuidanceCommand { bank_deg: number; longitudinal: number; phase: string; altitude_margin: number; along_track_m: number; cross_track_m: number }
+export interface GuidanceCommand { bank_deg: number; longitudinal: number; phase: Phase; altitude_margin: number; along_track_m: number; cross_track_m: number }
 "#;
 
 fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
@@ -181,6 +154,20 @@ const MAX_INDEX: usize = u32::MAX as usize;
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// The scenario document's fields (with their objects' fields) and the defaults of every field
+/// a document may leave out, read from the Rust types ([`crate::schema`]): for forms.
+#[wasm_bindgen(js_name = scenarioSchema, unchecked_return_type = "ScenarioSchema")]
+pub fn scenario_schema() -> Result<JsValue, JsValue> {
+    to_js(&js(crate::schema::scenario_schema())?)
+}
+
+/// What every absent scenario field means (`wind`, which has none, left out; `campaign` and
+/// `reach_map` as used when absent).
+#[wasm_bindgen(js_name = scenarioDefaults, unchecked_return_type = "Record<string, unknown>")]
+pub fn scenario_defaults() -> Result<JsValue, JsValue> {
+    to_js(&js(crate::schema::defaults())?)
 }
 
 /// Every canopy preset: `{ id, spec }[]`.

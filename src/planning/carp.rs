@@ -41,7 +41,7 @@ pub const MAX_RUN_IN_M: f64 = 200_000.0;
 /// The run-in as the scenario gives it (`run_in`): an entry point and a length, or a line
 /// through a point with a half-length either side. Heading, ground speed and altitude are the
 /// `aircraft`'s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct RunInSpec {
     /// Entry point, m north of the target (with `entry_east_m` and `length_m`).

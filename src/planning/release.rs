@@ -51,7 +51,7 @@ impl ReleaseGeometry<'_> {
 }
 
 /// A margin map request.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct MarginMapSpec {
     /// Half the side of the square map, m (centred on the target).
@@ -104,7 +104,7 @@ pub fn margin_map(
 }
 
 /// What "best" means along a track.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(rename_all = "kebab-case", tag = "objective")]
 pub enum ReleaseObjective {
     /// The largest altitude margin.
@@ -117,7 +117,7 @@ pub enum ReleaseObjective {
 }
 
 /// An aircraft track: a straight line through a point with a heading.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct Track {
     /// A point of the track, m north of the target.

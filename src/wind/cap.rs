@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::wind::profile::{WindLevel, WindProfile};
 
 /// How a wind speed cap changes a profile.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, tsify::Tsify)]
 #[serde(rename_all = "kebab-case")]
 pub enum CapRule {
     /// Clip the speed of the levels the drop flies through (at or below the release height, and

@@ -18,7 +18,7 @@ use crate::wind::profile::{DensityLevel, WindLevel, WindProfile};
 use crate::wind::sounding::{parse_wind_text, HeightDatum, SpeedUnit, Station, Warning};
 
 /// One level of a [`WindSource::Table`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct TableLevel {
     /// Height above ground, m.
@@ -30,7 +30,7 @@ pub struct TableLevel {
 }
 
 /// The wind input of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum WindSource {
     /// A sounding in any supported text format (see [`crate::wind::sounding`]).
