@@ -23,6 +23,7 @@ pub mod montecarlo;
 pub mod planning;
 pub mod random;
 pub mod scenario;
+pub mod schema;
 pub mod sim;
 mod strict_json;
 pub mod wind;
