@@ -35,6 +35,7 @@ LAYERS = [
     ("input", ["scenario"]),
     ("application", ["api"]),
     ("drop tools", ["drop_plan", "montecarlo"]),
+    ("schema", ["schema"]),
     ("experiment", ["experiment"]),
     ("bindings", ["wasm"]),
 ]
