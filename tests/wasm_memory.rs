@@ -33,8 +33,10 @@ fn item1_scenarios_stay_within_256_mb() {
         r#"{{ {base}, "options": {{"guidance_rate_hz": 100, "replan_every_cycle": true, "reference_samples": 20000}} }}"#
     );
     assert!(parafoil_planner::wasm::simulate(JsValue::from_str(&refused)).is_err());
+    // The most replanning accepted: every cycle of a 10 Hz loop (10 replans/s, the bound) with
+    // 400 samples (4,000 samples/s, the bound).
     let accepted = format!(
-        r#"{{ {base}, "options": {{"guidance_rate_hz": 100, "replan_every_cycle": true, "reference_samples": 40}} }}"#
+        r#"{{ {base}, "options": {{"guidance_rate_hz": 10, "replan_every_cycle": true, "reference_samples": 400}} }}"#
     );
     let flight = simulate(&accepted);
     let plans = Reflect::get(&flight, &JsValue::from_str("plan_count"))
@@ -43,7 +45,7 @@ fn item1_scenarios_stay_within_256_mb() {
         .unwrap();
     let bytes = memory_bytes();
     console_log!(
-        "item 1 (100 Hz, every cycle, 40 samples): {plans} plans, wasm memory {:.1} MiB",
+        "item 1 (10 Hz, every cycle, 400 samples): {plans} plans, wasm memory {:.1} MiB",
         bytes / 1048576.0
     );
     assert!(bytes < TARGET_BYTES, "{bytes} bytes");

@@ -10,7 +10,7 @@ import {
   buildForms, refreshInputs, invalidFields, showCoreError, clearCoreErrors, clearError,
 } from './inputs.js';
 import {
-  MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, defaultState, sanitizeState, toScenario, fromScenario, toCampaign,
+  MAX_TEXT_CHARS, MAX_SCENARIO_FILE_BYTES, adoptPackageDefaults, defaultState, sanitizeState, toScenario, fromScenario, toCampaign,
   encodeHash, decodeHash, saveLocal, loadLocal, clearLocal, baseAdditions,
 } from './state.js';
 import {
@@ -79,6 +79,7 @@ const describe = (e) => (e && e.message ? e.message : String(e));
 async function main() {
   try {
     pp = await loadPackage();
+    adoptPackageDefaults(pp.scenarioDefaults());
   } catch (e) {
     status(describe(e), true);
     document.body.dataset.ready = 'error';

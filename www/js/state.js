@@ -83,6 +83,34 @@ export const DEFAULT_DROP = {
 };
 const DEPLOYMENTS = ['none', 'static-line', 'drogue-delayed'];
 
+/**
+ * Takes the package's defaults (`scenarioDefaults()`, read from the Rust types) into the page's
+ * DEFAULT_OPTIONS, DEFAULT_ERRORS and DEFAULT_CAMPAIGN: the literals above are only what the
+ * page shows if the package cannot be read, so the page and the core cannot drift. Only keys the
+ * page has, and only values of the same type (numbers finite), are taken. The page's own choices
+ * stay: the scenario seed (1; the document's default is 0) and the release-dispersion σ shown
+ * when the core leaves them to its default (null).
+ */
+export function adoptPackageDefaults(defaults) {
+  if (!isObj(defaults)) return;
+  const take = (target, src) => {
+    if (!isObj(src)) return;
+    for (const key of Object.keys(target)) {
+      const v = src[key];
+      if (typeof v === typeof target[key] && (typeof v !== 'number' || Number.isFinite(v))) target[key] = v;
+    }
+  };
+  take(DEFAULT_OPTIONS, defaults.options);
+  take(DEFAULT_ERRORS, defaults.errors);
+  take(DEFAULT_CAMPAIGN, defaults.campaign);
+  const rd = isObj(defaults.campaign) ? defaults.campaign.release_dispersion : null;
+  if (isObj(rd)) {
+    if (typeof rd.kind === 'string') DEFAULT_CAMPAIGN.release_kind = rd.kind;
+    take(DEFAULT_CAMPAIGN, { sigma_north_m: rd.sigma_north_m, sigma_east_m: rd.sigma_east_m,
+      heading_sigma_deg: rd.heading_sigma_deg, random_heading: rd.random_heading });
+  }
+}
+
 export function defaultState(presetSpec) {
   return {
     v: STATE_VERSION,
