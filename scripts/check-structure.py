@@ -34,7 +34,7 @@ LAYERS = [
     ("simulation", ["sim"]),
     ("input", ["scenario"]),
     ("application", ["api"]),
-    ("drop tools", ["drop_plan", "montecarlo"]),
+    ("drop tools", ["drop_plan", "montecarlo", "study"]),
     ("schema", ["schema"]),
     ("experiment", ["experiment"]),
     ("bindings", ["wasm"]),

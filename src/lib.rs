@@ -26,6 +26,7 @@ pub mod scenario;
 pub mod schema;
 pub mod sim;
 mod strict_json;
+pub mod study;
 pub mod wind;
 
 #[cfg(target_arch = "wasm32")]

@@ -85,6 +85,8 @@ pub struct Campaign {
     flown: usize,
     /// See [`Records::campaign`].
     fingerprint: u64,
+    /// Flies nothing, only merges shards' records ([`Campaign::collector`]).
+    collecting: bool,
 }
 
 /// Which runs a campaign flies: runs `index`, `index + count`, … (every run when `count` = 1).
@@ -186,7 +188,22 @@ impl Campaign {
             shard: Shard { index: 0, count: 1 },
             flown: 0,
             fingerprint,
+            collecting: false,
         })
+    }
+
+    /// A campaign over the scenario's own wind that flies no run itself and takes every shard's
+    /// records through [`Campaign::merge`] (what `parafoil merge` builds): once every run is
+    /// merged, it is the unsplit campaign exactly.
+    pub fn collector(prepared: Prepared, spec: CampaignSpec) -> Result<Self> {
+        let mut c = Self::new(prepared, spec)?;
+        c.collecting = true;
+        Ok(c)
+    }
+
+    /// The campaign's fingerprint ([`Records::campaign`]).
+    pub fn fingerprint(&self) -> u64 {
+        self.fingerprint
     }
 
     /// Flies only `shard`'s runs from now on. Must come before the first run.
@@ -223,6 +240,9 @@ impl Campaign {
 
     /// Number of runs in this campaign's shard.
     pub fn shard_runs(&self) -> usize {
+        if self.collecting {
+            return 0;
+        }
         let Shard { index, count } = self.shard;
         (self.spec.runs.saturating_sub(index)).div_ceil(count)
     }
@@ -269,7 +289,7 @@ impl Campaign {
                     ),
                 ));
             }
-            if r.run % count == index {
+            if !self.collecting && r.run % count == index {
                 return Err(invalid(
                     &at("run"),
                     format!(

@@ -20,7 +20,9 @@ macro_rules! outln {
 mod carp;
 mod paper;
 mod plan;
+mod shards;
 mod sim;
+mod study;
 mod wind;
 
 #[derive(Parser)]
@@ -131,9 +133,66 @@ enum Command {
         /// Switch one addition of the paper guidance, NAME=on|off (repeatable).
         #[arg(long = "guidance-option", value_name = "NAME=on|off")]
         guidance_options: Vec<String>,
+        /// Fly only shard K of N (runs K, K + N, …) and write its records to `--records`
+        /// instead of printing the report (`parafoil merge` prints it). `auto/N` takes K from
+        /// PARAFOIL_SHARD_INDEX, SLURM_ARRAY_TASK_ID (less SLURM_ARRAY_TASK_MIN) or
+        /// JOB_COMPLETION_INDEX. A records file that already holds this shard is kept (resume).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Where the shard's records go (JSON; with `--shard`, or alone for shard 0/1).
+        #[arg(long, value_name = "FILE")]
+        records: Option<PathBuf>,
         /// Print the JSON report.
         #[arg(long)]
         json: bool,
+    },
+    /// Merge the records files of a sharded campaign (`montecarlo --shard K/N --records FILE`)
+    /// or study (`study --shard K/N --records FILE`) and print its report or rows, byte for
+    /// byte the unsplit run's. Refuses a missing shard, a repeated one and one of another
+    /// campaign or study, naming the file and the runs (soundings).
+    Merge {
+        /// The records files, one per shard, in any order.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print the JSON report (a study: JSON Lines).
+        #[arg(long)]
+        json: bool,
+        /// A study's CSV goes to this file instead of stdout.
+        #[arg(long, conflicts_with = "json")]
+        csv: Option<PathBuf>,
+    },
+    /// A study over many soundings: for every sounding of every file given (Wyoming pages,
+    /// IGRA 2 station files, single soundings), the scenario with that wind: the plan's η at
+    /// the release, feasibility and a small Monte Carlo's miss statistics; one row per
+    /// sounding, CSV with units in the header (default) or JSON Lines.
+    Study {
+        /// The scenario JSON (its wind is replaced by each sounding).
+        scenario: PathBuf,
+        /// A sounding file or a directory of them (repeatable; `.md` files are left out).
+        #[arg(long, required = true)]
+        winds: Vec<PathBuf>,
+        /// Monte Carlo drops per sounding.
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Campaign seed (default: the scenario's `campaign.seed`, else 1).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Worker threads (soundings in parallel), 1 to 256 (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print JSON Lines (one object per sounding) instead of CSV.
+        #[arg(long)]
+        json: bool,
+        /// Write the CSV to this file instead of stdout.
+        #[arg(long, conflicts_with = "json")]
+        csv: Option<PathBuf>,
+        /// Only soundings K, K + N, … (`auto/N`: K from the environment, as for montecarlo);
+        /// their rows go to `--records`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Where the shard's rows go (JSON).
+        #[arg(long, value_name = "FILE")]
+        records: Option<PathBuf>,
     },
     /// The paper's Monte Carlo table (Sec. VI), side by side with other guidance kinds: per case
     /// × mode × guidance the miss statistics, heading error, along/cross split, touchdown speeds,
@@ -310,15 +369,48 @@ pub fn run() -> ExitCode {
             threads: t,
             guidance,
             guidance_options,
+            shard,
+            records,
             json,
         } => threads(t).and_then(|t| {
-            sim::montecarlo(
-                &scenario,
+            let args = sim::CampaignArgs {
                 runs,
                 seed,
+                guidance,
+                guidance_options,
+            };
+            sim::montecarlo(
+                &scenario,
+                &args,
                 t,
-                (guidance.as_deref(), &guidance_options),
+                (shard.as_deref(), records.as_deref()),
                 json,
+            )
+        }),
+        Command::Merge { files, json, csv } => shards::merge(&files, json, csv),
+        Command::Study {
+            scenario,
+            winds,
+            runs,
+            seed,
+            threads: t,
+            json,
+            csv,
+            shard,
+            records,
+        } => threads(t).and_then(|t| {
+            let output = if json {
+                study::Output::Json
+            } else {
+                study::Output::Csv(csv)
+            };
+            study::run(
+                &scenario,
+                &winds,
+                &study::StudyArgs { runs, seed },
+                t,
+                (shard.as_deref(), records.as_deref()),
+                output,
             )
         }),
         Command::Paper {

@@ -174,40 +174,124 @@ fn print_stats(s: &Statistics) {
     }
 }
 
-/// `parafoil montecarlo SCENARIO.json --runs N --seed S [--threads T] [--json]`.
-pub fn montecarlo(
-    path: &Path,
-    runs: Option<usize>,
-    seed: Option<u64>,
-    threads: usize,
-    (guidance, guidance_options): (Option<&str>, &[String]),
-    json: bool,
-) -> Result<(), Error> {
-    let mut prepared = read_scenario(path)?;
-    choose_guidance(&mut prepared.scenario, guidance, guidance_options)?;
+/// What shapes a campaign on the command line besides the scenario (recorded in every shard's
+/// records file, so that `parafoil merge` rebuilds the same campaign).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignArgs {
+    /// `--runs`.
+    pub runs: Option<usize>,
+    /// `--seed`.
+    pub seed: Option<u64>,
+    /// `--guidance`.
+    pub guidance: Option<String>,
+    /// `--guidance-option`s.
+    pub guidance_options: Vec<String>,
+}
+
+/// The campaign of a scenario document with the command line's choices; a collector (flies
+/// nothing, merges shards) when `collect`.
+pub fn build_campaign(
+    scenario_text: &str,
+    args: &CampaignArgs,
+    collect: bool,
+) -> Result<Campaign, Error> {
+    let mut prepared = api::Prepared::from_json(scenario_text)?;
+    choose_guidance(
+        &mut prepared.scenario,
+        args.guidance.as_deref(),
+        &args.guidance_options,
+    )?;
     let mut spec: CampaignSpec = prepared.scenario.campaign.unwrap_or_default();
-    if guidance.is_some() {
+    if args.guidance.is_some() {
         spec.guidance = None;
     }
-    if let Some(r) = runs {
+    if let Some(r) = args.runs {
         spec.runs = r;
     }
-    if let Some(s) = seed {
+    if let Some(s) = args.seed {
         spec.seed = s;
     }
-    let runs = spec.runs;
-    let mut campaign = Campaign::new(prepared, spec)?;
+    if collect {
+        Campaign::collector(prepared, spec)
+    } else {
+        Campaign::new(prepared, spec)
+    }
+}
+
+/// `parafoil montecarlo SCENARIO.json --runs N --seed S [--threads T] [--json]
+/// [--shard K/N --records FILE]`: with `--shard`, flies that shard's runs only and writes its
+/// records (nothing on stdout; `parafoil merge` prints the report).
+pub fn montecarlo(
+    path: &Path,
+    args: &CampaignArgs,
+    threads: usize,
+    sharding: (Option<&str>, Option<&Path>),
+    json: bool,
+) -> Result<(), Error> {
+    let text = super::read_text(
+        path,
+        parafoil_planner::scenario::MAX_SCENARIO_BYTES,
+        "scenario",
+    )?;
+    let mut campaign = build_campaign(&text, args, false)?;
+    let shard = match sharding {
+        (Some(s), Some(_)) => Some(super::shards::parse_shard(s)?),
+        (Some(_), None) => {
+            return Err(parafoil_planner::error::invalid(
+                "--records",
+                "--shard needs --records FILE, where the shard's records go",
+            ))
+        }
+        (None, _) => None,
+    };
+    if let Some(shard) = shard {
+        campaign.set_shard(shard)?;
+        if let Some(file) = sharding.1 {
+            if super::shards::already_done(file, &campaign) {
+                eprintln!(
+                    "shard {}/{}: {} already holds its records (same campaign); skipped",
+                    shard.index,
+                    shard.count,
+                    file.display()
+                );
+                return Ok(());
+            }
+        }
+    }
+    let runs = campaign.shard_runs();
     let bar = progress_bar(runs as u64, "drops");
     let start = Instant::now();
     campaign.run_parallel(threads, &|done| bar.set_position(done as u64))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed();
+    if let Some(file) = sharding.1 {
+        super::shards::write_records(file, &text, args, &campaign)?;
+    }
+    if shard.is_none() {
+        print_report(&campaign, json)?;
+    }
+    let shard = campaign.shard();
+    eprintln!(
+        "timing: {} drops (shard {}/{}) in {:.3} s on {} thread(s) ({:.2} ms per drop)",
+        runs,
+        shard.index,
+        shard.count,
+        elapsed.as_secs_f64(),
+        threads,
+        elapsed.as_secs_f64() * 1e3 / runs.max(1) as f64
+    );
+    Ok(())
+}
+
+/// The campaign's report on stdout, text or JSON (what `parafoil merge` prints too).
+pub fn print_report(campaign: &Campaign, json: bool) -> Result<(), Error> {
     let stats = campaign.statistics();
     // The nominal deployment (a priori wind, the scenario's release); each run deploys in its
     // own wind from its own release.
     let opening = campaign.prepared().drop.as_ref().map(|d| d.opening);
     if json {
-        let mut report = campaign_report(&stats, &campaign)?;
+        let mut report = campaign_report(&stats, campaign)?;
         if let (Some(o), Some(obj)) = (opening, report.as_object_mut()) {
             obj.insert("opening".into(), to_json(&o)?);
         }
@@ -231,12 +315,5 @@ pub fn montecarlo(
         }
         print_stats(&stats);
     }
-    eprintln!(
-        "timing: {} drops in {:.3} s on {} thread(s) ({:.2} ms per drop)",
-        runs,
-        elapsed.as_secs_f64(),
-        threads,
-        elapsed.as_secs_f64() * 1e3 / runs as f64
-    );
     Ok(())
 }
