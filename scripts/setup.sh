@@ -51,7 +51,12 @@ if [ ! -f node_modules/.package-lock.json ] || ! cmp -s package-lock.json node_m
   cp package-lock.json node_modules/.setup-lock
 fi
 
-# 4. Debian's Chromium and ChromeDriver (same version) for the browser tests.
+# 4. GNU parallel, the engine the campaign-shard tests (tests/cli_shards.rs) run shards on.
+if ! command -v parallel >/dev/null 2>&1; then
+  apt_install parallel
+fi
+
+# 5. Debian's Chromium and ChromeDriver (same version) for the browser tests.
 if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then
   apt_install chromium chromium-driver
 fi
