@@ -8,7 +8,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openPage as openHelperPage, ROOT, OUTPUT_DIR, settled } from './helpers.mjs';
+import { serve, launchBrowser, openFreshPage, closeChecked, ROOT, OUTPUT_DIR, settled } from './helpers.mjs';
 
 const OUT = path.join(OUTPUT_DIR, 'defaults');
 const OTX = fs.readFileSync(path.join(ROOT, 'tests/data/soundings/uwyo-otx-2021021112.html'), 'utf8');
@@ -29,22 +29,8 @@ after(async () => {
   await server?.close();
 });
 
-async function openPage() {
-  const { page, problems } = await openHelperPage(browser);
-  await page.setViewportSize({ width: 1280, height: 800 });
-  const cdp = await page.context().newCDPSession(page);
-  await cdp.send('Storage.clearDataForOrigin', { origin: new URL(server.url).origin, storageTypes: 'local_storage' });
-  await cdp.detach();
-  await page.goto(server.url);
-  await page.waitForSelector('body[data-ready="true"]');
-  await settled(page);
-  return { page, problems };
-}
-
-async function done({ page, problems }) {
-  assert.deepEqual(problems(), [], `problems: ${problems().join('\n')}`);
-  await page.close();
-}
+const openPage = () => openFreshPage(browser, server.url, { width: 1280, height: 800 });
+const done = closeChecked;
 
 /**
  * Runs `edit` and returns, per panel id, the banner text each showed when it was marked out of

@@ -10,7 +10,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openPage as openHelperPage, ROOT, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
+import { serve, launchBrowser, openFreshPage, closeChecked, ROOT, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
 
 const OUT = path.join(OUTPUT_DIR, 'drop');
 
@@ -28,22 +28,8 @@ after(async () => {
   await server?.close();
 });
 
-async function openPage() {
-  const { page, problems } = await openHelperPage(browser);
-  await page.setViewportSize({ width: 1280, height: 900 });
-  const cdp = await page.context().newCDPSession(page);
-  await cdp.send('Storage.clearDataForOrigin', { origin: new URL(server.url).origin, storageTypes: 'local_storage' });
-  await cdp.detach();
-  await page.goto(server.url);
-  await page.waitForSelector('body[data-ready="true"]');
-  await settled(page);
-  return { page, problems };
-}
-
-async function done({ page, problems }) {
-  assert.deepEqual(problems(), [], `problems: ${problems().join('\n')}`);
-  await page.close();
-}
+const openPage = () => openFreshPage(browser, server.url, { width: 1280, height: 900 });
+const done = closeChecked;
 
 const gen = (page) => page.evaluate(() => window.__parafoilTest.gen());
 

@@ -63,6 +63,30 @@ export async function openPage(browser) {
 }
 
 /**
+ * Opens `url` in a fresh page of `browser` with the page's local storage cleared (the page
+ * restores its last state from there), `width` × `height`, and waits until the page is ready
+ * and settled. Returns `{ page, problems() }`.
+ */
+export async function openFreshPage(browser, url, { width = 1280, height = 800 } = {}) {
+  const { page, problems } = await openPage(browser);
+  await page.setViewportSize({ width, height });
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Storage.clearDataForOrigin', { origin: new URL(url).origin, storageTypes: 'local_storage' });
+  await cdp.detach();
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]');
+  await settled(page);
+  return { page, problems };
+}
+
+/** Asserts that `page` logged no problem, then closes it. */
+export async function closeChecked({ page, problems }) {
+  const found = problems();
+  if (found.length) throw new Error(`problems: ${found.join('\n')}`);
+  await page.close();
+}
+
+/**
  * Records console errors, uncaught page errors and failed requests of `page`.
  * `problems()` lists them as strings: a test asserts it is empty.
  */

@@ -203,6 +203,108 @@ pub fn shard_run_list(index: usize, count: usize, runs: usize) -> String {
     }
 }
 
+/// What every merge checks of its shard files, campaigns and studies alike: one shard count, no
+/// index twice, each file holding exactly its shard's items (runs or soundings), none missing.
+pub struct ShardSet<'a> {
+    first: &'a Path,
+    count: usize,
+    total: usize,
+    /// How the items are called in messages: "run" or "sounding".
+    item: &'static str,
+    seen: BTreeMap<usize, &'a Path>,
+}
+
+impl<'a> ShardSet<'a> {
+    /// A set of `count` shards over `total` items, the first read from `first`.
+    pub fn new(first: &'a Path, count: usize, total: usize, item: &'static str) -> Self {
+        Self {
+            first,
+            count,
+            total,
+            item,
+            seen: BTreeMap::new(),
+        }
+    }
+
+    /// "runs 2, 6, …" (or "soundings …") of shard `index` of `count`.
+    pub fn list(&self, index: usize, count: usize) -> String {
+        let runs = shard_run_list(index, count, self.total);
+        if self.item == "run" {
+            runs
+        } else {
+            runs.replace("run", self.item)
+        }
+    }
+
+    /// Checks the file at `path`, shard `shard`, whose records hold `items` (each record's run or
+    /// sounding index, in order) under `field`; errors name the file and the items.
+    pub fn check(
+        &mut self,
+        path: &'a Path,
+        shard: Shard,
+        items: &[usize],
+        field: &str,
+    ) -> Result<(), Error> {
+        let name = |p: &Path| p.display().to_string();
+        let Shard { index, count } = shard;
+        let its = self.list(index, count);
+        if count != self.count {
+            return Err(invalid(
+                "records.shard.count",
+                format!(
+                    "{}: shard {index}/{count} ({its}), but {} is a shard of {}",
+                    name(path),
+                    name(self.first),
+                    self.count
+                ),
+            ));
+        }
+        if let Some(earlier) = self.seen.get(&index) {
+            return Err(invalid(
+                "records.shard.index",
+                format!(
+                    "{} repeats shard {index}/{count} of {} ({its})",
+                    name(path),
+                    name(earlier)
+                ),
+            ));
+        }
+        let expected = (index..self.total).step_by(count);
+        if items.len() != expected.len() || items.iter().zip(expected).any(|(&r, e)| r != e) {
+            return Err(invalid(
+                field,
+                format!(
+                    "{}: shard {index}/{count} must hold {its}, it holds {} records",
+                    name(path),
+                    items.len()
+                ),
+            ));
+        }
+        self.seen.insert(index, path);
+        Ok(())
+    }
+
+    /// Every shard given once: the missing ones named with their items.
+    pub fn check_complete(&self) -> Result<(), Error> {
+        let count = self.count;
+        let missing: Vec<String> = (0..count)
+            .filter(|i| !self.seen.contains_key(i))
+            .map(|i| format!("shard {i}/{count} ({})", self.list(i, count)))
+            .collect();
+        if missing.is_empty() {
+            return Ok(());
+        }
+        Err(invalid(
+            "FILES",
+            format!(
+                "missing {}: none of the {} files given holds it",
+                missing.join("; "),
+                self.seen.len()
+            ),
+        ))
+    }
+}
+
 /// Writes this shard's records to `path` (through a temporary file and a rename, so that an
 /// interrupted shard leaves no half file that a resumed run would take for done).
 pub fn write_records(
@@ -312,9 +414,7 @@ fn merge_campaign(paths: &[PathBuf], first_path: &Path, json: bool) -> Result<()
             ),
         ));
     }
-    let count = first.shard.count;
-    let runs = campaign.spec().runs;
-    let mut seen: BTreeMap<usize, &Path> = BTreeMap::new();
+    let mut shards = ShardSet::new(first_path, first.shard.count, campaign.spec().runs, "run");
     for (k, path) in paths.iter().enumerate() {
         let file = if k == 0 {
             None
@@ -339,41 +439,8 @@ fn merge_campaign(paths: &[PathBuf], first_path: &Path, json: bool) -> Result<()
                 ),
             ));
         }
-        if file.shard.count != count {
-            return Err(invalid(
-                "records.shard.count",
-                format!(
-                    "{}: shard {index}/{} ({its_runs}), but {} is a shard of {count}",
-                    name(path),
-                    file.shard.count,
-                    name(first_path)
-                ),
-            ));
-        }
-        if let Some(earlier) = seen.get(&index) {
-            return Err(invalid(
-                "records.shard.index",
-                format!(
-                    "{} repeats shard {index}/{count} of {} ({its_runs})",
-                    name(path),
-                    name(earlier)
-                ),
-            ));
-        }
-        // Exactly this shard's runs, in order (the library checks seeds, ranges, repeats).
-        let expected = (index..runs).step_by(count);
-        if file.results.len() != expected.len()
-            || file.results.iter().zip(expected).any(|(r, e)| r.run != e)
-        {
-            return Err(invalid(
-                "records.results",
-                format!(
-                    "{}: shard {index}/{count} must hold {its_runs}, it holds {} records",
-                    name(path),
-                    file.results.len()
-                ),
-            ));
-        }
+        let items: Vec<usize> = file.results.iter().map(|r| r.run).collect();
+        shards.check(path, file.shard, &items, "records.results")?;
         let records = Records {
             campaign: file.campaign,
             results: file.results.iter().map(RunResult::from).collect(),
@@ -385,21 +452,7 @@ fn merge_campaign(paths: &[PathBuf], first_path: &Path, json: bool) -> Result<()
             }
             other => other,
         })?;
-        seen.insert(index, path);
     }
-    let missing: Vec<String> = (0..count)
-        .filter(|i| !seen.contains_key(i))
-        .map(|i| format!("shard {i}/{count} ({})", shard_run_list(i, count, runs)))
-        .collect();
-    if !missing.is_empty() {
-        return Err(invalid(
-            "FILES",
-            format!(
-                "missing {}: none of the {} files given holds it",
-                missing.join("; "),
-                paths.len()
-            ),
-        ));
-    }
+    shards.check_complete()?;
     print_report(&campaign, json)
 }

@@ -3,7 +3,6 @@
 //! ([`parafoil_planner::study`]), one row per sounding, as CSV (units in the header) or JSON Lines;
 //! sharded by sounding index and merged by `parafoil merge` byte for byte.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use parafoil_planner::error::invalid;
@@ -11,6 +10,8 @@ use parafoil_planner::montecarlo::{CampaignSpec, Shard};
 use parafoil_planner::study::{self, StudySounding, CSV_HEADER};
 use parafoil_planner::wind::sounding::MAX_TEXT_BYTES;
 use parafoil_planner::Error;
+
+use super::shards::ShardSet;
 use serde::{Deserialize, Serialize};
 
 /// The format tag of a study's records file.
@@ -252,14 +253,14 @@ pub fn read_records(path: &Path) -> Result<StudyRecords, Error> {
 
 /// "soundings 2, 6, 10, …" of shard `index` of `count` over `n` soundings.
 fn shard_list(index: usize, count: usize, n: usize) -> String {
-    super::shards::shard_run_list(index, count, n).replace("run", "sounding")
+    ShardSet::new(Path::new(""), count, n, "sounding").list(index, count)
 }
 
 /// `parafoil merge` of study shards: the unsplit study's output byte for byte.
 pub fn merge(paths: &[PathBuf], output: Output) -> Result<(), Error> {
     let name = |p: &Path| p.display().to_string();
     let mut first: Option<(&Path, u64, usize, usize)> = None;
-    let mut seen: BTreeMap<usize, &Path> = BTreeMap::new();
+    let mut set: Option<ShardSet> = None;
     let mut rows: Vec<RowText> = Vec::new();
     for path in paths {
         let file = read_records(path)?;
@@ -280,59 +281,16 @@ pub fn merge(paths: &[PathBuf], output: Output) -> Result<(), Error> {
                 ),
             ));
         }
-        if count != shards {
-            return Err(invalid(
-                "records.shard.count",
-                format!(
-                    "{}: shard {index}/{count} ({its}), but {} is a shard of {shards}",
-                    name(path),
-                    name(first_path)
-                ),
-            ));
-        }
-        if let Some(earlier) = seen.get(&index) {
-            return Err(invalid(
-                "records.shard.index",
-                format!(
-                    "{} repeats shard {index}/{count} of {} ({its})",
-                    name(path),
-                    name(earlier)
-                ),
-            ));
-        }
-        let expected = (index..soundings).step_by(count);
-        if file.rows.len() != expected.len()
-            || file.rows.iter().zip(expected).any(|(r, e)| r.index != e)
-        {
-            return Err(invalid(
-                "records.rows",
-                format!(
-                    "{}: shard {index}/{count} must hold {its}, it holds {} rows",
-                    name(path),
-                    file.rows.len()
-                ),
-            ));
-        }
-        seen.insert(index, path);
+        let set =
+            set.get_or_insert_with(|| ShardSet::new(first_path, shards, soundings, "sounding"));
+        let items: Vec<usize> = file.rows.iter().map(|r| r.index).collect();
+        set.check(path, file.shard, &items, "records.rows")?;
         rows.extend(file.rows);
     }
-    let Some((_, _, soundings, count)) = first else {
+    let Some(set) = set else {
         return Err(invalid("FILES", "at least one records file is needed"));
     };
-    let missing: Vec<String> = (0..count)
-        .filter(|i| !seen.contains_key(i))
-        .map(|i| format!("shard {i}/{count} ({})", shard_list(i, count, soundings)))
-        .collect();
-    if !missing.is_empty() {
-        return Err(invalid(
-            "FILES",
-            format!(
-                "missing {}: none of the {} files given holds it",
-                missing.join("; "),
-                paths.len()
-            ),
-        ));
-    }
+    set.check_complete()?;
     rows.sort_by_key(|r| r.index);
     emit(&rows, output)
 }
