@@ -350,17 +350,23 @@ pub fn already_done(path: &Path, campaign: &Campaign) -> bool {
 }
 
 fn read_records(path: &Path) -> Result<RecordsFile, Error> {
+    read_tagged(path, FORMAT, |f: &RecordsFile| &f.format)
+}
+
+/// Reads a records file of format `format` (`format_of` reads its tag); errors name the file.
+pub fn read_tagged<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    format: &str,
+    format_of: impl Fn(&T) -> &str,
+) -> Result<T, Error> {
     let text = super::read_text(path, MAX_RECORDS_BYTES, "records")?;
-    let file: RecordsFile = serde_json::from_str(&text)
+    let file: T = serde_json::from_str(&text)
         .map_err(|e| invalid("records", format!("{}: {e}", path.display())))?;
-    if file.format != FORMAT {
+    let found = format_of(&file);
+    if found != format {
         return Err(invalid(
             "records.format",
-            format!(
-                "{}: expected {FORMAT:?}, got {:?}",
-                path.display(),
-                file.format
-            ),
+            format!("{}: expected {format:?}, got {found:?}", path.display()),
         ));
     }
     Ok(file)

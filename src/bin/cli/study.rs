@@ -235,20 +235,7 @@ fn emit(rows: &[RowText], output: Output) -> Result<(), Error> {
 
 /// Reads a study's records file (errors name it).
 pub fn read_records(path: &Path) -> Result<StudyRecords, Error> {
-    let text = super::read_text(path, 64 << 20, "records")?;
-    let file: StudyRecords = serde_json::from_str(&text)
-        .map_err(|e| invalid("records", format!("{}: {e}", path.display())))?;
-    if file.format != FORMAT {
-        return Err(invalid(
-            "records.format",
-            format!(
-                "{}: expected {FORMAT:?}, got {:?}",
-                path.display(),
-                file.format
-            ),
-        ));
-    }
-    Ok(file)
+    super::shards::read_tagged(path, FORMAT, |f: &StudyRecords| &f.format)
 }
 
 /// "soundings 2, 6, 10, …" of shard `index` of `count` over `n` soundings.
