@@ -24,7 +24,7 @@ pub use crate::scenario::campaign::{CampaignDoc, CampaignSpec, MAX_RUNS};
 /// The release dispersion is part of the campaign document ([`crate::scenario::dispersion`]);
 /// re-exported here, where it was first written.
 pub use crate::scenario::dispersion::{self, DrawnStart, LegacyRelease, ReleaseDispersion};
-pub use statistics::Statistics;
+pub use statistics::{quantile, Statistics};
 
 /// One drop of a campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -11,6 +11,11 @@
 //!
 //! Each sounding is prepared from its file's whole text and its index (`pick`): a file of n
 //! soundings is parsed n times, which is a few milliseconds per sounding against the drops' cost.
+//!
+//! With a drop plan in the scenario (`aircraft`, `run_in`) a row also holds the CARP and its
+//! window and the probability of reaching the target from the release ([`crate::drop_plan`]).
+//! Rows are selected by date and hour ([`TimeFilter`]) and summarised by month of the year and
+//! hour of the day ([`aggregates`]), the misses pooled over every landed run of the group.
 
 use core::hash::Hasher;
 use serde::Serialize;
@@ -19,6 +24,9 @@ use crate::api::{self, Prepared};
 use crate::montecarlo::{Campaign, CampaignSpec};
 use crate::scenario::Scenario;
 use crate::wind::source::WindSource;
+
+mod season;
+pub use season::{aggregates, date_hour, Aggregate, RowSummary, TimeFilter, AGGREGATE_CSV_HEADER};
 
 /// One sounding of a study's input.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -115,12 +123,27 @@ pub struct StudyRow {
     pub cep50_m: f64,
     /// Mean |final-heading error|, degrees.
     pub heading_error_mean_deg: f64,
+    /// Probability of reaching the target from the scenario's release (the reach map's
+    /// realisations, [`crate::drop_plan::ReachMapJob`]); NaN without `aircraft`.
+    pub reach_probability: f64,
+    /// CARP on the run-in, m north of the target; NaN without `run_in` or when no point of the
+    /// run-in reaches the target with the reserve.
+    pub carp_north_m: f64,
+    /// CARP, m east.
+    pub carp_east_m: f64,
+    /// Length of the release window holding the CARP (red − green light), s; NaN as the CARP.
+    pub carp_window_s: f64,
+    /// Miss distances of the landed runs, m (in run order): what the aggregates pool. Not a
+    /// column: the records of a shard carry it.
+    #[serde(skip)]
+    pub misses_m: Vec<f64>,
 }
 
 /// The CSV header: names with their units in brackets (`[1]`: dimensionless).
 pub const CSV_HEADER: &str = "index,file,pick,station,time [UTC],status,eta_release [1],feasible,\
 runs,landed,failed,unreachable_at_release,miss_mean [m],miss_p50 [m],miss_p90 [m],cep50 [m],\
-heading_error_mean [deg],error";
+heading_error_mean [deg],reach_probability [1],carp_north [m],carp_east [m],carp_window [s],\
+error";
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn csv_field(text: &str) -> String {
@@ -162,6 +185,10 @@ impl StudyRow {
             csv_number(self.miss_p90_m),
             csv_number(self.cep50_m),
             csv_number(self.heading_error_mean_deg),
+            csv_number(self.reach_probability),
+            csv_number(self.carp_north_m),
+            csv_number(self.carp_east_m),
+            csv_number(self.carp_window_s),
             csv_field(&self.error),
         ]
         .join(",")
@@ -189,6 +216,11 @@ impl StudyRow {
             miss_p90_m: f64::NAN,
             cep50_m: f64::NAN,
             heading_error_mean_deg: f64::NAN,
+            reach_probability: f64::NAN,
+            carp_north_m: f64::NAN,
+            carp_east_m: f64::NAN,
+            carp_window_s: f64::NAN,
+            misses_m: Vec::new(),
         }
     }
 }
@@ -211,15 +243,22 @@ pub fn study_row(
     };
     let flown = Prepared::new(scenario).and_then(|prepared| {
         let plan = api::plan(&prepared)?;
+        let drop_plan = drop_plan_of(&prepared)?;
         let mut campaign = Campaign::new(prepared, spec)?;
         campaign.step(spec.runs);
-        Ok((plan, campaign))
+        Ok((plan, drop_plan, campaign))
     });
-    let (plan, campaign) = match flown {
+    let (plan, drop_plan, campaign) = match flown {
         Ok(f) => f,
         Err(e) => return StudyRow::not_flown(sounding, &e),
     };
     let s = campaign.statistics();
+    let misses_m = campaign
+        .results()
+        .iter()
+        .filter(|r| !r.failed)
+        .map(|r| r.miss_m)
+        .collect();
     StudyRow {
         sounding: sounding.clone(),
         status: "ok".into(),
@@ -235,7 +274,50 @@ pub fn study_row(
         miss_p90_m: s.miss_p90_m,
         cep50_m: s.cep50_m,
         heading_error_mean_deg: s.heading_error_mean_deg,
+        reach_probability: drop_plan.reach_probability,
+        carp_north_m: drop_plan.carp[0],
+        carp_east_m: drop_plan.carp[1],
+        carp_window_s: drop_plan.carp[2],
+        misses_m,
     }
+}
+
+/// The drop-plan columns of a row: probability of reach at the release, CARP north/east and its
+/// window's length (NaN where the scenario has no `aircraft` / `run_in`, or no CARP).
+struct DropPlanColumns {
+    reach_probability: f64,
+    carp: [f64; 3],
+}
+
+fn drop_plan_of(prepared: &Prepared) -> crate::Result<DropPlanColumns> {
+    let s = &prepared.scenario;
+    let reach_probability = if s.aircraft.is_some() {
+        let job = crate::drop_plan::ReachMapJob::new(prepared, None)?;
+        job.probability_at(glam::DVec2::new(s.release.north_m, s.release.east_m))
+    } else {
+        f64::NAN
+    };
+    let mut carp = [f64::NAN; 3];
+    if s.run_in.is_some() {
+        let out = crate::drop_plan::carp(prepared)?;
+        if let Some(c) = out.carp {
+            carp[0] = c.point.north_m;
+            carp[1] = c.point.east_m;
+            // The window holding the CARP (the CARP lies in one by construction).
+            let t = c.point.time_s;
+            if let Some(w) = out
+                .windows
+                .iter()
+                .find(|w| w.green.point.time_s <= t && t <= w.red.point.time_s)
+            {
+                carp[2] = w.duration_s;
+            }
+        }
+    }
+    Ok(DropPlanColumns {
+        reach_probability,
+        carp,
+    })
 }
 
 /// FNV-1a over the given parts (each length-prefixed), masked to 53 bits: what tells one
@@ -259,6 +341,6 @@ mod tests {
         assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
         assert_eq!(csv_number(f64::NAN), "");
         assert_eq!(csv_number(1.23456), "1.235");
-        assert_eq!(CSV_HEADER.split(',').count(), 18);
+        assert_eq!(CSV_HEADER.split(',').count(), 22);
     }
 }

@@ -437,3 +437,195 @@ fn a_study_over_every_sounding_writes_one_csv_row_each_and_merges_from_gnu_paral
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_study_selected_by_date_and_hour_gives_drop_plan_columns_and_aggregates_that_merge_exactly() {
+    ensure_parallel();
+    let dir = work_dir("study-season");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // A scenario with an aircraft and a run-in: the CARP and reach columns are filled.
+    let scenario = root.join("examples/drop-static-line.json");
+    let soundings = root.join("tests/data/soundings");
+    let base = [
+        "study",
+        s(&scenario),
+        "--winds",
+        s(&soundings),
+        "--runs",
+        "2",
+        "--threads",
+        "2",
+        "--from",
+        "2013-05-01",
+        "--to",
+        "2021-02-28",
+        "--hours",
+        "00,12",
+    ];
+    let (csv_path, agg_path) = (dir.join("rows.csv"), dir.join("agg.csv"));
+    ok(
+        parafoil(
+            &[
+                &base[..],
+                &["--csv", s(&csv_path), "--aggregates", s(&agg_path)],
+            ]
+            .concat(),
+        ),
+        "study --aggregates",
+    );
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let agg = std::fs::read_to_string(&agg_path).unwrap();
+
+    // The soundings the selection should keep, counted from the parser's own listing.
+    let mut expected = 0;
+    for entry in std::fs::read_dir(&soundings).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        for sounding in parafoil_planner::wind::sounding::list_soundings(&text).unwrap() {
+            let t = sounding.time.unwrap_or_default();
+            let day = t.get(..10).unwrap_or("");
+            let hour = t.get(11..13).unwrap_or("");
+            if ("2013-05-01"..="2021-02-28").contains(&day) && (hour == "00" || hour == "12") {
+                expected += 1;
+            }
+        }
+    }
+    let mut lines = csv.lines();
+    let header = csv_fields(lines.next().unwrap());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines.map(csv_fields).collect();
+    assert!(
+        expected > 10,
+        "the selection keeps a season's worth: {expected}"
+    );
+    assert_eq!(rows.len(), expected, "one row per kept sounding");
+    let num = |r: &Vec<String>, c: &str| r[col(c)].parse::<f64>().unwrap_or(f64::NAN);
+    let mut with_carp = 0;
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(
+            r[col("index")],
+            i.to_string(),
+            "indexed over the kept soundings"
+        );
+        let t = &r[col("time [UTC]")];
+        assert!(("2013-05-01".."2021-03-01").contains(&t.as_str()), "{t}");
+        assert!(t[11..13] == *"00" || t[11..13] == *"12", "{t}");
+        if r[col("status")] != "ok" {
+            continue;
+        }
+        let p = num(r, "reach_probability [1]");
+        assert!((0.0..=1.0).contains(&p), "{r:?}");
+        let window = num(r, "carp_window [s]");
+        if num(r, "carp_north [m]").is_finite() {
+            with_carp += 1;
+            assert!(num(r, "carp_east [m]").is_finite() && window > 0.0, "{r:?}");
+        } else {
+            assert!(r[col("carp_window [s]")].is_empty(), "{r:?}");
+        }
+    }
+    assert!(
+        with_carp * 2 > rows.len(),
+        "most kept soundings have a CARP"
+    );
+
+    // Aggregates: all, then months, then hours; each group's counts are its rows'.
+    let mut agg_lines = agg.lines();
+    let agg_header = csv_fields(agg_lines.next().unwrap());
+    let acol = |name: &str| agg_header.iter().position(|h| h == name).unwrap();
+    let groups: Vec<Vec<String>> = agg_lines.map(csv_fields).collect();
+    assert_eq!(groups[0][..2], ["all", "all"]);
+    let rows_of = |group: &str, key: &str| -> Vec<&Vec<String>> {
+        rows.iter()
+            .filter(|r| {
+                let t = &r[col("time [UTC]")];
+                match group {
+                    "month" => t[5..7] == *key,
+                    "hour" => t[11..13] == *key,
+                    _ => true,
+                }
+            })
+            .collect()
+    };
+    let mut months = 0;
+    for g in &groups {
+        let members = rows_of(&g[0], &g[1]);
+        let sum = |c: &str| -> usize {
+            members
+                .iter()
+                .map(|r| r[col(c)].parse::<usize>().unwrap())
+                .sum()
+        };
+        assert_eq!(g[acol("soundings")], members.len().to_string(), "{g:?}");
+        let feasible = members
+            .iter()
+            .filter(|r| r[col("feasible")] == "true")
+            .count();
+        assert_eq!(g[acol("feasible")], feasible.to_string(), "{g:?}");
+        assert_eq!(g[acol("landed")], sum("landed").to_string(), "{g:?}");
+        let (c50, c90): (f64, f64) = (
+            g[acol("cep50 [m]")].parse().unwrap(),
+            g[acol("cep90 [m]")].parse().unwrap(),
+        );
+        assert!(c50 <= c90, "{g:?}");
+        if g[0] == "month" {
+            months += members.len();
+        }
+        if g[0] == "hour" {
+            assert!(g[1] == "00" || g[1] == "12", "{g:?}");
+        }
+    }
+    assert_eq!(
+        months,
+        rows.len(),
+        "the months partition the kept soundings"
+    );
+
+    // Four shards through GNU parallel, merged: rows and aggregates byte for byte.
+    let quoted: Vec<String> = base.iter().map(|a| format!("'{a}'")).collect();
+    run_parallel(&format!(
+        "{BIN} {} --shard {{}}/4 --records {}/{{}}.json",
+        quoted.join(" "),
+        s(&dir)
+    ));
+    let merged_agg = dir.join("merged-agg.csv");
+    let shard = |k: usize| dir.join(format!("{k}.json")).to_str().unwrap().to_string();
+    let merged = ok(
+        parafoil(&[
+            "merge",
+            &shard(3),
+            &shard(1),
+            &shard(0),
+            &shard(2),
+            "--aggregates",
+            s(&merged_agg),
+        ]),
+        "merge study --aggregates",
+    );
+    assert_eq!(merged, csv);
+    assert_eq!(std::fs::read_to_string(&merged_agg).unwrap(), agg);
+    // A selection that keeps nothing is refused, naming it.
+    let err = refused(&[
+        "study",
+        s(&scenario),
+        "--winds",
+        s(&soundings),
+        "--from",
+        "1990-01-01",
+        "--to",
+        "1990-12-31",
+    ]);
+    assert!(err.contains("--from") && err.contains("keep none"), "{err}");
+    let err = refused(&[
+        "study",
+        s(&scenario),
+        "--winds",
+        s(&soundings),
+        "--hours",
+        "25",
+    ]);
+    assert!(err.contains("--hours"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -24,17 +24,8 @@ pub const BLOCK: usize = 100;
 /// Heading error above which a landing counts as off the wind in `share_over_30_deg`, degrees.
 pub const HEADING_ERROR_LIMIT_DEG: f64 = 30.0;
 
-/// The `q`-quantile (0 ≤ q ≤ 1) of `sorted` (ascending) by linear interpolation between order
-/// statistics; NaN when empty.
-pub fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
-    let i = libm::floor(pos) as usize;
-    let j = (i + 1).min(sorted.len() - 1);
-    sorted[i] + (sorted[j] - sorted[i]) * (pos - i as f64)
-}
+/// The quantile the campaign statistics use (one definition for both).
+pub use crate::montecarlo::quantile;
 
 fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(f64::total_cmp);

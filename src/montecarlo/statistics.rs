@@ -50,9 +50,13 @@ pub struct Statistics {
     pub landing_covariance_m2: [f64; 3],
 }
 
-/// Quantile by linear interpolation between order statistics (`sorted` ascending, non-empty).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let pos = q * (sorted.len() - 1) as f64;
+/// The `q`-quantile (0 ≤ q ≤ 1) of `sorted` (ascending) by linear interpolation between order
+/// statistics; NaN when empty.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
     let i = libm::floor(pos) as usize;
     let j = (i + 1).min(sorted.len() - 1);
     sorted[i] + (sorted[j] - sorted[i]) * (pos - i as f64)

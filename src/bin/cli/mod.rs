@@ -160,6 +160,9 @@ enum Command {
         /// A study's CSV goes to this file instead of stdout.
         #[arg(long, conflicts_with = "json")]
         csv: Option<PathBuf>,
+        /// A study's aggregates by month and hour (CSV) go to this file.
+        #[arg(long, value_name = "FILE")]
+        aggregates: Option<PathBuf>,
     },
     /// A study over many soundings: for every sounding of every file given (Wyoming pages,
     /// IGRA 2 station files, single soundings), the scenario with that wind: the plan's η at
@@ -186,6 +189,21 @@ enum Command {
         /// Write the CSV to this file instead of stdout.
         #[arg(long, conflicts_with = "json")]
         csv: Option<PathBuf>,
+        /// Write the aggregates (all soundings, each month of the year, each hour of the day:
+        /// feasible share, CEP50/CEP90 of the pooled landings, mean probability of reach) as
+        /// CSV to this file.
+        #[arg(long, value_name = "FILE")]
+        aggregates: Option<PathBuf>,
+        /// Only soundings on or after this day, YYYY-MM-DD (UTC, the soundings' own times).
+        #[arg(long, value_name = "DATE")]
+        from: Option<String>,
+        /// Only soundings on or before this day, YYYY-MM-DD.
+        #[arg(long, value_name = "DATE")]
+        to: Option<String>,
+        /// Only soundings at these hours of the day, UTC (`00,12`; the hour written in the
+        /// sounding's time: a launch at 11:04 is hour 11).
+        #[arg(long, value_name = "HH,HH")]
+        hours: Option<String>,
         /// Only soundings K, K + N, … (`auto/N`: K from the environment, as for montecarlo);
         /// their rows go to `--records`.
         #[arg(long, value_name = "K/N")]
@@ -387,7 +405,12 @@ pub fn run() -> ExitCode {
                 json,
             )
         }),
-        Command::Merge { files, json, csv } => shards::merge(&files, json, csv),
+        Command::Merge {
+            files,
+            json,
+            csv,
+            aggregates,
+        } => shards::merge(&files, json, csv, aggregates),
         Command::Study {
             scenario,
             winds,
@@ -396,10 +419,19 @@ pub fn run() -> ExitCode {
             threads: t,
             json,
             csv,
+            aggregates,
+            from,
+            to,
+            hours,
             shard,
             records,
         } => threads(t).and_then(|t| {
-            let output = if json {
+            let filter = parafoil_planner::study::TimeFilter::parse(
+                from.as_deref(),
+                to.as_deref(),
+                hours.as_deref(),
+            )?;
+            let rows = if json {
                 study::Output::Json
             } else {
                 study::Output::Csv(csv)
@@ -407,10 +439,10 @@ pub fn run() -> ExitCode {
             study::run(
                 &scenario,
                 &winds,
-                &study::StudyArgs { runs, seed },
+                &study::StudyArgs { runs, seed, filter },
                 t,
                 (shard.as_deref(), records.as_deref()),
-                output,
+                study::Outputs { rows, aggregates },
             )
         }),
         Command::Paper {

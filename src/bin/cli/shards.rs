@@ -378,9 +378,15 @@ struct Tag {
     format: String,
 }
 
-/// `parafoil merge FILES… [--json | --csv FILE]`: the report of the campaign, or the output of
-/// the study, that the files' shards make up (the first file's format tag says which).
-pub fn merge(paths: &[PathBuf], json: bool, csv: Option<PathBuf>) -> Result<(), Error> {
+/// `parafoil merge FILES… [--json | --csv FILE] [--aggregates FILE]`: the report of the
+/// campaign, or the output of the study, that the files' shards make up (the first file's format
+/// tag says which).
+pub fn merge(
+    paths: &[PathBuf],
+    json: bool,
+    csv: Option<PathBuf>,
+    aggregates: Option<PathBuf>,
+) -> Result<(), Error> {
     let Some(first_path) = paths.first() else {
         return Err(invalid("FILES", "at least one records file is needed"));
     };
@@ -393,7 +399,17 @@ pub fn merge(paths: &[PathBuf], json: bool, csv: Option<PathBuf>) -> Result<(), 
         } else {
             super::study::Output::Csv(csv)
         };
-        return super::study::merge(paths, output);
+        let outputs = super::study::Outputs {
+            rows: output,
+            aggregates,
+        };
+        return super::study::merge(paths, outputs);
+    }
+    if aggregates.is_some() {
+        return Err(invalid(
+            "--aggregates",
+            "a campaign's report has no aggregates; --aggregates is for a study",
+        ));
     }
     if csv.is_some() {
         return Err(invalid(

@@ -1,13 +1,14 @@
-//! `parafoil study SCENARIO --winds DIR_OR_FILE… [--runs N] [--csv FILE|--json]
-//! [--shard K/N --records FILE]`: the scenario in every sounding of the given files
-//! ([`parafoil_planner::study`]), one row per sounding, as CSV (units in the header) or JSON Lines;
-//! sharded by sounding index and merged by `parafoil merge` byte for byte.
+//! `parafoil study SCENARIO --winds DIR_OR_FILE… [--from DATE] [--to DATE] [--hours 00,12]
+//! [--runs N] [--csv FILE|--json] [--aggregates FILE] [--shard K/N --records FILE]`: the scenario
+//! in every sounding of the given files ([`parafoil_planner::study`]), one row per sounding, as
+//! CSV (units in the header) or JSON Lines, and the aggregates by month and hour as CSV; sharded
+//! by sounding index and merged by `parafoil merge` byte for byte.
 
 use std::path::{Path, PathBuf};
 
 use parafoil_planner::error::invalid;
 use parafoil_planner::montecarlo::{CampaignSpec, Shard};
-use parafoil_planner::study::{self, StudySounding, CSV_HEADER};
+use parafoil_planner::study::{self, RowSummary, StudySounding, TimeFilter, CSV_HEADER};
 use parafoil_planner::wind::sounding::MAX_TEXT_BYTES;
 use parafoil_planner::Error;
 
@@ -23,6 +24,8 @@ pub struct StudyArgs {
     pub runs: usize,
     /// Campaign seed (default the scenario's, else 1).
     pub seed: Option<u64>,
+    /// Which soundings by date and hour.
+    pub filter: TimeFilter,
 }
 
 /// Where the output goes.
@@ -31,6 +34,14 @@ pub enum Output {
     Csv(Option<PathBuf>),
     /// JSON Lines on stdout.
     Json,
+}
+
+/// The rows' output and, optionally, the aggregates' CSV file.
+pub struct Outputs {
+    /// The rows.
+    pub rows: Output,
+    /// The aggregates by month and hour ([`study::aggregates`]) go to this file.
+    pub aggregates: Option<PathBuf>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -45,13 +56,15 @@ pub struct StudyRecords {
     rows: Vec<RowText>,
 }
 
-/// One row as its output text (so that a merge reproduces it byte for byte).
+/// One row as its output text (so that a merge reproduces it byte for byte) and what the
+/// aggregates need of it.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RowText {
     index: usize,
     csv: String,
     json: String,
+    summary: RowSummary,
 }
 
 /// The files of `--winds`: a directory's files (sorted, `.md` and hidden ones left out), or the
@@ -87,7 +100,7 @@ pub fn run(
     args: &StudyArgs,
     threads: usize,
     sharding: (Option<&str>, Option<&Path>),
-    output: Output,
+    output: Outputs,
 ) -> Result<(), Error> {
     use rayon::prelude::*;
     let scenario_text = super::read_text(
@@ -108,6 +121,7 @@ pub fn run(
         FORMAT.into(),
         scenario_text.clone().into_bytes(),
         spec_json.into_bytes(),
+        args.filter.canonical().into_bytes(),
     ];
     let mut texts: Vec<String> = Vec::new();
     let mut soundings: Vec<(usize, StudySounding)> = Vec::new();
@@ -131,6 +145,26 @@ pub fn run(
     }
     if soundings.is_empty() {
         return Err(invalid("--winds", "no soundings in the files given"));
+    }
+    // The selection by date and hour, then the kept soundings indexed afresh (the shards and the
+    // rows' `index` are over what the study flies).
+    let listed = soundings.len();
+    soundings.retain(|(_, s)| args.filter.admits(&s.time));
+    for (k, (_, s)) in soundings.iter_mut().enumerate() {
+        s.index = k;
+    }
+    if listed != soundings.len() {
+        eprintln!(
+            "study: {} of {listed} soundings kept by --from/--to/--hours (soundings without a \
+             time are left out by any selection)",
+            soundings.len()
+        );
+    }
+    if soundings.is_empty() {
+        return Err(invalid(
+            "--from",
+            format!("--from/--to/--hours keep none of the {listed} soundings"),
+        ));
     }
     let fingerprint = study::fingerprint(parts.iter().map(Vec::as_slice));
     let shard = match sharding {
@@ -175,6 +209,7 @@ pub fn run(
                     index: s.index,
                     csv: row.csv_line(),
                     json: row.json_line(),
+                    summary: RowSummary::of(&row),
                 }
             })
             .collect()
@@ -203,8 +238,20 @@ pub fn run(
     emit(&rows, output)
 }
 
-/// The rows, CSV (with the header) or JSON Lines.
-fn emit(rows: &[RowText], output: Output) -> Result<(), Error> {
+/// The rows, CSV (with the header) or JSON Lines, and the aggregates' CSV.
+fn emit(rows: &[RowText], outputs: Outputs) -> Result<(), Error> {
+    if let Some(file) = &outputs.aggregates {
+        let summaries: Vec<RowSummary> = rows.iter().map(|r| r.summary.clone()).collect();
+        let mut text = String::from(study::AGGREGATE_CSV_HEADER);
+        text.push('\n');
+        for a in study::aggregates(&summaries) {
+            text.push_str(&a.csv_line());
+            text.push('\n');
+        }
+        std::fs::write(file, text)
+            .map_err(|e| invalid("--aggregates", format!("{}: {e}", file.display())))?;
+    }
+    let output = outputs.rows;
     let mut text = String::new();
     match &output {
         Output::Json => {
@@ -244,7 +291,7 @@ fn shard_list(index: usize, count: usize, n: usize) -> String {
 }
 
 /// `parafoil merge` of study shards: the unsplit study's output byte for byte.
-pub fn merge(paths: &[PathBuf], output: Output) -> Result<(), Error> {
+pub fn merge(paths: &[PathBuf], output: Outputs) -> Result<(), Error> {
     let name = |p: &Path| p.display().to_string();
     let mut first: Option<(&Path, u64, usize, usize)> = None;
     let mut set: Option<ShardSet> = None;
