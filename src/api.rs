@@ -60,7 +60,8 @@ pub struct Prepared {
 
 impl Prepared {
     /// Validates and prepares a scenario.
-    pub fn new(scenario: Scenario) -> Result<Self> {
+    pub fn new(mut scenario: Scenario) -> Result<Self> {
+        scenario.resolve_positions()?;
         scenario.validate()?;
         let canopy = scenario.canopy.build()?;
         let (wind, wind_report, wind_adjustment) = planning_wind(&scenario)?;

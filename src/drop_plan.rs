@@ -20,20 +20,10 @@ use crate::frames::PlanningFrame;
 use crate::model::canopy::Canopy;
 use crate::planning::carp::{self, CarpResult, RunIn, TrackPoint};
 use crate::planning::reach::{self, ReachMapSpec, ReachSetup, Realisation, Segment};
-use crate::scenario::TargetLocation;
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
-/// A local tangent-plane position → (latitude, longitude) degrees, about the target
-/// (equirectangular, spherical Earth of [`crate::model::atmosphere::EARTH_RADIUS`]: metre-level
-/// within tens of kilometres).
-pub fn lat_lon(target: &TargetLocation, north_east: DVec2) -> (f64, f64) {
-    let r = crate::model::atmosphere::EARTH_RADIUS;
-    let lat = target.latitude_deg + crate::frames::rad_to_deg(north_east.x / r);
-    let coslat = libm::cos(crate::frames::deg_to_rad(target.latitude_deg)).max(1e-6);
-    let lon = target.longitude_deg + crate::frames::rad_to_deg(north_east.y / (r * coslat));
-    (lat, lon)
-}
+pub use crate::scenario::geo::lat_lon;
 
 fn require(prepared: &Prepared, what: &str) -> Result<DropConfig> {
     prepared.drop.clone().ok_or_else(|| {

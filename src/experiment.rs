@@ -502,12 +502,7 @@ pub fn case_scenario(case: &PaperCase, wind: &WindProfile, release_m: f64) -> Sc
         wind_speed_cap_rule: Default::default(),
         target: None,
         final_heading_deg: None,
-        release: Release {
-            north_m: 0.0,
-            east_m: 0.0,
-            altitude_agl_m: release_m,
-            heading_deg: 0.0,
-        },
+        release: Release::at(0.0, 0.0, release_m, 0.0),
         guidance: GuidanceKind::Paper,
         guidance_options: Default::default(),
         longitudinal_control: true,

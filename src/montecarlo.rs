@@ -688,8 +688,7 @@ impl Campaign {
         }
         let d = self.draw(run);
         let mut s = self.prepared.scenario.clone();
-        s.release.north_m = d.release.x;
-        s.release.east_m = d.release.y;
+        s.release.move_to(d.release.x, d.release.y);
         s.release.heading_deg = d.heading_deg;
         s.errors = crate::scenario::Dispersions {
             navigation: self.spec.navigation,

@@ -19,6 +19,7 @@ pub const MAX_SCENARIO_BYTES: usize = 8 * 1024 * 1024;
 pub mod campaign;
 mod de;
 pub mod dispersion;
+pub mod geo;
 
 /// The canopy: a preset, optionally with some fields overridden, or a full specification.
 /// Read field by field (`de.rs`): an unknown field, a canopy field beside `preset`, or a value
@@ -98,18 +99,40 @@ pub struct TargetLocation {
     pub elevation_m: Option<f64>,
 }
 
-/// The release: where, how high and which way the canopy starts.
+/// The release: where, how high and which way the canopy starts. The point is given one way:
+/// `north_m`/`east_m`, `latitude_deg`/`longitude_deg` (with `target`), or
+/// `bearing_deg`/`distance_m` from the target ([`geo::resolve_release`] fills north/east).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
 #[serde(deny_unknown_fields)]
 pub struct Release {
     /// Release point north of the target, m (ground frame).
+    #[serde(default = "unset")]
     pub north_m: f64,
     /// Release point east of the target, m.
+    #[serde(default = "unset")]
     pub east_m: f64,
+    /// Release point latitude, degrees north (instead of `north_m`/`east_m`; needs `target`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latitude_deg: Option<f64>,
+    /// Release point longitude, degrees east.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub longitude_deg: Option<f64>,
+    /// True bearing from the target to the release point, degrees (with `distance_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bearing_deg: Option<f64>,
+    /// Distance from the target to the release point, m (with `bearing_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance_m: Option<f64>,
     /// Release height above the target's ground, m.
     pub altitude_agl_m: f64,
     /// Initial heading, degrees true.
     pub heading_deg: f64,
+}
+
+/// A release coordinate the document did not give (resolved or refused by
+/// [`geo::resolve_release`]).
+fn unset() -> f64 {
+    f64::NAN
 }
 
 impl Default for Release {
@@ -117,9 +140,40 @@ impl Default for Release {
         Self {
             north_m: -300.0,
             east_m: -200.0,
+            latitude_deg: None,
+            longitude_deg: None,
+            bearing_deg: None,
+            distance_m: None,
             altitude_agl_m: 600.0,
             heading_deg: 0.0,
         }
+    }
+}
+
+impl Release {
+    /// A release at `north_m`/`east_m` (no geographic form).
+    pub fn at(north_m: f64, east_m: f64, altitude_agl_m: f64, heading_deg: f64) -> Self {
+        Self {
+            north_m,
+            east_m,
+            altitude_agl_m,
+            heading_deg,
+            ..Self::default()
+        }
+    }
+
+    /// Moves the release point to `north_m`/`east_m`, dropping any geographic form (which
+    /// would no longer agree).
+    pub fn move_to(&mut self, north_m: f64, east_m: f64) {
+        *self = Self {
+            north_m,
+            east_m,
+            latitude_deg: None,
+            longitude_deg: None,
+            bearing_deg: None,
+            distance_m: None,
+            ..*self
+        };
     }
 }
 
@@ -542,7 +596,7 @@ impl Scenario {
             });
         }
         let mut de = serde_json::Deserializer::from_str(text);
-        let scenario: Scenario = serde_path_to_error::deserialize(&mut de)
+        let mut scenario: Scenario = serde_path_to_error::deserialize(&mut de)
             .map_err(|e| crate::error::json_error("", e))?;
         // Text after the document (`{…} trailing`) is an error, not ignored.
         de.end().map_err(|e| Error::Json {
@@ -551,6 +605,7 @@ impl Scenario {
             column: Some(e.column()),
             message: "text after the end of the document".into(),
         })?;
+        scenario.resolve_positions()?;
         scenario.validate()?;
         Ok(scenario)
     }
@@ -588,6 +643,12 @@ impl Scenario {
                 Ok(std::borrow::Cow::Owned(wind))
             }
         }
+    }
+
+    /// Fills the release's north/east from a latitude/longitude or bearing/distance form
+    /// ([`geo::resolve_release`]); [`Self::from_json`] and [`crate::api::Prepared::new`] call it.
+    pub fn resolve_positions(&mut self) -> Result<()> {
+        geo::resolve_release(&mut self.release, self.target.as_ref())
     }
 
     /// Validates every numeric field, naming the one at fault.
