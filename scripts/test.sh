@@ -5,7 +5,8 @@
 #   native tests, optimised (--profile fast: one native build serves every test, the 1,000-case
 #   planner acceptance gates, the experiment protocol tests and the 2,000-case property test
 #   among them; `cargo test` in the dev profile skips the gates) · wasm tests in Node · wasm
-#   tests in headless Chromium · package build · npm consumer test and the page's unit tests (tests/js/) · packaging tests (the tarball in fresh
+#   tests in headless Chromium · package build · npm consumer test, the page's unit tests (tests/js/) and its type check (`// @ts-check`
+#   modules under tsc --noEmit -p www/jsconfig.json) · packaging tests (the tarball in fresh
 #   bundler, Node and TypeScript projects) · browser e2e test.
 # The structure check needs only python3 and runs first; then scripts/setup.sh (quick when
 # everything is installed).
@@ -40,7 +41,7 @@ STAGES=(
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"
-  "npm consumer test + page unit tests|node --test tests/consumer/consumer.test.mjs tests/js/*.test.mjs"
+  "npm consumer test + page unit tests + page type check (tsc over www/js, types from pkg/web)|node --test tests/consumer/consumer.test.mjs tests/js/*.test.mjs && node_modules/.bin/tsc --noEmit -p www/jsconfig.json"
   "packaging tests (bundlers + Node + tsc)|bash tests/packaging/run.sh"
   "browser e2e test|node --test tests/e2e/*.test.mjs"
 )

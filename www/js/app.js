@@ -1,7 +1,8 @@
+// @ts-check
 // The page: state, persistence (localStorage + URL hash), wiring of inputs, views, exports and the
 // Monte Carlo panel to the wasm package.
 
-import { h, $, replaceChildren, fmt, markStale } from './dom.js';
+import { h, $, replaceChildren, fmt, markStale, $button, $input, $select, $textarea } from './dom.js';
 import { loadPackage } from './pkg.js';
 import { Plot } from './plot.js';
 import * as units from './units.js';
@@ -188,9 +189,13 @@ function makePlots() {
 
 // ---- wiring -----------------------------------------------------------------------------------
 
+/** The radio buttons of group `name`. @returns {HTMLInputElement[]} */
 function radios(name) {
-  return [...document.querySelectorAll(`input[name="${name}"]`)];
+  return [.../** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll(`input[name="${name}"]`))];
 }
+
+/** The form control an input or change event came from. @param {Event} e */
+const inputOf = (e) => /** @type {HTMLInputElement} */ (e.target);
 
 function wire() {
   const exports = exportActions({
@@ -201,7 +206,7 @@ function wire() {
   for (const r of radios('unit-speed')) r.addEventListener('change', () => setUnits({ speed: r.value }));
 
   $('canopy-preset').addEventListener('change', (e) => {
-    const id = e.target.value;
+    const id = inputOf(e).value;
     state.canopy.preset = id;
     if (presets.has(id)) state.canopy.spec = { ...presets.get(id) };
     refreshInputs(state);
@@ -217,7 +222,7 @@ function wire() {
     });
   }
   $('wind-text').addEventListener('input', (e) => {
-    const text = e.target.value;
+    const text = inputOf(e).value;
     if (text.length > MAX_TEXT_CHARS) {
       setWindError(`The sounding is longer than ${MAX_TEXT_CHARS} characters.`);
       return;
@@ -230,14 +235,14 @@ function wire() {
     });
   });
   $('wind-file').addEventListener('change', async (e) => {
-    const file = e.target.files?.[0];
+    const file = inputOf(e).files?.[0];
     if (!file) return;
     if (file.size > MAX_TEXT_CHARS) {
       setWindError(`${file.name}: larger than ${MAX_TEXT_CHARS} bytes.`);
       return;
     }
     const text = await file.text();
-    $('wind-text').value = text;
+    $textarea('wind-text').value = text;
     state.wind.text = text;
     state.wind.pick = 0;
     state.wind.kind = 'sounding';
@@ -247,12 +252,12 @@ function wire() {
     changed('wind.text');
   });
   $('wind-pick').addEventListener('change', (e) => {
-    state.wind.pick = Number(e.target.value) || 0;
+    state.wind.pick = Number(inputOf(e).value) || 0;
     parseWindNow();
     changed('wind.pick');
   });
   $('wind-table-text').addEventListener('input', (e) => {
-    const levels = parseTable(e.target.value);
+    const levels = parseTable(inputOf(e).value);
     if (levels) {
       state.wind.levels = levels;
       if (!levels.length) setWindError('Table: enter at least one level (height m AGL, from °, speed m/s).');
@@ -274,14 +279,14 @@ function wire() {
     });
   }
   $('guidance').addEventListener('change', (e) => {
-    state.guidance = e.target.value;
+    state.guidance = inputOf(e).value;
     // Paper and adaptive differ only in their additions: choosing one sets them all.
     state.additions = baseAdditions(state.guidance);
     refreshInputs(state);
     changed('guidance');
   });
   $('wind-cap-rule').addEventListener('change', (e) => {
-    state.wind_speed_cap_rule = e.target.value;
+    state.wind_speed_cap_rule = inputOf(e).value;
     changed('wind_speed_cap_rule');
   });
 
@@ -290,21 +295,21 @@ function wire() {
   $('scenario-form').addEventListener('submit', (e) => e.preventDefault());
 
   $('track-wind-fixed').addEventListener('change', (e) => {
-    state.view.windFixed = e.target.checked;
+    state.view.windFixed = inputOf(e).checked;
     drawTrack();
     persistSoon();
   });
   $('altitude-axis').addEventListener('change', (e) => {
-    state.view.altitudeAxis = e.target.value;
+    state.view.altitudeAxis = inputOf(e).value;
     drawAltitude();
     persistSoon();
   });
   $('wind-view').addEventListener('change', (e) => {
-    state.view.windView = e.target.value;
+    state.view.windView = inputOf(e).value;
     drawWind();
     persistSoon();
   });
-  for (const b of document.querySelectorAll('[data-zoom]')) {
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('[data-zoom]'))) {
     b.addEventListener('click', () => {
       const z = b.dataset.zoom;
       if (z === 'in') plots.track.zoom(1.25);
@@ -312,11 +317,11 @@ function wire() {
       else plots.track.resetView();
     });
   }
-  for (const b of document.querySelectorAll('[data-png]')) {
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('[data-png]'))) {
     b.addEventListener('click', () => exports.png(b.dataset.png));
   }
   $('map-res').addEventListener('change', (e) => {
-    state.map.resolution = Number(e.target.value);
+    state.map.resolution = Number(inputOf(e).value);
     persistSoon();
     computeMap();
   });
@@ -379,15 +384,15 @@ function refreshRadios() {
 
 function refreshAll() {
   refreshRadios();
-  $('canopy-preset').value = presets.has(state.canopy.preset) ? state.canopy.preset : 'custom';
-  $('guidance').value = state.guidance;
-  $('wind-text').value = state.wind.text;
-  $('wind-table-text').value = state.wind.levels.map((l) => `${l.height_agl_m} ${l.from_deg} ${l.speed_ms}`).join('\n');
-  $('track-wind-fixed').checked = state.view.windFixed;
-  $('altitude-axis').value = state.view.altitudeAxis;
-  $('wind-view').value = state.view.windView;
-  $('map-res').value = String(state.map.resolution);
-  if ($('map-res').value !== String(state.map.resolution)) $('map-res').value = '41';
+  $select('canopy-preset').value = presets.has(state.canopy.preset) ? state.canopy.preset : 'custom';
+  $select('guidance').value = state.guidance;
+  $textarea('wind-text').value = state.wind.text;
+  $textarea('wind-table-text').value = state.wind.levels.map((l) => `${l.height_agl_m} ${l.from_deg} ${l.speed_ms}`).join('\n');
+  $input('track-wind-fixed').checked = state.view.windFixed;
+  $select('altitude-axis').value = state.view.altitudeAxis;
+  $select('wind-view').value = state.view.windView;
+  $select('map-res').value = String(state.map.resolution);
+  if ($select('map-res').value !== String(state.map.resolution)) $select('map-res').value = '41';
   refreshInputs(state);
   showWindPanels();
   showTargetFields();
@@ -403,14 +408,14 @@ function showWindPanels() {
 }
 
 function showTargetFields() {
-  for (const el of document.querySelectorAll('.field.geo')) el.hidden = state.target.mode !== 'geo';
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('.field.geo'))) el.hidden = state.target.mode !== 'geo';
   syncFinalHeading();
   renderReleaseGeo();
 }
 
 /** With "into the surface wind" ticked, the disabled field shows the heading the planner chose. */
 function syncFinalHeading() {
-  const input = $('final-heading');
+  const input = $input('final-heading');
   input.disabled = state.final_heading.auto;
   if (state.final_heading.auto) {
     const p = flight?.initial_plan || plan;
@@ -528,7 +533,7 @@ function parseWindNow() {
   report = null;
   setWindError(null);
   if (state.wind.kind === 'table') {
-    parseTable($('wind-table-text').value);
+    parseTable($textarea('wind-table-text').value);
     if (!state.wind.levels.length && !windError) setWindError('Table: enter at least one level (height m AGL, from °, speed m/s).');
   }
   if (state.wind.kind === 'sounding') {
@@ -906,7 +911,7 @@ async function computeMap(force = false) {
     return;
   }
   const id = ++mapId;
-  $('btn-map').disabled = true;
+  $button('btn-map').disabled = true;
   $('map-status').textContent = `Computing ${state.map.resolution} × ${state.map.resolution} release points…`;
   try {
     const answer = await compute('map', { scenario, params });
@@ -924,7 +929,7 @@ async function computeMap(force = false) {
   } catch (e) {
     if (id === mapId) $('map-status').textContent = `Release map: ${describe(e)}`;
   } finally {
-    if (id === mapId) $('btn-map').disabled = false;
+    if (id === mapId) $button('btn-map').disabled = false;
   }
 }
 
@@ -975,7 +980,7 @@ function saveScenarioFile() {
 }
 
 async function loadScenarioFile(e) {
-  const input = e.target;
+  const input = inputOf(e);
   const file = input.files?.[0];
   input.value = '';
   if (!file) return;

@@ -1,3 +1,4 @@
+// @ts-check
 // Safe DOM helpers: every piece of text goes in through textContent or a text node, never as HTML.
 
 /**
@@ -35,12 +36,35 @@ export function replaceChildren(el, ...children) {
   append(el, children);
 }
 
-/** `document.getElementById` that fails loudly when the page and the code disagree. */
-export function $(id) {
+/**
+ * `document.getElementById` that fails loudly when the page and the code disagree: on a missing
+ * element, and on one of another kind than `type` (HTMLInputElement, HTMLCanvasElement, …).
+ * @template {HTMLElement} [T=HTMLElement]
+ * @param {string} id
+ * @param {{ new (): T, prototype: T }} [type]
+ * @returns {T}
+ */
+export function $(id, type) {
   const el = document.getElementById(id);
   if (!el) throw new Error(`page element #${id} is missing`);
-  return el;
+  if (type && !(el instanceof type)) throw new Error(`page element #${id} is not a ${type.name}`);
+  return /** @type {T} */ (el);
 }
+
+/** An `<input>` by id (see `$`). @param {string} id */
+export const $input = (id) => $(id, HTMLInputElement);
+/** A `<select>` by id. @param {string} id */
+export const $select = (id) => $(id, HTMLSelectElement);
+/** A `<button>` by id. @param {string} id */
+export const $button = (id) => $(id, HTMLButtonElement);
+/** A `<canvas>` by id. @param {string} id */
+export const $canvas = (id) => $(id, HTMLCanvasElement);
+/** A `<textarea>` by id. @param {string} id */
+export const $textarea = (id) => $(id, HTMLTextAreaElement);
+/** A `<progress>` by id. @param {string} id */
+export const $progress = (id) => $(id, HTMLProgressElement);
+/** A `<table>` by id. @param {string} id */
+export const $table = (id) => $(id, HTMLTableElement);
 
 /** Escapes text for XML (KML export). */
 export function xmlEscape(s) {
@@ -65,8 +89,8 @@ export function markStale(panelId, stale) {
   if (stale) {
     panel.dataset.stale = 'true';
     if (!banner) {
-      banner = h('p', { class: 'stale-banner', role: 'status', text: 'Out of date — re-run: an input these results depend on has changed.' });
-      panel.prepend(banner);
+      const fresh = h('p', { class: 'stale-banner', role: 'status', text: 'Out of date — re-run: an input these results depend on has changed.' });
+      panel.prepend(fresh);
     }
   } else {
     delete panel.dataset.stale;

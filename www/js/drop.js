@@ -1,3 +1,4 @@
+// @ts-check
 // The drop plan from the aircraft (issue 13): the run-in panel (entry point, true heading, ground
 // speed, altitude AGL, track length, reserve, deployment), the CARP and release windows from the
 // package's `carp`, the probability-of-reach map from its chunked `ReachMap` (in a worker, with
@@ -6,7 +7,7 @@
 // the track and "Monte Carlo from the CARP". Everything physical comes from the package; the page
 // only draws, lists and projects a click onto the drawn line.
 
-import { h, $, replaceChildren, fmt, markStale } from './dom.js';
+import { h, $, replaceChildren, fmt, markStale, $button, $progress, $input, $select } from './dom.js';
 import { makeField, bind, checkValue, showError, clearError } from './inputs.js';
 import { factor, toDisplay, fromDisplay, showLength, showSpeed, unitLabel } from './units.js';
 import { toLatLon, fromLatLon } from './export.js';
@@ -131,15 +132,15 @@ export class DropPanel {
     }
     clearError(input);
     const g = this.deps.geo();
-    const lat = input.id === 'runin-entry-lat' ? value : Number($('runin-entry-lat').value);
-    const lon = input.id === 'runin-entry-lon' ? value : Number($('runin-entry-lon').value);
+    const lat = input.id === 'runin-entry-lat' ? value : Number($input('runin-entry-lat').value);
+    const lon = input.id === 'runin-entry-lon' ? value : Number($input('runin-entry-lon').value);
     if (!g || !Number.isFinite(lat) || !Number.isFinite(lon)) return;
     const [north, east] = fromLatLon(lat, lon, g.latitude_deg, g.longitude_deg);
     const d = this.state.drop;
     d.entry_north_m = Math.round(north * 10) / 10;
     d.entry_east_m = Math.round(east * 10) / 10;
     for (const [id, v] of [['runin-entry-north-m', d.entry_north_m], ['runin-entry-east-m', d.entry_east_m]]) {
-      $(id).value = String(Number(toDisplay('length', v).toFixed(1)));
+      $input(id).value = String(Number(toDisplay('length', v).toFixed(1)));
       clearError($(id));
     }
     this.deps.changed('drop.entry');
@@ -153,20 +154,20 @@ export class DropPanel {
   /** Writes the panel's own inputs from the state (the bound ones go through refreshInputs). */
   refresh() {
     const d = this.state.drop;
-    $('runin-deployment').value = d.deployment;
-    $('runin-reach-resolution').value = String(d.reach_resolution);
-    if ($('runin-reach-resolution').value !== String(d.reach_resolution)) $('runin-reach-resolution').value = '41';
+    $select('runin-deployment').value = d.deployment;
+    $select('runin-reach-resolution').value = String(d.reach_resolution);
+    if ($select('runin-reach-resolution').value !== String(d.reach_resolution)) $select('runin-reach-resolution').value = '41';
     const g = this.deps.geo();
     if (g) {
       const [lat, lon] = toLatLon(d.entry_north_m, d.entry_east_m, g.latitude_deg, g.longitude_deg);
       for (const [id, v] of [['runin-entry-lat', lat], ['runin-entry-lon', lon]]) {
         if (document.activeElement !== $(id)) {
-          $(id).value = v.toFixed(6);
+          $input(id).value = v.toFixed(6);
           clearError($(id));
         }
       }
     }
-    for (const el of document.querySelectorAll('#runin-fields .field:not(.check)')) el.hidden = !d.enabled || (el.classList.contains('runin-geo') && !g);
+    for (const el of document.querySelectorAll(/** @type {'div'} */ ('#runin-fields .field:not(.check)'))) el.hidden = !d.enabled || (el.classList.contains('runin-geo') && !g);
     $('panel-drop').hidden = !d.enabled;
   }
 
@@ -178,7 +179,7 @@ export class DropPanel {
     const twins = TWINS[path];
     if (twins) {
       for (const id of twins) {
-        const el = $(id);
+        const el = $input(id);
         if (document.activeElement !== el) {
           const kind = path.endsWith('altitude_agl_m') ? 'length' : null;
           const v = path.split('.').reduce((o, k) => o[k], this.state);
@@ -238,7 +239,7 @@ export class DropPanel {
     try {
       doc = this.deps.getScenario();
     } catch (e) {
-      this.#error(e.message);
+      this.#error(e instanceof Error ? e.message : String(e));
       return;
     }
     const key = carpKey(doc);
@@ -284,7 +285,7 @@ export class DropPanel {
     const id = ++this.id;
     this.reachId = id;
     this.pending.set(id, { kind: 'reach', key, t0: performance.now() });
-    const bar = $('reach-progress');
+    const bar = $progress('reach-progress');
     bar.max = spec.resolution;
     bar.value = 0;
     $('panel-drop').dataset.reach = 'running';
@@ -302,7 +303,7 @@ export class DropPanel {
     if (!p) return;
     if (msg.type === 'reachProgress') {
       if (msg.id !== this.reachId) return;
-      $('reach-progress').value = msg.rows_done;
+      $progress('reach-progress').value = msg.rows_done;
       $('panel-drop').dataset.reachProgress = `${msg.rows_done}/${msg.rows}`;
       return;
     }
@@ -361,7 +362,7 @@ export class DropPanel {
     const panel = $('panel-drop');
     const c = this.carp;
     const list = $('drop-list');
-    $('btn-mc-carp').disabled = !c?.carp;
+    $button('btn-mc-carp').disabled = !c?.carp;
     if (!c) {
       replaceChildren(list);
       for (const k of ['carpNorthM', 'carpEastM', 'windows']) delete panel.dataset[k];
@@ -422,6 +423,7 @@ export class DropPanel {
       for (const w of c.windows) seg.push(w.green.east_m * L, w.green.north_m * L, w.red.east_m * L, w.red.north_m * L);
       if (seg.length) {
         layers.push({ type: 'segments', segments: seg, color: '#137333', width: 6, alpha: 0.75, label: 'release window (green → red light)' });
+        /** @type {{ x: number[], y: number[] }} */
         const ends = { x: [], y: [] };
         for (let i = 0; i < seg.length; i += 2) {
           ends.x.push(seg[i]);
@@ -440,7 +442,7 @@ export class DropPanel {
         if (!k.segments.length) continue;
         const seg = [];
         let east = -Infinity;
-        let at = null;
+        let at = [0, 0];
         for (const [n1, e1, n2, e2] of k.segments) {
           seg.push(e1 * L, n1 * L, e2 * L, n2 * L);
           if (e1 > east) {
@@ -500,6 +502,6 @@ export class DropPanel {
 
   unitsChanged() {
     this.render();
-    for (const el of document.querySelectorAll('#runin-fields [data-unit]')) el.textContent = unitLabel(el.dataset.unit);
+    for (const el of document.querySelectorAll(/** @type {'span'} */ ('#runin-fields [data-unit]'))) el.textContent = unitLabel(el.dataset.unit ?? '');
   }
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // Exports: GeoJSON, KML and CSV of the plan and the flight (local north/east turned into
 // latitude/longitude about the target with a flat-earth approximation), PNG of the views, and
 // downloads through object URLs.
@@ -61,6 +62,7 @@ function pieces({ plan, flight, release, geo, name }) {
 
 export function geojson(input) {
   const { items, geo, name } = pieces(input);
+  /** @type {{ type: 'Feature', properties: Record<string, string>, geometry: object }[]} */
   const features = items.map((it) => {
     let geometry;
     if (it.point) {
@@ -159,6 +161,7 @@ export async function compositePng(canvases) {
   out.width = cols * w + (cols + 1) * gap;
   out.height = rows * hh + (rows + 1) * gap;
   const ctx = out.getContext('2d');
+  if (!ctx) throw new Error('this browser gives no 2-D canvas');
   ctx.fillStyle = '#eee';
   ctx.fillRect(0, 0, out.width, out.height);
   canvases.forEach((c, i) => {

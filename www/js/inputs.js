@@ -1,7 +1,8 @@
+// @ts-check
 // The forms: every input bound to a path of the state, validated inline (type, range), converted
 // between display units and SI, and able to show an error the core reports for its path.
 
-import { h, $ } from './dom.js';
+import { h, $, $input } from './dom.js';
 import { toDisplay, fromDisplay, unitLabel } from './units.js';
 
 /** Canopy fields with the core's ranges (src/model/canopy.rs, CanopySpec::build). */
@@ -159,17 +160,17 @@ export function bind(input, spec, getState, onChange) {
 
 /** Shows the campaign fields of one release dispersion kind. */
 export function showReleaseFields(kind) {
-  for (const el of document.querySelectorAll('#mc-form [data-release]')) el.hidden = el.dataset.release !== kind;
+  for (const el of document.querySelectorAll(/** @type {'div'} */ ('#mc-form [data-release]'))) el.hidden = el.dataset.release !== kind;
 }
 
 /** Writes every bound input from the state (after a load, a preset change or a unit change). */
 export function refreshInputs(state) {
-  const kind = document.getElementById('mc-release-kind');
+  const kind = /** @type {HTMLSelectElement | null} */ (document.getElementById('mc-release-kind'));
   if (kind) {
     kind.value = state.campaign.release_kind;
     showReleaseFields(state.campaign.release_kind);
   }
-  const rule = document.getElementById('wind-cap-rule');
+  const rule = /** @type {HTMLSelectElement | null} */ (document.getElementById('wind-cap-rule'));
   if (rule) rule.value = state.wind_speed_cap_rule;
   for (const { input, spec, label } of bindings) {
     if (label) label.textContent = labelText(spec);
@@ -184,7 +185,7 @@ export function refreshInputs(state) {
       clearError(input);
     }
   }
-  for (const span of document.querySelectorAll('[data-unit]')) span.textContent = unitLabel(span.dataset.unit);
+  for (const span of document.querySelectorAll(/** @type {'span'} */ ('[data-unit]'))) span.textContent = unitLabel(span.dataset.unit ?? '');
 }
 
 export function showError(input, message) {
@@ -290,6 +291,7 @@ export function buildForms(getState, onChange) {
   }
 
   // Fields written in index.html.
+  /** @type {[string, object, string][]} */
   const simple = [
     ['wind-from', { key: 'from_deg', min: -360, max: 720 }, 'wind.from_deg'],
     ['wind-speed', { key: 'speed_ms', kind: 'speed', min: 0, max: 150 }, 'wind.speed_ms'],
@@ -305,7 +307,7 @@ export function buildForms(getState, onChange) {
     ['map-half', { key: 'half', kind: 'length', min: 10, max: 1e5, optional: true }, 'map.half_width_m'],
   ];
   for (const [id, spec, path] of simple) {
-    const input = $(id);
+    const input = $input(id);
     if (input.getAttribute('aria-describedby') === null && document.getElementById(`${id}-err`)) {
       input.setAttribute('aria-describedby', `${id}-err`);
     }

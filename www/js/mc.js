@@ -1,10 +1,11 @@
+// @ts-check
 // The Monte Carlo panel: runs a campaign in Web Workers with progress and cancel, draws the
 // landing scatter (R_min, 2 R_min, CEP50, CEP90, covariance ellipse), fills the statistics table,
 // and replays a run when its landing is clicked. A campaign is split over one worker per core
 // (those whose package has loaded): each flies a shard, worker 0 merges the others' records, and
 // the result is the unsplit campaign's exactly (runs depend only on the seed and run number).
 
-import { h, $, replaceChildren, markStale } from './dom.js';
+import { h, $, replaceChildren, markStale, $button, $input, $progress, $table } from './dom.js';
 import { Plot } from './plot.js';
 import { factor, unitLabel } from './units.js';
 
@@ -57,6 +58,7 @@ export class MonteCarloPanel {
   constructor(deps) {
     this.deps = deps;
     this.id = 0;
+    /** @type {{ id: number, t0: number, total: number, workers: number[], done: Map<number, number>, records: object[], shard0Done: boolean } | null} */
     this.running = null;
     this.stats = null;
     this.selected = null;
@@ -81,7 +83,7 @@ export class MonteCarloPanel {
     $('btn-mc-run').addEventListener('click', () => this.run());
     $('btn-mc-cancel').addEventListener('click', () => this.cancel());
     $('btn-mc-replay').addEventListener('click', () => {
-      const n = Number($('mc-replay-run').value);
+      const n = Number($input('mc-replay-run').value);
       const runs = this.stats ? this.stats.run.length : 0; // every run, landed or failed
       if (!this.stats || !Number.isInteger(n) || n < 1 || n > runs) {
         $('mc-error').textContent = this.stats ? `Replay: choose a run from 1 to ${runs}.` : 'Replay: run a campaign first.';
@@ -100,7 +102,7 @@ export class MonteCarloPanel {
       scenario = this.deps.getScenario();
       campaign = this.deps.getCampaign();
     } catch (e) {
-      this.#fail(e.message);
+      this.#fail(e instanceof Error ? e.message : String(e));
       return;
     }
     if (this.loadError) {
@@ -124,11 +126,11 @@ export class MonteCarloPanel {
     this.campaign = campaign;
     this.selected = null;
     markStale('panel-mc', false);
-    $('btn-mc-run').disabled = true;
-    $('btn-mc-cancel').disabled = false;
-    $('btn-mc-csv').disabled = true;
-    $('btn-mc-replay').disabled = true;
-    const bar = $('mc-progress');
+    $button('btn-mc-run').disabled = true;
+    $button('btn-mc-cancel').disabled = false;
+    $button('btn-mc-csv').disabled = true;
+    $button('btn-mc-replay').disabled = true;
+    const bar = $progress('mc-progress');
     bar.max = campaign.runs;
     bar.value = 0;
     this.#status(`Running 0 of ${campaign.runs}…`);
@@ -157,14 +159,14 @@ export class MonteCarloPanel {
   /** Runs flown so far by all the campaign's workers. */
   #doneRuns() {
     let sum = 0;
-    for (const d of this.running.done.values()) sum += d;
+    for (const d of this.running?.done.values() ?? []) sum += d;
     return sum;
   }
 
   /** Once shard 0 is done and every other shard's records are in, worker 0 merges them. */
   #maybeMerge() {
     const r = this.running;
-    if (r.shard0Done && r.records.length === r.workers.length - 1) {
+    if (r && r.shard0Done && r.records.length === r.workers.length - 1) {
       this.worker.postMessage({ type: 'merge', id: r.id, records: r.records });
     }
   }
@@ -172,7 +174,7 @@ export class MonteCarloPanel {
   cancel() {
     if (!this.running) return;
     this.#cancelWorkers(this.running);
-    $('btn-mc-cancel').disabled = true;
+    $button('btn-mc-cancel').disabled = true;
     this.#status('Cancelling…');
   }
 
@@ -198,8 +200,8 @@ export class MonteCarloPanel {
 
   #finish() {
     this.running = null;
-    $('btn-mc-run').disabled = false;
-    $('btn-mc-cancel').disabled = true;
+    $button('btn-mc-run').disabled = false;
+    $button('btn-mc-cancel').disabled = true;
   }
 
   #message(msg, k) {
@@ -237,8 +239,8 @@ export class MonteCarloPanel {
     if (msg.type === 'progress') {
       this.running.done.set(k, msg.done);
       const done = this.#doneRuns();
-      $('mc-progress').max = total;
-      $('mc-progress').value = done;
+      $progress('mc-progress').max = total;
+      $progress('mc-progress').value = done;
       $('panel-mc').dataset.progress = `${done}/${total}`;
       this.#status(`Running ${done} of ${total}…`);
     } else if (msg.type === 'shardDone') {
@@ -258,16 +260,16 @@ export class MonteCarloPanel {
       const elapsed = performance.now() - this.running.t0;
       this.#finish();
       this.stats = msg.stats;
-      $('mc-progress').value = $('mc-progress').max;
+      $progress('mc-progress').value = $progress('mc-progress').max;
       const failed = failedCount(msg.stats);
       const on = workers > 1 ? ` on ${workers} workers` : '';
       this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${on}${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
       $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
       $('panel-mc').dataset.state = 'done';
       $('panel-mc').dataset.unreachable = String(msg.stats.unreachable_runs);
-      $('btn-mc-csv').disabled = false;
-      $('btn-mc-replay').disabled = false;
-      $('mc-replay-run').max = String(msg.stats.run.length);
+      $button('btn-mc-csv').disabled = false;
+      $button('btn-mc-replay').disabled = false;
+      $input('mc-replay-run').max = String(msg.stats.run.length);
       this.draw();
       this.table();
     }
@@ -293,6 +295,7 @@ export class MonteCarloPanel {
       runs.push(runOf(i));
     }
     const u = unitLabel('length');
+    /** @type {import('./scale.js').Layer[]} */
     const layers = [
       { type: 'circle', cx: 0, cy: 0, r: s.rmin_m * L, color: '#555', dash: [4, 3], width: 1, label: `R_min ${(s.rmin_m * L).toFixed(0)} ${u}` },
       { type: 'circle', cx: 0, cy: 0, r: 2 * s.rmin_m * L, color: '#999', dash: [8, 4], width: 1, label: `2 R_min` },
@@ -306,7 +309,7 @@ export class MonteCarloPanel {
     if (ell) layers.push({ type: 'ellipse', ...ell, color: '#8e44ad', width: 1.5, dash: [6, 3], label: '95 % covariance ellipse' });
     const sel = this.selected === null ? null : runs.indexOf(this.selected);
     $('view-scatter').dataset.landings = String(xs.length);
-    layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', hit: true, runs, highlight: sel >= 0 ? sel : null, label: `landings (${xs.length})` });
+    layers.push({ type: 'points', x: xs, y: ys, r: 3.5, color: '#1f6fd1', hit: true, runs, highlight: sel !== null && sel >= 0 ? sel : null, label: `landings (${xs.length})` });
     layers.push({ type: 'points', x: [0], y: [0], r: 5, shape: 'target', color: '#b3261e', width: 2, label: 'target' });
     this.plot.set(layers, { xLabel: `east of target (${u})`, yLabel: `north of target (${u})`, keepView: false });
   }
@@ -314,7 +317,7 @@ export class MonteCarloPanel {
   /** Fills the statistics table. */
   table() {
     const s = this.stats;
-    const body = $('mc-stats').tBodies[0];
+    const body = $table('mc-stats').tBodies[0];
     if (!s) {
       body.replaceChildren();
       return;

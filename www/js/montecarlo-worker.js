@@ -1,3 +1,4 @@
+// @ts-check
 // Web Worker: runs the wasm package off the page's thread — Monte Carlo campaigns in chunks with
 // progress and cancel, and single plans, simulations and release maps. The page starts one for
 // plans and one or more for campaigns, so a campaign never delays a plan. A campaign split over
@@ -173,6 +174,6 @@ onmessage = async (event) => {
       postMessage({ type: 'map', id: msg.id, map, elapsed_ms: performance.now() - t0 });
     }
   } catch (e) {
-    postMessage({ type: 'error', id: msg.id, message: e?.message || String(e), error: errorFields(e) });
+    postMessage({ type: 'error', id: msg.id, message: e instanceof Error ? e.message : String(e), error: errorFields(e) });
   }
 };

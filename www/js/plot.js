@@ -1,38 +1,28 @@
+// @ts-check
 // A small canvas plotting module: axes with nice ticks and unit labels, optional equal aspect,
 // zoom (wheel, buttons, + / - keys) and pan (drag, arrow keys), layers of lines, points, circles,
 // ellipses, arrows, text and heat maps, hit-testing of points for clicks. devicePixelRatio-aware.
 //
 // Data are given in display units; the plot never converts. x grows to the right, y upwards.
+// The data → pixel transform and the bounds are in scale.js (pure, unit-tested).
+
+import { niceStep, niceTicks, tickLabel, makeFrame, toPixel, toData, dataBounds, padBounds } from './scale.js';
+
+export { niceStep, niceTicks, dataBounds };
 
 const FONT = '12px system-ui, sans-serif';
 const SMALL_FONT = '11px system-ui, sans-serif';
 const MARGIN = { left: 58, right: 14, top: 26, bottom: 42 };
 
-/** A "nice" step (1, 2 or 5 × 10^k) giving about `count` intervals over `range`. */
-export function niceStep(range, count = 6) {
-  if (!(range > 0) || !Number.isFinite(range)) return 1;
-  const raw = range / count;
-  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
-  const r = raw / mag;
-  const m = r < 1.5 ? 1 : r < 3.5 ? 2 : r < 7.5 ? 5 : 10;
-  return m * mag;
-}
-
-/** Tick positions covering [min, max] at a nice step. */
-export function niceTicks(min, max, count = 6) {
-  const step = niceStep(max - min, count);
-  const ticks = [];
-  const first = Math.ceil(min / step - 1e-9) * step;
-  for (let v = first; v <= max + step * 1e-9 && ticks.length < 200; v += step) {
-    ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
-  }
-  return { ticks, step };
-}
-
-function tickLabel(v, step) {
-  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-  return v.toFixed(Math.min(decimals, 6));
-}
+/**
+ * @typedef {{ title?: string, xLabel?: string, yLabel?: string, equalAspect?: boolean, zoom?: boolean,
+ *   scaleBar?: string, onPick?: (hit: { layer: Layer, index: number }) => void,
+ *   onClick?: (at: { x: number, y: number }) => void }} PlotOptions
+ * @typedef {{ xLabel?: string, yLabel?: string, title?: string, empty?: string, bounds?: Box | null,
+ *   include?: [number, number][], pad?: number, keepView?: boolean }} SetOptions
+ * @typedef {{ label: string, color: string, dash?: number[], kind?: string }} LegendItem
+ */
+/** @typedef {import('./scale.js').Layer} Layer @typedef {import('./scale.js').Frame} Frame @typedef {import('./scale.js').Box} Box */
 
 /** Linear RGB interpolation through colour stops [[t, [r,g,b]], …] with t ascending in [0, 1]. */
 export function rampColor(stops, t) {
@@ -51,29 +41,45 @@ export function rampColor(stops, t) {
 export class Plot {
   /**
    * @param {HTMLCanvasElement} canvas
-   * @param {object} opts title, xLabel, yLabel, equalAspect, zoom (interactive zoom/pan),
+   * @param {PlotOptions} opts title, xLabel, yLabel, equalAspect, zoom (interactive zoom/pan),
    *   onPick({layer, index}) for clicks near a `hit` point, onClick({x, y}) for other clicks,
    *   scaleBar (unit string) to draw a scale bar, height (CSS px, default from CSS).
    */
   constructor(canvas, opts = {}) {
     this.canvas = canvas;
-    this.ctx = canvas.getContext('2d');
+    const ctx = canvas.getContext('2d');
+    if (!ctx) throw new Error('this browser gives no 2-D canvas');
+    this.ctx = ctx;
     this.opts = { xLabel: '', yLabel: '', title: '', equalAspect: false, zoom: false, ...opts };
+    /** @type {Layer[]} */
     this.layers = [];
-    this.bounds = null; // data bounds {x0, x1, y0, y1}
-    this.window = null; // visible window in data units, before aspect correction
+    /** @type {Box | null} data bounds */
+    this.bounds = null;
+    /** @type {Box | null} visible window in data units, before aspect correction */
+    this.window = null;
     this.empty = 'No data yet';
     this.cssWidth = 0;
     this.cssHeight = 0;
+    /** @type {Frame | null} the picture drawn last (null: nothing drawn, the plot shows `empty`) */
     this.frame = null;
+    /** @type {{ item: LegendItem, x: number }[][] | null} */
+    this.legendBand = null;
+    /** @type {{ x: number, y: number, w: number, h: number }[]} boxes already placed over the data */
+    this.placed = [];
+    /** @type {[number, number][] | null} */
+    this.pixels = null;
     this.#listen();
     const ro = new ResizeObserver(() => this.draw());
     ro.observe(canvas);
   }
 
-  /** Replaces the layers. `options.bounds` overrides the computed data bounds. */
+  /**
+   * Replaces the layers. `options.bounds` overrides the computed data bounds.
+   * @param {(Layer | null | undefined | false)[]} layers
+   * @param {SetOptions} [options]
+   */
   set(layers, options = {}) {
-    this.layers = layers.filter(Boolean);
+    this.layers = /** @type {Layer[]} */ (layers.filter(Boolean));
     if (options.xLabel !== undefined) this.opts.xLabel = options.xLabel;
     if (options.yLabel !== undefined) this.opts.yLabel = options.yLabel;
     if (options.title !== undefined) this.opts.title = options.title;
@@ -167,7 +173,7 @@ export class Plot {
   }
 
   #click(px, py) {
-    const f = this.frame;
+    const f = this.#frame();
     let best = null;
     for (const layer of this.layers) {
       if (layer.type !== 'points' || !layer.hit) continue;
@@ -187,16 +193,26 @@ export class Plot {
     }
   }
 
-  /** Data → CSS pixel. */
+  /**
+   * Data → CSS pixel of the picture drawn last.
+   * @returns {[number, number]}
+   */
   toPixel(x, y) {
-    const f = this.frame;
-    return [f.left + (x - f.win.x0) * f.sx, f.bottom - (y - f.win.y0) * f.sy];
+    return toPixel(this.#frame(), x, y);
   }
 
-  /** CSS pixel → data. */
+  /**
+   * CSS pixel → data.
+   * @returns {[number, number]}
+   */
   toData(px, py) {
-    const f = this.frame;
-    return [f.win.x0 + (px - f.left) / f.sx, f.win.y0 + (f.bottom - py) / f.sy];
+    return toData(this.#frame(), px, py);
+  }
+
+  /** The frame of the picture drawn (only called once one is). */
+  #frame() {
+    if (!this.frame) throw new Error('the plot is not drawn');
+    return this.frame;
   }
 
   draw() {
@@ -250,19 +266,7 @@ export class Plot {
       ctx.fillText(this.empty, cssW / 2, cssH / 2);
       return;
     }
-    let win = { ...this.window };
-    let sx = (right - left) / (win.x1 - win.x0);
-    let sy = (bottom - top) / (win.y1 - win.y0);
-    if (this.opts.equalAspect) {
-      const s = Math.min(sx, sy);
-      const cx = (win.x0 + win.x1) / 2;
-      const cy = (win.y0 + win.y1) / 2;
-      const hw = (right - left) / s / 2;
-      const hh = (bottom - top) / s / 2;
-      win = { x0: cx - hw, x1: cx + hw, y0: cy - hh, y1: cy + hh };
-      sx = sy = s;
-    }
-    this.frame = { left, right, top, bottom, win, sx, sy, width: cssW, height: cssH };
+    this.frame = makeFrame(this.window, { left, right, top, bottom, width: cssW, height: cssH }, this.opts.equalAspect);
     this.#axes();
     ctx.save();
     ctx.beginPath();
@@ -282,7 +286,7 @@ export class Plot {
 
   #axes() {
     const ctx = this.ctx;
-    const { left, right, top, bottom, win } = this.frame;
+    const { left, right, top, bottom, win } = this.#frame();
     const nx = Math.max(2, Math.round((right - left) / 90));
     const ny = Math.max(2, Math.round((bottom - top) / 60));
     const xt = niceTicks(win.x0, win.x1, nx);
@@ -327,7 +331,7 @@ export class Plot {
 
   #scaleBar() {
     const ctx = this.ctx;
-    const { left, right, bottom, sx } = this.frame;
+    const { left, right, bottom, sx } = this.#frame();
     const target = (right - left) / 5 / sx;
     const step = niceStep(target, 1);
     const len = step * sx;
@@ -351,7 +355,9 @@ export class Plot {
     ctx.fillText(`${tickLabel(step, step)} ${this.opts.scaleBar}`, x + len / 2, y - 3);
   }
 
+  /** @returns {LegendItem[]} */
   #legendItems() {
+    /** @type {LegendItem[]} */
     const items = [];
     for (const l of this.layers) {
       if (l.type === 'legend') items.push(...l.items);
@@ -385,6 +391,7 @@ export class Plot {
 
   /** Pixels of the data (line vertices and points), sampled, for placing insets off the data. */
   #dataPixels() {
+    /** @type {[number, number][]} */
     const out = [];
     for (const l of this.layers) {
       if (!['line', 'colorline', 'points'].includes(l.type)) continue;
@@ -398,8 +405,9 @@ export class Plot {
    * Top-left corner for an inset of w × h px: the corner of the plot that covers the fewest data
    * pixels and none of the boxes already placed.
    */
+  /** @param {'tr' | 'tl' | 'br' | 'bl'} prefer @returns {{ x: number, y: number }} */
   #placeInset(w, h, prefer) {
-    const { left, right, top, bottom } = this.frame;
+    const { left, right, top, bottom } = this.#frame();
     const m = 6;
     const corners = {
       tr: [right - w - m, top + m],
@@ -409,13 +417,14 @@ export class Plot {
     };
     this.placed = this.placed || [];
     this.pixels = this.pixels || this.#dataPixels();
-    let best = null;
-    for (const key of [prefer, 'tr', 'tl', 'br', 'bl']) {
+    /** @type {{ x: number, y: number, cost: number }} */
+    let best = { x: corners[prefer][0], y: corners[prefer][1], cost: Infinity };
+    for (const key of /** @type {const} */ ([prefer, 'tr', 'tl', 'br', 'bl'])) {
       const [x, y] = corners[key];
       let cost = 0;
       for (const [px, py] of this.pixels) if (px >= x && px <= x + w && py >= y && py <= y + h) cost++;
       for (const b of this.placed) if (x < b.x + b.w && b.x < x + w && y < b.y + b.h && b.y < y + h) cost += 1e6;
-      if (!best || cost < best.cost) best = { x, y, cost };
+      if (cost < best.cost) best = { x, y, cost };
     }
     this.placed.push({ x: best.x, y: best.y, w, h });
     return best;
@@ -427,7 +436,7 @@ export class Plot {
     const ctx = this.ctx;
     ctx.font = SMALL_FONT;
     if (this.legendBand) {
-      const y0 = this.frame.height - this.legendBand.length * 15 - 2;
+      const y0 = this.#frame().height - this.legendBand.length * 15 - 2;
       this.legendBand.forEach((row, r) => row.forEach(({ item, x }) => this.#legendSwatch(item, 8 + x, y0 + r * 15 + 7)));
       return;
     }
@@ -506,7 +515,7 @@ export class Plot {
         const [px, py] = this.toPixel(l.cx, l.cy);
         ctx.beginPath();
         // Canvas y points down: a data angle a (from +x toward +y) is −a on screen.
-        ctx.ellipse(px, py, Math.abs(rx * this.frame.sx), Math.abs(ry * this.frame.sy), -(l.angle || 0), 0, 2 * Math.PI);
+        ctx.ellipse(px, py, Math.abs(rx * this.#frame().sx), Math.abs(ry * this.#frame().sy), -(l.angle || 0), 0, 2 * Math.PI);
         if (l.fill) ctx.fill();
         ctx.stroke();
         break;
@@ -542,7 +551,7 @@ export class Plot {
       }
       case 'hline':
       case 'vline': {
-        const { left, right, top, bottom } = this.frame;
+        const { left, right, top, bottom } = this.#frame();
         ctx.beginPath();
         if (l.type === 'hline') {
           const [, py] = this.toPixel(0, l.y);
@@ -577,7 +586,7 @@ export class Plot {
       {
         if (!l.items.length) return ctx.restore();
         ctx.font = SMALL_FONT;
-        const narrow = this.frame.right - this.frame.left < 520;
+        const narrow = this.#frame().right - this.#frame().left < 520;
         for (const it of l.items) it.text = narrow ? it.short : it.long;
         const tw = Math.max(...l.items.map((it) => ctx.measureText(it.text).width), ctx.measureText(l.title || 'wind').width - 40);
         const rowH = 22;
@@ -637,6 +646,7 @@ export class Plot {
     img.width = l.nx;
     img.height = l.ny;
     const ictx = img.getContext('2d');
+    if (!ictx) return;
     const data = ictx.createImageData(l.nx, l.ny);
     for (let j = 0; j < l.ny; j++) {
       for (let i = 0; i < l.nx; i++) {
@@ -657,6 +667,7 @@ export class Plot {
   }
 }
 
+/** @param {CanvasRenderingContext2D} ctx */
 function marker(ctx, shape, x, y, r) {
   ctx.beginPath();
   if (shape === 'cross') {
@@ -687,6 +698,7 @@ function marker(ctx, shape, x, y, r) {
   }
 }
 
+/** @param {CanvasRenderingContext2D} ctx */
 function arrow(ctx, x0, y0, x1, y1, head) {
   const a = Math.atan2(y1 - y0, x1 - x0);
   ctx.beginPath();
@@ -699,60 +711,6 @@ function arrow(ctx, x0, y0, x1, y1, head) {
   ctx.lineTo(x1 - head * Math.cos(a + 0.4), y1 - head * Math.sin(a + 0.4));
   ctx.closePath();
   ctx.fill();
-}
-
-function extend(b, x, y) {
-  if (!Number.isFinite(x) || !Number.isFinite(y)) return;
-  b.x0 = Math.min(b.x0, x);
-  b.x1 = Math.max(b.x1, x);
-  b.y0 = Math.min(b.y0, y);
-  b.y1 = Math.max(b.y1, y);
-}
-
-/** Bounds of all layers that carry data (arrows with pixel length and lines across don't). */
-export function dataBounds(layers, include) {
-  const b = { x0: Infinity, x1: -Infinity, y0: Infinity, y1: -Infinity };
-  for (const l of layers) {
-    if (l.noBounds) continue;
-    if (l.type === 'line' || l.type === 'colorline' || l.type === 'points') {
-      for (let i = 0; i < l.x.length; i++) extend(b, l.x[i], l.y[i]);
-    } else if (l.type === 'circle') {
-      extend(b, l.cx - l.r, l.cy - l.r);
-      extend(b, l.cx + l.r, l.cy + l.r);
-    } else if (l.type === 'ellipse') {
-      const r = Math.max(Math.abs(l.rx), Math.abs(l.ry));
-      extend(b, l.cx - r, l.cy - r);
-      extend(b, l.cx + r, l.cy + r);
-    } else if (l.type === 'heatmap') {
-      extend(b, l.x0, l.y0);
-      extend(b, l.x1, l.y1);
-    } else if (l.type === 'arrow' && !l.lengthPx) {
-      extend(b, l.x, l.y);
-      extend(b, l.x + l.dx, l.y + l.dy);
-    } else if (l.type === 'text' || (l.type === 'arrow' && l.lengthPx)) {
-      extend(b, l.x, l.y);
-    }
-  }
-  if (include) for (const [x, y] of include) extend(b, x, y);
-  if (!Number.isFinite(b.x0) || !Number.isFinite(b.y0)) return null;
-  return b;
-}
-
-function padBounds(b, pad, equal) {
-  let { x0, x1, y0, y1 } = b;
-  if (x1 - x0 < 1e-9) {
-    const d = Math.max(Math.abs(x0) * 0.1, equal ? (y1 - y0) / 2 : 0, 1);
-    x0 -= d;
-    x1 += d;
-  }
-  if (y1 - y0 < 1e-9) {
-    const d = Math.max(Math.abs(y0) * 0.1, equal ? (x1 - x0) / 2 : 0, 1);
-    y0 -= d;
-    y1 += d;
-  }
-  const px = (x1 - x0) * pad;
-  const py = (y1 - y0) * pad;
-  return { x0: x0 - px, x1: x1 + px, y0: y0 - py, y1: y1 + py };
 }
 
 /**

@@ -1,7 +1,8 @@
+// @ts-check
 // The wind parse report: what a pasted or opened sounding holds (format, station, time, units,
 // ground, levels, warnings), and the picker of a multi-sounding page. Text only (textContent).
 
-import { h, $, replaceChildren } from './dom.js';
+import { h, $, $select, replaceChildren } from './dom.js';
 import { showLength } from './units.js';
 
 /** "72786 · OTX · Spokane" from a station object (or a string). */
@@ -51,7 +52,7 @@ export function renderWindReport(report, pick) {
   const list = r.soundings || [];
   pickRow.hidden = list.length < 2;
   if (list.length > 1) {
-    const sel = $('wind-pick');
+    const sel = $select('wind-pick');
     replaceChildren(
       sel,
       list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${stationText(x.station)} ${x.time || ''} (${x.level_count} levels)` })),

@@ -1,3 +1,4 @@
+// @ts-check
 // The page state (always SI), its conversion to and from the scenario document the wasm package
 // and the CLI read, and its persistence in localStorage and the URL hash (versioned, size-bounded).
 
@@ -111,11 +112,52 @@ export function adoptPackageDefaults(defaults) {
   }
 }
 
+/**
+ * A wind level of a table (m AGL, degrees from, m/s).
+ * @typedef {{ height_agl_m: number, from_deg: number, speed_ms: number }} Level
+ * @typedef {typeof DEFAULT_OPTIONS} PageOptions
+ * @typedef {typeof DEFAULT_ERRORS} PageErrors
+ * @typedef {typeof DEFAULT_CAMPAIGN} PageCampaign
+ * @typedef {typeof DEFAULT_DROP} PageDrop
+ * @typedef {import('../../pkg/web/parafoil_planner.js').CanopySpec} CanopySpec
+ * @typedef {import('../../pkg/web/parafoil_planner.js').Scenario} Scenario
+ */
+/**
+ * The page state: every input the page keeps (SI units), what the link, localStorage and the
+ * scenario file hold. `sanitizeState` makes one from untrusted JSON.
+ * @typedef {{
+ *   v: number,
+ *   units: { length: 'm' | 'ft', speed: 'ms' | 'kt' },
+ *   canopy: { preset: string, spec: CanopySpec },
+ *   wind: { kind: 'sounding' | 'constant' | 'table', text: string, pick: number, from_deg: number, speed_ms: number, levels: Level[] },
+ *   wind_speed_cap_ms: number | null,
+ *   wind_speed_cap_rule: 'clip-flown' | 'scale-profile',
+ *   target: { mode: 'local' | 'geo', latitude_deg: number | null, longitude_deg: number | null, elevation_m: number | null },
+ *   final_heading: { auto: boolean, deg: number },
+ *   release: { north_m: number, east_m: number, altitude_agl_m: number, heading_deg: number },
+ *   guidance: 'adaptive' | 'paper' | 'homing' | 't-approach',
+ *   additions: Record<string, boolean>,
+ *   longitudinal_control: boolean,
+ *   options: PageOptions,
+ *   errors: PageErrors,
+ *   seed: number,
+ *   campaign: PageCampaign,
+ *   view: { windFixed: boolean, altitudeAxis: 'distance' | 'time', windView: 'speed' | 'direction' | 'hodograph' },
+ *   map: { half_width_m: number | null, resolution: number },
+ *   drop: PageDrop,
+ * }} State
+ */
+
+/**
+ * The state of a new page (the package's defaults once `adoptPackageDefaults` ran).
+ * @param {CanopySpec | null | undefined} presetSpec the first preset's canopy
+ * @returns {State}
+ */
 export function defaultState(presetSpec) {
   return {
     v: STATE_VERSION,
     units: { length: 'm', speed: 'ms' },
-    canopy: { preset: 'parafoil-1', spec: presetSpec ? { ...presetSpec } : null },
+    canopy: { preset: 'parafoil-1', spec: /** @type {CanopySpec} */ (presetSpec ? { ...presetSpec } : null) },
     wind: { kind: 'constant', text: '', pick: 0, from_deg: 270, speed_ms: 5, levels: [] },
     wind_speed_cap_ms: null,
     wind_speed_cap_rule: 'clip-flown',
@@ -135,7 +177,9 @@ export function defaultState(presetSpec) {
   };
 }
 
+/** @type {(v: unknown) => v is number} */
 const isNum = (v) => typeof v === 'number' && Number.isFinite(v);
+/** @type {(v: unknown) => v is Record<string, any>} */
 const isObj = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
 
 /** Copies into `base` only the keys it has, and only values of the same type (numbers finite). */
@@ -160,6 +204,11 @@ function mergeTyped(base, src, nullable = new Set()) {
 /**
  * A state from untrusted JSON (localStorage, URL, file): starts from the defaults and takes only
  * known keys with the right types, so a damaged or hostile document cannot inject anything.
+ */
+/**
+ * @param {any} raw untrusted JSON (every field is checked before it is taken)
+ * @param {Map<string, CanopySpec>} presetSpecs
+ * @returns {State}
  */
 export function sanitizeState(raw, presetSpecs) {
   const firstSpec = presetSpecs.get('parafoil-1') || presetSpecs.values().next().value;
@@ -216,8 +265,10 @@ export function sanitizeState(raw, presetSpecs) {
   return s;
 }
 
+/** @returns {Level[]} */
 function sanitizeLevels(levels) {
   if (!Array.isArray(levels)) return [];
+  /** @type {Level[]} */
   const out = [];
   for (const l of levels.slice(0, 5000)) {
     if (isObj(l) && isNum(l.height_agl_m) && isNum(l.from_deg) && isNum(l.speed_ms)) {
@@ -251,7 +302,12 @@ function applyLegacyRelease(c, old, always = false) {
 }
 
 /** The page's campaign fields as the core's campaign document (CampaignSpec). */
+/**
+ * @param {PageCampaign} c
+ * @returns {import('../../pkg/web/parafoil_planner.js').CampaignSpec}
+ */
 export function toCampaign(c) {
+  /** @type {import('../../pkg/web/parafoil_planner.js').ReleaseDispersion} */
   const release_dispersion = c.release_kind === 'paper-square'
     ? { kind: 'paper-square', half_width_m: c.half_width_m, random_heading: c.random_heading }
     : { kind: 'around-release', sigma_north_m: c.sigma_north_m, sigma_east_m: c.sigma_east_m, heading_sigma_deg: c.heading_sigma_deg, random_heading: c.random_heading };
@@ -287,6 +343,11 @@ function campaignFromDoc(c, doc) {
 }
 
 /** The scenario document (the JSON the CLI reads and the wasm functions take). */
+/**
+ * @param {State} state
+ * @param {Map<string, CanopySpec>} presetSpecs
+ * @returns {Scenario}
+ */
 export function toScenario(state, presetSpecs) {
   const c = state.canopy;
   let canopy;
@@ -294,7 +355,7 @@ export function toScenario(state, presetSpecs) {
   if (base) {
     const overrides = {};
     for (const [k, v] of Object.entries(c.spec)) if (base[k] !== v) overrides[k] = v;
-    canopy = { preset: c.preset, overrides };
+    canopy = /** @type {Scenario['canopy']} */ ({ preset: c.preset, overrides });
   } else {
     canopy = { ...c.spec };
   }
@@ -304,7 +365,8 @@ export function toScenario(state, presetSpecs) {
   if (w.kind === 'sounding') wind = { kind: 'sounding', text: w.text, pick: w.pick, ground_elevation_m: elevation ?? null };
   else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })), ground_elevation_m: elevation ?? null };
   else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms, ground_elevation_m: elevation ?? null };
-  const doc = { canopy, wind };
+  /** @type {Scenario & Record<string, unknown>} */
+  const doc = { canopy, wind: /** @type {Scenario['wind']} */ (wind) };
   if (state.wind_speed_cap_ms !== null) {
     doc.wind_speed_cap_ms = state.wind_speed_cap_ms;
     doc.wind_speed_cap_rule = state.wind_speed_cap_rule;
@@ -386,6 +448,12 @@ function dropFromDoc(s, doc) {
  * views) of `current`. Throws an Error naming the path at fault for wrong shapes; values are then
  * validated by the wasm core like any input.
  */
+/**
+ * @param {any} doc the parsed JSON of a scenario file
+ * @param {State} current
+ * @param {Map<string, CanopySpec>} presetSpecs
+ * @returns {State}
+ */
 export function fromScenario(doc, current, presetSpecs) {
   if (!isObj(doc)) throw new Error('scenario: expected a JSON object');
   const s = sanitizeState({ ...current, v: STATE_VERSION }, presetSpecs);
@@ -401,6 +469,7 @@ export function fromScenario(doc, current, presetSpecs) {
       s.canopy = { preset: doc.canopy.preset, spec: mergeTyped({ ...base }, overrides) };
     } else {
       const base = presetSpecs.get('parafoil-1');
+      if (!base) throw new Error('the package has no parafoil-1 preset to start a custom canopy from');
       for (const k of Object.keys(doc.canopy)) if (!(k in base)) throw new Error(`scenario.canopy.${k}: unknown canopy field`);
       s.canopy = { preset: 'custom', spec: mergeTyped({ ...base }, doc.canopy) };
     }

@@ -1,3 +1,4 @@
+// @ts-check
 // What the end-to-end tests read instead of pixels or timeouts: `window.__parafoilTest`.
 //   gen()             the inputs' generation (+1 on every edit; results carry the one they are for
 //                     as data-gen on their panel)
@@ -17,7 +18,7 @@ export function installTestHook({ plots, gen, settled, drop }) {
     if (!p.frame) throw new Error(`plot ${name} is not drawn`);
     return p;
   };
-  window.__parafoilTest = Object.freeze({
+  /** @type {any} */ (window).__parafoilTest = Object.freeze({
     gen,
     settled,
     toPixel: (name, x, y) => plot(name).toPixel(x, y),

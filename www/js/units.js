@@ -1,3 +1,4 @@
+// @ts-check
 // Display units. The state and the wasm API are always SI (m, m/s); only what people read and type
 // is converted.
 

@@ -1,6 +1,8 @@
+// @ts-check
 // The views: layers for the plots, built from a plan, a flight, the wind levels and the state.
 // Data arrive in SI and leave in display units.
 
+/** @typedef {import('./scale.js').Layer} Layer */
 import { factor, unitLabel } from './units.js';
 import { contourSegments, rampColor } from './plot.js';
 
@@ -150,6 +152,7 @@ function windArrowItems(levels, top, L, S) {
 export function trackLayers({ state, plan, flight, levels, windFixed }) {
   const L = factor('length');
   const S = factor('speed');
+  /** @type {Layer[]} */
   const layers = [];
   const legend = [];
   const shownPlan = flight?.initial_plan || plan;
@@ -221,6 +224,7 @@ function addPhaseLegend(legend, flight) {
 /** Altitude against distance to the target or against time. */
 export function altitudeLayers({ plan, flight, axis }) {
   const L = factor('length');
+  /** @type {Layer[]} */
   const layers = [];
   const shownPlan = flight?.initial_plan || plan;
   const dist = (n, e) => Array.from(n, (v, i) => Math.hypot(v, e[i]) * L);
@@ -243,6 +247,7 @@ export function altitudeLayers({ plan, flight, axis }) {
 
 /** Bank (°) and brake (%) against time. */
 export function controlLayers({ flight }) {
+  /** @type {Layer[]} */
   const layers = [];
   if (flight?.t_s?.length) {
     layers.push({ type: 'hline', y: 0, color: '#999', width: 1 });
@@ -254,6 +259,7 @@ export function controlLayers({ flight }) {
 
 /** Altitude margin η over the flight, with the planner's thresholds. */
 export function marginLayers({ flight, plan, state }) {
+  /** @type {Layer[]} */
   const layers = [];
   if (flight?.t_s?.length) {
     layers.push({ type: 'hline', y: 0, color: '#b3261e', width: 1, label: 'η = 0' });
@@ -275,6 +281,7 @@ export function marginLayers({ flight, plan, state }) {
 export function windLayers({ levels, mode, state, groundMsl }) {
   const L = factor('length');
   const S = factor('speed');
+  /** @type {Layer[]} */
   const layers = [];
   const hs = levels.map((l) => l.h * L);
   const top = state.release.altitude_agl_m * L;
@@ -289,7 +296,7 @@ export function windLayers({ levels, mode, state, groundMsl }) {
       if (i % step === 0 || i === use.length - 1) layers.push({ type: 'text', x: l.east * S, y: l.north * S, text: `${(l.h * L).toFixed(0)}`, dx: 5, dy: -6, color: '#444' });
     });
     layers.push({ type: 'points', x: [0], y: [0], r: 3, shape: 'cross', color: '#000', include: true });
-    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')})`, title: `Hodograph (labels: ${unitLabel('length')} AGL)${msl}`, equal: true, include: [[0, 0]] };
+    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')})`, title: `Hodograph (labels: ${unitLabel('length')} AGL)${msl}`, equal: true, include: /** @type {[number, number][]} */ ([[0, 0]]) };
   }
   if (levels.length) {
     const x = mode === 'direction' ? levels.map((l) => ((l.from % 360) + 360) % 360) : levels.map((l) => l.speed * S);
@@ -341,6 +348,7 @@ export function etaColor(v, range) {
 /** Release map: η over release points, η = 0 outlined, target and current release marked. */
 export function releaseMapLayers({ map, state, plan }) {
   const L = factor('length');
+  /** @type {Layer[]} */
   const layers = [];
   if (map) {
     const n = map.resolution;
