@@ -50,9 +50,7 @@ SKIP_PREFIXES = ("tests/data/",)
 # Files another branch of issue 14 is splitting, with the reason they are exempt until it lands.
 # An entry names a file this branch may not edit; remove it when that file is split or carries
 # its own marker.
-PENDING = {
-    "www/js/app.js": "split into panel modules by the page work of issue 14 (branch `page`)",
-}
+PENDING = {}
 
 
 def strip_comments(text):

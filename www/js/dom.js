@@ -37,34 +37,44 @@ export function replaceChildren(el, ...children) {
 }
 
 /**
- * `document.getElementById` that fails loudly when the page and the code disagree: on a missing
- * element, and on one of another kind than `type` (HTMLInputElement, HTMLCanvasElement, …).
- * @template {HTMLElement} [T=HTMLElement]
+ * `document.getElementById` that fails loudly when the page and the code disagree.
  * @param {string} id
- * @param {{ new (): T, prototype: T }} [type]
- * @returns {T}
+ * @returns {HTMLElement}
  */
-export function $(id, type) {
+export function $(id) {
   const el = document.getElementById(id);
   if (!el) throw new Error(`page element #${id} is missing`);
-  if (type && !(el instanceof type)) throw new Error(`page element #${id} is not a ${type.name}`);
-  return /** @type {T} */ (el);
+  return el;
+}
+
+/**
+ * `$` for an element of a given kind (HTMLInputElement, HTMLCanvasElement, …): fails loudly on
+ * one of another kind too, so that the types tsc checks are the page's.
+ * @template {HTMLElement} T
+ * @param {string} id
+ * @param {{ new (): T, prototype: T }} type
+ * @returns {T}
+ */
+export function byId(id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`page element #${id} is not a ${type.name}`);
+  return el;
 }
 
 /** An `<input>` by id (see `$`). @param {string} id */
-export const $input = (id) => $(id, HTMLInputElement);
+export const $input = (id) => byId(id, HTMLInputElement);
 /** A `<select>` by id. @param {string} id */
-export const $select = (id) => $(id, HTMLSelectElement);
+export const $select = (id) => byId(id, HTMLSelectElement);
 /** A `<button>` by id. @param {string} id */
-export const $button = (id) => $(id, HTMLButtonElement);
+export const $button = (id) => byId(id, HTMLButtonElement);
 /** A `<canvas>` by id. @param {string} id */
-export const $canvas = (id) => $(id, HTMLCanvasElement);
+export const $canvas = (id) => byId(id, HTMLCanvasElement);
 /** A `<textarea>` by id. @param {string} id */
-export const $textarea = (id) => $(id, HTMLTextAreaElement);
+export const $textarea = (id) => byId(id, HTMLTextAreaElement);
 /** A `<progress>` by id. @param {string} id */
-export const $progress = (id) => $(id, HTMLProgressElement);
+export const $progress = (id) => byId(id, HTMLProgressElement);
 /** A `<table>` by id. @param {string} id */
-export const $table = (id) => $(id, HTMLTableElement);
+export const $table = (id) => byId(id, HTMLTableElement);
 
 /** Escapes text for XML (KML export). */
 export function xmlEscape(s) {

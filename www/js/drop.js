@@ -218,7 +218,7 @@ export class DropPanel {
   #clear() {
     clearTimeout(this.timer);
     this.timer = null;
-    if (this.reachId !== null) this.worker.postMessage({ type: 'cancel', id: this.reachId });
+    if (this.reachId !== null) this.#post({ type: 'cancel', id: this.reachId });
     this.carpId = null;
     this.reachId = null;
     this.carp = null;
@@ -249,14 +249,14 @@ export class DropPanel {
       return;
     }
     // A reach map still running is for older inputs: stop it (the new CARP starts the next).
-    if (this.reachId !== null) this.worker.postMessage({ type: 'cancel', id: this.reachId });
+    if (this.reachId !== null) this.#post({ type: 'cancel', id: this.reachId });
     this.reachId = null;
     const id = ++this.id;
     this.carpId = id;
     $('drop-error').textContent = '';
     $('drop-status').textContent = 'Computing the CARP and the release window…';
     this.pending.set(id, { kind: 'carp', key, doc, force });
-    this.worker.postMessage({ type: 'carp', id, scenario: doc });
+    this.#post({ type: 'carp', id, scenario: doc });
   }
 
   #reachSpec() {
@@ -277,7 +277,7 @@ export class DropPanel {
     const spec = this.#reachSpec();
     const key = reachKey(doc, spec);
     if (!force && key === this.reachKeyDone && this.reach) {
-      if (this.reachId !== null) this.worker.postMessage({ type: 'cancel', id: this.reachId });
+      if (this.reachId !== null) this.#post({ type: 'cancel', id: this.reachId });
       this.reachId = null;
       this.#current();
       return;
@@ -290,7 +290,12 @@ export class DropPanel {
     bar.value = 0;
     $('panel-drop').dataset.reach = 'running';
     $('reach-status').textContent = `Probability of reach: ${spec.resolution} × ${spec.resolution} release points × ${spec.realisations} realisations…`;
-    this.worker.postMessage({ type: 'reach', id, scenario: doc, spec });
+    this.#post({ type: 'reach', id, scenario: doc, spec });
+  }
+
+  /** @param {import('./protocol.js').ToWorker} msg */
+  #post(msg) {
+    this.worker.postMessage(msg);
   }
 
   #message(msg) {

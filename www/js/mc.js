@@ -1,12 +1,14 @@
 // @ts-check
 // The Monte Carlo panel: runs a campaign in Web Workers with progress and cancel, draws the
 // landing scatter (R_min, 2 R_min, CEP50, CEP90, covariance ellipse), fills the statistics table,
-// and replays a run when its landing is clicked. A campaign is split over one worker per core
-// (those whose package has loaded): each flies a shard, worker 0 merges the others' records, and
-// the result is the unsplit campaign's exactly (runs depend only on the seed and run number).
+// and replays a run when its landing is clicked. A campaign runs over every worker whose package
+// has loaded (one per core): its runs are cut into blocks handed to whichever worker is free
+// (mc-schedule.js), the worker with block 0 merges the others (protocol.js), and the result is
+// the unsplit campaign's exactly (runs depend only on the seed and run number).
 
-import { h, $, replaceChildren, markStale, $button, $input, $progress, $table } from './dom.js';
+import { h, $, replaceChildren, markStale, $button, $canvas, $input, $progress, $table } from './dom.js';
 import { Plot } from './plot.js';
+import { Schedule } from './mc-schedule.js';
 import { factor, unitLabel } from './units.js';
 
 /** The χ²-scaled ellipse of a 2-D covariance (x variance, y variance, covariance) about (mx, my). */
@@ -46,25 +48,44 @@ function releaseText(r, len) {
   return `around the release: σ ${len(r.sigma_north_m)} north, ${len(r.sigma_east_m)} east, ${heading || `heading σ ${r.heading_sigma_deg}°`}`;
 }
 
-/** Most campaign workers, and the smallest campaign worth splitting. */
-const MAX_WORKERS = 8;
-const MIN_SPLIT_RUNS = 8;
+/** Most campaign workers (one per core the browser reports, at most this many). */
+const MAX_WORKERS = 16;
+
+/**
+ * @typedef {import('./protocol.js').FromWorker} FromWorker
+ * @typedef {import('./protocol.js').ToWorker} ToWorker
+ * @typedef {import('./protocol.js').CampaignRecords} CampaignRecords
+ * @typedef {import('./protocol.js').Statistics} Statistics
+ * @typedef {import('./protocol.js').Scenario} Scenario
+ * @typedef {import('./protocol.js').CampaignSpec} CampaignSpec
+ * @typedef {{ id: number, t0: number, total: number, scenario: Scenario, campaign: CampaignSpec,
+ *   schedule: Schedule<CampaignRecords>, merging: boolean }} Running
+ */
 
 export class MonteCarloPanel {
   /**
-   * @param {object} deps getScenario() → scenario (throws when inputs are invalid), getCampaign(),
-   *   onReplay(scenario, run) to simulate and show one run, status(message, isError).
+   * @param {{ getScenario: () => Scenario, getCampaign: () => CampaignSpec,
+   *   onReplay: (scenario: Scenario, run: number) => void }} deps getScenario() throws when the
+   *   inputs are invalid; onReplay simulates and shows one run.
    */
   constructor(deps) {
     this.deps = deps;
     this.id = 0;
-    /** @type {{ id: number, t0: number, total: number, workers: number[], done: Map<number, number>, records: object[], shard0Done: boolean } | null} */
+    /** @type {Running | null} */
     this.running = null;
+    /** @type {Statistics | null} */
     this.stats = null;
+    /** @type {CampaignSpec | null} */
+    this.campaign = null;
+    /** @type {number | null} */
     this.selected = null;
-    this.loadError = null; // why worker 0 cannot run campaigns, once it is known
+    /** @type {string | null} why no worker can run campaigns (every one failed to load) */
+    this.loadError = null;
+    /** @type {Map<number, number>} replay request id → run */
     this.pendingReplay = new Map();
-    this.plot = new Plot($('view-scatter'), {
+    /** @type {number | null} the worker holding the last campaign (it serves the replays) */
+    this.replayWorker = null;
+    this.plot = new Plot($canvas('view-scatter'), {
       equalAspect: true,
       zoom: true,
       scaleBar: unitLabel('length'),
@@ -74,12 +95,14 @@ export class MonteCarloPanel {
       },
     });
     this.plot.set([], { empty: 'Run a Monte Carlo campaign to see the landings' });
-    // Worker 0 runs unsplit campaigns, shard 0 of split ones and the replays; the others only
-    // fly shards, and join a campaign once their package has loaded.
+    // One worker per core; each joins campaigns once its package has loaded (a campaign started
+    // before then hands it blocks when it is ready).
     const cores = Math.min(MAX_WORKERS, Math.max(1, navigator.hardwareConcurrency || 1));
+    /** @type {Set<number>} workers whose package has loaded */
     this.readyWorkers = new Set();
+    /** @type {Set<number>} workers that failed */
+    this.failedWorkers = new Set();
     this.workers = Array.from({ length: cores }, (_, k) => this.#spawn(k));
-    this.worker = this.workers[0];
     $('btn-mc-run').addEventListener('click', () => this.run());
     $('btn-mc-cancel').addEventListener('click', () => this.cancel());
     $('btn-mc-replay').addEventListener('click', () => {
@@ -106,21 +129,19 @@ export class MonteCarloPanel {
       return;
     }
     if (this.loadError) {
-      // Worker 0 runs every campaign (and its shard 0): without its package nothing can run.
       this.#fail(this.loadError);
       return;
     }
     const id = ++this.id;
-    const helpers = [...this.readyWorkers].filter((k) => k !== 0).sort((a, b) => a - b);
-    const use = campaign.runs >= MIN_SPLIT_RUNS ? [0, ...helpers] : [0];
+    const runs = campaign.runs ?? 0;
     this.running = {
       id,
       t0: performance.now(),
-      total: campaign.runs,
-      workers: use,
-      done: new Map(use.map((k) => [k, 0])),
-      records: [],
-      shard0Done: false,
+      total: runs,
+      scenario,
+      campaign,
+      schedule: new Schedule(runs, this.workers.length),
+      merging: false,
     };
     this.stats = null;
     this.campaign = campaign;
@@ -131,44 +152,48 @@ export class MonteCarloPanel {
     $button('btn-mc-csv').disabled = true;
     $button('btn-mc-replay').disabled = true;
     const bar = $progress('mc-progress');
-    bar.max = campaign.runs;
+    bar.max = runs;
     bar.value = 0;
-    this.#status(`Running 0 of ${campaign.runs}…`);
+    this.#status(`Running 0 of ${runs}…`);
     $('panel-mc').dataset.state = 'running';
-    const count = use.length;
-    use.forEach((k, index) => this.workers[k].postMessage({ type: 'run', id, scenario, campaign, shard: { index, count } }));
+    $('panel-mc').dataset.blocks = String(this.running.schedule.count);
+    for (const k of [...this.readyWorkers].sort((a, b) => a - b)) this.#handOut(k);
+  }
+
+  /** Gives worker `k` the next block of the running campaign, if it is free and one is left. */
+  #handOut(k) {
+    const r = this.running;
+    if (!r || r.merging || r.schedule.busyWorkers().has(k)) return;
+    const block = r.schedule.take(k);
+    if (block) this.#post(k, { type: 'block', id: r.id, scenario: r.scenario, campaign: r.campaign, block });
+  }
+
+  /** @param {number} k @param {ToWorker} msg */
+  #post(k, msg) {
+    this.workers[k].postMessage(msg);
   }
 
   /** Worker `k` (loads the package itself; reports with its index). */
   #spawn(k) {
     const w = new Worker(new URL('./montecarlo-worker.js', import.meta.url), { type: 'module' });
     w.onmessage = (e) => this.#message(e.data, k);
-    w.onerror = (e) => {
-      const message = `the Monte Carlo worker failed: ${e.message || 'unknown error'}`;
-      this.readyWorkers.delete(k);
-      if (k === 0) this.loadError = message;
-      if (k === 0 || this.running?.workers.includes(k)) this.#fail(message);
-    };
+    w.onerror = (e) => this.#workerFailed(k, `the Monte Carlo worker failed: ${e.message || 'unknown error'}`);
     return w;
   }
 
-  #cancelWorkers(running) {
-    for (const k of running.workers) this.workers[k].postMessage({ type: 'cancel', id: running.id });
-  }
-
-  /** Runs flown so far by all the campaign's workers. */
-  #doneRuns() {
-    let sum = 0;
-    for (const d of this.running?.done.values() ?? []) sum += d;
-    return sum;
-  }
-
-  /** Once shard 0 is done and every other shard's records are in, worker 0 merges them. */
-  #maybeMerge() {
+  /** Worker `k` cannot run (its package did not load, or it crashed). */
+  #workerFailed(k, message) {
+    this.readyWorkers.delete(k);
+    this.failedWorkers.add(k);
+    $('panel-mc').dataset.workers = String(this.readyWorkers.size);
+    if (this.failedWorkers.size === this.workers.length) this.loadError = message;
     const r = this.running;
-    if (r && r.shard0Done && r.records.length === r.workers.length - 1) {
-      this.worker.postMessage({ type: 'merge', id: r.id, records: r.records });
-    }
+    // A block (or the keeper's block 0) lost with the worker: the campaign cannot complete.
+    if (r && (r.schedule.busyWorkers().has(k) || r.schedule.keeper === k || this.loadError)) this.#fail(message);
+  }
+
+  #cancelWorkers(running) {
+    for (const k of running.schedule.workersUsed) this.#post(k, { type: 'cancel', id: running.id });
   }
 
   cancel() {
@@ -179,12 +204,12 @@ export class MonteCarloPanel {
   }
 
   replay(run) {
-    if (!Number.isInteger(run)) return;
+    if (!Number.isInteger(run) || this.replayWorker === null) return;
     this.selected = run;
     this.draw();
     const id = ++this.id;
     this.pendingReplay.set(id, run);
-    this.worker.postMessage({ type: 'runScenario', id, run });
+    this.#post(this.replayWorker, { type: 'runScenario', id, run });
   }
 
   #status(text) {
@@ -204,69 +229,87 @@ export class MonteCarloPanel {
     $button('btn-mc-cancel').disabled = true;
   }
 
+  #showProgress() {
+    const r = this.running;
+    if (!r) return;
+    const done = r.schedule.doneRuns();
+    $progress('mc-progress').max = r.total;
+    $progress('mc-progress').value = done;
+    $('panel-mc').dataset.progress = `${done}/${r.total}`;
+    this.#status(`Running ${done} of ${r.total}…`);
+  }
+
+  /** After block `block` finished on worker `k`: the next block to `k`, or the merge when all are in. */
+  #blockFinished(k, block, records) {
+    const r = /** @type {Running} */ (this.running);
+    r.schedule.done(block, records);
+    this.#showProgress();
+    if (!r.schedule.complete()) {
+      this.#handOut(k);
+      return;
+    }
+    r.merging = true;
+    this.#post(/** @type {number} */ (r.schedule.keeper), { type: 'merge', id: r.id, records: r.schedule.records });
+  }
+
+  /**
+   * @param {FromWorker} msg
+   * @param {number} k
+   */
   #message(msg, k) {
     if (msg.type === 'ready') {
       this.readyWorkers.add(k);
       $('panel-mc').dataset.workers = String(this.readyWorkers.size);
-      if (k === 0) {
-        $('panel-mc').dataset.worker = 'ready';
-      }
+      if (k === 0) $('panel-mc').dataset.worker = 'ready';
+      this.#handOut(k);
       return;
     }
     if (msg.type === 'scenario') {
       const run = this.pendingReplay.get(msg.id);
       this.pendingReplay.delete(msg.id);
-      this.deps.onReplay(msg.scenario, run);
+      if (run !== undefined) this.deps.onReplay(msg.scenario, run);
       return;
     }
     if (msg.type === 'error') {
-      if (this.pendingReplay.has(msg.id)) {
+      if (msg.id !== null && this.pendingReplay.has(msg.id)) {
         this.pendingReplay.delete(msg.id);
         $('mc-error').textContent = msg.message;
         return;
       }
-      if (msg.id === null && k !== 0) {
-        // A helper whose package did not load: campaigns go on without it.
-        this.readyWorkers.delete(k);
-        return;
-      }
-      if (msg.id === null) this.loadError = msg.message;
-      if (msg.id === null || msg.id === this.running?.id) this.#fail(msg.message);
+      if (msg.id === null) this.#workerFailed(k, msg.message);
+      else if (msg.id === this.running?.id) this.#fail(msg.message);
       return;
     }
-    if (!this.running || msg.id !== this.running.id) return;
-    const total = this.running.total;
+    const r = this.running;
+    if (!r || !('id' in msg) || msg.id !== r.id) return;
     if (msg.type === 'progress') {
-      this.running.done.set(k, msg.done);
-      const done = this.#doneRuns();
-      $progress('mc-progress').max = total;
-      $progress('mc-progress').value = done;
-      $('panel-mc').dataset.progress = `${done}/${total}`;
-      this.#status(`Running ${done} of ${total}…`);
-    } else if (msg.type === 'shardDone') {
-      this.running.shard0Done = true;
-      this.#maybeMerge();
+      r.schedule.progress(msg.block, msg.done);
+      this.#showProgress();
+    } else if (msg.type === 'blockDone') {
+      this.#blockFinished(k, msg.block, null);
     } else if (msg.type === 'records') {
-      this.running.records.push(msg.records);
-      this.#maybeMerge();
+      this.#blockFinished(k, msg.block, msg.records);
     } else if (msg.type === 'cancelled') {
-      const done = this.#doneRuns();
-      this.#cancelWorkers(this.running);
+      const done = r.schedule.doneRuns();
+      this.#cancelWorkers(r);
       this.#finish();
-      this.#status(`Cancelled after ${done} of ${total} runs.`);
+      this.#status(`Cancelled after ${done} of ${r.total} runs.`);
       $('panel-mc').dataset.state = 'cancelled';
     } else if (msg.type === 'done') {
-      const workers = this.running.workers.length;
-      const elapsed = performance.now() - this.running.t0;
+      const workers = r.schedule.workersUsed.size;
+      const blocks = r.schedule.count;
+      const elapsed = performance.now() - r.t0;
       this.#finish();
+      this.replayWorker = k;
       this.stats = msg.stats;
       $progress('mc-progress').value = $progress('mc-progress').max;
       const failed = failedCount(msg.stats);
-      const on = workers > 1 ? ` on ${workers} workers` : '';
+      const on = workers > 1 ? ` on ${workers} workers (${blocks} blocks)` : '';
       this.#status(`${msg.stats.runs} runs in ${(elapsed / 1000).toFixed(2)} s${on}${failed ? `, ${failed} failed` : ''}. Click a landing to replay it.`);
       $('mc-status').dataset.elapsedMs = String(Math.round(elapsed));
       $('panel-mc').dataset.state = 'done';
       $('panel-mc').dataset.unreachable = String(msg.stats.unreachable_runs);
+      $('panel-mc').dataset.workersUsed = String(workers);
       $button('btn-mc-csv').disabled = false;
       $button('btn-mc-replay').disabled = false;
       $input('mc-replay-run').max = String(msg.stats.run.length);

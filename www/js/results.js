@@ -1,0 +1,206 @@
+// @ts-check
+// Plan and simulate: requests to the compute worker, the answers into the store (older answers
+// dropped), the summaries and the facts the end-to-end tests read as data attributes.
+
+import { h, $, $input, replaceChildren, fmt, markStale } from './dom.js';
+import { showLength, showSpeed } from './units.js';
+import { showCoreError, clearCoreErrors } from './inputs.js';
+import { toLatLon } from './export.js';
+import { store, disarm, status, describe, groundElevation, scenarioOrThrow } from './store.js';
+import { compute } from './compute.js';
+import { drawAll, computeMap } from './draw.js';
+
+/** With "into the surface wind" ticked, the disabled field shows the heading the planner chose. */
+export function syncFinalHeading() {
+  const input = $input('final-heading');
+  input.disabled = store.state.final_heading.auto;
+  if (store.state.final_heading.auto) {
+    const p = store.flight?.initial_plan || store.plan;
+    // Without a plan (an input to fix) the last heading stays shown.
+    if (p && Number.isFinite(p.final_heading_deg)) input.value = String(Math.round(p.final_heading_deg));
+  }
+}
+
+export function renderReleaseGeo() {
+  const t = store.state.target;
+  const el = $('release-geo');
+  if (t.mode === 'geo' && t.latitude_deg !== null && t.longitude_deg !== null && Number.isFinite(t.latitude_deg) && Number.isFinite(t.longitude_deg)) {
+    const [lat, lon] = toLatLon(store.state.release.north_m, store.state.release.east_m, t.latitude_deg, t.longitude_deg);
+    const ground = groundElevation();
+    const msl = ground !== null
+      ? ` (${showLength(ground + store.state.release.altitude_agl_m)} MSL)`
+      : ' (ground elevation not set: exports take it as 0 MSL)';
+    el.textContent = `Release at ${lat.toFixed(5)}°, ${lon.toFixed(5)}°, ${showLength(store.state.release.altitude_agl_m)} AGL${msl}.`;
+  } else {
+    el.textContent = `Release ${showLength(store.state.release.altitude_agl_m)} AGL, local frame (target at the origin, north/east).`;
+  }
+}
+
+export function checkCanopy() {
+  const el = $('canopy-performance');
+  try {
+    const p = store.pp.glidePerformance(store.state.canopy.spec);
+    el.textContent = `Glide angle ${p.glide_angle_deg.toFixed(1)}°, sink rate ${showSpeed(p.sink_rate_ms, 2)}, R_min ${showLength(p.min_turn_radius_m, 1)}, planning radius ${showLength(p.planning_turn_radius_m, 1)}, ${showLength(p.altitude_per_turn_m)} per full turn.`;
+    return true;
+  } catch (e) {
+    if (!showCoreError(e)) el.textContent = describe(e);
+    else el.textContent = '';
+    return false;
+  }
+}
+
+/** A core error: next to the input it names (when there is one) and in the run status. */
+export function runError(e) {
+  const message = describe(e);
+  showCoreError(e);
+  $('run-error').textContent = message;
+}
+
+export async function planNow(userAsked = false) {
+  disarm('plan');
+  const seq = ++store.resultSeq;
+  const gen = store.inputGen;
+  $('run-error').textContent = '';
+  clearCoreErrors();
+  let scenario;
+  try {
+    scenario = scenarioOrThrow();
+  } catch (e) {
+    store.plan = null;
+    store.flight = null;
+    if (userAsked || !store.windError) $('run-error').textContent = describe(e);
+    showResults();
+    return false;
+  }
+  $('panel-track').dataset.busy = 'plan';
+  try {
+    const answer = await compute('plan', { scenario });
+    if (seq !== store.resultSeq) return false;
+    store.plan = answer.plan;
+    store.flight = null;
+    store.replay = null;
+    checkCanopy();
+    $('panel-track').dataset.gen = String(gen);
+    // The release map is cheap (41 × 41 in milliseconds): keep it in step with the scenario
+    // (recomputed only when an input it depends on changed, not after every plan).
+    computeMap();
+  } catch (e) {
+    if (seq !== store.resultSeq) return false;
+    store.plan = null;
+    store.flight = null;
+    runError(e);
+  }
+  showResults();
+  return Boolean(store.plan);
+}
+
+export function showResults() {
+  delete $('panel-track').dataset.busy;
+  markStale('panel-track', false);
+  markStale('results', false);
+  renderSummaries();
+  drawAll();
+  markFlight();
+  $('panel-track').dataset.plan = store.plan ? store.plan.kind : '';
+  const p = store.flight?.initial_plan || store.plan;
+  $('panel-track').dataset.surfaceWindMs = p ? String(p.surface_wind_ms) : '';
+}
+
+export async function simulateNow() {
+  disarm('plan');
+  const seq = ++store.resultSeq;
+  $('run-error').textContent = '';
+  let scenario;
+  try {
+    scenario = scenarioOrThrow();
+  } catch (e) {
+    $('run-error').textContent = describe(e);
+    return;
+  }
+  status('Simulating…');
+  $('panel-track').dataset.busy = 'simulate';
+  try {
+    const answer = await compute('simulate', { scenario });
+    if (seq !== store.resultSeq) return;
+    const flight = answer.flight;
+    store.flight = flight;
+    // Baseline guidance flies without a plan: the plan view then shows the paper planner's for
+    // comparison (the one the Plan button makes).
+    store.plan = flight.initial_plan || store.plan;
+    store.replay = null;
+    status(`Simulated in ${(answer.elapsed_ms / 1000).toFixed(2)} s.`);
+  } catch (e) {
+    if (seq !== store.resultSeq) return;
+    store.flight = null;
+    status('The simulation stopped on an error.', true);
+    runError(e);
+  }
+  showResults();
+}
+
+/** Facts about the shown flight as data attributes (read by the end-to-end tests). */
+export function markFlight() {
+  const panel = $('panel-track');
+  panel.dataset.flight = store.flight ? 'true' : 'false';
+  if (store.flight) {
+    panel.dataset.missM = String(store.flight.miss_m);
+    panel.dataset.landingNorthM = String(store.flight.landing_north_m);
+    panel.dataset.landingEastM = String(store.flight.landing_east_m);
+    panel.dataset.replay = store.replay ? String(store.replay.run) : '';
+  } else {
+    for (const k of ['missM', 'landingNorthM', 'landingEastM', 'replay']) delete panel.dataset[k];
+  }
+}
+
+export async function showReplay(scenario, run) {
+  const seq = ++store.resultSeq;
+  status(`Simulating Monte Carlo run ${run + 1}…`);
+  try {
+    const answer = await compute('simulate', { scenario });
+    if (seq !== store.resultSeq) return;
+    const flight = answer.flight;
+    store.flight = flight;
+    store.plan = flight.initial_plan || store.plan;
+    store.replay = { run, release: scenario.release };
+    status(`Showing Monte Carlo run ${run + 1}. Plan or simulate to return to the scenario.`);
+  } catch (e) {
+    if (seq !== store.resultSeq) return;
+    $('mc-error').textContent = `Run ${run + 1}: ${describe(e)}`;
+    status('');
+    return;
+  }
+  showResults();
+}
+
+export function summaryRows(el, rows) {
+  replaceChildren(el, rows.filter(Boolean).map(([k, v]) => [h('dt', { text: k }), h('dd', { text: v })]));
+}
+
+export function renderSummaries() {
+  const p = store.flight?.initial_plan || store.plan;
+  if (p) {
+    summaryRows($('plan-summary'), [
+      ['Plan', `${p.kind.replace(/-/g, ' ')}${p.reachable === false ? ' (target out of reach)' : ''}`],
+      ['Altitude margin η', fmt(p.altitude_margin, 2)],
+      p.word ? ['Dubins path', p.word] : null,
+      ['Altitude to lose τ_f', showLength(p.tau_f_m)],
+      ['Shortest path needs τ_min', showLength(p.tau_min_m)],
+      ['One turn costs τ_360', showLength(p.tau_360_m)],
+      ['Final heading', `${fmt(p.final_heading_deg, 0)}° true${store.state.final_heading.auto ? ' (into the surface wind)' : ''}`],
+      ['Surface wind', `from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_ms)}${p.wind_adjustment ? ' (after the wind speed cap)' : ''}`],
+      p.wind_adjustment ? ['Winds changed', p.wind_adjustment.notice] : null,
+      ['R_min / planning radius', `${showLength(p.min_turn_radius_m, 1)} / ${showLength(p.planning_turn_radius_m, 1)}`],
+    ]);
+  } else replaceChildren($('plan-summary'));
+  if (store.flight) {
+    summaryRows($('flight-summary'), [
+      store.replay ? ['Showing', `Monte Carlo run ${store.replay.run + 1}`] : null,
+      ['Miss distance', showLength(store.flight.miss_m, 1)],
+      ['Landing', `${showLength(store.flight.landing_north_m, 1)} north, ${showLength(store.flight.landing_east_m, 1)} east`],
+      ['Heading error', `${fmt(store.flight.heading_error_deg, 1)}° (flown ${fmt(store.flight.final_heading_deg, 0)}°, required ${fmt(store.flight.required_heading_deg, 0)}°)`],
+      ['Touchdown', `${showSpeed(store.flight.touchdown_horizontal_ms)} horizontal, ${showSpeed(store.flight.touchdown_vertical_ms)} vertical`],
+      ['Flight time', `${fmt(store.flight.flight_time_s, 1)} s`],
+    ]);
+  } else replaceChildren($('flight-summary'));
+  syncFinalHeading();
+}
