@@ -239,8 +239,8 @@ export function sanitizeState(raw, presetSpecs) {
   if (raw.v === 1 && raw.wind_speed_cap_ms === 30) s.wind_speed_cap_ms = null;
   if (['clip-flown', 'scale-profile'].includes(raw.wind_speed_cap_rule)) s.wind_speed_cap_rule = raw.wind_speed_cap_rule;
   if (isObj(raw.target)) {
-    s.target.mode = raw.target.mode === 'geo' ? 'geo' : 'local';
     mergeTyped(s.target, raw.target, new Set(['latitude_deg', 'longitude_deg', 'elevation_m']));
+    s.target.mode = raw.target.mode === 'geo' ? 'geo' : 'local';
   }
   if (isObj(raw.final_heading)) mergeTyped(s.final_heading, raw.final_heading);
   mergeTyped(s.release, raw.release);
@@ -251,7 +251,8 @@ export function sanitizeState(raw, presetSpecs) {
   mergeTyped(s.errors, raw.errors);
   if (Number.isInteger(raw.seed) && raw.seed >= 0) s.seed = raw.seed;
   mergeTyped(s.campaign, raw.campaign);
-  if (isObj(raw.campaign) && ['around-release', 'paper-square'].includes(raw.campaign.release_kind)) s.campaign.release_kind = raw.campaign.release_kind;
+  // mergeTyped takes any string: the release kind must be one the core knows.
+  if (!['around-release', 'paper-square'].includes(s.campaign.release_kind)) s.campaign.release_kind = DEFAULT_CAMPAIGN.release_kind;
   // v1 states held the paper's square as their (default) release fields.
   if (raw.v === 1 && isObj(raw.campaign)) applyLegacyRelease(s.campaign, raw.campaign, true);
   if (isObj(raw.view)) {
@@ -508,8 +509,8 @@ export function fromScenario(doc, current, presetSpecs) {
   } else s.wind_speed_cap_rule = 'clip-flown';
   if (doc.target !== undefined && doc.target !== null) {
     if (!isObj(doc.target)) throw new Error('scenario.target: expected an object');
-    s.target.mode = 'geo';
     mergeTyped(s.target, doc.target, new Set(['latitude_deg', 'longitude_deg', 'elevation_m']));
+    s.target.mode = 'geo';
   } else if (doc.target === null) s.target.mode = 'local';
   if (doc.final_heading_deg !== undefined) {
     if (doc.final_heading_deg === null) s.final_heading.auto = true;

@@ -1,0 +1,87 @@
+// Exports (www/js/export.js): the CSV of the planned and flown paths, the Monte Carlo landings
+// CSV, KML and GeoJSON, from a real plan, flight and campaign of the Node build
+// (scripts/build-pkg.sh).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { createRequire } from 'node:module';
+import { csv, landingsCsv, kml, geojson, toLatLon, fromLatLon } from '../../www/js/export.js';
+
+const require = createRequire(import.meta.url);
+const pkg = require('../../pkg/node/parafoil_planner.js');
+
+const release = { north_m: -300, east_m: -200, altitude_agl_m: 500, heading_deg: 0 };
+const scenario = { wind: { kind: 'constant', from_deg: 250, speed_ms: 5 }, release };
+const flight = pkg.simulate(scenario);
+const plan = flight.initial_plan;
+const geo = { latitude_deg: 46.5, longitude_deg: 7.25, elevation_m: 600 };
+
+/** Splits a CSV without quoted commas (none of these exports quotes a number). */
+const table = (text) => text.trimEnd().split('\n').map((l) => l.split(','));
+
+test('path CSV: a header, one row per plan point and per flight sample, numbers as given', () => {
+  const rows = table(csv({ plan, flight, geo }));
+  const header = rows[0];
+  assert.deepEqual(header, ['series', 't_s', 'tau_m', 'north_m', 'east_m', 'height_agl_m', 'heading_deg', 'bank_deg', 'brake', 'altitude_margin', 'phase', 'latitude_deg', 'longitude_deg']);
+  const col = Object.fromEntries(header.map((h, i) => [h, i]));
+  const planRows = rows.filter((r) => r[0] === 'plan');
+  const flightRows = rows.filter((r) => r[0] === 'flight');
+  assert.equal(planRows.length, plan.north_m.length);
+  assert.equal(flightRows.length, flight.t_s.length);
+  assert.equal(rows.length, 1 + planRows.length + flightRows.length);
+  for (const r of rows) assert.equal(r.length, header.length);
+  const last = flightRows[flightRows.length - 1];
+  const i = flight.t_s.length - 1;
+  // 10 significant digits, so within 1e-9 relative of the flight's own numbers.
+  for (const [name, values] of [['t_s', flight.t_s], ['north_m', flight.north_m], ['east_m', flight.east_m], ['height_agl_m', flight.height_agl_m]]) {
+    const v = Number(last[col[name]]);
+    assert.ok(Math.abs(v - values[i]) <= 1e-9 * Math.max(1, Math.abs(values[i])), `${name}: ${v} vs ${values[i]}`);
+  }
+  const [lat, lon] = toLatLon(flight.north_m[i], flight.east_m[i], geo.latitude_deg, geo.longitude_deg);
+  assert.ok(Math.abs(Number(last[col.latitude_deg]) - lat) < 1e-9);
+  assert.ok(Math.abs(Number(last[col.longitude_deg]) - lon) < 1e-9);
+  assert.equal(planRows[0][col.phase], plan.kind);
+  assert.ok(flight.phases.includes(last[col.phase]), `phase name ${last[col.phase]}`);
+  // Without a geographic target the latitude/longitude cells are empty, not 0 or NaN.
+  const local = table(csv({ plan, flight, geo: null }));
+  assert.ok(local.slice(1).every((r) => r[col.latitude_deg] === '' && r[col.longitude_deg] === ''));
+});
+
+test('landings CSV: one row per run, failed runs flagged with empty landing cells', () => {
+  const mc = new pkg.MonteCarlo(scenario, { runs: 6, seed: 3 });
+  while (!mc.step(6).finished);
+  const stats = mc.result();
+  mc.free();
+  const rows = table(landingsCsv(stats));
+  assert.deepEqual(rows[0], ['run', 'north_m', 'east_m', 'miss_m', 'heading_error_deg', 'failed']);
+  assert.equal(rows.length, 1 + 6);
+  rows.slice(1).forEach((r, i) => {
+    assert.equal(Number(r[0]), stats.run[i]);
+    assert.equal(r[5], String(stats.failed[i]));
+    if (stats.failed[i]) assert.equal(r[1], '');
+    else assert.ok(Math.abs(Number(r[3]) - stats.miss_m[i]) <= 1e-9 * Math.max(1, stats.miss_m[i]));
+  });
+});
+
+test('KML: the target, release, paths and landing as placemarks at MSL heights, names escaped', () => {
+  const text = kml({ plan, flight, release, geo, name: 'Canopy <A&B> "test"' });
+  assert.match(text, /^<\?xml version="1.0" encoding="UTF-8"\?>\n<kml xmlns="http:\/\/www.opengis.net\/kml\/2.2">/);
+  assert.match(text, /<Document><name>Canopy &lt;A&amp;B&gt; &quot;test&quot;<\/name>/);
+  const names = [...text.matchAll(/<Placemark><name>([^<]*)<\/name>/g)].map((m) => m[1]);
+  assert.deepEqual(names.map((n) => n.split(' ')[0]), ['target', 'release', 'planned', 'flown', 'landing']);
+  const target = text.match(/<name>target<\/name><Point><altitudeMode>absolute<\/altitudeMode><coordinates>([^<]*)<\/coordinates>/)[1];
+  assert.equal(target, `${geo.longitude_deg},${geo.latitude_deg},${geo.elevation_m}`);
+  const rel = text.match(/<name>release<\/name><Point><altitudeMode>absolute<\/altitudeMode><coordinates>([^<]*)</)[1].split(',').map(Number);
+  const [n, e] = fromLatLon(rel[1], rel[0], geo.latitude_deg, geo.longitude_deg);
+  assert.ok(Math.abs(n - release.north_m) < 0.05 && Math.abs(e - release.east_m) < 0.05, `${n}, ${e}`); // 7 decimals of a degree ≈ 1 cm
+  assert.equal(rel[2], geo.elevation_m + release.altitude_agl_m);
+  const line = text.match(/<name>flown[^<]*<\/name><Style>.*?<\/Style><LineString><altitudeMode>absolute<\/altitudeMode><coordinates>([^<]*)</)[1];
+  assert.equal(line.split(' ').length, flight.north_m.length);
+});
+
+test('GeoJSON: the same pieces as features, longitude first', () => {
+  const doc = JSON.parse(geojson({ plan, flight, release, geo, name: 'x' }));
+  assert.equal(doc.type, 'FeatureCollection');
+  assert.deepEqual(doc.features.map((f) => f.properties.kind), ['target', 'release', 'plan', 'flight', 'landing']);
+  assert.deepEqual(doc.features[0].geometry, { type: 'Point', coordinates: [geo.longitude_deg, geo.latitude_deg, geo.elevation_m] });
+  assert.equal(doc.features[3].geometry.coordinates.length, flight.north_m.length);
+});
