@@ -109,9 +109,29 @@ test('a real sounding: parse report shows its station; plan; simulate; the flown
   assert.ok(miss < 2 * rmin, `flown path ends ${miss} m from the target (2 R_min = ${2 * rmin} m)`);
   assert.match(await page.textContent('#flight-summary'), /Miss distance/);
 
+  // Every canvas is an image whose text alternative says what is drawn now, with its numbers.
+  for (const id of ['view-track', 'view-altitude', 'view-controls', 'view-margin', 'view-wind', 'view-release']) {
+    assert.equal(await page.getAttribute(`#${id}`, 'role'), 'img', id);
+  }
+  const trackAlt = await page.getAttribute('#view-track', 'aria-label');
+  assert.match(trackAlt, new RegExp(`landing ${miss.toFixed(1)} m from the target`), trackAlt);
+  assert.match(trackAlt, /flown path by phase \(/, trackAlt);
+  assert.match(await page.getAttribute('#view-controls', 'aria-label'), /^Bank angle -?\d+ to -?\d+°/);
+  assert.match(await page.getAttribute('#view-margin', 'aria-label'), /at release, -?[\d.]+ at touchdown/);
+  assert.match(await page.getAttribute('#view-wind', 'aria-label'), /levels, surface wind from \d+°/);
+  // The flown phases differ in dash pattern as well as colour, and the legend shows each dash.
+  const track = await page.evaluate(() => window.__parafoilTest.layers('track'));
+  const phases = track.find((l) => l.type === 'colorline').phaseDashes.map((d) => JSON.stringify(d));
+  assert.equal(new Set(phases).size, phases.length, `one dash per phase: ${phases}`);
+  const legend = track.find((l) => l.type === 'legend').legend.filter((it) => it.label.startsWith('flown: '));
+  assert.equal(legend.length, phases.length);
+  assert.deepEqual(legend.map((it) => JSON.stringify(it.dash)).sort(), [...phases].sort());
+
   // Screenshots of every view.
   await page.click('#btn-map');
   await page.waitForSelector('#panel-release[data-map="true"]', { timeout: 60_000 });
+  await settled(page);
+  assert.match(await page.getAttribute('#view-release', 'aria-label'), /: \d+ of \d+ feasible; release point/);
   await shot(page.locator('#panel-track'), 'ground-track');
   await page.check('#track-wind-fixed');
   await shot(page.locator('#panel-track'), 'ground-track-wind-fixed');

@@ -8,6 +8,7 @@ import { unitLabel, fromDisplay } from './units.js';
 import { trackLayers, altitudeLayers, controlLayers, marginLayers, windLayers, releaseMapLayers } from './views.js';
 import { store, levels, groundElevation, mapHalfWidth, scenarioOrThrow, describe } from './store.js';
 import { compute } from './compute.js';
+import * as alt from './alt-text.js';
 
 /**
  * Makes the result plots (once, at start-up).
@@ -35,7 +36,7 @@ export function drawTrack() {
   const layers = trackLayers({ state: store.state, plan: store.plan, flight: store.flight, levels: levels(), windFixed: store.state.view.windFixed });
   // The run-in is drawn in the ground frame only (the wind-fixed frame moves with the air).
   if (!store.state.view.windFixed) layers.push(...store.drop.layers());
-  describePlot('view-track', 'Ground track: planned and flown paths, top-down, north up. Drag or arrow keys pan, wheel or plus/minus zoom, 0 resets.');
+  describePlot('view-track', alt.trackText({ plan: store.plan, flight: store.flight, release: store.state.release, windFixed: store.state.view.windFixed }), !store.state.view.windFixed);
   const u = unitLabel('length');
   const frame = store.state.view.windFixed ? 'wind-fixed frame, coincides with the ground at touchdown' : 'ground frame';
   store.plots.track.set(layers, {
@@ -49,16 +50,19 @@ export function drawTrack() {
 
 export function drawAltitude() {
   const v = altitudeLayers({ plan: store.plan, flight: store.flight, axis: store.state.view.altitudeAxis });
+  describePlot('view-altitude', alt.altitudeText({ plan: store.plan, flight: store.flight, axis: store.state.view.altitudeAxis }));
   store.plots.altitude.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Plan or simulate to see the altitude', include: [[0, 0]] });
 }
 
 export function drawControls() {
   const v = controlLayers({ flight: store.flight });
+  describePlot('view-controls', alt.controlsText({ flight: store.flight }));
   store.plots.controls.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Simulate to see the commands' });
 }
 
 export function drawMargin() {
   const v = marginLayers({ flight: store.flight, plan: store.plan, state: store.state });
+  describePlot('view-margin', alt.marginText({ flight: store.flight, plan: store.plan }));
   store.plots.margin.set(v.layers, { xLabel: v.xLabel, yLabel: v.yLabel, empty: 'Simulate to see η over the flight' });
 }
 
@@ -70,6 +74,7 @@ export function drawWind() {
   panel.dataset.surfaceSpeedMs = lv.length ? String(lv[0].speed) : '';
   panel.dataset.maxSpeedMs = lv.length ? String(Math.max(...lv.map((l) => l.speed))) : '';
   const v = windLayers({ levels: lv, mode: store.state.view.windView, state: store.state, groundMsl: groundElevation() });
+  describePlot('view-wind', alt.windText({ levels: lv, mode: store.state.view.windView }));
   store.plots.wind.opts.equalAspect = Boolean(v.equal);
   store.plots.wind.set(v.layers, { title: v.title, xLabel: v.xLabel, yLabel: v.yLabel, bounds: v.bounds, include: v.include, empty: 'No wind profile (the sounding did not parse)' });
 }
@@ -77,14 +82,17 @@ export function drawWind() {
 export function drawRelease() {
   const v = releaseMapLayers({ map: store.releaseMap, state: store.state, plan: store.plan });
   v.layers.push(...store.drop.layers({ contours: true }));
-  describePlot('view-release', 'Release map: altitude margin η over release points (red infeasible, green feasible, black line η = 0), the target and the release point; click to set the release point.');
+  describePlot('view-release', alt.releaseText({ map: store.releaseMap, release: store.state.release }), true);
   const u = unitLabel('length');
   store.plots.release.set(v.layers, { xLabel: `release east of target (${u})`, yLabel: `release north of target (${u})`, keepView: true });
 }
 
-/** A canvas's text alternative: what it always shows, plus the drop plan drawn on it. */
-export function describePlot(id, base) {
-  $(id).setAttribute('aria-label', [base, store.drop.description()].filter(Boolean).join(' '));
+/**
+ * A canvas's text alternative (alt-text.js): what it shows now, plus the drop plan when it is
+ * drawn on it (`withDrop`).
+ */
+export function describePlot(id, text, withDrop = false) {
+  $(id).setAttribute('aria-label', [text, withDrop ? store.drop.description() : ''].filter(Boolean).join(' '));
 }
 
 export function drawAll() {

@@ -9,6 +9,7 @@
 import { h, $, replaceChildren, markStale, $button, $canvas, $input, $progress, $table } from './dom.js';
 import { Plot } from './plot.js';
 import { Schedule } from './mc-schedule.js';
+import { scatterText } from './alt-text.js';
 import { factor, unitLabel } from './units.js';
 
 /** The χ²-scaled ellipse of a 2-D covariance (x variance, y variance, covariance) about (mx, my). */
@@ -322,6 +323,7 @@ export class MonteCarloPanel {
   draw() {
     const s = this.stats;
     this.plot.opts.scaleBar = unitLabel('length');
+    $('view-scatter').setAttribute('aria-label', scatterText({ stats: s }));
     if (!s) {
       this.plot.set([], { empty: 'Run a Monte Carlo campaign to see the landings', xLabel: '', yLabel: '' });
       return;

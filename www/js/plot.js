@@ -471,6 +471,7 @@ export class Plot {
         for (let i = 1; i <= l.x.length; i++) {
           if (i === l.x.length || l.codes[i] !== l.codes[start]) {
             ctx.strokeStyle = l.colorOf(l.codes[start]);
+            if (l.dashOf) ctx.setLineDash(l.dashOf(l.codes[start]));
             this.#polyline(l.x, l.y, start, Math.min(i + 1, l.x.length));
             start = i;
           }

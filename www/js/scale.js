@@ -16,6 +16,7 @@
 /**
  * One thing drawn on a plot. `type` says which fields it reads: line/colorline/points (x, y
  * arrays), circle (cx, cy, r), ellipse (cx, cy, rx, ry, angle), segments ([ax, ay, bx, by, …]),
+ * colorline (x, y, codes, colorOf(code), dashOf(code)?: runs of equal code in that code's colour and dash),
  * arrow (x, y, dx, dy, lengthPx?), text, hline/vline, heatmap (x0..y1, nx, ny, values, colormap),
  * windArrows (a screen inset) and legend (items only). Common: label (legend entry), color,
  * dash (canvas line dash: what tells phases apart without colour), width, alpha, noBounds.

@@ -7,7 +7,8 @@
 //                     the current inputs
 //   toPixel(plot, x, y) / toData(plot, px, py)   a plot's data → CSS pixel transform (and back),
 //                     relative to its canvas, data in display units (x east, y north on maps)
-//   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count)
+//   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count,
+//                     a legend's items with their dash, a phase-coloured line's dash per phase)
 //   contours()        the reach-map contour pieces drawn per level ({"0.5": n, …})
 // Reading it changes nothing; the page works the same without it.
 
@@ -32,6 +33,8 @@ export function installTestHook({ plots, gen, settled, drop }) {
         contour: l.contour ?? null,
         segments: l.segments ? l.segments.length / 4 : null,
         points: l.x && l.type === 'points' ? l.x.length : null,
+        legend: l.type === 'legend' ? l.items.map((it) => ({ label: it.label, dash: it.dash ?? [] })) : null,
+        phaseDashes: l.dashOf ? [...new Set(l.codes)].map((c) => l.dashOf(c)) : null,
       })),
     contours: () => drop.drawnContours(),
   });

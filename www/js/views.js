@@ -29,6 +29,27 @@ export function phaseColor(name, index = 0) {
   return FALLBACK[index % FALLBACK.length];
 }
 
+/**
+ * Dash pattern of a phase: the flown path's phases are told apart by dash as well as colour
+ * (energy management solid, minimum control energy long dashes, modified Dubins dots, homing
+ * dash-dot), and the legend shows both.
+ */
+const PHASE_DASHES = {
+  'energy-management': [],
+  'minimum-control-energy': [12, 5],
+  'modified-dubins': [2, 4],
+  homing: [12, 4, 2, 4],
+};
+const FALLBACK_DASHES = [[6, 3], [1, 3], [9, 3, 1, 3, 1, 3], [4, 6]];
+
+/** @returns {number[]} */
+export function phaseDash(name, index = 0) {
+  const k = phaseKey(name);
+  if (PHASE_DASHES[k]) return PHASE_DASHES[k];
+  for (const [key, d] of Object.entries(PHASE_DASHES)) if (k.includes(key.split('-')[0])) return d;
+  return FALLBACK_DASHES[index % FALLBACK_DASHES.length];
+}
+
 export function phaseLabel(name) {
   const k = phaseKey(name);
   return k ? k.replace(/-/g, ' ') : 'unknown';
@@ -172,7 +193,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     if (!flight?.t_s?.length) windFixedPlan();
     if (flight?.t_s?.length) {
       const wf = windFixedFlight(flight, levels);
-      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
+      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 4, alpha: 0.6 });
       layers.push({ type: 'line', x: scale(wf.targetEast, L), y: scale(wf.targetNorth, L), color: '#444', width: 1, dash: [2, 3], label: 'target in the air frame' });
       layers.push({ type: 'points', x: [wf.east[0] * L], y: [wf.north[0] * L], r: 5, shape: 'square', color: '#333', label: 'release' });
       addPhaseLegend(legend, flight);
@@ -185,7 +206,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     }
     if (flight?.t_s?.length) {
       // Flown path wide and light, the plan thin and dashed on top of it: both stay visible.
-      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
+      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 4, alpha: 0.6 });
       addPhaseLegend(legend, flight);
     }
     if (shownPlan?.north_m?.length) {
@@ -217,7 +238,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
 function addPhaseLegend(legend, flight) {
   const seen = new Set(flight.phase);
   for (const code of [...seen].sort((a, b) => a - b)) {
-    legend.push({ label: `flown: ${phaseLabel(flight.phases?.[code])}`, color: phaseColor(flight.phases?.[code], code) });
+    legend.push({ label: `flown: ${phaseLabel(flight.phases?.[code])}`, color: phaseColor(flight.phases?.[code], code), dash: phaseDash(flight.phases?.[code], code) });
   }
 }
 
@@ -230,8 +251,11 @@ export function altitudeLayers({ plan, flight, axis }) {
   const dist = (n, e) => Array.from(n, (v, i) => Math.hypot(v, e[i]) * L);
   if (axis === 'time') {
     if (flight?.t_s?.length) {
-      layers.push({ type: 'colorline', x: flight.t_s, y: scale(flight.height_agl_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 2 });
-      layers.push({ type: 'legend', items: [{ label: 'flown (colour = phase)', color: '#1f6fd1' }] });
+      layers.push({ type: 'colorline', x: flight.t_s, y: scale(flight.height_agl_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 2 });
+      /** @type {{ label: string, color: string, dash: number[] }[]} */
+      const items = [];
+      addPhaseLegend(items, flight);
+      layers.push({ type: 'legend', items });
       for (const p of flight.plans || []) layers.push({ type: 'vline', x: p.time_s, color: '#999', dash: [2, 3], width: 1 });
     }
     return { layers, xLabel: 'time since release (s)', yLabel: `height (${unitLabel('length')} AGL)` };
