@@ -64,15 +64,18 @@ export async function openPage(browser) {
 
 /**
  * Opens `url` in a fresh page of `browser` with the page's local storage cleared (the page
- * restores its last state from there), `width` × `height`, and waits until the page is ready
- * and settled. Returns `{ page, problems() }`.
+ * restores its last state from there; tests share one browser profile) unless `keep`,
+ * `width` × `height`, and waits until the page is ready and settled (the first plan, map and
+ * save done: nothing moves under the first click). Returns `{ page, problems() }`.
  */
-export async function openFreshPage(browser, url, { width = 1280, height = 800 } = {}) {
+export async function openFreshPage(browser, url, { width = 1280, height = 800, keep = false } = {}) {
   const { page, problems } = await openPage(browser);
   await page.setViewportSize({ width, height });
-  const cdp = await page.context().newCDPSession(page);
-  await cdp.send('Storage.clearDataForOrigin', { origin: new URL(url).origin, storageTypes: 'local_storage' });
-  await cdp.detach();
+  if (!keep) {
+    const cdp = await page.context().newCDPSession(page);
+    await cdp.send('Storage.clearDataForOrigin', { origin: new URL(url).origin, storageTypes: 'local_storage' });
+    await cdp.detach();
+  }
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]');
   await settled(page);

@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launchBrowser, openPage as openHelperPage, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
+import { serve, launchBrowser, openFreshPage, closeChecked, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const OUT = path.join(OUTPUT_DIR, 'page');
@@ -32,30 +32,11 @@ after(async () => {
   await server?.close();
 });
 
-/**
- * A page on the app, ready, with the saved scenario cleared first (unless `keep`); `problems()`
- * lists console errors, page errors and failed requests.
- */
-async function openPage({ width = 1280, height = 800, url = server.url, into = browser, keep = false } = {}) {
-  const { page, problems } = await openHelperPage(into);
-  await page.setViewportSize({ width, height });
-  if (!keep) {
-    // Tests share one browser profile: forget what an earlier test saved.
-    const cdp = await page.context().newCDPSession(page);
-    await cdp.send('Storage.clearDataForOrigin', { origin: new URL(server.url).origin, storageTypes: 'local_storage' });
-    await cdp.detach();
-  }
-  await page.goto(url);
-  await page.waitForSelector('body[data-ready="true"]');
-  // The first plan, map and save done: nothing moves under the first click.
-  await settled(page);
-  return { page, problems };
-}
+/** A page on the app (helpers.mjs openFreshPage), by default on this file's server and browser. */
+const openPage = ({ width = 1280, height = 800, url = server.url, into = browser } = {}) => openFreshPage(into, url, { width, height });
 
-async function done({ page, problems }) {
-  assert.deepEqual(problems(), [], `problems: ${problems().join('\n')}`);
-  await page.close();
-}
+/** Asserts that the page logged no problem, then closes it. */
+const done = closeChecked;
 
 async function pasteSounding(page, text) {
   await page.check('#wind-kind-sounding');
