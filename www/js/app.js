@@ -17,6 +17,7 @@ import { download, landingsCsv, exportActions } from './export.js';
 import { MonteCarloPanel } from './mc.js';
 import { DropPanel } from './drop.js';
 import { installTestHook } from './testhook.js';
+import { effectsOf } from './changes.js';
 import {
   store, armed, debounce, status, keepStatus, describe, geoReference, exportName, mapHalfWidth, scenarioOrThrow,
 } from './store.js';
@@ -348,8 +349,7 @@ function markScenarioStale(path = '') {
     markStale('panel-track', true);
     markStale('results', true);
   }
-  const movesRelease = path === 'release' || path === 'release.north_m' || path === 'release.east_m';
-  if (store.releaseMap && !movesRelease) markStale('panel-release', true);
+  if (store.releaseMap && !effectsOf(path).movesRelease) markStale('panel-release', true);
   if (store.mc?.stats) markStale('panel-mc', true);
 }
 
@@ -362,22 +362,23 @@ function newInputs() {
 
 /** After every valid edit of a scenario input. */
 function changed(path) {
+  const fx = effectsOf(path);
   store.inputGen++;
   document.body.dataset.inputGen = String(store.inputGen);
   persistSoon();
   store.drop.changed(path);
-  if (path.startsWith('map')) {
+  if (fx.mapSettings) {
     if (store.releaseMap) markStale('panel-release', true);
     debounce('map', 300, computeMap);
+    return;
   }
-  if (path.startsWith('campaign')) {
+  if (fx.campaignOnly) {
     if (store.mc?.stats) markStale('panel-mc', true);
     return;
   }
-  if (path.startsWith('map')) return;
   markScenarioStale(path);
   clearCoreErrors();
-  if (path === 'final_heading.auto') {
+  if (fx.finalHeadingAuto) {
     // Unticking starts from the heading the planner chose (into the surface wind).
     const p = store.flight?.initial_plan || store.plan;
     if (!store.state.final_heading.auto && p && Number.isFinite(p.final_heading_deg)) {
@@ -386,13 +387,13 @@ function changed(path) {
     }
     syncFinalHeading();
   }
-  if (store.releaseMap && !path.startsWith('release.north') && !path.startsWith('release.east') && path !== 'release') {
-    $('map-status').textContent = 'The scenario changed: the map follows once the store.plan is made.';
+  if (store.releaseMap && !fx.movesRelease) {
+    $('map-status').textContent = 'The scenario changed: the map follows once the plan is made.';
   }
-  if (path.startsWith('canopy')) checkCanopy();
-  if (store.state.wind.kind === 'sounding' && (path === 'target.elevation_m')) parseWindNow();
+  if (fx.canopy) checkCanopy();
+  if (store.state.wind.kind === 'sounding' && fx.reparse) parseWindNow();
   renderReleaseGeo();
-  if (path.startsWith('wind') || path === 'target.elevation_m' || path === 'release.altitude_agl_m') {
+  if (fx.winds) {
     refreshUsedWind();
     drawWind();
   }

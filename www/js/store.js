@@ -3,7 +3,10 @@
 // and what was computed from them (wind report, plan, flight, release map), the package, the
 // plots and panels, and the bookkeeping that tells a current result from a stale one (input
 // generation, request sequence numbers, armed debounce timers). Every page module reads and
-// writes the page through `store`; nothing else holds page state at module level.
+// writes the page through `store`. Module-level state elsewhere is each module's own machinery,
+// not page state: the display units in units.js (a copy of state.units, set on every change),
+// the form bindings and invalid fields in inputs.js, the compute client's worker and pending
+// requests in compute.js, and the workers' own campaign objects.
 
 import { $ } from './dom.js';
 import { invalidFields } from './inputs.js';

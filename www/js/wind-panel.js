@@ -65,7 +65,7 @@ export function refreshUsedWind() {
   const notice = $('wind-notice');
   const a = store.usedWind?.adjustment;
   notice.hidden = !a;
-  notice.textContent = a ? `${a.notice} Every view, store.plan, simulation, release map and Monte Carlo uses these winds.` : '';
+  notice.textContent = a ? `${a.notice} Every view, plan, simulation, release map and Monte Carlo uses these winds.` : '';
   const fs = $('wind-fieldset');
   if (a) {
     fs.dataset.windAdjusted = a.rule;
