@@ -6,7 +6,8 @@
 #   planner acceptance gates, the experiment protocol tests and the 2,000-case property test
 #   among them; `cargo test` in the dev profile skips the gates) · wasm tests in Node · wasm
 #   tests in headless Chromium · package build · npm consumer test, the page's unit tests (tests/js/) and its type check (`// @ts-check`
-#   modules under tsc --noEmit -p www/jsconfig.json) · packaging tests (the tarball in fresh
+#   modules under tsc --noEmit -p www/jsconfig.json, and the pure modules with noImplicitAny too:
+#   www/jsconfig.pure.json) · packaging tests (the tarball in fresh
 #   bundler, Node and TypeScript projects) · browser e2e test.
 # The structure check needs only python3 and runs first; then scripts/setup.sh (quick when
 # everything is installed).
@@ -41,7 +42,7 @@ STAGES=(
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
   "wasm tests (headless Chromium)|env WASM_BINDGEN_USE_BROWSER=1 CHROMEDRIVER=$CHROMEDRIVER cargo test --target wasm32-unknown-unknown --test wasm"
   "build pkg|bash scripts/build-pkg.sh"
-  "npm consumer test + page unit tests + page type check (tsc over www/js, types from pkg/web)|node --test tests/consumer/consumer.test.mjs tests/js/*.test.mjs && node_modules/.bin/tsc --noEmit -p www/jsconfig.json"
+  "npm consumer test + page unit tests + page type check (tsc over www/js, types from pkg/web)|node --test tests/consumer/consumer.test.mjs tests/js/*.test.mjs && node_modules/.bin/tsc --noEmit -p www/jsconfig.json && node_modules/.bin/tsc --noEmit -p www/jsconfig.pure.json"
   "packaging tests (bundlers + Node + tsc)|bash tests/packaging/run.sh"
   "browser e2e test|node --test tests/e2e/*.test.mjs"
 )

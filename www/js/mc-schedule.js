@@ -16,12 +16,18 @@ export const MAX_BLOCKS = 256;
 /** Blocks per worker: enough for the last blocks to even out the workers' finishing times. */
 export const BLOCKS_PER_WORKER = 8;
 
-/** Number of blocks for `runs` runs over `workers` workers (1 for 1 run, never an empty block). */
+/**
+ * Number of blocks for `runs` runs over `workers` workers (1 for 1 run, never an empty block).
+ * @param {number} runs @param {number} workers
+ */
 export function blockCount(runs, workers) {
   return Math.max(1, Math.min(runs, MAX_BLOCKS, Math.max(1, workers) * BLOCKS_PER_WORKER));
 }
 
-/** Number of runs in block `index` of `count` for a campaign of `runs` runs. */
+/**
+ * Number of runs in block `index` of `count` for a campaign of `runs` runs.
+ * @param {number} runs @param {number} index @param {number} count
+ */
 export function blockRuns(runs, index, count) {
   return Math.max(0, Math.ceil((runs - index) / count));
 }
@@ -55,6 +61,7 @@ export class Schedule {
 
   /**
    * The next block for `worker`, or null when every block is handed out.
+   * @param {number} worker
    * @returns {import('./protocol.js').Block | null}
    */
   take(worker) {
@@ -67,7 +74,7 @@ export class Schedule {
     return { index, count: this.count };
   }
 
-  /** Progress of one block. */
+  /** Progress of one block. @param {number} block @param {number} done runs flown */
   progress(block, done) {
     if (this.flying.has(block)) this.flown.set(block, done);
   }

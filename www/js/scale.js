@@ -23,7 +23,7 @@
  * @typedef {{ type: string, label?: string | null, color?: string, dash?: number[], [field: string]: any }} Layer
  */
 
-/** A "nice" step (1, 2 or 5 × 10^k) giving about `count` intervals over `range`. */
+/** A "nice" step (1, 2 or 5 × 10^k) giving about `count` intervals over `range`. @param {number} range */
 export function niceStep(range, count = 6) {
   if (!(range > 0) || !Number.isFinite(range)) return 1;
   const raw = range / count;
@@ -35,6 +35,7 @@ export function niceStep(range, count = 6) {
 
 /**
  * Tick positions covering [min, max] at a nice step.
+ * @param {number} min @param {number} max
  * @returns {{ ticks: number[], step: number }}
  */
 export function niceTicks(min, max, count = 6) {
@@ -47,7 +48,7 @@ export function niceTicks(min, max, count = 6) {
   return { ticks, step };
 }
 
-/** A tick's label with as many decimals as the step needs. */
+/** A tick's label with as many decimals as the step needs. @param {number} v @param {number} step */
 export function tickLabel(v, step) {
   const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
   return v.toFixed(Math.min(decimals, 6));
@@ -80,7 +81,7 @@ export function makeFrame(win, area, equalAspect) {
 
 /**
  * Data → CSS pixel (y down).
- * @param {Frame} f
+ * @param {Frame} f @param {number} x @param {number} y
  * @returns {[number, number]}
  */
 export function toPixel(f, x, y) {
@@ -89,14 +90,14 @@ export function toPixel(f, x, y) {
 
 /**
  * CSS pixel → data.
- * @param {Frame} f
+ * @param {Frame} f @param {number} px @param {number} py
  * @returns {[number, number]}
  */
 export function toData(f, px, py) {
   return [f.win.x0 + (px - f.left) / f.sx, f.win.y0 + (f.bottom - py) / f.sy];
 }
 
-/** @param {Box} b */
+/** @param {Box} b @param {number} x @param {number} y */
 function extend(b, x, y) {
   if (!Number.isFinite(x) || !Number.isFinite(y)) return;
   b.x0 = Math.min(b.x0, x);
@@ -143,7 +144,7 @@ export function dataBounds(layers, include) {
 /**
  * `b` grown by the fraction `pad` of its size on every side; an empty extent (one point, a
  * horizontal line) first gets a width (with `equal`, the other axis's half-extent).
- * @param {Box} b
+ * @param {Box} b @param {number} pad @param {boolean} equal
  * @returns {Box}
  */
 export function padBounds(b, pad, equal) {
