@@ -1,3 +1,4 @@
+// @ts-check
 // Safe DOM helpers: every piece of text goes in through textContent or a text node, never as HTML.
 
 /**
@@ -35,12 +36,45 @@ export function replaceChildren(el, ...children) {
   append(el, children);
 }
 
-/** `document.getElementById` that fails loudly when the page and the code disagree. */
+/**
+ * `document.getElementById` that fails loudly when the page and the code disagree.
+ * @param {string} id
+ * @returns {HTMLElement}
+ */
 export function $(id) {
   const el = document.getElementById(id);
   if (!el) throw new Error(`page element #${id} is missing`);
   return el;
 }
+
+/**
+ * `$` for an element of a given kind (HTMLInputElement, HTMLCanvasElement, …): fails loudly on
+ * one of another kind too, so that the types tsc checks are the page's.
+ * @template {HTMLElement} T
+ * @param {string} id
+ * @param {{ new (): T, prototype: T }} type
+ * @returns {T}
+ */
+export function byId(id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`page element #${id} is not a ${type.name}`);
+  return el;
+}
+
+/** An `<input>` by id (see `$`). @param {string} id */
+export const $input = (id) => byId(id, HTMLInputElement);
+/** A `<select>` by id. @param {string} id */
+export const $select = (id) => byId(id, HTMLSelectElement);
+/** A `<button>` by id. @param {string} id */
+export const $button = (id) => byId(id, HTMLButtonElement);
+/** A `<canvas>` by id. @param {string} id */
+export const $canvas = (id) => byId(id, HTMLCanvasElement);
+/** A `<textarea>` by id. @param {string} id */
+export const $textarea = (id) => byId(id, HTMLTextAreaElement);
+/** A `<progress>` by id. @param {string} id */
+export const $progress = (id) => byId(id, HTMLProgressElement);
+/** A `<table>` by id. @param {string} id */
+export const $table = (id) => byId(id, HTMLTableElement);
 
 /** Escapes text for XML (KML export). */
 export function xmlEscape(s) {
@@ -65,8 +99,8 @@ export function markStale(panelId, stale) {
   if (stale) {
     panel.dataset.stale = 'true';
     if (!banner) {
-      banner = h('p', { class: 'stale-banner', role: 'status', text: 'Out of date — re-run: an input these results depend on has changed.' });
-      panel.prepend(banner);
+      const fresh = h('p', { class: 'stale-banner', role: 'status', text: 'Out of date — re-run: an input these results depend on has changed.' });
+      panel.prepend(fresh);
     }
   } else {
     delete panel.dataset.stale;

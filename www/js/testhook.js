@@ -1,3 +1,4 @@
+// @ts-check
 // What the end-to-end tests read instead of pixels or timeouts: `window.__parafoilTest`.
 //   gen()             the inputs' generation (+1 on every edit; results carry the one they are for
 //                     as data-gen on their panel)
@@ -6,7 +7,8 @@
 //                     the current inputs
 //   toPixel(plot, x, y) / toData(plot, px, py)   a plot's data → CSS pixel transform (and back),
 //                     relative to its canvas, data in display units (x east, y north on maps)
-//   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count)
+//   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count,
+//                     a legend's items with their dash, a phase-coloured line's dash per phase)
 //   contours()        the reach-map contour pieces drawn per level ({"0.5": n, …})
 // Reading it changes nothing; the page works the same without it.
 
@@ -17,7 +19,7 @@ export function installTestHook({ plots, gen, settled, drop }) {
     if (!p.frame) throw new Error(`plot ${name} is not drawn`);
     return p;
   };
-  window.__parafoilTest = Object.freeze({
+  /** @type {any} */ (window).__parafoilTest = Object.freeze({
     gen,
     settled,
     toPixel: (name, x, y) => plot(name).toPixel(x, y),
@@ -31,6 +33,8 @@ export function installTestHook({ plots, gen, settled, drop }) {
         contour: l.contour ?? null,
         segments: l.segments ? l.segments.length / 4 : null,
         points: l.x && l.type === 'points' ? l.x.length : null,
+        legend: l.type === 'legend' ? l.items.map((it) => ({ label: it.label, dash: it.dash ?? [] })) : null,
+        phaseDashes: l.dashOf ? [...new Set(l.codes)].map((c) => l.dashOf(c)) : null,
       })),
     contours: () => drop.drawnContours(),
   });
