@@ -431,6 +431,8 @@ pub fn parse_wind(
         text: text.to_string(),
         pick,
         ground_elevation_m,
+        station: None,
+        time: None,
     };
     let (_, report) = source.build()?;
     Ok(WindParse {

@@ -208,6 +208,8 @@ pub fn study_row(
         text: text.to_string(),
         pick: Some(sounding.pick),
         ground_elevation_m: None,
+        station: None,
+        time: None,
     };
     let flown = Prepared::new(scenario).and_then(|prepared| {
         let plan = api::plan(&prepared)?;

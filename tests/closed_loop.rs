@@ -49,6 +49,8 @@ fn otx_sounding() -> WindSource {
         text,
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
 }
 

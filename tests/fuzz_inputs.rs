@@ -27,8 +27,8 @@ use proptest::test_runner::{Config, TestRunner};
 use parafoil_planner::api::Prepared;
 use parafoil_planner::scenario::Scenario;
 use parafoil_planner::wind::sounding::{
-    detect_format, igra, list_soundings, parse_wind_text, simple_csv, uwyo, uwyo_csv, HeightDatum,
-    Sounding,
+    detect_format, fb_winds, igra, list_soundings, open_meteo, parse_selected, parse_wind_text,
+    simple_csv, uwyo, uwyo_csv, HeightDatum, Selection, Sounding,
 };
 use parafoil_planner::wind::source::WindSource;
 use parafoil_planner::Error;
@@ -55,6 +55,8 @@ struct Corpus {
     uwyo_csv: Vec<Vec<u8>>,
     igra: Vec<Vec<u8>>,
     simple_csv: Vec<Vec<u8>>,
+    fb: Vec<Vec<u8>>,
+    open_meteo: Vec<Vec<u8>>,
     scenarios: Vec<serde_json::Value>,
 }
 
@@ -75,6 +77,11 @@ fn corpus() -> &'static Corpus {
             b"height (m MSL);U m/s;V m/s;temp (K)\n100;1,5;-2;288\n900;4;0;283\n".to_vec(),
             b"# comment\nz_km_amsl\twdir_rad\twspd_mph\n0.7\t4.7\t12\n2.1\t5.0\t30\n".to_vec(),
         ],
+        fb: vec![
+            sample("fb-winds-aloft-fbus31-2026092120.txt"),
+            sample("fb-winds-aloft-fd1us1-excerpt-251200.txt"),
+        ],
+        open_meteo: vec![sample("open-meteo-pressure-levels-kmh.json")],
         scenarios: scenario_seeds(),
     })
 }
@@ -203,6 +210,8 @@ fn check_profile(text: &str) -> Result<(), TestCaseError> {
         text: text.to_string(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build();
     match built {
@@ -512,15 +521,48 @@ fn fuzz_simple_csv() {
 }
 
 #[test]
+fn fuzz_fb_winds() {
+    run("fb_winds", input(&corpus().fb), |b| {
+        let t = text(&b);
+        check_many(&fb_winds::parse_all(&t))?;
+        let sel = Selection {
+            station: Some("ATL"),
+            ..Selection::default()
+        };
+        check_result(&parse_selected(&t, &sel))
+    });
+}
+
+#[test]
+fn fuzz_open_meteo() {
+    run("open_meteo", input(&corpus().open_meteo), |b| {
+        let t = text(&b);
+        check_many(&open_meteo::parse_all(&t))?;
+        let sel = Selection {
+            time: Some("2026-06-21T13:00"),
+            ..Selection::default()
+        };
+        check_result(&parse_selected(&t, &sel))
+    });
+}
+
+#[test]
 fn fuzz_wind_source_detection() {
     static ALL: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     let all = ALL.get_or_init(|| {
         let c = corpus();
-        [&c.uwyo, &c.uwyo_csv, &c.igra, &c.simple_csv]
-            .into_iter()
-            .flatten()
-            .cloned()
-            .collect()
+        [
+            &c.uwyo,
+            &c.uwyo_csv,
+            &c.igra,
+            &c.simple_csv,
+            &c.fb,
+            &c.open_meteo,
+        ]
+        .into_iter()
+        .flatten()
+        .cloned()
+        .collect()
     });
     run("detect + parse_wind_text + profile", input(all), |b| {
         let t = text(&b);

@@ -184,6 +184,8 @@ fn simple_csv_rejects_unknown_units_naming_the_column() {
         text: text.into(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -328,6 +330,8 @@ fn one_wind_level_is_reported() {
         text: read("uwyo-tfx-2021020112-one-wind-level.html"),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -411,6 +415,8 @@ fn placeholders_and_absurd_values_are_missing() {
         text: csv.into(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -425,6 +431,8 @@ fn placeholders_and_absurd_values_are_missing() {
         text: csv.into(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap_err()

@@ -77,6 +77,8 @@ fn check(bytes: &[u8]) -> Result<(), TestCaseError> {
         text: text.into_owned(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build();
     Ok(())

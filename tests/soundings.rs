@@ -40,6 +40,8 @@ fn assert_wind(text: &str, pick: Option<usize>, s: &Sounding, hght: f64, from: f
         text: text.to_string(),
         pick,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -94,6 +96,8 @@ fn every_file_parses_and_is_covered() {
                 text: text.clone(),
                 pick: Some(s.index),
                 ground_elevation_m: None,
+                station: None,
+                time: None,
             }
             .build()
             .unwrap_or_else(|e| panic!("{name}[{}]: {e}", s.index));
@@ -127,6 +131,8 @@ fn otx_as_served() {
         text,
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -310,6 +316,8 @@ fn wyoming_csv_high_alt() {
         text,
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -360,6 +368,8 @@ fn simple_csv_convention() {
         text: text.into(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();
@@ -372,6 +382,8 @@ fn simple_csv_convention() {
         text: "height_m_agl,u_ms,v_ms\n0,10,0\n".into(),
         pick: None,
         ground_elevation_m: None,
+        station: None,
+        time: None,
     }
     .build()
     .unwrap();

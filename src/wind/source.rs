@@ -5,6 +5,8 @@
 //!
 //! ```json
 //! { "kind": "sounding", "text": "…", "pick": 0, "ground_elevation_m": 728 }
+//! { "kind": "sounding", "text": "FD1US1 …", "station": "CAR", "ground_elevation_m": 190 }
+//! { "kind": "sounding", "text": "{\"hourly\": …}", "time": "2026-06-21T12:00" }
 //! { "kind": "constant", "from_deg": 270, "speed_ms": 8 }
 //! { "kind": "table", "levels": [ { "height_agl_m": 0, "from_deg": 270, "speed_ms": 5 } ] }
 //! ```
@@ -15,7 +17,9 @@ use crate::error::{check_finite, check_range, invalid, Result};
 use crate::frames::wind_toward;
 use crate::model::atmosphere::sounding_density;
 use crate::wind::profile::{DensityLevel, WindLevel, WindProfile};
-use crate::wind::sounding::{parse_wind_text, HeightDatum, SpeedUnit, Station, Warning};
+use crate::wind::sounding::{
+    parse_selected, HeightDatum, Selection, SoundingFormat, SpeedUnit, Station, Warning,
+};
 
 /// One level of a [`WindSource::Table`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
@@ -40,9 +44,18 @@ pub enum WindSource {
         /// Which sounding of a multi-sounding input (0-based; default the first).
         #[serde(default)]
         pick: Option<usize>,
-        /// Ground elevation, m MSL; default the station elevation, else the lowest level.
+        /// Ground elevation, m MSL; default the station elevation, else the lowest level (an
+        /// FB product has no station elevation: for a station outside the FB table it must be
+        /// given).
         #[serde(default)]
         ground_elevation_m: Option<f64>,
+        /// Station of a multi-station input (FB product, IEM RAOB): identifier or number.
+        #[serde(default)]
+        station: Option<String>,
+        /// Hour of a forecast (Open-Meteo, BUFKIT) or time of a profile (IEM RAOB): ISO 8601,
+        /// e.g. `2026-06-21T12:00` (UTC).
+        #[serde(default)]
+        time: Option<String>,
     },
     /// The same wind at every height, over ISA density.
     Constant {
@@ -212,7 +225,16 @@ impl WindSource {
                 text,
                 pick,
                 ground_elevation_m,
-            } => build_sounding(text, *pick, *ground_elevation_m),
+                station,
+                time,
+            } => {
+                let sel = Selection {
+                    pick: *pick,
+                    station: checked_choice("wind.station", station.as_deref(), 20)?,
+                    time: checked_choice("wind.time", time.as_deref(), 40)?,
+                };
+                build_sounding(text, &sel, *ground_elevation_m)
+            }
         }
     }
 }
@@ -227,12 +249,28 @@ fn explicit_or(ground: Option<f64>, default: f64) -> Result<(f64, &'static str)>
     }
 }
 
+/// A station or time as typed: trimmed, not empty, printable ASCII, at most `max` characters.
+fn checked_choice<'a>(field: &str, value: Option<&'a str>, max: usize) -> Result<Option<&'a str>> {
+    let Some(v) = value else { return Ok(None) };
+    let v = v.trim();
+    if v.is_empty() || v.len() > max || !v.bytes().all(|b| b.is_ascii_graphic() || b == b' ') {
+        return Err(invalid(
+            field,
+            format!(
+                "expected 1 to {max} printable ASCII characters, got `{}`",
+                crate::wind::sounding::truncate(v, max + 5)
+            ),
+        ));
+    }
+    Ok(Some(v))
+}
+
 fn build_sounding(
     text: &str,
-    pick: Option<usize>,
+    sel: &Selection,
     ground_elevation_m: Option<f64>,
 ) -> Result<(WindProfile, ParseReport)> {
-    let s = parse_wind_text(text, pick)?;
+    let s = parse_selected(text, sel)?;
     let mut warnings = s.warnings.clone();
     let (ground, source) = match (ground_elevation_m, s.height_datum) {
         (Some(g), _) => (
@@ -242,6 +280,22 @@ fn build_sounding(
         (None, HeightDatum::Agl) => (0.0, "default (sea level; the heights are AGL)"),
         (None, HeightDatum::Msl) => match s.station.elevation_m {
             Some(e) => (e, "station elevation"),
+            None if s.format == SoundingFormat::FbWindsAloft => {
+                // The lowest FB group is 1,500 ft or more above the station: never the ground.
+                return Err(invalid(
+                    "wind.ground_elevation_m",
+                    format!(
+                        "the FB product gives no station elevation and station {} is not in the \
+                         FB station table ({}); give wind.ground_elevation_m",
+                        s.station.display(),
+                        crate::wind::sounding::fb_winds::STATIONS
+                            .iter()
+                            .map(|s| s.id)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
             None => {
                 let lowest = s.levels.first();
                 let h = lowest.and_then(|l| l.height_msl_m).unwrap_or(0.0);
@@ -421,7 +475,7 @@ pub fn profiles_from_files<'a>(
 }
 
 fn parse_and_build(text: &str, pick: usize) -> Result<WindProfile> {
-    build_sounding(text, Some(pick), None).map(|(profile, _)| profile)
+    build_sounding(text, &Selection::pick(Some(pick)), None).map(|(profile, _)| profile)
 }
 
 #[cfg(test)]
@@ -462,6 +516,8 @@ mod tests {
             text: text.into(),
             pick: None,
             ground_elevation_m: Some(150.0),
+            station: None,
+            time: None,
         };
         let (p, r) = s.build().unwrap();
         assert_eq!(p.wind_heights(), &[50.0, 150.0]);
@@ -473,6 +529,8 @@ mod tests {
             text: text.into(),
             pick: None,
             ground_elevation_m: None,
+            station: None,
+            time: None,
         };
         let (p, r) = s.build().unwrap();
         assert_eq!(r.ground_elevation_m, 100.0);

@@ -44,7 +44,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Parse a wind sounding (Wyoming TEXT:LIST/CSV, IGRA 2, simple CSV) and show what was
+    /// Parse a wind sounding (Wyoming TEXT:LIST/CSV, IGRA 2, simple CSV, FB winds aloft) and show what was
     /// understood: station, time, units, ground elevation and the level table.
     Wind {
         /// The sounding file.
@@ -55,6 +55,12 @@ enum Command {
         /// Ground elevation, m MSL (default: the station elevation, else the lowest level).
         #[arg(long)]
         ground_elevation: Option<f64>,
+        /// Station of a multi-station input (FB product, IEM RAOB), e.g. `CAR`.
+        #[arg(long)]
+        station: Option<String>,
+        /// Hour of a forecast or time of a profile, ISO 8601 UTC (e.g. `2026-06-21T12:00`).
+        #[arg(long)]
+        time: Option<String>,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -345,8 +351,19 @@ pub fn run() -> ExitCode {
             file,
             pick,
             ground_elevation,
+            station,
+            time,
             json,
-        } => wind::run(&file, pick, ground_elevation, json),
+        } => wind::run(
+            &file,
+            wind::Choice {
+                pick,
+                ground_elevation,
+                station,
+                time,
+            },
+            json,
+        ),
         Command::Plan { scenario, json } => plan::plan(&scenario, json),
         Command::MarginMap {
             scenario,

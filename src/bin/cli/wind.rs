@@ -19,19 +19,32 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.decimals$}"))
 }
 
+/// Which sounding of the file, and the ground under it (`--pick`, `--station`, `--time`,
+/// `--ground-elevation`).
+pub struct Choice {
+    pub pick: Option<usize>,
+    pub ground_elevation: Option<f64>,
+    pub station: Option<String>,
+    pub time: Option<String>,
+}
+
 /// Reads `file`, builds the wind profile and prints the report (text or JSON).
-pub fn run(
-    file: &Path,
-    pick: Option<usize>,
-    ground_elevation: Option<f64>,
-    json: bool,
-) -> Result<(), Error> {
+pub fn run(file: &Path, choice: Choice, json: bool) -> Result<(), Error> {
+    let Choice {
+        pick,
+        ground_elevation,
+        station,
+        time,
+    } = choice;
+    let choosing = station.is_some() || time.is_some();
     let name = file.display().to_string();
     let text = super::read_text(file, MAX_TEXT_BYTES, "FILE")?;
     let source = WindSource::Sounding {
         text: text.clone(),
         pick,
         ground_elevation_m: ground_elevation,
+        station,
+        time,
     };
     let (_, report) = source.build()?;
     let mut out = String::new();
@@ -57,11 +70,15 @@ pub fn run(
                 s.wind_level_count
             );
         }
-        w!(
-            out,
-            "showing [{}] (choose with --pick N)\n",
-            pick.unwrap_or(0)
-        );
+        if choosing {
+            w!(out, "showing the one chosen by --station/--time\n");
+        } else {
+            w!(
+                out,
+                "showing [{}] (choose with --pick N, --station ID or --time ISO)\n",
+                pick.unwrap_or(0)
+            );
+        }
     }
     let st = &report.station;
     w!(out, "format      {}", report.format_label);

@@ -11,6 +11,11 @@
 //! - University of Wyoming TEXT:CSV, new service ([`uwyo_csv`]).
 //! - IGRA 2 per-station text ([`igra`]), possibly several soundings per file.
 //! - Simple CSV whose header declares units and datum ([`simple_csv`], grammar documented there).
+//! - NOAA/AWC FB winds aloft ([`fb_winds`]): one sounding per station, picked by identifier.
+//! - Open-Meteo forecast JSON with pressure-level variables ([`open_meteo`]): one per hour.
+//!
+//! Inputs with several soundings (stations, forecast hours, profiles) are chosen from with a
+//! [`Selection`] (station, time, index; rules in [`select`]).
 //!
 //! Cleaning ([`Sounding::levels`] are already clean): rows without a height are skipped; levels
 //! below the ground (station elevation) and leading extrapolated levels that carry only
@@ -23,14 +28,20 @@
 //! levels is rejected with [`Error::InvalidParameter`]; malformed input gives [`Error::Parse`]
 //! with the 1-based line (and column where known). Nothing in the input is executed or followed.
 
+pub mod fb_winds;
 pub mod igra;
+pub mod open_meteo;
 mod plausible;
+pub mod select;
 pub mod simple_csv;
 pub mod text;
 pub mod uwyo;
 pub mod uwyo_csv;
 
 pub(crate) use text::prepare;
+
+pub use select::{normalise_time, Selection};
+use select::{select, Need};
 
 use serde::Serialize;
 
@@ -55,6 +66,10 @@ pub enum SoundingFormat {
     Igra2,
     /// Simple CSV with units and datum declared in the header.
     SimpleCsv,
+    /// NOAA/AWC FB (FD1) winds and temperatures aloft forecast.
+    FbWindsAloft,
+    /// Open-Meteo forecast API response (JSON) with pressure-level winds.
+    OpenMeteo,
 }
 
 impl SoundingFormat {
@@ -66,6 +81,8 @@ impl SoundingFormat {
             SoundingFormat::UwyoCsv => "University of Wyoming TEXT:CSV",
             SoundingFormat::Igra2 => "IGRA 2",
             SoundingFormat::SimpleCsv => "simple CSV",
+            SoundingFormat::FbWindsAloft => "NOAA/AWC FB winds aloft",
+            SoundingFormat::OpenMeteo => "Open-Meteo forecast (JSON)",
         }
     }
 }
@@ -210,7 +227,8 @@ pub struct Sounding {
     pub format: SoundingFormat,
     /// Station metadata.
     pub station: Station,
-    /// Observation time, normalised, e.g. `2021-02-11 12:00Z`.
+    /// Observation (or forecast valid) time, normalised, e.g. `2021-02-11 12:00Z`; an FB
+    /// product gives day and hour only: `day 22 00:00Z`.
     pub time: Option<String>,
     /// Observation time as written in the input (e.g. `210211/1200`).
     pub time_raw: Option<String>,
@@ -272,6 +290,12 @@ pub fn detect_format(text: &str) -> Option<SoundingFormat> {
     if uwyo_csv::is_header(first) {
         return Some(SoundingFormat::UwyoCsv);
     }
+    if fb_winds::is_fb(text) {
+        return Some(SoundingFormat::FbWindsAloft);
+    }
+    if open_meteo::is_open_meteo(text) {
+        return Some(SoundingFormat::OpenMeteo);
+    }
     if text
         .lines()
         .any(|l| uwyo::is_column_header(&uwyo::strip_tags(l)))
@@ -299,31 +323,51 @@ fn unrecognised() -> Error {
         1,
         None,
         "unrecognised wind format: expected a University of Wyoming TEXT:LIST page or text, a \
-         Wyoming TEXT:CSV, an IGRA 2 file, or a CSV whose header names height, direction and \
+         Wyoming TEXT:CSV, an IGRA 2 file, an FB winds aloft product, an Open-Meteo JSON response, or a CSV whose header names height, direction and \
          speed (or u/v) with units, e.g. height_m_agl,from_deg,speed_ms",
     )
 }
 
 /// Parses any supported format; `pick` selects a sounding of a multi-sounding input (0-based,
-/// default the first).
+/// default the first; forecast products need a choice, see [`select`]).
 pub fn parse_wind_text(text: &str, pick: Option<usize>) -> Result<Sounding> {
+    parse_selected(text, &Selection::pick(pick))
+}
+
+/// Parses any supported format and chooses one sounding by station, time and index.
+pub fn parse_selected(text: &str, sel: &Selection) -> Result<Sounding> {
     let text = prepare(text)?;
     let text: &str = &text;
     let format = detect_format(text).ok_or_else(unrecognised)?;
-    let one = |s: Result<Sounding>| -> Result<Sounding> {
-        match pick {
-            None | Some(0) => s,
-            Some(p) => Err(pick_error(p, 1)),
+    if !sel.filters() {
+        // Observed soundings keep their own pick path: a page where another sounding is broken
+        // still yields the picked one.
+        match format {
+            SoundingFormat::UwyoListHtml | SoundingFormat::UwyoListText => {
+                return uwyo::parse_sounding(text, sel.pick)
+            }
+            SoundingFormat::Igra2 => return igra::parse_sounding(text, sel.pick),
+            _ => {}
         }
-    };
-    match format {
-        SoundingFormat::UwyoListHtml | SoundingFormat::UwyoListText => {
-            uwyo::parse_sounding(text, pick)
-        }
-        SoundingFormat::Igra2 => igra::parse_sounding(text, pick),
-        SoundingFormat::UwyoCsv => one(uwyo_csv::parse(text)),
-        SoundingFormat::SimpleCsv => one(simple_csv::parse(text)),
     }
+    let need = match format {
+        SoundingFormat::FbWindsAloft => Need::Station,
+        SoundingFormat::OpenMeteo => Need::Time,
+        _ => Need::Nothing,
+    };
+    select(parse_every(format, text)?, sel, need)
+}
+
+/// Every sounding of an input in a known format.
+fn parse_every(format: SoundingFormat, text: &str) -> Result<Vec<Sounding>> {
+    Ok(match format {
+        SoundingFormat::UwyoListHtml | SoundingFormat::UwyoListText => uwyo::parse_all(text)?,
+        SoundingFormat::Igra2 => igra::parse_all(text)?,
+        SoundingFormat::UwyoCsv => vec![uwyo_csv::parse(text)?],
+        SoundingFormat::SimpleCsv => vec![simple_csv::parse(text)?],
+        SoundingFormat::FbWindsAloft => fb_winds::parse_all(text)?,
+        SoundingFormat::OpenMeteo => open_meteo::parse_all(text)?,
+    })
 }
 
 /// Same as [`parse_wind_text`] (the name used for multi-sounding pages).
@@ -336,12 +380,7 @@ pub fn list_soundings(text: &str) -> Result<Vec<SoundingSummary>> {
     let text = prepare(text)?;
     let text: &str = &text;
     let format = detect_format(text).ok_or_else(unrecognised)?;
-    let soundings = match format {
-        SoundingFormat::UwyoListHtml | SoundingFormat::UwyoListText => uwyo::parse_all(text)?,
-        SoundingFormat::Igra2 => igra::parse_all(text)?,
-        SoundingFormat::UwyoCsv => vec![uwyo_csv::parse(text)?],
-        SoundingFormat::SimpleCsv => vec![simple_csv::parse(text)?],
-    };
+    let soundings = parse_every(format, text)?;
     Ok(soundings
         .iter()
         .enumerate()

@@ -1,0 +1,282 @@
+//! The further wind formats of issue 15 (tests/data/wind-formats, sources in its SOURCES.md):
+//! each sample parses to what the file says at two levels read by hand from the text (quoted in
+//! the comments), the selection fields (station, time) choose and fail with typed errors naming
+//! the field, and bad variants give errors naming line and column.
+
+mod common;
+use common::wind_formats_dir;
+
+use parafoil_planner::wind::sounding::{
+    detect_format, list_soundings, parse_selected, Selection, Sounding, SoundingFormat, SpeedUnit,
+};
+use parafoil_planner::wind::source::WindSource;
+use parafoil_planner::Error;
+
+const KT: f64 = 1852.0 / 3600.0;
+const FT: f64 = 0.3048;
+
+fn read(name: &str) -> String {
+    let p = wind_formats_dir().join(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn source(
+    text: &str,
+    station: Option<&str>,
+    time: Option<&str>,
+    ground: Option<f64>,
+) -> WindSource {
+    WindSource::Sounding {
+        text: text.to_string(),
+        pick: None,
+        ground_elevation_m: ground,
+        station: station.map(str::to_string),
+        time: time.map(str::to_string),
+    }
+}
+
+/// The level at `msl` m carries (from, speed m/s) and temperature `t`.
+fn assert_level(s: &Sounding, msl: f64, from: f64, speed_ms: f64, t: Option<f64>) {
+    let l = s
+        .levels
+        .iter()
+        .find(|l| l.height_msl_m.is_some_and(|h| (h - msl).abs() < 0.01))
+        .unwrap_or_else(|| panic!("no level at {msl} m in {:?}", s.levels));
+    let (f, v) = l.wind().unwrap_or_else(|| panic!("no wind at {msl} m"));
+    assert_eq!(f, from, "direction at {msl} m");
+    assert!(
+        (v - speed_ms).abs() < 1e-9,
+        "speed at {msl} m: {v} vs {speed_ms}"
+    );
+    assert_eq!(l.temperature_c, t, "temperature at {msl} m");
+}
+
+fn field_of(e: &Error) -> &str {
+    match e {
+        Error::InvalidParameter { field, .. } => field,
+        other => panic!("expected an invalid-value error, got {other:?}"),
+    }
+}
+
+fn line_col(e: &Error) -> (usize, Option<usize>) {
+    match e {
+        Error::Parse { line, column, .. } => (*line, *column),
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// FB winds aloft
+
+#[test]
+fn fb_product_reads_each_station() {
+    let text = read("fb-winds-aloft-fbus31-2026092120.txt");
+    assert_eq!(detect_format(&text), Some(SoundingFormat::FbWindsAloft));
+    let list = list_soundings(&text).unwrap();
+    let ids: Vec<_> = list
+        .iter()
+        .map(|s| s.station.identifier.clone().unwrap())
+        .collect();
+    assert_eq!(ids, ["ABQ", "ATL", "BGR"]);
+    let sel = |st| Selection {
+        station: Some(st),
+        ..Selection::default()
+    };
+    // `ATL 9900 9900+16 0407+11 …`: 3000 ft light and variable without temperature, 9000 ft
+    // 040° 7 kt +11 °C.
+    let atl = parse_selected(&text, &sel("ATL")).unwrap();
+    assert_level(&atl, 3000.0 * FT, 0.0, 0.0, None);
+    assert_level(&atl, 9000.0 * FT, 40.0, 7.0 * KT, Some(11.0));
+    assert_eq!(atl.time.as_deref(), Some("day 22 00:00Z"));
+    assert_eq!(atl.wind_units, SpeedUnit::Knots);
+    // `BGR … 781146 770757`: direction 78 → 280° at 111 kt, −46 °C (unsigned above 24000 ft);
+    // 77 → 270° at 107 kt, −57 °C.
+    let bgr = parse_selected(&text, &sel("bgr")).unwrap();
+    assert_level(&bgr, 34000.0 * FT, 280.0, 111.0 * KT, Some(-46.0));
+    assert_level(&bgr, 39000.0 * FT, 270.0, 107.0 * KT, Some(-57.0));
+    // `ABQ              9900+16 …`: blank 3000 and 6000 ft groups (below the station).
+    let abq = parse_selected(&text, &sel("ABQ")).unwrap();
+    assert_eq!(abq.levels[0].height_msl_m, Some(9000.0 * FT));
+    assert!(abq.warnings.iter().any(|w| w.message.contains("9900")));
+}
+
+#[test]
+fn fb_extracted_form_and_ground_elevation() {
+    let text = read("fb-winds-aloft-fd1us1-excerpt-251200.txt");
+    assert_eq!(detect_format(&text), Some(SoundingFormat::FbWindsAloft));
+    // `CAR 2725 2725+09 7315+04`: 9000 ft 230° at 115 kt, +4 °C; 3000 ft 270° 25 kt.
+    let car = parse_selected(
+        &text,
+        &Selection {
+            station: Some("CAR"),
+            ..Selection::default()
+        },
+    )
+    .unwrap();
+    assert_level(&car, 9000.0 * FT, 230.0, 115.0 * KT, Some(4.0));
+    assert_level(&car, 3000.0 * FT, 270.0, 25.0 * KT, None);
+    // The wind source: the station table gives Caribou's field elevation (626 ft).
+    let (profile, report) = source(&text, Some("CAR"), None, None).build().unwrap();
+    assert!((report.ground_elevation_m - 626.0 * FT).abs() < 1e-9);
+    assert_eq!(report.ground_elevation_source, "station elevation");
+    let agl = 9000.0 * FT - 626.0 * FT;
+    let w = profile.wind(agl);
+    assert!((w.length() - 115.0 * KT).abs() < 1e-9);
+    // A ground elevation given by the user wins.
+    let (_, r) = source(&text, Some("PSB"), None, Some(600.0))
+        .build()
+        .unwrap();
+    assert_eq!(r.ground_elevation_m, 600.0);
+    // `PSB      9900+10`: the blank 3000 ft group is no level.
+    assert!((r.levels[0].height_msl_m - 6000.0 * FT).abs() < 1e-9);
+}
+
+#[test]
+fn fb_station_choice_errors_name_the_field() {
+    let text = read("fb-winds-aloft-fbus31-2026092120.txt");
+    let e = source(&text, None, None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.station");
+    assert!(e.to_string().contains("ABQ, ATL, BGR"), "{e}");
+    let e = source(&text, Some("XYZ"), None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.station");
+    assert!(e.to_string().contains("ABQ, ATL, BGR"), "{e}");
+    // A station outside the table: the ground elevation must be given.
+    let other = text.replace("BGR ", "MLT ");
+    let e = source(&other, Some("MLT"), None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.ground_elevation_m");
+    let (_, r) = source(&other, Some("MLT"), None, Some(110.0))
+        .build()
+        .unwrap();
+    assert_eq!(r.ground_elevation_m, 110.0);
+    // A study-style pick by index needs no station.
+    let picked = WindSource::Sounding {
+        text: text.clone(),
+        pick: Some(2),
+        ground_elevation_m: None,
+        station: None,
+        time: None,
+    };
+    assert_eq!(
+        picked.build().unwrap().1.station.identifier.as_deref(),
+        Some("BGR")
+    );
+}
+
+#[test]
+fn fb_bad_groups_name_line_and_column() {
+    let text = read("fb-winds-aloft-fbus31-2026092120.txt");
+    let line = 1 + text.lines().position(|l| l.starts_with("ATL")).unwrap();
+    // `ATL 9900 9900+16 0407+11`: the 9000 ft group starts in column 18.
+    for bad in ["4007+11", "0407*11", "04O7+11", "040711"] {
+        let t = text.replace("0407+11", bad);
+        let e = parse_selected(
+            &t,
+            &Selection {
+                station: Some("ATL"),
+                ..Selection::default()
+            },
+        )
+        .unwrap_err();
+        assert_eq!(line_col(&e), (line, Some(18)), "{bad}: {e}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Open-Meteo
+
+const OPEN_METEO: &str = "open-meteo-pressure-levels-kmh.json";
+
+#[test]
+fn open_meteo_hours_and_units() {
+    let text = read(OPEN_METEO);
+    assert_eq!(detect_format(&text), Some(SoundingFormat::OpenMeteo));
+    let list = list_soundings(&text).unwrap();
+    let times: Vec<_> = list.iter().map(|s| s.time.clone().unwrap()).collect();
+    assert_eq!(times, ["2026-06-21 12:00Z", "2026-06-21 13:00Z"]);
+    let at = |t| Selection {
+        time: Some(t),
+        ..Selection::default()
+    };
+    let z = parafoil_planner::model::atmosphere::geometric_from_geopotential;
+    // 12:00: 850 hPa 35.3 km/h from 231°, height 1500 m, 14.2 °C; 500 hPa 68.4 km/h from 258°.
+    let s = parse_selected(&text, &at("2026-06-21T12:00")).unwrap();
+    assert_eq!(s.wind_units, SpeedUnit::KilometresPerHour);
+    assert_level(&s, z(1500.0), 231.0, 35.3 / 3.6, Some(14.2));
+    assert_level(&s, z(5720.0), 258.0, 68.4 / 3.6, Some(-13.2));
+    // The 1000 hPa level (110 m) is below the grid cell's ground (elevation 300 m): trimmed.
+    assert!(s.levels[0].height_msl_m.unwrap() > 300.0);
+    assert_eq!(s.station.elevation_m, Some(300.0));
+    // 13:00: 850 hPa 37.4 km/h from 235°.
+    let s = parse_selected(&text, &at("2026-06-21 13:00Z")).unwrap();
+    assert_level(&s, z(1503.0), 235.0, 37.4 / 3.6, Some(14.8));
+    // The other speed units Open-Meteo writes.
+    for (unit, to_ms) in [("m/s", 1.0), ("kn", KT), ("mp/h", 0.44704)] {
+        let t = text.replace("\"km/h\"", &format!("\"{unit}\""));
+        let s = parse_selected(&t, &at("2026-06-21T12:00")).unwrap();
+        assert_level(&s, z(1500.0), 231.0, 35.3 * to_ms, Some(14.2));
+    }
+    // The wind source: the ground is the grid cell's elevation.
+    let (_, r) = source(&text, None, Some("2026-06-21T13:00"), None)
+        .build()
+        .unwrap();
+    assert_eq!(r.ground_elevation_m, 300.0);
+    assert_eq!(r.time.as_deref(), Some("2026-06-21 13:00Z"));
+}
+
+#[test]
+fn open_meteo_surface_levels() {
+    let text = read(OPEN_METEO).replacen(
+        "\"hourly\": {",
+        "\"hourly\": {\n  \"wind_speed_10m\": [9.0, 10.0],\n  \"wind_direction_10m\": [180, 185],",
+        1,
+    );
+    let s = parse_selected(
+        &text,
+        &Selection {
+            time: Some("2026-06-21T13:00"),
+            ..Selection::default()
+        },
+    )
+    .unwrap();
+    // 10 m above the 300 m cell: 10 km/h from 185°.
+    assert_level(&s, 310.0, 185.0, 10.0 / 3.6, None);
+}
+
+#[test]
+fn open_meteo_errors() {
+    let text = read(OPEN_METEO);
+    let e = source(&text, None, None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.time");
+    let e = source(&text, None, Some("2026-06-22T12:00"), None)
+        .build()
+        .unwrap_err();
+    assert_eq!(field_of(&e), "wind.time");
+    assert!(
+        e.to_string()
+            .contains("2026-06-21 12:00Z, 2026-06-21 13:00Z"),
+        "{e}"
+    );
+    // An unknown unit: the line and column of its key in hourly_units.
+    let bad = text.replacen("\"km/h\"", "\"furlong/fortnight\"", 1);
+    let line = 1 + text
+        .lines()
+        .position(|l| l.contains("\"wind_speed_1000hPa\": \"km/h\""))
+        .unwrap();
+    assert_eq!(
+        line_col(&parse_selected(&bad, &Selection::default()).unwrap_err()),
+        (line, Some(3))
+    );
+    // Broken JSON: serde_json's line and column.
+    let cut = text.replacen("\"elevation\": 300.0,", "\"elevation\": 300.0,,", 1);
+    let (l, c) = line_col(&parse_selected(&cut, &Selection::default()).unwrap_err());
+    assert_eq!(l, 8);
+    assert!(c.is_some());
+    // A series shorter than hourly.time.
+    let short = text.replacen("[\n   190,\n   194\n  ]", "[190]", 1);
+    let e = parse_selected(&short, &Selection::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("wind_direction_1000hPa has 1 values"),
+        "{e}"
+    );
+}
