@@ -27,8 +27,8 @@ use proptest::test_runner::{Config, TestRunner};
 use parafoil_planner::api::Prepared;
 use parafoil_planner::scenario::Scenario;
 use parafoil_planner::wind::sounding::{
-    detect_format, fb_winds, igra, list_soundings, open_meteo, parse_selected, parse_wind_text,
-    simple_csv, uwyo, uwyo_csv, HeightDatum, Selection, Sounding,
+    bufkit, detect_format, fb_winds, iem_raob, igra, list_soundings, open_meteo, parse_selected,
+    parse_wind_text, simple_csv, spc_raw, uwyo, uwyo_csv, HeightDatum, Selection, Sounding,
 };
 use parafoil_planner::wind::source::WindSource;
 use parafoil_planner::Error;
@@ -57,6 +57,7 @@ struct Corpus {
     simple_csv: Vec<Vec<u8>>,
     fb: Vec<Vec<u8>>,
     open_meteo: Vec<Vec<u8>>,
+    forecast_soundings: Vec<Vec<u8>>,
     scenarios: Vec<serde_json::Value>,
 }
 
@@ -82,6 +83,16 @@ fn corpus() -> &'static Corpus {
             sample("fb-winds-aloft-fd1us1-excerpt-251200.txt"),
         ],
         open_meteo: vec![sample("open-meteo-pressure-levels-kmh.json")],
+        forecast_soundings: vec![
+            // The BUFKIT sample's first two hours (the whole file is 86 KB).
+            sample("bufkit-rap-oun.buf")
+                .split(|&b| b == b'\n')
+                .take(228)
+                .collect::<Vec<_>>()
+                .join(&b'\n'),
+            sample("spc-raw-oax-2014061619.txt"),
+            sample("iem-raob-single.json"),
+        ],
         scenarios: scenario_seeds(),
     })
 }
@@ -547,6 +558,26 @@ fn fuzz_open_meteo() {
 }
 
 #[test]
+fn fuzz_bufkit_spc_iem() {
+    run(
+        "bufkit + spc_raw + iem_raob",
+        input(&corpus().forecast_soundings),
+        |b| {
+            let t = text(&b);
+            check_many(&bufkit::parse_all(&t))?;
+            check_result(&spc_raw::parse(&t))?;
+            check_many(&iem_raob::parse_all(&t))?;
+            let sel = Selection {
+                station: Some("OUN"),
+                time: Some("2018-12-19T05:00"),
+                pick: None,
+            };
+            check_result(&parse_selected(&t, &sel))
+        },
+    );
+}
+
+#[test]
 fn fuzz_wind_source_detection() {
     static ALL: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
     let all = ALL.get_or_init(|| {
@@ -558,6 +589,7 @@ fn fuzz_wind_source_detection() {
             &c.simple_csv,
             &c.fb,
             &c.open_meteo,
+            &c.forecast_soundings,
         ]
         .into_iter()
         .flatten()

@@ -280,3 +280,151 @@ fn open_meteo_errors() {
         "{e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// SPC/SHARPpy %RAW%, IEM RAOB JSON, BUFKIT
+
+fn z(h: f64) -> f64 {
+    parafoil_planner::model::atmosphere::geometric_from_geopotential(h)
+}
+
+/// (1-based line, 1-based column) of the first occurrence of `needle`.
+fn where_is(text: &str, needle: &str) -> (usize, usize) {
+    assert_eq!(text.matches(needle).count(), 1, "{needle} must be unique");
+    let (i, l) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains(needle))
+        .unwrap();
+    (i + 1, l.find(needle).unwrap() + 1)
+}
+
+#[test]
+fn spc_raw_sounding() {
+    let text = read("spc-raw-oax-2014061619.txt");
+    assert_eq!(detect_format(&text), Some(SoundingFormat::SpcRaw));
+    let s = parse_selected(&text, &Selection::default()).unwrap();
+    assert_eq!(s.station.identifier.as_deref(), Some("OAX"));
+    assert_eq!(s.time.as_deref(), Some("2014-06-16 19:00Z"));
+    assert_eq!(s.wind_units, SpeedUnit::Knots);
+    // ` 925.00,    722.00,     24.60,     21.20,    150.00,     33.99`
+    assert_level(&s, z(722.0), 150.0, 33.99 * KT, Some(24.6));
+    // ` 850.00,   1460.00,     21.00,     14.00,    180.00,     50.00`
+    assert_level(&s, z(1460.0), 180.0, 50.0 * KT, Some(21.0));
+    // The 1000 hPa row (34 m, nothing else) is an extrapolated level: trimmed; the ground is the
+    // first real level.
+    assert_eq!(s.levels[0].height_msl_m, Some(z(350.0)));
+    // A bad cell: its line and column.
+    let bad = text.replacen("150.00,     33.99", "150.00,     3x.99", 1);
+    let e = parse_selected(&bad, &Selection::default()).unwrap_err();
+    assert_eq!(line_col(&e), {
+        let (l, c) = where_is(&bad, "3x.99");
+        (l, Some(c))
+    });
+    // Asking for another station is refused (the service returned another than asked).
+    let e = source(&text, Some("OUN"), None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.station");
+    assert!(e.to_string().contains("OAX"), "{e}");
+}
+
+#[test]
+fn iem_raob_profiles() {
+    let text = read("iem-raob-single.json");
+    assert_eq!(detect_format(&text), Some(SoundingFormat::IemRaob));
+    let s = parse_selected(&text, &Selection::default()).unwrap();
+    assert_eq!(s.station.identifier.as_deref(), Some("KOUN"));
+    assert_eq!(s.time.as_deref(), Some("1999-05-04 00:00Z"));
+    // {"dwpc": 17.1, "pres": 925.0, "sknt": 38.0, "drct": 164.0, "tmpc": 19.8, "hght": 671.0}
+    assert_level(&s, z(671.0), 164.0, 38.0 * KT, Some(19.8));
+    // {"dwpc": 12.6, "pres": 850.0, "sknt": 38.0, "drct": 196.0, "tmpc": 17.1, "hght": 1397.0}
+    assert_level(&s, z(1397.0), 196.0, 38.0 * KT, Some(17.1));
+    // Several profiles: chosen by station and time.
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut other = doc["profiles"][0].clone();
+    other["station"] = "KFWD".into();
+    other["valid"] = "1999-05-04T12:00:00Z".into();
+    other["profile"][3]["drct"] = 100.0.into();
+    doc["profiles"].as_array_mut().unwrap().push(other);
+    let two = doc.to_string();
+    assert_eq!(list_soundings(&two).unwrap().len(), 2);
+    let e = source(&two, None, None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.time");
+    assert!(e.to_string().contains("KFWD 1999-05-04 12:00Z"), "{e}");
+    let pick = |st, t| {
+        parse_selected(
+            &two,
+            &Selection {
+                station: st,
+                time: t,
+                pick: None,
+            },
+        )
+    };
+    let fwd = pick(Some("KFWD"), None).unwrap();
+    assert_level(&fwd, z(671.0), 100.0, 38.0 * KT, Some(19.8));
+    // `OUN` matches `KOUN`; the time alone selects too.
+    assert_eq!(
+        pick(Some("OUN"), None)
+            .unwrap()
+            .station
+            .identifier
+            .as_deref(),
+        Some("KOUN")
+    );
+    assert_eq!(
+        pick(None, Some("1999-05-04T12:00Z"))
+            .unwrap()
+            .station
+            .identifier
+            .as_deref(),
+        Some("KFWD")
+    );
+    let e = pick(Some("KOUN"), Some("1999-05-04T12:00")).unwrap_err();
+    assert_eq!(field_of(&e), "wind.time");
+    // A field of the wrong type: serde_json's line and column.
+    let bad = text.replacen("\"sknt\": 38.0", "\"sknt\": \"fast\"", 1);
+    let (l, c) = line_col(&parse_selected(&bad, &Selection::default()).unwrap_err());
+    assert_eq!(l, 1);
+    assert!(c.is_some_and(|c| c > 1));
+}
+
+#[test]
+fn bufkit_forecast_hours() {
+    let text = read("bufkit-rap-oun.buf");
+    assert_eq!(detect_format(&text), Some(SoundingFormat::Bufkit));
+    let list = list_soundings(&text).unwrap();
+    assert_eq!(list.len(), 22);
+    assert_eq!(list[0].time.as_deref(), Some("2018-12-19 04:00Z"));
+    assert_eq!(list[21].time.as_deref(), Some("2018-12-20 01:00Z"));
+    let at = |t| Selection {
+        time: Some(t),
+        ..Selection::default()
+    };
+    // 04:00, `923.40 10.14 6.12 1.92 303.79 180.00 19.24 -0.20` / `0.00 781.15`
+    let s = parse_selected(&text, &at("2018-12-19T04:00")).unwrap();
+    assert_eq!(s.station.elevation_m, Some(350.0));
+    assert_eq!(s.station.identifier.as_deref(), Some("OUN"));
+    assert_level(&s, z(781.15), 180.0, 19.24 * KT, Some(10.14));
+    // `856.10 8.44 1.54 -9.37 301.22 209.46 24.11 -0.10` / `0.00 1408.91`
+    assert_level(&s, z(1408.91), 209.46, 24.11 * KT, Some(8.44));
+    // 05:00, `923.00 10.04 6.51 2.96 304.75 183.95 22.60 -0.10` / `0.00 780.49`
+    let s = parse_selected(&text, &at("2018-12-19 05:00Z")).unwrap();
+    assert_level(&s, z(780.49), 183.95, 22.60 * KT, Some(10.04));
+    // No hour chosen: an error listing the range.
+    let e = source(&text, None, None, None).build().unwrap_err();
+    assert_eq!(field_of(&e), "wind.time");
+    assert!(
+        e.to_string()
+            .contains("2018-12-19 04:00Z … 2018-12-20 01:00Z"),
+        "{e}"
+    );
+    // A study makes each forecast hour a sounding.
+    let rows = parafoil_planner::study::soundings_of("oun.buf", &text, 0).unwrap();
+    assert_eq!(rows.len(), 22);
+    assert_eq!(rows[1].time, "2018-12-19 05:00Z");
+    // A bad number: its line and column.
+    let bad = text.replacen("0.00 781.15", "0.00 781.1S", 1);
+    let (l, c) = where_is(&bad, "781.1S");
+    let e = parse_selected(&bad, &at("2018-12-19T04:00")).unwrap_err();
+    assert_eq!(line_col(&e), (l, Some(c)));
+}

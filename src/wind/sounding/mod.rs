@@ -13,6 +13,9 @@
 //! - Simple CSV whose header declares units and datum ([`simple_csv`], grammar documented there).
 //! - NOAA/AWC FB winds aloft ([`fb_winds`]): one sounding per station, picked by identifier.
 //! - Open-Meteo forecast JSON with pressure-level variables ([`open_meteo`]): one per hour.
+//! - BUFKIT model forecast soundings ([`bufkit`]): one per forecast hour.
+//! - SPC/SHARPpy `%RAW%` text ([`spc_raw`]).
+//! - Iowa Environmental Mesonet RAOB JSON ([`iem_raob`]): one per profile.
 //!
 //! Inputs with several soundings (stations, forecast hours, profiles) are chosen from with a
 //! [`Selection`] (station, time, index; rules in [`select`]).
@@ -28,12 +31,15 @@
 //! levels is rejected with [`Error::InvalidParameter`]; malformed input gives [`Error::Parse`]
 //! with the 1-based line (and column where known). Nothing in the input is executed or followed.
 
+pub mod bufkit;
 pub mod fb_winds;
+pub mod iem_raob;
 pub mod igra;
 pub mod open_meteo;
 mod plausible;
 pub mod select;
 pub mod simple_csv;
+pub mod spc_raw;
 pub mod text;
 pub mod uwyo;
 pub mod uwyo_csv;
@@ -70,6 +76,12 @@ pub enum SoundingFormat {
     FbWindsAloft,
     /// Open-Meteo forecast API response (JSON) with pressure-level winds.
     OpenMeteo,
+    /// BUFKIT model forecast soundings (GEMPAK text).
+    Bufkit,
+    /// SPC/SHARPpy `%TITLE%`/`%RAW%` text.
+    SpcRaw,
+    /// Iowa Environmental Mesonet RAOB JSON.
+    IemRaob,
 }
 
 impl SoundingFormat {
@@ -83,6 +95,9 @@ impl SoundingFormat {
             SoundingFormat::SimpleCsv => "simple CSV",
             SoundingFormat::FbWindsAloft => "NOAA/AWC FB winds aloft",
             SoundingFormat::OpenMeteo => "Open-Meteo forecast (JSON)",
+            SoundingFormat::Bufkit => "BUFKIT forecast soundings",
+            SoundingFormat::SpcRaw => "SPC/SHARPpy %RAW%",
+            SoundingFormat::IemRaob => "IEM RAOB JSON",
         }
     }
 }
@@ -293,8 +308,17 @@ pub fn detect_format(text: &str) -> Option<SoundingFormat> {
     if fb_winds::is_fb(text) {
         return Some(SoundingFormat::FbWindsAloft);
     }
+    if iem_raob::is_iem(text) {
+        return Some(SoundingFormat::IemRaob);
+    }
     if open_meteo::is_open_meteo(text) {
         return Some(SoundingFormat::OpenMeteo);
+    }
+    if bufkit::is_bufkit(text) {
+        return Some(SoundingFormat::Bufkit);
+    }
+    if spc_raw::is_spc(text) {
+        return Some(SoundingFormat::SpcRaw);
     }
     if text
         .lines()
@@ -323,8 +347,9 @@ fn unrecognised() -> Error {
         1,
         None,
         "unrecognised wind format: expected a University of Wyoming TEXT:LIST page or text, a \
-         Wyoming TEXT:CSV, an IGRA 2 file, an FB winds aloft product, an Open-Meteo JSON response, or a CSV whose header names height, direction and \
-         speed (or u/v) with units, e.g. height_m_agl,from_deg,speed_ms",
+         Wyoming TEXT:CSV, an IGRA 2 file, an FB winds aloft product, an Open-Meteo or IEM RAOB \
+         JSON document, a BUFKIT file, an SPC/SHARPpy %RAW% sounding, or a CSV whose header \
+         names height, direction and speed (or u/v) with units, e.g. height_m_agl,from_deg,speed_ms",
     )
 }
 
@@ -352,7 +377,7 @@ pub fn parse_selected(text: &str, sel: &Selection) -> Result<Sounding> {
     }
     let need = match format {
         SoundingFormat::FbWindsAloft => Need::Station,
-        SoundingFormat::OpenMeteo => Need::Time,
+        SoundingFormat::OpenMeteo | SoundingFormat::Bufkit | SoundingFormat::IemRaob => Need::Time,
         _ => Need::Nothing,
     };
     select(parse_every(format, text)?, sel, need)
@@ -367,6 +392,9 @@ fn parse_every(format: SoundingFormat, text: &str) -> Result<Vec<Sounding>> {
         SoundingFormat::SimpleCsv => vec![simple_csv::parse(text)?],
         SoundingFormat::FbWindsAloft => fb_winds::parse_all(text)?,
         SoundingFormat::OpenMeteo => open_meteo::parse_all(text)?,
+        SoundingFormat::Bufkit => bufkit::parse_all(text)?,
+        SoundingFormat::SpcRaw => vec![spc_raw::parse(text)?],
+        SoundingFormat::IemRaob => iem_raob::parse_all(text)?,
     })
 }
 

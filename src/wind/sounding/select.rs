@@ -184,11 +184,12 @@ pub(crate) fn select(all: Vec<Sounding>, sel: &Selection, need: Need) -> Result<
         Some(p) => Err(pick_error(p, count)),
         None if count == 1 || need == Need::Nothing => Ok(left.swap_remove(0)),
         None => {
+            let one_station = stations.windows(2).all(|w| w[0] == w[1]);
             let (field, what, names) = match need {
                 Need::Station => ("wind.station", "stations", stations),
                 _ => ("wind.time", "times", times),
             };
-            let names: Vec<String> = if sel.filters() {
+            let names: Vec<String> = if sel.filters() || (need == Need::Time && !one_station) {
                 left.iter()
                     .map(|s| format!("{} {}", station_name(s), time_name(s)))
                     .collect()

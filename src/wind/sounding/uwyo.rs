@@ -343,7 +343,7 @@ fn title_time(s: &str) -> Option<String> {
 }
 
 /// `210211/1200` → `2021-02-11 12:00Z` (two-digit years ≥ 70 are 19xx).
-fn block_time(s: &str) -> Option<String> {
+pub(crate) fn block_time(s: &str) -> Option<String> {
     let (date, hm) = s.split_once('/')?;
     if date.len() != 6
         || hm.len() != 4
