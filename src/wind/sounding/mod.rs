@@ -339,6 +339,9 @@ pub fn detect_format(text: &str) -> Option<SoundingFormat> {
     if header.contains([',', ';', '\t']) && header.chars().any(|c| c.is_ascii_alphabetic()) {
         return Some(SoundingFormat::SimpleCsv);
     }
+    if simple_csv::is_blank_separated_header(header) {
+        return Some(SoundingFormat::SimpleCsv);
+    }
     None
 }
 

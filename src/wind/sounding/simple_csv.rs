@@ -4,7 +4,11 @@
 //!
 //! The first line that is neither blank nor a `#` comment is the header. The delimiter is `,`
 //! (or `;`, or a tab, when the header has no comma; then a decimal comma `12,5` is accepted in
-//! values). Each column name is lower-cased and split into words at `_`, space, `-`, `(`, `)`,
+//! values). A header with none of them is a table typed with blanks (runs of spaces separate the
+//! cells), as a pilot copies winds off a forecast: `alt_ft_msl dir_deg speed_kt` then
+//! `3000 270 25`; every cell of such a header must be a column of this grammar. A column named
+//! by its units alone is read as what they measure: a length unit with a datum (`ft_msl`,
+//! `FT AGL` in a comma table) is the height, a speed unit alone (`kt`) the speed. Each column name is lower-cased and split into words at `_`, space, `-`, `(`, `)`,
 //! `[`, `]` (quotes around names are removed); `m s` joins to `ms` and `km h` to `kmh`. The words
 //! are, in any order:
 //!
@@ -205,10 +209,53 @@ struct Header {
     understood: Vec<String>,
 }
 
+/// The cells of a line with their 1-based (character) columns: split at `delim`, or at runs of
+/// blanks when `delim` is `None` (a table typed with spaces).
+fn fields(line: &str, delim: Option<char>) -> Vec<(&str, usize)> {
+    let mut out = Vec::new();
+    match delim {
+        Some(d) => {
+            let mut col = 1;
+            for f in line.split(d) {
+                out.push((f, col));
+                col += f.chars().count() + 1;
+            }
+        }
+        None => {
+            let mut start: Option<(usize, usize)> = None;
+            let mut col = 0;
+            for (b, c) in line.char_indices() {
+                col += 1;
+                if c == ' ' || c == '\t' {
+                    if let Some((sb, sc)) = start.take() {
+                        out.push((&line[sb..b], sc));
+                    }
+                } else if start.is_none() {
+                    start = Some((b, col));
+                }
+            }
+            if let Some((sb, sc)) = start {
+                out.push((&line[sb..], sc));
+            }
+        }
+    }
+    out
+}
+
+/// Is `line` a header of a blank-separated table (every cell a column this grammar reads, e.g.
+/// `alt_ft_msl dir_deg speed_kt`)?
+pub(crate) fn is_blank_separated_header(line: &str) -> bool {
+    let line = line.trim();
+    !line.contains([',', ';', '\t']) && line.split_whitespace().count() >= 2 && {
+        let mut w = Vec::new();
+        parse_header(1, line, None, &mut w).is_ok() && w.is_empty()
+    }
+}
+
 fn parse_header(
     line_no: usize,
     header: &str,
-    delim: char,
+    delim: Option<char>,
     warnings: &mut Vec<Warning>,
 ) -> Result<Header> {
     let mut columns = Vec::new();
@@ -218,10 +265,7 @@ fn parse_header(
     let mut speed_text = String::new();
     let mut speed_unit = None;
     let mut understood = Vec::new();
-    let mut col_pos = 1;
-    for (i, name) in header.split(delim).enumerate() {
-        let here = col_pos;
-        col_pos += name.chars().count() + 1;
+    for (i, (name, here)) in fields(header, delim).into_iter().enumerate() {
         let label = super::truncate(name.trim(), 40);
         let err = |m: String| {
             parse_error(
@@ -253,6 +297,14 @@ fn parse_header(
         // `dew point temperature` is a dew point.
         if distinct.contains(&Role::Dewpoint) {
             distinct.retain(|r| *r != Role::Temperature);
+        }
+        // A pilot's `FT MSL` / `KT` column: the unit (and datum) alone say what it is.
+        if distinct.is_empty() {
+            match (units.as_slice(), datums.len()) {
+                ([Unit::Length(..)], 1) => distinct.push(Role::Height),
+                ([Unit::Speed(_)], 0) => distinct.push(Role::Speed),
+                _ => {}
+            }
         }
         let role = match distinct.as_slice() {
             [] => {
@@ -465,11 +517,13 @@ pub fn parse(text: &str) -> Result<Sounding> {
     let (header_no, header_text) = lines[hi];
     let header_text = header_text.trim_start_matches('\u{feff}');
     let delim = if header_text.contains(',') {
-        ','
+        Some(',')
     } else if header_text.contains(';') {
-        ';'
+        Some(';')
+    } else if header_text.contains('\t') {
+        Some('\t')
     } else {
-        '\t'
+        None
     };
     let mut warnings = Vec::new();
     let header = parse_header(header_no, header_text, delim, &mut warnings)?;
@@ -480,10 +534,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
         }
         let mut level = SoundingLevel::default();
         let (mut u, mut v) = (None, None);
-        let mut col = 1;
-        for (i, field) in line.split(delim).enumerate() {
-            let here = col;
-            col += field.chars().count() + 1;
+        for (i, (field, here)) in fields(line, delim).into_iter().enumerate() {
             let Some(slot) = header.columns.get(i) else {
                 return Err(parse_error(
                     line_no,
@@ -497,7 +548,7 @@ pub fn parse(text: &str) -> Result<Sounding> {
             let Some(c) = slot else { continue };
             let cleaned;
             let mut f = field.trim().trim_matches('"');
-            if delim != ',' && f.contains(',') {
+            if delim != Some(',') && f.contains(',') {
                 cleaned = f.replace(',', ".");
                 f = &cleaned;
             }
