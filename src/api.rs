@@ -164,7 +164,15 @@ pub fn planning_wind(
     scenario: &Scenario,
 ) -> Result<(WindProfile, ParseReport, Option<WindAdjustment>)> {
     // `wind_source` applies `target.elevation_m` to every wind kind.
-    let (wind, report) = scenario.wind_source()?.build()?;
+    let (wind, mut report) = scenario.wind_source()?.build()?;
+    if report.format != "constant" {
+        report
+            .warnings
+            .extend(crate::wind::coverage::release_warning(
+                wind.wind_heights(),
+                scenario.release.altitude_agl_m,
+            ));
+    }
     match scenario.wind_speed_cap_ms {
         Some(cap) => {
             let (capped, adjustment) = apply_cap(

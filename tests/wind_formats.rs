@@ -428,3 +428,88 @@ fn bufkit_forecast_hours() {
     let e = parse_selected(&bad, &at("2018-12-19T04:00")).unwrap_err();
     assert_eq!(line_col(&e), (l, Some(c)));
 }
+
+// ---------------------------------------------------------------------------------------------
+// The scenario document and coverage warnings
+
+#[test]
+fn scenario_wind_document_takes_station_and_time() {
+    use parafoil_planner::scenario::Scenario;
+    let text = read("fb-winds-aloft-fd1us1-excerpt-251200.txt");
+    let doc = |wind: serde_json::Value| serde_json::json!({ "wind": wind }).to_string();
+    let mut scenario = Scenario::from_json(&doc(serde_json::json!({
+        "kind": "sounding", "text": text, "station": "CAR"
+    })))
+    .unwrap();
+    // Released at 12 km AGL, above the product's top level (39000 ft MSL = 11.7 km AGL at CAR).
+    scenario.release.altitude_agl_m = 12_000.0;
+    let (wind, report, _) = parafoil_planner::api::planning_wind(&scenario).unwrap();
+    assert_eq!(report.station.identifier.as_deref(), Some("CAR"));
+    let has = |s: &str| report.warnings.iter().any(|w| w.message.contains(s));
+    // FB: the lowest group (3000 ft MSL) is 724 m above Caribou; 24000→30000 ft is 1829 m.
+    assert!(
+        has("the lowest wind level is 724 m above the ground"),
+        "{:?}",
+        report.warnings
+    );
+    assert!(has("more than 1500 m apart"), "{:?}", report.warnings);
+    assert!(has(
+        "the winds stop at 11696 m AGL, below the release at 12000 m AGL"
+    ));
+    // The rule: held below the lowest level and above the top.
+    assert_eq!(wind.wind(0.0), wind.wind(724.0));
+    assert_eq!(wind.wind(12_000.0), wind.wind(11_696.4));
+    // Typed errors name the field.
+    for (wind, field) in [
+        (
+            serde_json::json!({"kind": "sounding", "text": text, "station": ""}),
+            "wind.station",
+        ),
+        (
+            serde_json::json!({"kind": "sounding", "text": text, "station": "CAR", "time": "x\u{7}"}),
+            "wind.time",
+        ),
+    ] {
+        let s = Scenario::from_json(&doc(wind)).unwrap();
+        let e = parafoil_planner::api::planning_wind(&s).unwrap_err();
+        assert_eq!(field_of(&e), field);
+    }
+    assert!(Scenario::from_json(&doc(serde_json::json!({
+        "kind": "sounding", "text": text, "stations": "CAR"
+    })))
+    .is_err());
+}
+
+// ---------------------------------------------------------------------------------------------
+// A wind table typed by a pilot
+
+#[test]
+fn pilot_wind_table_in_feet_and_knots() {
+    // Blank-separated, columns named by their units, feet MSL and knots.
+    let text = "FT_MSL  DIR  KT\n3000    270  25\n6000    280  30\n9000    290  45\n";
+    assert_eq!(detect_format(text), Some(SoundingFormat::SimpleCsv));
+    let (profile, r) = source(text, None, None, Some(300.0)).build().unwrap();
+    assert_eq!(r.wind_units, SpeedUnit::Knots);
+    assert!((r.levels[1].height_msl_m - 6000.0 * FT).abs() < 1e-9);
+    assert_eq!(r.levels[1].from_deg, Some(280.0));
+    assert!((r.levels[1].speed_ms.unwrap() - 30.0 * KT).abs() < 1e-9);
+    assert!((profile.wind_heights()[0] - (3000.0 * FT - 300.0)).abs() < 1e-9);
+    // AGL with the grammar's usual names, and a comma table.
+    for text in [
+        "alt_ft_agl dir_deg speed_kt\n0 270 10\n1000 280 15\n",
+        "ft agl,dir,kt\n0,270,10\n1000,280,15\n",
+    ] {
+        let (p, r) = source(text, None, None, None).build().unwrap();
+        assert_eq!(p.wind_heights(), &[0.0, 1000.0 * FT], "{text}");
+        assert!((r.levels[1].speed_ms.unwrap() - 15.0 * KT).abs() < 1e-9);
+    }
+    // A bad cell of a blank-separated row: its line and column.
+    let e = parse_selected(
+        "ft_agl dir kt\n0 270 10\n1000  2B0 15\n",
+        &Selection::default(),
+    )
+    .unwrap_err();
+    assert_eq!(line_col(&e), (3, Some(7)));
+    // Prose is not a table.
+    assert_eq!(detect_format("winds are light today\n"), None);
+}

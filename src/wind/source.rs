@@ -393,6 +393,11 @@ fn build_sounding(
             ),
         ));
     }
+    if winds.len() == 1 && levels.len() <= 1 {
+        warnings.extend(crate::wind::coverage::profile_warnings(&[
+            winds[0].height_agl
+        ]));
+    }
     if winds.len() == 1 && levels.len() > 1 {
         let only = s.levels.iter().find(|l| l.wind().is_some());
         warnings.push(Warning {
@@ -407,6 +412,11 @@ fn build_sounding(
         });
     }
     let profile = WindProfile::new(winds, density, ground)?;
+    if profile.wind_heights().len() > 1 {
+        warnings.extend(crate::wind::coverage::profile_warnings(
+            profile.wind_heights(),
+        ));
+    }
     let format = serde_json::to_value(s.format)
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))
