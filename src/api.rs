@@ -435,12 +435,38 @@ pub fn parse_wind(
     pick: Option<usize>,
     ground_elevation_m: Option<f64>,
 ) -> Result<WindParse> {
+    parse_wind_chosen(
+        text,
+        WindChoice {
+            pick,
+            ground_elevation_m,
+            ..WindChoice::default()
+        },
+    )
+}
+
+/// Which sounding of a pasted input, and the ground under it (the optional fields of a
+/// `sounding` wind document).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WindChoice {
+    /// Index among the soundings left by `station` and `time`.
+    pub pick: Option<usize>,
+    /// Ground elevation, m MSL.
+    pub ground_elevation_m: Option<f64>,
+    /// Station identifier or number.
+    pub station: Option<String>,
+    /// Time, ISO 8601 UTC.
+    pub time: Option<String>,
+}
+
+/// [`parse_wind`] with a station and time as well.
+pub fn parse_wind_chosen(text: &str, choice: WindChoice) -> Result<WindParse> {
     let source = crate::wind::source::WindSource::Sounding {
         text: text.to_string(),
-        pick,
-        ground_elevation_m,
-        station: None,
-        time: None,
+        pick: choice.pick,
+        ground_elevation_m: choice.ground_elevation_m,
+        station: choice.station,
+        time: choice.time,
     };
     let (_, report) = source.build()?;
     Ok(WindParse {

@@ -208,13 +208,16 @@ pub fn glide_performance(
     to_js(&perf)
 }
 
-/// Parses a wind sounding or CSV; `pick` chooses a sounding of a multi-sounding page.
+/// Parses a wind sounding or CSV; `pick`, `station` and `time` choose a sounding of a
+/// multi-sounding input (an FB product's station, a forecast's hour: ISO 8601 UTC).
 #[wasm_bindgen(js_name = parseWind, unchecked_return_type = "WindReport")]
 pub fn parse_wind(
     #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
     #[wasm_bindgen(unchecked_optional_param_type = "number | null")] pick: Option<JsValue>,
     #[wasm_bindgen(js_name = groundElevationM, unchecked_optional_param_type = "number | null")]
     ground_elevation_m: Option<JsValue>,
+    #[wasm_bindgen(unchecked_optional_param_type = "string | null")] station: Option<JsValue>,
+    #[wasm_bindgen(unchecked_optional_param_type = "string | null")] time: Option<JsValue>,
 ) -> Result<JsValue, JsValue> {
     let text = js(boundary::string_arg(&text, "text"))?;
     let pick = js(boundary::optional_integer_arg(pick, "pick", 0, MAX_INDEX))?;
@@ -222,7 +225,15 @@ pub fn parse_wind(
         ground_elevation_m,
         "groundElevationM",
     ))?;
-    let report = js(crate::api::parse_wind(&text, pick, ground))?;
+    let station = js(boundary::optional_string_arg(station, "station"))?;
+    let time = js(boundary::optional_string_arg(time, "time"))?;
+    let choice = crate::api::WindChoice {
+        pick,
+        ground_elevation_m: ground,
+        station,
+        time,
+    };
+    let report = js(crate::api::parse_wind_chosen(&text, choice))?;
     to_js(&report)
 }
 

@@ -15,6 +15,8 @@ use wasm_bindgen_test::wasm_bindgen_test;
 
 #[path = "wasm/errors.rs"]
 mod wasm_errors;
+#[path = "wasm/wind_formats.rs"]
+mod wasm_wind_formats;
 
 fn get(obj: &JsValue, key: &str) -> JsValue {
     Reflect::get(obj, &JsValue::from_str(key)).unwrap_or_else(|_| panic!("no property {key}"))

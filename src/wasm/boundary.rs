@@ -137,6 +137,14 @@ pub fn optional_integer_arg(
     }
 }
 
+/// An optional string argument (`undefined` or `null` = absent).
+pub fn optional_string_arg(value: Option<JsValue>, name: &str) -> Result<Option<String>, Error> {
+    match value {
+        None => Ok(None),
+        Some(v) => string_arg(&v, name).map(Some),
+    }
+}
+
 /// An optional finite number argument (`undefined` or `null` = absent).
 pub fn optional_number_arg(value: Option<JsValue>, name: &str) -> Result<Option<f64>, Error> {
     let Some(v) = value else { return Ok(None) };

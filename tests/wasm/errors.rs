@@ -102,33 +102,33 @@ fn canopy_preset_with_a_non_string_is_an_argument_error_not_a_trap() {
 fn parse_wind_with_non_string_text_is_an_argument_error_not_a_trap() {
     for bad in [n(1.0), JsValue::NULL, json("[1, 2]")] {
         expect(
-            parse_wind(bad, None, None),
+            parse_wind(bad, None, None, None, None),
             "invalid-argument",
             Some("text"),
         );
     }
-    assert!(parse_wind(s(CSV), None, None).is_ok());
+    assert!(parse_wind(s(CSV), None, None, None, None).is_ok());
 }
 
 #[wasm_bindgen_test]
 fn pick_that_is_not_an_index_is_refused_not_read_as_0() {
     for bad in [s("abc"), n(-1.0), n(0.5), n(f64::NAN), json("{}")] {
         let t = expect(
-            parse_wind(s(CSV), Some(bad), None),
+            parse_wind(s(CSV), Some(bad), None, None, None),
             "invalid-argument",
             Some("pick"),
         );
         assert!(t.message.contains("integer"), "{}", t.message);
     }
     // A number pick is checked against the soundings held (one here).
-    assert!(parse_wind(s(CSV), Some(n(0.0)), None).is_ok());
+    assert!(parse_wind(s(CSV), Some(n(0.0)), None, None, None).is_ok());
     expect(
-        parse_wind(s(CSV), Some(n(1.0)), None),
+        parse_wind(s(CSV), Some(n(1.0)), None, None, None),
         "invalid-value",
         Some("pick"),
     );
     expect(
-        parse_wind(s(CSV), None, Some(s("100"))),
+        parse_wind(s(CSV), None, Some(s("100")), None, None),
         "invalid-argument",
         Some("groundElevationM"),
     );
@@ -274,7 +274,13 @@ fn error_paths_print_once_and_without_empty_segments() {
     assert_eq!((t.line, t.column), (None, None), "{}", t.message);
     // A parse error of text input: line (and column) as fields.
     let t = expect(
-        parse_wind(s("height_m_agl,from_deg,speed_ms\n0,270,abc\n"), None, None),
+        parse_wind(
+            s("height_m_agl,from_deg,speed_ms\n0,270,abc\n"),
+            None,
+            None,
+            None,
+            None,
+        ),
         "parse-error",
         None,
     );
@@ -336,19 +342,19 @@ fn every_bad_call_to_every_export_throws_a_parafoil_error() {
     }
     add(
         "parseWind text",
-        Box::new(|| ok(parse_wind(JsValue::UNDEFINED, None, None))),
+        Box::new(|| ok(parse_wind(JsValue::UNDEFINED, None, None, None, None))),
     );
     add(
         "parseWind pick",
-        Box::new(|| ok(parse_wind(s(CSV), Some(s("0")), None))),
+        Box::new(|| ok(parse_wind(s(CSV), Some(s("0")), None, None, None))),
     );
     add(
         "parseWind ground",
-        Box::new(|| ok(parse_wind(s(CSV), None, Some(n(f64::NAN))))),
+        Box::new(|| ok(parse_wind(s(CSV), None, Some(n(f64::NAN)), None, None))),
     );
     add(
         "parseWind garbage",
-        Box::new(|| ok(parse_wind(s("\u{0}\u{1}junk"), None, None))),
+        Box::new(|| ok(parse_wind(s("\u{0}\u{1}junk"), None, None, None, None))),
     );
     for (i, bad) in bad_scenarios().into_iter().enumerate() {
         let b = bad.clone();

@@ -1,0 +1,63 @@
+//! The wind formats of issue 15 through the JS `parseWind` (part of tests/wasm.rs): the same
+//! hand-read levels as tests/wind_formats.rs, in a wasm engine, and the selection errors as
+//! `ParafoilError`s naming the field.
+
+use js_sys::Reflect;
+use parafoil_planner::wasm::parse_wind;
+use wasm_bindgen::JsValue;
+use wasm_bindgen_test::wasm_bindgen_test;
+
+const FB: &str = include_str!("../data/wind-formats/fb-winds-aloft-fd1us1-excerpt-251200.txt");
+const OPEN_METEO: &str = include_str!("../data/wind-formats/open-meteo-pressure-levels-kmh.json");
+const BUFKIT: &str = include_str!("../data/wind-formats/bufkit-rap-oun.buf");
+const KT: f64 = 1852.0 / 3600.0;
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).expect("property")
+}
+
+fn s(v: &str) -> JsValue {
+    JsValue::from_str(v)
+}
+
+/// (from, speed) of the report level at `msl` m.
+fn wind_at(report: &JsValue, msl: f64) -> (f64, f64) {
+    let levels = js_sys::Array::from(&get(report, "levels"));
+    let l = levels
+        .iter()
+        .find(|l| (get(l, "height_msl_m").as_f64().unwrap() - msl).abs() < 0.01)
+        .unwrap_or_else(|| panic!("no level at {msl} m"));
+    (
+        get(&l, "from_deg").as_f64().unwrap(),
+        get(&l, "speed_ms").as_f64().unwrap(),
+    )
+}
+
+#[wasm_bindgen_test]
+fn fb_station_and_forecast_hours() {
+    // `CAR 2725 2725+09 7315+04`: 9000 ft 230° at 115 kt.
+    let r = parse_wind(s(FB), None, None, Some(s("CAR")), None).unwrap();
+    let (f, v) = wind_at(&r, 9000.0 * 0.3048);
+    assert_eq!(f, 230.0);
+    assert!((v - 115.0 * KT).abs() < 1e-9);
+    let e =
+        super::wasm_errors::parafoil_error(&parse_wind(s(FB), None, None, None, None).unwrap_err());
+    assert_eq!(e.path.as_deref(), Some("wind.station"));
+    assert!(e.message.contains("BDL, PSB, CAR"), "{}", e.message);
+    // Open-Meteo 13:00, 850 hPa: 37.4 km/h from 235°.
+    let r = parse_wind(s(OPEN_METEO), None, None, None, Some(s("2026-06-21T13:00"))).unwrap();
+    let z = parafoil_planner::model::atmosphere::geometric_from_geopotential(1503.0);
+    let (f, v) = wind_at(&r, z);
+    assert_eq!(f, 235.0);
+    assert!((v - 37.4 / 3.6).abs() < 1e-9);
+    // BUFKIT 05:00: `923.00 … 183.95 22.60` at 780.49 m.
+    let r = parse_wind(s(BUFKIT), None, None, None, Some(s("2018-12-19T05:00"))).unwrap();
+    let z = parafoil_planner::model::atmosphere::geometric_from_geopotential(780.49);
+    let (f, v) = wind_at(&r, z);
+    assert_eq!(f, 183.95);
+    assert!((v - 22.60 * KT).abs() < 1e-9);
+    let e = super::wasm_errors::parafoil_error(
+        &parse_wind(s(BUFKIT), None, None, None, Some(s("2018-12-21T05:00"))).unwrap_err(),
+    );
+    assert_eq!(e.path.as_deref(), Some("wind.time"));
+}
