@@ -1,5 +1,6 @@
 //! Studies over many soundings (issue 18): the same scenario flown in every sounding of a season
-//! (each sounding of each file: Wyoming month pages, IGRA 2 station files, single soundings), one
+//! (each sounding of each file: Wyoming month pages, IGRA 2 station files, single soundings, the
+//! stations of an FB product, the hours of a BUFKIT or Open-Meteo forecast, IEM profiles), one
 //! row per sounding with the plan's altitude margin η at the release (eq. 65), whether the target
 //! is reachable from it, and a small Monte Carlo's miss statistics (Sec. VI) with what they leave
 //! out (failed runs, runs released with η < 0, heading error).

@@ -252,7 +252,8 @@ fn a_study_over_every_sounding_writes_one_csv_row_each_and_merges_from_gnu_paral
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/p1-constant-wind.json");
     let soundings = data.join("soundings");
     // The real samples in other formats that hold soundings the parsers read (IGRA 2, Wyoming
-    // text); the others in that folder are formats the study does not read.
+    // text); the other samples of that folder (FB, Open-Meteo, BUFKIT, …: tests/wind_formats.rs)
+    // are left out to keep this test short.
     let more = [
         "wind-formats/igra2-usm00070026-data.txt",
         "wind-formats/uwyo-text-metpy-oun-2011052212.txt",

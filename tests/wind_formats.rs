@@ -513,3 +513,76 @@ fn pilot_wind_table_in_feet_and_knots() {
     // Prose is not a table.
     assert_eq!(detect_format("winds are light today\n"), None);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The command line
+
+#[test]
+fn cli_wind_and_study_take_the_new_formats() {
+    let bin = env!("CARGO_BIN_EXE_parafoil");
+    let fb = wind_formats_dir().join("fb-winds-aloft-fbus31-2026092120.txt");
+    let out = std::process::Command::new(bin)
+        .args(["wind", fb.to_str().unwrap(), "--station", "ATL", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["station"]["identifier"], "ATL");
+    assert_eq!(report["format"], "fb-winds-aloft");
+    let out = std::process::Command::new(bin)
+        .args(["wind", fb.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("wind.station"));
+    // A study flies every station of the FB product and every hour of the Open-Meteo forecast.
+    let om = wind_formats_dir().join(OPEN_METEO);
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/p1-constant-wind.json"
+    );
+    let out = std::process::Command::new(bin)
+        .args(["study", scenario, "--runs", "1", "--threads", "1", "--json"])
+        .args([
+            "--winds",
+            fb.to_str().unwrap(),
+            "--winds",
+            om.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let names: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{} {}",
+                r["station"].as_str().unwrap(),
+                r["time"].as_str().unwrap()
+            )
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "ABQ Albuquerque NM day 22 00:00Z",
+            "ATL Atlanta GA day 22 00:00Z",
+            "BGR Bangor ME day 22 00:00Z",
+            "grid cell 36.10, -97.10 2026-06-21 12:00Z",
+            "grid cell 36.10, -97.10 2026-06-21 13:00Z",
+        ]
+    );
+    assert!(rows.iter().all(|r| r["status"] == "ok"));
+}

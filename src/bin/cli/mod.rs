@@ -44,7 +44,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Parse a wind sounding (Wyoming TEXT:LIST/CSV, IGRA 2, simple CSV, FB winds aloft) and show what was
+    /// Parse a wind sounding or forecast (Wyoming, IGRA 2, simple CSV, FB winds aloft,
+    /// Open-Meteo, BUFKIT, SPC %RAW%, IEM RAOB JSON; README "Wind input formats") and show what was
     /// understood: station, time, units, ground elevation and the level table.
     Wind {
         /// The sounding file.
@@ -168,7 +169,8 @@ enum Command {
         csv: Option<PathBuf>,
     },
     /// A study over many soundings: for every sounding of every file given (Wyoming pages,
-    /// IGRA 2 station files, single soundings), the scenario with that wind: the plan's η at
+    /// IGRA 2 station files, single soundings, FB stations, BUFKIT/Open-Meteo hours, IEM
+    /// profiles), the scenario with that wind: the plan's η at
     /// the release, feasibility and a small Monte Carlo's miss statistics; one row per
     /// sounding, CSV with units in the header (default) or JSON Lines.
     Study {
