@@ -17,7 +17,8 @@
 //! - Groups: `DDSS` (no temperature, always so at 3,000 ft), `DDSS±TT`, or `DDSSTT` above the
 //!   `TEMPS NEG ABV` level (temperature negative without its sign; 24,000 ft when the line is
 //!   absent, with a warning). `DD` is the direction in tens of degrees true, `SS` the speed in
-//!   knots; `DD` 51–86 means 100 kt more (direction `DD − 50`); `9900` is light and variable
+//!   knots; `DD` 51–86 means 100 kt more (direction `DD − 50`; `SS` 99 there is "199 kt or
+//!   more", read as 199 kt); `9900` is light and variable
 //!   (under 5 kt), read as calm (0 kt) with a warning listing the levels. Any other code is an
 //!   error naming its line and column.
 //! - Levels of 18,000 ft and above are flight levels (pressure altitude) in the product; they are
@@ -328,6 +329,17 @@ struct Header {
     negative_above: Option<u32>,
 }
 
+/// A product header line (`DATA BASED ON …`, `VALID …`, `FD1US1`, `FBUS31 KWNO …`,
+/// `(Extracted from …)`), as opposed to a station row.
+fn is_header_line(line: &str) -> bool {
+    let t = line.trim();
+    t.starts_with("DATA BASED ON")
+        || t.starts_with("VALID")
+        || t.starts_with("(Extracted")
+        || ((t.starts_with("FD") || t.starts_with("FB"))
+            && t.split_whitespace().next().is_some_and(|w| w.len() >= 5))
+}
+
 fn read_header_line(h: &mut Header, line: &str) {
     let t = line.trim();
     let words: Vec<&str> = t.split_whitespace().collect();
@@ -390,6 +402,12 @@ pub fn parse_all(text: &str) -> Result<Vec<Sounding>> {
         }
         match &labels {
             None => read_header_line(&mut header, line),
+            // Product trailers (`$$`, `=`) and the header of a further section between rows.
+            Some(_) if !line.bytes().any(|b| b.is_ascii_alphanumeric()) => {}
+            Some(_) if is_header_line(line) => {
+                labels = None;
+                read_header_line(&mut header, line);
+            }
             Some((ft_line, l)) => rows.push((*ft_line, read_row(line, no, l)?)),
         }
     }
@@ -574,6 +592,9 @@ mod tests {
         assert!(g("9900", 3000).unwrap().light_and_variable);
         // North is 36.
         assert_eq!(g("3608", 3000).unwrap().from_deg, 360.0);
+        // 199 kt or more: DD + 50 and 99.
+        let a = g("7799-55", 34000).unwrap();
+        assert_eq!((a.from_deg, a.speed_kt), (270.0, 199.0));
         // Errors name line and column.
         for bad in [
             "4010", "9910", "0010", "87", "27x5", "2725*08", "272508", "2725+0",
@@ -585,6 +606,15 @@ mod tests {
                 other => panic!("{bad}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn trailers_and_further_sections() {
+        let text = "FD1US1\nVALID 220000Z\nFT  3000    6000\nABQ 2725 2725+09\n$$\n\
+                    FD3US3\nDATA BASED ON 211800Z\nFT  3000    6000\nATL 2715 2716+09\n";
+        let all = parse_all(text).unwrap();
+        assert_eq!(all.len(), 2);
+        assert_eq!(all[1].station.identifier.as_deref(), Some("ATL"));
     }
 
     #[test]
