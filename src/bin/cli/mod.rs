@@ -44,7 +44,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Parse a wind sounding (Wyoming TEXT:LIST/CSV, IGRA 2, simple CSV) and show what was
+    /// Parse a wind sounding or forecast (Wyoming, IGRA 2, simple CSV, FB winds aloft,
+    /// Open-Meteo, BUFKIT, SPC %RAW%, IEM RAOB JSON; README "Wind input formats") and show what was
     /// understood: station, time, units, ground elevation and the level table.
     Wind {
         /// The sounding file.
@@ -55,6 +56,12 @@ enum Command {
         /// Ground elevation, m MSL (default: the station elevation, else the lowest level).
         #[arg(long)]
         ground_elevation: Option<f64>,
+        /// Station of a multi-station input (FB product, IEM RAOB), e.g. `CAR`.
+        #[arg(long)]
+        station: Option<String>,
+        /// Hour of a forecast or time of a profile, ISO 8601 UTC (e.g. `2026-06-21T12:00`).
+        #[arg(long)]
+        time: Option<String>,
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
@@ -165,7 +172,8 @@ enum Command {
         aggregates: Option<PathBuf>,
     },
     /// A study over many soundings: for every sounding of every file given (Wyoming pages,
-    /// IGRA 2 station files, single soundings), the scenario with that wind: the plan's η at
+    /// IGRA 2 station files, single soundings, FB stations, BUFKIT/Open-Meteo hours, IEM
+    /// profiles), the scenario with that wind: the plan's η at
     /// the release, feasibility and a small Monte Carlo's miss statistics; one row per
     /// sounding, CSV with units in the header (default) or JSON Lines.
     Study {
@@ -363,8 +371,19 @@ pub fn run() -> ExitCode {
             file,
             pick,
             ground_elevation,
+            station,
+            time,
             json,
-        } => wind::run(&file, pick, ground_elevation, json),
+        } => wind::run(
+            &file,
+            wind::Choice {
+                pick,
+                ground_elevation,
+                station,
+                time,
+            },
+            json,
+        ),
         Command::Plan { scenario, json } => plan::plan(&scenario, json),
         Command::MarginMap {
             scenario,
