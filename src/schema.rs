@@ -175,7 +175,16 @@ mod tests {
         let names = field_names::<crate::scenario::Release>();
         assert_eq!(
             names,
-            &["north_m", "east_m", "altitude_agl_m", "heading_deg"]
+            &[
+                "north_m",
+                "east_m",
+                "latitude_deg",
+                "longitude_deg",
+                "bearing_deg",
+                "distance_m",
+                "altitude_agl_m",
+                "heading_deg"
+            ]
         );
         // A type read `try_from` another reads that one's fields (old names included).
         let campaign = field_names::<crate::montecarlo::CampaignSpec>();
