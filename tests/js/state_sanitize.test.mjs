@@ -95,3 +95,20 @@ test('a scenario file with a field the page does not know is refused, naming it'
   assert.throws(() => state.fromScenario({ guidance_options: { warp: true } }, fresh(), presets), /scenario\.guidance_options\.warp/);
   assert.throws(() => state.fromScenario({ wind: { kind: 'constant', from_deg: 'west', speed_ms: 3 } }, fresh(), presets), /scenario\.wind\.from_deg/);
 });
+
+test('the release form: old states (north/east only) keep loading; a document release by lat/lon or bearing becomes north/east', () => {
+  const old = state.sanitizeState({ v: 2, release: { north_m: -420, east_m: 10, altitude_agl_m: 700, heading_deg: 5 } }, presets);
+  assert.equal(old.release_form, 'north-east');
+  assert.deepEqual(old.release, { north_m: -420, east_m: 10, altitude_agl_m: 700, heading_deg: 5 });
+  assert.equal(state.sanitizeState({ v: 2, release_form: 'bogus' }, presets).release_form, 'north-east');
+  assert.equal(state.sanitizeState({ v: 2, release_form: 'bearing' }, presets).release_form, 'bearing');
+  const doc = state.toScenario(fresh(), presets);
+  const geo = state.fromScenario({ ...doc, target: { latitude_deg: 47, longitude_deg: 8, elevation_m: 400 }, release: { latitude_deg: 47 + 1 / 60, longitude_deg: 8, altitude_agl_m: 900, heading_deg: 0 } }, fresh(), presets);
+  assert.ok(Math.abs(geo.release.north_m - 1853.25) < 0.005 && geo.release.east_m === 0 && geo.release.altitude_agl_m === 900);
+  assert.equal(geo.release_form, 'lat-lon');
+  const polar = state.fromScenario({ ...doc, release: { bearing_deg: 90, distance_m: 700, altitude_agl_m: 900, heading_deg: 0 } }, fresh(), presets);
+  assert.ok(Math.abs(polar.release.north_m) < 1e-9 && Math.abs(polar.release.east_m - 700) < 1e-9);
+  // What the page sends is north/east: the package reads it back to the same point.
+  assert.deepEqual(Object.keys(state.toScenario(polar, presets).release).sort(), ['altitude_agl_m', 'east_m', 'heading_deg', 'north_m']);
+  assert.throws(() => state.fromScenario({ ...doc, release: { latitude_deg: 47, longitude_deg: 8, altitude_agl_m: 900, heading_deg: 0 } }, fresh(), presets), /scenario\.release\.latitude_deg: .*target/);
+});

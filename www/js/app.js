@@ -18,6 +18,7 @@ import { MonteCarloPanel } from './mc.js';
 import { DropPanel } from './drop.js';
 import { installTestHook } from './testhook.js';
 import { effectsOf } from './changes.js';
+import { buildReleaseEntry } from './release-entry.js';
 import {
   store, armed, debounce, status, keepStatus, describe, geoReference, exportName, mapHalfWidth, scenarioOrThrow,
 } from './store.js';
@@ -47,6 +48,7 @@ async function main() {
   units.setUnits(store.state.units);
   buildPresetSelect();
   buildForms(() => store.state, changed);
+  buildReleaseEntry(changed, persistSoon, () => refreshInputs(store.state));
   store.plots = /** @type {import('./store.js').Plots} */ ({});
   makePlots(setRelease);
   wire();

@@ -160,7 +160,7 @@ export class DropPanel {
     const g = this.deps.geo();
     if (g) {
       const [lat, lon] = toLatLon(d.entry_north_m, d.entry_east_m, g.latitude_deg, g.longitude_deg);
-      for (const [id, v] of [['runin-entry-lat', lat], ['runin-entry-lon', lon]]) {
+      for (const [id, v] of /** @type {[string, number][]} */ ([['runin-entry-lat', lat], ['runin-entry-lon', lon]])) {
         if (document.activeElement !== $(id)) {
           $input(id).value = v.toFixed(6);
           clearError($(id));

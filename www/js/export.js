@@ -1,25 +1,14 @@
 // @ts-check
 // Exports: GeoJSON, KML and CSV of the plan and the flight (local north/east turned into
-// latitude/longitude about the target with a flat-earth approximation), PNG of the views, and
+// latitude/longitude about the target on the core's map, geo.js), PNG of the views, and
 // downloads through object URLs.
 
 import { h, xmlEscape } from './dom.js';
 
-const EARTH_RADIUS_M = 6371008.8;
+import { toLatLon } from './geo.js';
 
-/** Local north/east (m) about (lat0, lon0) → [latitude, longitude] in degrees (flat earth). */
-export function toLatLon(north, east, lat0, lon0) {
-  const lat = lat0 + (north / EARTH_RADIUS_M) * (180 / Math.PI);
-  const lon = lon0 + (east / (EARTH_RADIUS_M * Math.cos((lat0 * Math.PI) / 180))) * (180 / Math.PI);
-  return [lat, lon];
-}
-
-/** The inverse of `toLatLon`: (north, east) in metres of a latitude/longitude about the target. */
-export function fromLatLon(lat, lon, lat0, lon0) {
-  const north = ((lat - lat0) * Math.PI * EARTH_RADIUS_M) / 180;
-  const east = ((lon - lon0) * Math.PI * EARTH_RADIUS_M * Math.cos((lat0 * Math.PI) / 180)) / 180;
-  return [north, east];
-}
+// The map about the target is geo.js's (the core's sphere); re-exported for the exports' users.
+export { toLatLon, fromLatLon } from './geo.js';
 
 /** Saves a blob under a file name. */
 export function download(blob, filename) {

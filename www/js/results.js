@@ -5,8 +5,8 @@
 import { h, $, $input, replaceChildren, fmt, markStale } from './dom.js';
 import { showLength, showSpeed } from './units.js';
 import { showCoreError, clearCoreErrors } from './inputs.js';
-import { toLatLon } from './export.js';
-import { store, disarm, status, describe, groundElevation, scenarioOrThrow } from './store.js';
+import { releaseGeoText, refreshReleaseEntry } from './release-entry.js';
+import { store, disarm, status, describe, scenarioOrThrow } from './store.js';
 import { compute } from './compute.js';
 import { drawAll, computeMap } from './draw.js';
 
@@ -21,19 +21,10 @@ export function syncFinalHeading() {
   }
 }
 
+/** The release point in every form (#release-geo) and the release entry's inputs. */
 export function renderReleaseGeo() {
-  const t = store.state.target;
-  const el = $('release-geo');
-  if (t.mode === 'geo' && t.latitude_deg !== null && t.longitude_deg !== null && Number.isFinite(t.latitude_deg) && Number.isFinite(t.longitude_deg)) {
-    const [lat, lon] = toLatLon(store.state.release.north_m, store.state.release.east_m, t.latitude_deg, t.longitude_deg);
-    const ground = groundElevation();
-    const msl = ground !== null
-      ? ` (${showLength(ground + store.state.release.altitude_agl_m)} MSL)`
-      : ' (ground elevation not set: exports take it as 0 MSL)';
-    el.textContent = `Release at ${lat.toFixed(5)}°, ${lon.toFixed(5)}°, ${showLength(store.state.release.altitude_agl_m)} AGL${msl}.`;
-  } else {
-    el.textContent = `Release ${showLength(store.state.release.altitude_agl_m)} AGL, local frame (target at the origin, north/east).`;
-  }
+  $('release-geo').textContent = releaseGeoText();
+  refreshReleaseEntry();
 }
 
 export function checkCanopy() {

@@ -2,6 +2,8 @@
 // The page state (always SI), its conversion to and from the scenario document the wasm package
 // and the CLI read, and its persistence in localStorage and the URL hash (versioned, size-bounded).
 
+import { resolveReleasePoint } from './geo.js';
+
 export const STATE_VERSION = 2;
 /** Older page states still read (v1: wind cap 30 m/s and the paper's release square by default). */
 const READ_VERSIONS = [1, 2];
@@ -135,6 +137,7 @@ export function adoptPackageDefaults(defaults) {
  *   target: { mode: 'local' | 'geo', latitude_deg: number | null, longitude_deg: number | null, elevation_m: number | null },
  *   final_heading: { auto: boolean, deg: number },
  *   release: { north_m: number, east_m: number, altitude_agl_m: number, heading_deg: number },
+ *   release_form: 'north-east' | 'lat-lon' | 'bearing',
  *   guidance: 'adaptive' | 'paper' | 'homing' | 't-approach',
  *   additions: Record<string, boolean>,
  *   longitudinal_control: boolean,
@@ -164,6 +167,8 @@ export function defaultState(presetSpec) {
     target: { mode: 'local', latitude_deg: null, longitude_deg: null, elevation_m: null },
     final_heading: { auto: true, deg: 90 },
     release: { north_m: -300, east_m: -200, altitude_agl_m: 600, heading_deg: 0 },
+    // How the release point is typed (the point itself is always kept as north/east).
+    release_form: 'north-east',
     guidance: 'adaptive',
     additions: baseAdditions('adaptive'),
     longitudinal_control: true,
@@ -244,6 +249,7 @@ export function sanitizeState(raw, presetSpecs) {
   }
   if (isObj(raw.final_heading)) mergeTyped(s.final_heading, raw.final_heading);
   mergeTyped(s.release, raw.release);
+  if (['north-east', 'lat-lon', 'bearing'].includes(raw.release_form)) s.release_form = raw.release_form;
   if (GUIDANCES.includes(raw.guidance)) s.guidance = raw.guidance;
   s.additions = mergeTyped(baseAdditions(s.guidance), raw.additions);
   if (typeof raw.longitudinal_control === 'boolean') s.longitudinal_control = raw.longitudinal_control;
@@ -519,8 +525,15 @@ export function fromScenario(doc, current, presetSpecs) {
   }
   if (doc.release !== undefined) {
     if (!isObj(doc.release)) throw new Error('scenario.release: expected an object');
-    for (const k of Object.keys(doc.release)) if (!(k in s.release)) throw new Error(`scenario.release.${k}: unknown field`);
+    const forms = ['latitude_deg', 'longitude_deg', 'bearing_deg', 'distance_m'];
+    for (const k of Object.keys(doc.release)) if (!(k in s.release) && !forms.includes(k)) throw new Error(`scenario.release.${k}: unknown field`);
+    // The point in any of the core's three forms, kept as north/east; the form typed is shown.
+    const t = s.target.mode === 'geo' && isNum(s.target.latitude_deg) && isNum(s.target.longitude_deg) ? { latitude_deg: s.target.latitude_deg, longitude_deg: s.target.longitude_deg } : null;
+    const point = resolveReleasePoint(doc.release, t);
     mergeTyped(s.release, doc.release);
+    if (point) Object.assign(s.release, point);
+    if (isNum(doc.release.latitude_deg)) s.release_form = 'lat-lon';
+    else if (isNum(doc.release.bearing_deg)) s.release_form = 'bearing';
   }
   if (doc.guidance !== undefined) {
     if (!GUIDANCES.includes(doc.guidance)) throw new Error('scenario.guidance: expected paper, adaptive, homing or t-approach');
