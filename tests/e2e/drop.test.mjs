@@ -81,11 +81,11 @@ test('run-in: CARP and window with lat/lon and times, contours drawn, click-to-r
   await dropCurrent(page);
   assert.equal(await page.textContent('#drop-error'), '');
   const list = await dropList(page);
-  assert.match(list.CARP, /north, .* east \(47\.\d{5}°, -117\.\d{5}°\); \d+\.\d s after the entry point, \d+ m along the track; η at opening/, list.CARP);
+  assert.match(list.CARP, /north, .* east \(47\.\d{5}° N, 117\.\d{5}° W\); \d+\.\d s after the entry point, \d+ m along the track; η at opening/, list.CARP);
   const win = list['Release window'];
   assert.match(win, /green light \d+\.\d s after the entry point, \d+ m along the track; red light \d+\.\d s after the entry point, \d+ m along the track; \d+\.\d s long/, win);
-  assert.match(list['Release window: green light at'], /\(47\.\d{5}°, -117\.\d{5}°\)/);
-  assert.match(list['Release window: red light at'], /\(47\.\d{5}°, -117\.\d{5}°\)/);
+  assert.match(list['Release window: green light at'], /\(47\.\d{5}° N, 117\.\d{5}° W\)/);
+  assert.match(list['Release window: red light at'], /\(47\.\d{5}° N, 117\.\d{5}° W\)/);
   const [green, red] = [...win.matchAll(/(\d+\.\d) s after the entry point/g)].map((m) => Number(m[1]));
   const carpTime = Number(/(\d+\.\d) s after the entry point/.exec(list.CARP)[1]);
   assert.ok(green < red, `green ${green} s before red ${red} s`);
@@ -187,7 +187,7 @@ test('a drop-plan scenario file loads into the run-in panel and is planned', asy
   assert.match(reach, /101 × 101 release points × 200 realisations in \d+\.\d+ s/);
   console.log(`# reach map in the page (one worker): ${/(101 × 101 .*? in \d+\.\d+ s)/.exec(reach)[1]}`);
   const list = await dropList(page);
-  assert.match(list.CARP, /\(47\.\d{5}°, -117\.\d{5}°\)/);
+  assert.match(list.CARP, /\(47\.\d{5}° N, 117\.\d{5}° W\)/);
   assert.match(list['Release window'], /green light .* red light/);
   // Turning the drop plan off takes it away again.
   await page.uncheck('#runin-enabled');

@@ -6,7 +6,10 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launchBrowser, openFreshPage, closeChecked, settled } from './helpers.mjs';
+import { serve, launchBrowser, openFreshPage, closeChecked, settled, OUTPUT_DIR } from './helpers.mjs';
+import path from 'node:path';
+import fs from 'node:fs';
+import { toLatLon, fromLatLon } from '../../www/js/geo.js';
 
 let server;
 let browser;
@@ -72,5 +75,61 @@ test('release point as lat/lon or bearing/distance: north/east follow, every for
   assert.equal(await page.inputValue('#release-form'), 'bearing');
   assert.equal(await num(page, '#release-east'), 1000);
   assert.equal(await page.inputValue('#release-distance'), '1000');
+  await closeChecked(s);
+});
+
+/** A graticule label ("47°01′ N", "8°00′30″ E") back to degrees. */
+function labelDeg(label) {
+  const m = /^(\d+)°(?:(\d\d)′)?(?:(\d\d)″)? ([NSEW])$/.exec(label);
+  assert.ok(m, label);
+  const v = Number(m[1]) + Number(m[2] ?? 0) / 60 + Number(m[3] ?? 0) / 3600;
+  return m[4] === 'S' || m[4] === 'W' ? -v : v;
+}
+
+test('lat/lon graticule on the ground track at a round spacing from the view; lat/lon of target, landing', async () => {
+  const s = await openPage();
+  const { page } = s;
+  const hook = (fn, ...args) => page.evaluate(([f, a]) => window.__parafoilTest[f](...a), [fn, args]);
+  assert.deepEqual(await hook('graticule', 'track'), { lat: [], lon: [] }, 'no graticule in the local frame');
+  await page.check('#target-mode-geo');
+  await page.fill('#target-lat', '47');
+  await page.fill('#target-lon', '8');
+  await page.click('#btn-simulate');
+  await settled(page);
+  const g = await hook('graticule', 'track');
+  fs.mkdirSync(OUTPUT_DIR, { recursive: true });
+  await page.locator('#panel-track').screenshot({ path: path.join(OUTPUT_DIR, 'geo-graticule.png') });
+  assert.ok(g.lat.length >= 2 && g.lon.length >= 2, JSON.stringify(g));
+  const box = await page.locator('#view-track').boundingBox();
+  const steps = new Set();
+  for (const p of g.lat) {
+    const lat = labelDeg(p.label);
+    // Where the line is drawn is where that latitude is (m here: the page is in metres).
+    assert.ok(Math.abs(p.y - fromLatLon(lat, 8, 47, 8)[0]) < 1e-6, `${p.label} at ${p.y}`);
+    const [, py] = await hook('toPixel', 'track', 0, p.y);
+    assert.ok(py > 0 && py < box.height, `${p.label} on the canvas (${py})`);
+  }
+  for (const m of g.lon) {
+    const lon = labelDeg(m.label);
+    assert.ok(Math.abs(toLatLon(0, m.x, 47, 8)[1] - lon) < 1e-9, m.label);
+    const [px] = await hook('toPixel', 'track', m.x, 0);
+    assert.ok(px > 0 && px < box.width);
+  }
+  const spacing = (ls) => ls.slice(1).map((l, i) => Math.round((labelDeg(l.label) - labelDeg(ls[i].label)) * 3600));
+  for (const d of [...spacing(g.lat), ...spacing(g.lon)]) steps.add(d);
+  assert.equal(steps.size, 1, `one round spacing on both axes: ${[...steps]} s`);
+  const step = [...steps][0];
+  assert.ok([1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600].includes(step), `${step} s`);
+  // Zoomed in, the spacing gets finer (the lines follow the view).
+  for (let i = 0; i < 4; i++) await page.click('[data-zoom="in"]');
+  const z = await hook('graticule', 'track');
+  const zoomed = spacing(z.lon.length >= 2 ? z.lon : z.lat)[0];
+  assert.ok(zoomed < step, `zoomed spacing ${zoomed} s < ${step} s`);
+  // The marked points' latitude/longitude: target (plan summary), landing (flight summary).
+  assert.match(await page.textContent('#plan-summary'), /Target47\.00000° N, 8\.00000° E/);
+  assert.match(await page.textContent('#flight-summary'), /Landing-?\d+\.\d m north, -?\d+\.\d m east \(4[67]\.\d{5}° N, [78]\.\d{5}° E\)/);
+  // The wind-fixed frame moves with the air: no graticule there.
+  await page.check('#track-wind-fixed');
+  assert.deepEqual(await hook('graticule', 'track'), { lat: [], lon: [] });
   await closeChecked(s);
 });

@@ -1,7 +1,7 @@
 // The page's geography (www/js/geo.js) against the core's sphere and rules (src/scenario/geo.rs).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { toLatLon, fromLatLon, fromBearing, toBearing, resolveReleasePoint, graticule, graticuleStep, graticuleLabel, formatLatLon } from '../../www/js/geo.js';
+import { toLatLon, fromLatLon, fromBearing, toBearing, resolveReleasePoint, graticule, graticuleStep, graticuleLabel, graticuleLayers, formatLatLon } from '../../www/js/geo.js';
 
 test('one arc-minute of latitude north of 47°N 8°E is 1853.25 m (R = 6,371,009 m)', () => {
   const [n, e] = fromLatLon(47 + 1 / 60, 8, 47, 8);
@@ -54,7 +54,7 @@ test('the graticule: round spacing from the extent, lines where those degrees ar
   assert.equal(graticuleStep(0.02, 6), 15 / 3600);
   assert.equal(graticuleStep(3, 6), 0.5);
   assert.equal(graticuleStep(10, 6), 2);
-  const g = graticule({ north0: -2000, north1: 2000, east0: -2000, east1: 2000 }, 47, 8);
+  const g = graticule({ north0: -2000, north1: 2000, east0: -2000, east1: 2000 }, 47, 8, 6);
   // 4 km at 47°N spans 0.036° of latitude and 0.053° of longitude: 1′ lines (0.0167°) suit.
   assert.equal(g.step_deg, 1 / 60);
   assert.deepEqual(g.parallels.map((p) => p.label), ['46°59′ N', '47°00′ N', '47°01′ N']);
@@ -64,4 +64,20 @@ test('the graticule: round spacing from the extent, lines where those degrees ar
   for (const m of g.meridians) assert.ok(Math.abs(toLatLon(0, m.east_m, 47, 8)[1] - m.lon) < 1e-9);
   assert.equal(graticuleLabel(-0.5 - 15 / 3600, 15 / 3600, 'lon'), '0°30′15″ W');
   assert.equal(formatLatLon(-33.5, -70.25, 2), '33.50° S, 70.25° W');
+});
+
+test('graticule layers in display units (ft): parallels at R·Δφ, meridians at R·cos φ₀·Δλ, each labelled', () => {
+  const ft = 1 / 0.3048;
+  const win = { x0: -8000 * ft, x1: 8000 * ft, y0: -6000 * ft, y1: 6000 * ft };
+  const layers = graticuleLayers(win, 47, 8, ft);
+  const lat = layers.filter((l) => l.type === 'text' && l.graticule === 'lat');
+  const lon = layers.filter((l) => l.type === 'text' && l.graticule === 'lon');
+  // 12 km of latitude (0.108°) and 16 km of longitude (0.21°) at 47°N: 2′ lines (at most 8).
+  assert.deepEqual(lat.map((l) => l.text), ['46°58′ N', '47°00′ N', '47°02′ N']);
+  assert.deepEqual(lon.map((l) => l.text), ['7°54′ E', '7°56′ E', '7°58′ E', '8°00′ E', '8°02′ E', '8°04′ E', '8°06′ E']);
+  assert.ok(Math.abs(lat[2].y - 2 * 1853.2496 * ft) < 0.01 * ft);
+  assert.ok(Math.abs(lon[0].x + 6 * 1853.2496 * Math.cos((47 * Math.PI) / 180) * ft) < 0.01 * ft);
+  const seg = layers.find((l) => l.type === 'segments' && l.graticule === 'lat');
+  assert.equal(seg?.segments.length, 12); // 3 parallels × 4 coordinates
+  for (const l of [...lat, ...lon]) assert.ok(l.x >= win.x0 && l.x <= win.x1 && l.y >= win.y0 && l.y <= win.y1);
 });

@@ -4,9 +4,10 @@
 
 import { $, $button, $canvas, markStale } from './dom.js';
 import { Plot } from './plot.js';
-import { unitLabel, fromDisplay } from './units.js';
+import { unitLabel, fromDisplay, factor } from './units.js';
+import { graticuleLayers } from './geo.js';
 import { trackLayers, altitudeLayers, controlLayers, marginLayers, windLayers, releaseMapLayers } from './views.js';
-import { store, levels, groundElevation, mapHalfWidth, scenarioOrThrow, describe } from './store.js';
+import { store, levels, groundElevation, mapHalfWidth, scenarioOrThrow, describe, geoReference } from './store.js';
 import { compute } from './compute.js';
 import * as alt from './alt-text.js';
 
@@ -39,6 +40,10 @@ export function drawTrack() {
   describePlot('view-track', alt.trackText({ plan: store.plan, flight: store.flight, release: store.state.release, windFixed: store.state.view.windFixed }), !store.state.view.windFixed);
   const u = unitLabel('length');
   const frame = store.state.view.windFixed ? 'wind-fixed frame, coincides with the ground at touchdown' : 'ground frame';
+  // The lat/lon graticule of the window shown (ground frame, target with a position).
+  const g = store.state.view.windFixed ? null : geoReference();
+  const L = factor('length');
+  store.plots.track.opts.underlay = g ? (win) => graticuleLayers(win, g.latitude_deg, g.longitude_deg, L) : null;
   store.plots.track.set(layers, {
     xLabel: `east of target (${u}) · ${frame}`,
     yLabel: `north of target (${u})`,

@@ -10,7 +10,7 @@
 import { h, $, replaceChildren, fmt, markStale, $button, $progress, $input, $select } from './dom.js';
 import { makeField, bind, checkValue, showError, clearError } from './inputs.js';
 import { factor, toDisplay, fromDisplay, showLength, showSpeed, unitLabel } from './units.js';
-import { toLatLon, fromLatLon } from './export.js';
+import { toLatLon, fromLatLon, formatLatLon } from './geo.js';
 
 /** Run-in fields with the core's ranges (src/planning/carp.rs, src/sim/deployment.rs). */
 const RUN_IN_FIELDS = [
@@ -373,7 +373,7 @@ export class DropPanel {
       for (const k of ['carpNorthM', 'carpEastM', 'windows']) delete panel.dataset[k];
       return;
     }
-    const where = (p) => `${showLength(p.north_m)} north, ${showLength(p.east_m)} east${p.latitude_deg !== null ? ` (${p.latitude_deg.toFixed(5)}°, ${p.longitude_deg.toFixed(5)}°)` : ''}`;
+    const where = (p) => `${showLength(p.north_m)} north, ${showLength(p.east_m)} east${p.latitude_deg !== null ? ` (${formatLatLon(p.latitude_deg, p.longitude_deg)})` : ''}`;
     const along = (p) => `${fmt(p.time_s, 1)} s after the entry point, ${showLength(p.distance_m)} along the track`;
     const items = [];
     if (c.carp) {

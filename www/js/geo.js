@@ -155,10 +155,10 @@ export function graticuleLabel(v, step, axis) {
  * extent, with its label.
  * @param {{ north0: number, north1: number, east0: number, east1: number }} win m
  * @param {number} lat0 @param {number} lon0 the target
- * @param {number} [maxLines] per axis
+ * @param {number} [maxLines] most lines on the longer axis (both share one spacing)
  * @returns {{ step_deg: number, parallels: { lat: number, north_m: number, label: string }[], meridians: { lon: number, east_m: number, label: string }[] }}
  */
-export function graticule(win, lat0, lon0, maxLines = 6) {
+export function graticule(win, lat0, lon0, maxLines = 8) {
   const [latA, lonA] = toLatLon(win.north0, win.east0, lat0, lon0);
   const [latB, lonB] = toLatLon(win.north1, win.east1, lat0, lon0);
   const step = graticuleStep(Math.max(latB - latA, lonB - lonA), maxLines);
@@ -174,4 +174,24 @@ export function graticule(win, lat0, lon0, maxLines = 6) {
     parallels: lines(latA, latB).map((lat) => ({ lat, north_m: fromLatLon(lat, lon0, lat0, lon0)[0], label: graticuleLabel(lat, step, 'lat') })),
     meridians: lines(lonA, lonB).map((lon) => ({ lon, east_m: fromLatLon(lat0, lon, lat0, lon0)[1], label: graticuleLabel(lon, step, 'lon') })),
   };
+}
+
+/**
+ * The graticule as plot layers over a map window `win` in display units (x east, y north;
+ * `L` display units per metre): faint parallels and meridians with their labels at the left and
+ * bottom edges (the top corners hold the wind inset and the legend). Each layer carries `graticule: 'lat' | 'lon'` (the test hook reads them).
+ * @param {{ x0: number, x1: number, y0: number, y1: number }} win
+ * @param {number} lat0 @param {number} lon0 the target @param {number} L
+ * @returns {import('./scale.js').Layer[]}
+ */
+export function graticuleLayers(win, lat0, lon0, L) {
+  const g = graticule({ north0: win.y0 / L, north1: win.y1 / L, east0: win.x0 / L, east1: win.x1 / L }, lat0, lon0);
+  const style = { color: '#7a93b8', width: 0.8, dash: [2, 3], alpha: 0.8 };
+  const text = { type: 'text', font: '10px system-ui, sans-serif', color: '#4a6388' };
+  return [
+    { type: 'segments', graticule: 'lat', ...style, segments: g.parallels.flatMap((p) => [win.x0, p.north_m * L, win.x1, p.north_m * L]) },
+    { type: 'segments', graticule: 'lon', ...style, segments: g.meridians.flatMap((m) => [m.east_m * L, win.y0, m.east_m * L, win.y1]) },
+    ...g.parallels.map((p) => ({ ...text, graticule: 'lat', x: win.x0, y: p.north_m * L, text: p.label, dx: 3, dy: -1, baseline: 'bottom' })),
+    ...g.meridians.map((m) => ({ ...text, graticule: 'lon', x: m.east_m * L, y: win.y0, text: m.label, dx: 3, dy: -2, baseline: 'bottom' })),
+  ];
 }

@@ -17,7 +17,7 @@ const MARGIN = { left: 58, right: 14, top: 26, bottom: 42 };
 /**
  * @typedef {{ title?: string, xLabel?: string, yLabel?: string, equalAspect?: boolean, zoom?: boolean,
  *   scaleBar?: string, onPick?: (hit: { layer: Layer, index: number }) => void,
- *   onClick?: (at: { x: number, y: number }) => void }} PlotOptions
+ *   onClick?: (at: { x: number, y: number }) => void, underlay?: ((win: Box) => Layer[]) | null }} PlotOptions
  * @typedef {{ xLabel?: string, yLabel?: string, title?: string, empty?: string, bounds?: Box | null,
  *   include?: [number, number][], pad?: number, keepView?: boolean }} SetOptions
  * @typedef {{ label: string, color: string, dash?: number[], kind?: string }} LegendItem
@@ -43,7 +43,8 @@ export class Plot {
    * @param {HTMLCanvasElement} canvas
    * @param {PlotOptions} opts title, xLabel, yLabel, equalAspect, zoom (interactive zoom/pan),
    *   onPick({layer, index}) for clicks near a `hit` point, onClick({x, y}) for other clicks,
-   *   scaleBar (unit string) to draw a scale bar, height (CSS px, default from CSS).
+   *   scaleBar (unit string) to draw a scale bar, height (CSS px, default from CSS), underlay(win)
+   *   for layers made from the window shown at each drawing (a graticule), drawn under the rest.
    */
   constructor(canvas, opts = {}) {
     this.canvas = canvas;
@@ -68,6 +69,8 @@ export class Plot {
     this.placed = [];
     /** @type {[number, number][] | null} */
     this.pixels = null;
+    /** @type {Layer[]} the underlay drawn last (test hook) */
+    this.underlaid = [];
     this.#listen();
     const ro = new ResizeObserver(() => this.draw());
     ro.observe(canvas);
@@ -272,7 +275,8 @@ export class Plot {
     ctx.beginPath();
     ctx.rect(left, top, right - left, bottom - top);
     ctx.clip();
-    for (const layer of this.layers) this.#layer(layer);
+    this.underlaid = this.opts.underlay ? this.opts.underlay(this.frame.win) : [];
+    for (const layer of [...this.underlaid, ...this.layers]) this.#layer(layer);
     ctx.restore();
     ctx.strokeStyle = '#444';
     ctx.lineWidth = 1;

@@ -114,3 +114,22 @@ export function releaseGeoText() {
   const msl = ground !== null ? ` (${showLength(ground + r.altitude_agl_m)} MSL)` : ' (ground elevation not set: exports take it as 0 MSL)';
   return `Release at ${formatLatLon(lat, lon)} · ${local} · ${polar} · ${showLength(r.altitude_agl_m)} AGL${msl}.`;
 }
+
+/**
+ * " (47.01667° N, 8.00000° E)" of a local point when the target has a position, else "".
+ * @param {number} north @param {number} east
+ */
+export function latLonSuffix(north, east) {
+  const g = geoReference();
+  if (!g || !Number.isFinite(north) || !Number.isFinite(east)) return '';
+  const [lat, lon] = toLatLon(north, east, g.latitude_deg, g.longitude_deg);
+  return ` (${formatLatLon(lat, lon)})`;
+}
+
+/** The target's position and elevation as a summary row, or null in the local frame. */
+export function targetRow() {
+  const g = geoReference();
+  if (!g) return null;
+  const ground = groundElevation();
+  return /** @type {[string, string]} */ (['Target', `${formatLatLon(g.latitude_deg, g.longitude_deg)}, ${ground !== null ? `${showLength(ground)} MSL` : 'elevation not set (0 MSL)'}`]);
+}

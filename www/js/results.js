@@ -5,7 +5,7 @@
 import { h, $, $input, replaceChildren, fmt, markStale } from './dom.js';
 import { showLength, showSpeed } from './units.js';
 import { showCoreError, clearCoreErrors } from './inputs.js';
-import { releaseGeoText, refreshReleaseEntry } from './release-entry.js';
+import { releaseGeoText, refreshReleaseEntry, latLonSuffix, targetRow } from './release-entry.js';
 import { store, disarm, status, describe, scenarioOrThrow } from './store.js';
 import { compute } from './compute.js';
 import { drawAll, computeMap } from './draw.js';
@@ -172,6 +172,7 @@ export function renderSummaries() {
   if (p) {
     summaryRows($('plan-summary'), [
       ['Plan', `${p.kind.replace(/-/g, ' ')}${p.reachable === false ? ' (target out of reach)' : ''}`],
+      targetRow(),
       ['Altitude margin η', fmt(p.altitude_margin, 2)],
       p.word ? ['Dubins path', p.word] : null,
       ['Altitude to lose τ_f', showLength(p.tau_f_m)],
@@ -187,7 +188,7 @@ export function renderSummaries() {
     summaryRows($('flight-summary'), [
       store.replay ? ['Showing', `Monte Carlo run ${store.replay.run + 1}`] : null,
       ['Miss distance', showLength(store.flight.miss_m, 1)],
-      ['Landing', `${showLength(store.flight.landing_north_m, 1)} north, ${showLength(store.flight.landing_east_m, 1)} east`],
+      ['Landing', `${showLength(store.flight.landing_north_m, 1)} north, ${showLength(store.flight.landing_east_m, 1)} east${latLonSuffix(store.flight.landing_north_m, store.flight.landing_east_m)}`],
       ['Heading error', `${fmt(store.flight.heading_error_deg, 1)}° (flown ${fmt(store.flight.final_heading_deg, 0)}°, required ${fmt(store.flight.required_heading_deg, 0)}°)`],
       ['Touchdown', `${showSpeed(store.flight.touchdown_horizontal_ms)} horizontal, ${showSpeed(store.flight.touchdown_vertical_ms)} vertical`],
       ['Flight time', `${fmt(store.flight.flight_time_s, 1)} s`],

@@ -10,6 +10,8 @@
 //   layers(plot)      the layers drawn on a plot (type, label, dash, contour level, segment count,
 //                     a legend's items with their dash, a phase-coloured line's dash per phase)
 //   contours()        the reach-map contour pieces drawn per level ({"0.5": n, …})
+//   graticule(plot)   the lat/lon lines drawn under a map: { lat: [{ y, label }], lon: [{ x, label }] }
+//                     (data units: a parallel at y, a meridian at x)
 // Reading it changes nothing; the page works the same without it.
 
 export function installTestHook({ plots, gen, settled, drop }) {
@@ -37,5 +39,12 @@ export function installTestHook({ plots, gen, settled, drop }) {
         phaseDashes: l.dashOf ? [...new Set(l.codes)].map((c) => l.dashOf(c)) : null,
       })),
     contours: () => drop.drawnContours(),
+    graticule: (name) => {
+      const texts = plot(name).underlaid.filter((l) => l.type === 'text');
+      return {
+        lat: texts.filter((l) => l.graticule === 'lat').map((l) => ({ y: l.y, label: l.text })),
+        lon: texts.filter((l) => l.graticule === 'lon').map((l) => ({ x: l.x, label: l.text })),
+      };
+    },
   });
 }
