@@ -19,6 +19,7 @@ import { DropPanel } from './drop.js';
 import { installTestHook } from './testhook.js';
 import { effectsOf } from './changes.js';
 import { buildReleaseEntry } from './release-entry.js';
+import { installBrief } from './brief.js';
 import {
   store, armed, debounce, status, keepStatus, describe, geoReference, exportName, mapHalfWidth, scenarioOrThrow,
 } from './store.js';
@@ -49,6 +50,7 @@ async function main() {
   buildPresetSelect();
   buildForms(() => store.state, changed);
   buildReleaseEntry(changed, persistSoon, () => refreshInputs(store.state));
+  installBrief();
   store.plots = /** @type {import('./store.js').Plots} */ ({});
   makePlots(setRelease);
   wire();
