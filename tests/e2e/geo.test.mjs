@@ -52,6 +52,14 @@ test('release point as lat/lon or bearing/distance: north/east follow, every for
   assert.match(text, /bearing 0\.0° true, 1853 m from the target/);
   // The plan is for that point (the flight starts there).
   assert.equal(await page.getAttribute('#panel-track', 'data-stale'), null);
+  // Typed as lat/lon, the release stays there when the target moves: 47.01°N is 0.01° (1111.95 m) north.
+  await page.fill('#target-lat', '47.01');
+  await settled(page);
+  assert.match(await page.inputValue('#release-lat'), /^47\.01666/);
+  assert.ok(Math.abs((await num(page, '#release-north')) - (1853.25 - 1111.95)) < 0.02, await page.inputValue('#release-north'));
+  await page.fill('#target-lat', '47');
+  await settled(page);
+  assert.ok(Math.abs((await num(page, '#release-north')) - 1853.25) < 0.01);
 
   await page.selectOption('#release-form', 'bearing');
   assert.equal(await page.inputValue('#release-bearing'), '0.0');

@@ -18,7 +18,7 @@ import { MonteCarloPanel } from './mc.js';
 import { DropPanel } from './drop.js';
 import { installTestHook } from './testhook.js';
 import { effectsOf } from './changes.js';
-import { buildReleaseEntry } from './release-entry.js';
+import { buildReleaseEntry, keepTypedRelease } from './release-entry.js';
 import { installBrief } from './brief.js';
 import {
   store, armed, debounce, status, keepStatus, describe, geoReference, exportName, mapHalfWidth, scenarioOrThrow,
@@ -366,6 +366,7 @@ function newInputs() {
 
 /** After every valid edit of a scenario input. */
 function changed(path) {
+  if (path === 'target.latitude_deg' || path === 'target.longitude_deg') keepTypedRelease();
   const fx = effectsOf(path);
   store.inputGen++;
   document.body.dataset.inputGen = String(store.inputGen);

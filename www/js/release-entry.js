@@ -13,6 +13,27 @@ import { store, geoReference, groundElevation } from './store.js';
 /** The north/east inputs' range (inputs.js), m: a point typed in another form must lie in it. */
 const MAX_OFFSET_M = 200000;
 
+/** Rewrites the bound north/east inputs (set by buildReleaseEntry). */
+let rewriteBound = () => {};
+
+/**
+ * The target moved (its latitude/longitude edited): a release typed as latitude/longitude stays
+ * where it was typed, so its north/east about the new target is recomputed; in the other forms
+ * the release keeps its place relative to the target. Call before the change is acted on.
+ */
+export function keepTypedRelease() {
+  const g = geoReference();
+  if (store.state.release_form !== 'lat-lon' || !g) return;
+  const lat = Number($input('release-lat').value);
+  const lon = Number($input('release-lon').value);
+  if ($input('release-lat').value.trim() === '' || $input('release-lon').value.trim() === '' || !(Math.abs(lat) <= 90) || !(Math.abs(lon) <= 180)) return;
+  const [north, east] = fromLatLon(lat, lon, g.latitude_deg, g.longitude_deg);
+  if (Math.abs(north) > MAX_OFFSET_M || Math.abs(east) > MAX_OFFSET_M) return;
+  store.state.release.north_m = Math.round(north * 100) / 100;
+  store.state.release.east_m = Math.round(east * 100) / 100;
+  rewriteBound();
+}
+
 /**
  * Fields of each form: [input id, check spec].
  * @type {Record<string, [string, { min: number, max: number, kind?: string }][]>}
@@ -29,6 +50,7 @@ const FORMS = {
  * @param {() => void} refreshBound rewrites the bound inputs (north/east) from the state
  */
 export function buildReleaseEntry(changed, persist, refreshBound) {
+  rewriteBound = refreshBound;
   const select = $select('release-form');
   select.addEventListener('change', () => {
     store.state.release_form = /** @type {'north-east' | 'lat-lon' | 'bearing'} */ (select.value);
@@ -91,7 +113,7 @@ export function refreshReleaseEntry() {
   const shown = [['release-bearing', bearing.toFixed(1)], ['release-distance', String(Number(toDisplay('length', distance).toFixed(1)))]];
   if (g) {
     const [lat, lon] = toLatLon(north_m, east_m, g.latitude_deg, g.longitude_deg);
-    shown.push(['release-lat', lat.toFixed(6)], ['release-lon', lon.toFixed(6)]);
+    shown.push(['release-lat', lat.toFixed(7)], ['release-lon', lon.toFixed(7)]); // 1e-7° ≈ 1 cm
   }
   for (const [id, text] of shown) {
     const input = $input(id);
