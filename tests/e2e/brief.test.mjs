@@ -9,6 +9,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { serve, launchBrowser, openFreshPage, closeChecked, settled, ROOT, OUTPUT_DIR } from './helpers.mjs';
+import { pdfText } from './pdf-text.mjs';
 
 let server;
 let browser;
@@ -88,6 +89,13 @@ test('the drop brief: its facts, pictures and warnings; in print only the brief 
   // One page: the PDF of the print has a single page object.
   const pdf = fs.readFileSync(path.join(OUTPUT_DIR, 'brief.pdf'), 'latin1');
   assert.equal((pdf.match(/\/Type\s*\/Page[^s]/g) || []).length, 1, 'one page');
+  // "Save as PDF": the CARP's lat/lon and the wind source are in the PDF's text (whitespace
+  // ignored: the brief wraps its lines).
+  const flat = (t) => t.replace(/\s+/g, '');
+  const printed = flat(pdfText(fs.readFileSync(path.join(OUTPUT_DIR, 'brief.pdf'))));
+  assert.ok(printed.includes(flat(`CARP${/^[^(]*/.exec(facts.CARP)[0]}(${carpLatLon})`)), `CARP ${carpLatLon} in the PDF`);
+  assert.ok(printed.includes(flat('station OTX · Spokane · 72786, time 2021-02-11 12:00Z')), 'wind source in the PDF');
+  assert.ok(printed.includes(flat(`CEP50 ${cep[1]} m, CEP90 ${cep[2]} m`)), 'CEPs in the PDF');
   await page.emulateMedia({ media: 'screen' });
   assert.equal(await page.isVisible('#scenario-form'), true);
   await closeChecked(s);
