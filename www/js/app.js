@@ -18,6 +18,8 @@ import { MonteCarloPanel } from './mc.js';
 import { DropPanel } from './drop.js';
 import { installTestHook } from './testhook.js';
 import { effectsOf } from './changes.js';
+import { buildReleaseEntry, keepTypedRelease } from './release-entry.js';
+import { installBrief } from './brief.js';
 import {
   store, armed, debounce, status, keepStatus, describe, geoReference, exportName, mapHalfWidth, scenarioOrThrow,
 } from './store.js';
@@ -47,6 +49,8 @@ async function main() {
   units.setUnits(store.state.units);
   buildPresetSelect();
   buildForms(() => store.state, changed);
+  buildReleaseEntry(changed, persistSoon, () => refreshInputs(store.state));
+  installBrief();
   store.plots = /** @type {import('./store.js').Plots} */ ({});
   makePlots(setRelease);
   wire();
@@ -362,6 +366,7 @@ function newInputs() {
 
 /** After every valid edit of a scenario input. */
 function changed(path) {
+  if (path === 'target.latitude_deg' || path === 'target.longitude_deg') keepTypedRelease();
   const fx = effectsOf(path);
   store.inputGen++;
   document.body.dataset.inputGen = String(store.inputGen);
