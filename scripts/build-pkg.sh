@@ -3,7 +3,8 @@
 #   cargo (release, wasm32) → wasm-bindgen (web + nodejs) → scripts/patch-glue.mjs (ParafoilError
 #   exported, glue errors as ParafoilErrors, DOM-free types) → wasm-opt -Oz (npm binaryen) →
 #   scripts/write-pkg-entries.mjs (Node init/initSync and ES-module face, inline/ with the wasm
-#   embedded) → pkg/package.json (conditional exports) + pkg/README.md (from scripts/pkg-README.md).
+#   embedded) → pkg/package.json (conditional exports) + pkg/README.md (from scripts/pkg-README.md) + the
+#   two licence files.
 # Needs scripts/setup.sh to have run (wasm-bindgen in .tools/bin, binaryen in node_modules).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,8 +26,8 @@ have=$("$WASM_BINDGEN" --version 2>/dev/null | awk '{print $2}' || true)
 version=$(awk '/^\[package\]/{p=1;next} /^\[/{p=0} p && $1=="version"{gsub(/"/,"",$3); print $3; exit}' Cargo.toml)
 [ -n "$version" ] || die "could not read the package version from Cargo.toml"
 
-log "cargo build --release --target wasm32-unknown-unknown --lib"
-cargo build --release --target wasm32-unknown-unknown --lib
+log "cargo build --release --target wasm32-unknown-unknown --lib --features ts"
+cargo build --release --target wasm32-unknown-unknown --lib --features ts
 WASM=$TARGET_DIR/wasm32-unknown-unknown/release/parafoil_planner.wasm
 [ -f "$WASM" ] || die "cargo did not produce $WASM"
 
@@ -67,6 +68,7 @@ fi
 node "$ROOT/scripts/write-pkg-entries.mjs" "$OUT"
 node "$ROOT/scripts/write-pkg-json.mjs" "$OUT" "$version"
 sed "s/@VERSION@/$version/g" scripts/pkg-README.md >"$OUT/README.md"
+cp LICENSE-MIT LICENSE-APACHE "$OUT/"
 
 size=$(wc -c <"$OUT/web/parafoil_planner_bg.wasm")
 gz=$(gzip -9 -c "$OUT/web/parafoil_planner_bg.wasm" | wc -c)

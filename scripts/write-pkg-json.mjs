@@ -24,6 +24,10 @@ const pkg = {
   description:
     'In-flight trajectory planning and guidance for autonomous parafoils (Rademacher et al., JGCD 2009): Rust core compiled to WebAssembly.',
   license: 'MIT OR Apache-2.0',
+  // The project has no public address yet: this is where it is meant to live (an assumption,
+  // README "npm package").
+  repository: { type: 'git', url: 'git+https://github.com/parafoil-planner/parafoil-planner.git' },
+  homepage: 'https://github.com/parafoil-planner/parafoil-planner#readme',
   type: 'module',
   // Fallbacks for tools that ignore `exports`.
   main: './node/parafoil_planner.js',
@@ -37,7 +41,7 @@ const pkg = {
     './web/parafoil_planner_bg.wasm': './web/parafoil_planner_bg.wasm',
     './package.json': './package.json',
   },
-  files: ['web/', 'node/', 'inline/', 'README.md'],
+  files: ['web/', 'node/', 'inline/', 'README.md', 'LICENSE-MIT', 'LICENSE-APACHE'],
   // The glue installs the panic hook and (Node) instantiates the wasm on load.
   sideEffects: ['./web/parafoil_planner.js', './node/parafoil_planner.js', './node/parafoil_planner.mjs', './inline/parafoil_planner.js'],
   engines: { node: '>=18' },

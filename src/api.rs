@@ -34,6 +34,13 @@ pub use flight::{
     PHASE_NAMES,
 };
 
+/// `skip_serializing_if` of the output series (`Vec<f64>` per sample): serde always leaves them
+/// out (the wasm bindings set them as typed arrays, the CLI writes them as CSV), while the
+/// TypeScript declarations keep them (tsify would drop a `#[serde(skip)]` field).
+pub(crate) fn set_by_bindings<T>(_: &T) -> bool {
+    true
+}
+
 /// A validated scenario with everything derived from it once.
 #[derive(Debug, Clone)]
 pub struct Prepared {
@@ -181,6 +188,7 @@ pub fn planning_wind(
 
 /// One wind level as the planner uses it, for the fronts' wind views.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct UsedWindLevel {
     /// Height, m AGL.
     pub height_agl_m: f64,
@@ -196,6 +204,7 @@ pub struct UsedWindLevel {
 
 /// The winds the planner uses and what the cap changed (what the wind views draw).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct WindUsed {
     /// Every wind level, ascending, after the cap.
     pub levels: Vec<UsedWindLevel>,
@@ -231,8 +240,10 @@ pub fn wind_used(scenario: &Scenario) -> Result<WindUsed> {
 
 /// A plan as the fronts show it.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct PlanOutput {
     /// `energy-management`, `minimum-control-energy`, `modified-dubins` or `homing`.
+    #[cfg_attr(feature = "ts", tsify(type = "PlanKind"))]
     pub kind: &'static str,
     /// η ≥ 0.
     pub reachable: bool,
@@ -259,28 +270,36 @@ pub struct PlanOutput {
     /// What the scenario's wind speed cap changed (`null`: the winds are the input's).
     pub wind_adjustment: Option<WindAdjustment>,
     /// τ per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub tau_m: Vec<f64>,
     /// Ground frame north per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub north_m: Vec<f64>,
     /// Ground frame east per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub east_m: Vec<f64>,
     /// Height AGL per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub height_agl_m: Vec<f64>,
     /// Ground heading per sample, degrees true.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub heading_deg: Vec<f64>,
     /// Reference bank per sample, degrees (positive right).
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub bank_deg: Vec<f64>,
     /// Wind-fixed planning x per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub wind_fixed_x_m: Vec<f64>,
     /// Wind-fixed planning y per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub wind_fixed_y_m: Vec<f64>,
 }
 
@@ -350,6 +369,8 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
 
 /// A margin map over release points.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "MarginMap"))]
 pub struct MarginMapOutput {
     /// Cells per side.
     pub resolution: usize,
@@ -362,7 +383,8 @@ pub struct MarginMapOutput {
     /// Share of cells with η ≥ 0.
     pub feasible_fraction: f64,
     /// η per cell, index `i_north * resolution + i_east`.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub eta: Vec<f64>,
 }
 
@@ -395,6 +417,7 @@ pub fn best_release(
 
 /// Glide performance of a canopy: validated figures the page shows.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct GlidePerformance {
     /// Straight-glide angle γ_G, degrees (negative).
     pub glide_angle_deg: f64,
@@ -441,6 +464,8 @@ pub fn parse_wind(
 
 /// What [`parse_wind`] understood, plus the list of soundings of a multi-sounding input.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "WindReport"))]
 pub struct WindParse {
     /// The report of the chosen sounding.
     #[serde(flatten)]
@@ -450,7 +475,8 @@ pub struct WindParse {
 }
 
 /// A navigation fix as the JS API and hardware-in-the-loop rigs send it (edge units).
-#[derive(Debug, Clone, Copy, serde::Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct NavigationInput {
     /// Time since release, s.
@@ -503,12 +529,15 @@ impl NavigationInput {
 
 /// A guidance command at the edge (degrees).
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "GuidanceCommand"))]
 pub struct CommandOutput {
     /// Commanded bank σ, degrees (positive right).
     pub bank_deg: f64,
     /// Commanded longitudinal control ε (brake fraction relative to trim).
     pub longitudinal: f64,
     /// Guidance phase.
+    #[cfg_attr(feature = "ts", tsify(type = "Phase"))]
     pub phase: &'static str,
     /// Current altitude margin η (NaN when not applicable).
     pub altitude_margin: f64,

@@ -113,7 +113,8 @@ impl<A: Air> Air for BiasedAir<'_, A> {
 }
 
 /// The aircraft at release (scenario `aircraft`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct AircraftSpec {
     /// Ground speed, m/s.
@@ -164,7 +165,8 @@ impl AircraftSpec {
 }
 
 /// Which heading the guided flight starts with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum OpeningHeading {
     /// Direction of the horizontal air-relative velocity at the end of inflation.
@@ -175,7 +177,8 @@ pub enum OpeningHeading {
 }
 
 /// Deployment parameters (scenario `deployment`, or a preset's).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct DeploymentSpec {
     /// Exit velocity relative to the aircraft along its heading, m/s (negative: backwards).
@@ -271,17 +274,18 @@ impl DeploymentPreset {
 }
 
 /// The scenario's `deployment`: a preset with optional overrides, or every parameter.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(untagged)]
 pub enum DeploymentChoice {
     /// `{"preset": "static-line", "overrides": {"inflation_time_s": 4}}`.
     Preset {
         /// `static-line` or `drogue-delayed`.
-        #[tsify(type = "\"static-line\" | \"drogue-delayed\"")]
+        #[cfg_attr(feature = "ts", tsify(type = "\"static-line\" | \"drogue-delayed\""))]
         preset: String,
         /// Fields of [`DeploymentSpec`] to replace (same names).
         #[serde(default)]
-        #[tsify(type = "Partial<DeploymentSpec>")]
+        #[cfg_attr(feature = "ts", tsify(type = "Partial<DeploymentSpec>"))]
         overrides: serde_json::Map<String, serde_json::Value>,
     },
     /// Every field of [`DeploymentSpec`].
@@ -387,6 +391,7 @@ impl ReleaseState {
 
 /// The state at which the canopy flies at trim, and how it got there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct Opening {
     /// m north of the target.
     pub north_m: f64,

@@ -85,6 +85,7 @@ impl OpeningMargin {
 
 /// A track point with its opening point and, when the target is located, lat/lon.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct TrackPointOutput {
     /// The point on the run-in.
     #[serde(flatten)]
@@ -101,6 +102,7 @@ pub struct TrackPointOutput {
 
 /// A release window at the fronts.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct WindowOutput {
     /// Green light.
     pub green: TrackPointOutput,
@@ -116,6 +118,8 @@ pub struct WindowOutput {
 
 /// CARP and release windows of the scenario's run-in.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "Carp"))]
 pub struct CarpOutput {
     /// The CARP (null when nothing on the run-in reaches the target with the reserve).
     pub carp: Option<TrackPointOutput>,
@@ -229,6 +233,7 @@ pub struct ReachMapJob {
 
 /// Progress of a [`ReachMapJob`].
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ReachProgress {
     /// Rows done.
     pub rows_done: usize,
@@ -240,8 +245,11 @@ pub struct ReachProgress {
 
 /// A finished reach map.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "ReachMapResult"))]
 pub struct ReachMapOutput {
     /// The grid and dispersions used.
+    #[cfg_attr(feature = "ts", tsify(type = "Required<ReachMapSpec>"))]
     pub spec: ReachMapSpec,
     /// Realisations whose deployment reached the ground first (counted as not reaching).
     pub failed_realisations: usize,
@@ -250,12 +258,14 @@ pub struct ReachMapOutput {
     /// Contour pieces per level ("0.5", "0.9", "0.99"): [north, east, north, east] each.
     pub contours: Vec<ContourOutput>,
     /// Probability per point, index `i_north * resolution + i_east` (points include the edges).
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub probability: Vec<f64>,
 }
 
 /// The contour of one probability level.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ContourOutput {
     /// Probability level.
     pub level: f64,

@@ -38,6 +38,57 @@ pub const CODES: [&str; 10] = [
     "object-freed",
 ];
 
+/// The stable error codes as a type (the TypeScript `ErrorCode` union is generated from it):
+/// one variant per entry of [`CODES`], in that order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorCode {
+    /// A value is out of range, not finite or not one of the choices (`path`: the field).
+    InvalidValue,
+    /// A JSON document or JS object has the wrong shape: bad syntax, wrong type, unknown or
+    /// missing field (`path`: the JSON path; `line`/`column` for JSON text).
+    MalformedInput,
+    /// A scenario document is inconsistent as a whole (unknown override, too large).
+    InvalidScenario,
+    /// Text input (a sounding, a CSV) could not be read (`line`/`column`).
+    ParseError,
+    /// The planner found no trajectory.
+    PlanningFailed,
+    /// A simulated flight or guidance cycle failed (non-finite command, diverged, impossible
+    /// state, no touchdown).
+    FlightFailed,
+    /// A JS function argument has the wrong type or range (`path`: the argument).
+    InvalidArgument,
+    /// A result could not be handed over (a bug: please report it).
+    Internal,
+    /// A call before `init()` resolved (thrown by the package's JS glue only).
+    NotInitialised,
+    /// A method of a `MonteCarlo`, `Guidance` or `ReachMap` after `free()` (JS glue only).
+    ObjectFreed,
+}
+
+impl ErrorCode {
+    /// Every code, in the order of [`CODES`].
+    pub const ALL: [ErrorCode; 10] = [
+        ErrorCode::InvalidValue,
+        ErrorCode::MalformedInput,
+        ErrorCode::InvalidScenario,
+        ErrorCode::ParseError,
+        ErrorCode::PlanningFailed,
+        ErrorCode::FlightFailed,
+        ErrorCode::InvalidArgument,
+        ErrorCode::Internal,
+        ErrorCode::NotInitialised,
+        ErrorCode::ObjectFreed,
+    ];
+
+    /// The code as thrown (the serde name).
+    pub const fn id(self) -> &'static str {
+        CODES[self as usize]
+    }
+}
+
 /// Every error the core returns. The wasm bindings turn these into JS `ParafoilError`s with the
 /// same text, [`Error::code`], [`Error::path`], [`Error::line`] and [`Error::column`].
 #[derive(Debug, Clone, PartialEq)]
@@ -179,15 +230,20 @@ impl Error {
 
     /// The stable identifier of this kind of error (one of [`CODES`]).
     pub fn code(&self) -> &'static str {
+        self.error_code().id()
+    }
+
+    /// [`Error::code`] as an [`ErrorCode`].
+    pub fn error_code(&self) -> ErrorCode {
         match self {
-            Error::InvalidParameter { .. } => "invalid-value",
-            Error::Json { .. } => "malformed-input",
-            Error::Scenario { .. } => "invalid-scenario",
-            Error::Parse { .. } => "parse-error",
-            Error::Planning(_) => "planning-failed",
-            Error::Argument { .. } => "invalid-argument",
-            Error::Internal(_) => "internal",
-            Error::Flight { .. } => "flight-failed",
+            Error::InvalidParameter { .. } => ErrorCode::InvalidValue,
+            Error::Json { .. } => ErrorCode::MalformedInput,
+            Error::Scenario { .. } => ErrorCode::InvalidScenario,
+            Error::Parse { .. } => ErrorCode::ParseError,
+            Error::Planning(_) => ErrorCode::PlanningFailed,
+            Error::Argument { .. } => ErrorCode::InvalidArgument,
+            Error::Internal(_) => ErrorCode::Internal,
+            Error::Flight { .. } => ErrorCode::FlightFailed,
         }
     }
 
@@ -371,6 +427,14 @@ pub fn check_positive(field: &str, value: f64, hi: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn error_code_serialises_as_its_entry_of_codes() {
+        for (i, code) in ErrorCode::ALL.iter().enumerate() {
+            assert_eq!(*code as usize, i);
+            assert_eq!(serde_json::to_value(code).unwrap(), CODES[i]);
+        }
+    }
 
     #[test]
     fn every_code_is_in_the_package_readme_table_and_nothing_else_is() {

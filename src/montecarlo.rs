@@ -28,6 +28,7 @@ pub use statistics::Statistics;
 
 /// One drop of a campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct RunResult {
     /// Run index.
@@ -107,6 +108,8 @@ pub const MAX_SHARDS: usize = 256;
 
 /// The results of one shard, to hand to another shard's [`Campaign::merge`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "CampaignRecords"))]
 #[serde(deny_unknown_fields)]
 pub struct Records {
     /// Fingerprint of the campaign (scenario, specification and winds; 53 bits, so that it is
@@ -120,6 +123,7 @@ pub struct Records {
 
 /// A run that produced no landing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct RunFailure {
     /// Run index.
@@ -149,6 +153,7 @@ impl RunFailure {
 
 /// Progress of a chunked campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct Progress {
     /// Runs done.
     pub done: usize,

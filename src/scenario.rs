@@ -23,17 +23,18 @@ pub mod dispersion;
 /// The canopy: a preset, optionally with some fields overridden, or a full specification.
 /// Read field by field (`de.rs`): an unknown field, a canopy field beside `preset`, or a value
 /// that is not an object is an error naming the field.
-#[derive(Debug, Clone, PartialEq, Serialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(untagged)]
 pub enum CanopyChoice {
     /// `{"preset": "parafoil-1", "overrides": {"mass_kg": 140}}`.
     Preset {
         /// Preset identifier: `parafoil-1`, `parafoil-2`, `snowflake`, `x-38`.
-        #[tsify(type = "Preset")]
+        #[cfg_attr(feature = "ts", tsify(type = "Preset"))]
         preset: String,
         /// Fields of [`CanopySpec`] to replace (same names).
         #[serde(default)]
-        #[tsify(type = "Partial<CanopySpec>")]
+        #[cfg_attr(feature = "ts", tsify(type = "Partial<CanopySpec>"))]
         overrides: serde_json::Map<String, serde_json::Value>,
     },
     /// Every field of [`CanopySpec`].
@@ -86,7 +87,8 @@ impl CanopyChoice {
 }
 
 /// Where the target is on Earth (optional: used for display and GeoJSON/KML export only).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct TargetLocation {
     /// Latitude, degrees north.
@@ -99,7 +101,8 @@ pub struct TargetLocation {
 }
 
 /// The release: where, how high and which way the canopy starts.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct Release {
     /// Release point north of the target, m (ground frame).
@@ -124,7 +127,8 @@ impl Default for Release {
 }
 
 /// Which guidance flies the drop.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum GuidanceKind {
     /// The published algorithm (Secs. IV–VI): the paper's hybrid planner, tracking control and
@@ -184,7 +188,8 @@ impl GuidanceKind {
 /// Switches of the paper guidance's additions that override those of `guidance` (`paper`: all
 /// off, `adaptive`: all on); absent = the base's. Names and meanings:
 /// [`crate::guidance::variant::Additions`] (README, "Departures from the paper").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields, default)]
 pub struct GuidanceOptions {
     /// [`Additions::wind_error_estimate`].
@@ -263,7 +268,8 @@ impl GuidanceOptions {
 }
 
 /// Planner and guidance options; defaults are the paper's (Sec. IV and VI).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields, default)]
 pub struct Options {
     /// Above this altitude margin the planner manages energy (Sec. IV: 5).
@@ -385,7 +391,8 @@ pub const MAX_REPLANS_PER_S: f64 = 10.0;
 pub const MAX_REPLAN_SAMPLES_PER_S: f64 = 4_000.0;
 
 /// Errors the guidance does not know about (truth dispersions of one drop).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields, default)]
 pub struct Dispersions {
     /// Navigation errors of Table 3 on/off.
@@ -439,7 +446,8 @@ impl Dispersions {
 }
 
 /// A complete drop scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The canopy.
@@ -483,7 +491,7 @@ pub struct Scenario {
     pub errors: Dispersions,
     /// Seed for every random draw of the simulation.
     #[serde(default)]
-    #[tsify(type = "number | bigint")]
+    #[cfg_attr(feature = "ts", tsify(type = "number | bigint"))]
     pub seed: u64,
     /// Monte Carlo campaign settings (dispersions and their sizes); absent = drops dispersed
     /// around this scenario's release with the paper's model dispersions

@@ -19,7 +19,8 @@ pub const MINIMAL_SCENARIO: &str =
     r#"{"wind": {"kind": "constant", "from_deg": 0, "speed_ms": 0}}"#;
 
 /// One field of the scenario document (or of one of its objects).
-#[derive(Debug, Clone, PartialEq, Serialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct SchemaField {
     /// The JSON name (`release`, `altitude_agl_m`).
     pub name: &'static str,
@@ -31,12 +32,13 @@ pub struct SchemaField {
 }
 
 /// The scenario document's fields and their defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ScenarioSchema {
     /// The top-level fields, in the order of the Rust type.
     pub fields: Vec<SchemaField>,
     /// What an absent field means: [`defaults`].
-    #[tsify(type = "Record<string, unknown>")]
+    #[cfg_attr(feature = "ts", tsify(type = "Record<string, unknown>"))]
     pub defaults: serde_json::Value,
 }
 

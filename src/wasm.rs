@@ -27,71 +27,25 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
-// The output types the bindings build by hand (series set as typed arrays after serde). The
-// input types (Scenario and every object in it, CampaignSpec, NavigationInput, MarginMapSpec,
-// Track) are generated from the Rust types by tsify, doc comments included.
+// Every data type of the API (inputs, outputs, the `ErrorCode`, `Phase`, `PlanKind`, `Preset`
+// unions) is generated from the Rust types by tsify (feature `ts`, on in scripts/build-pkg.sh),
+// doc comments included. Written here: aliases (the 0.1 names of types whose Rust name differs:
+// tsify's `rename` would not follow into the fields that refer to them) and the `ParafoilError`
+// class (src/wasm/parafoil-error.js).
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &str = r#"
-export interface WindAdjustment {
-  rule: WindCapRule; cap_ms: number; factor: number | null; max_speed_before_ms: number; considered_up_to_m: number;
-  levels: { height_agl_m: number; speed_before_ms: number; speed_after_ms: number }[]; notice: string;
-}
-export interface WindUsed {
-  levels: { height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number }[];
-  ground_elevation_m: number; adjustment: WindAdjustment | null;
-}
 /** A Monte Carlo campaign (generated from the Rust `CampaignDoc`, the form documents are read in). */
 export type CampaignSpec = CampaignDoc;
 /** How a wind speed cap applies (the Rust `CapRule`). */
 export type WindCapRule = CapRule;
-/** What a plan is (`api::PlanOutput::kind`). */
-export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
-/** A guidance phase (`api::PHASE_NAMES`; `Flight.phase` holds their indices). */
-export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare";
-export interface Opening { north_m: number; east_m: number; height_agl_m: number; heading_deg: number; time_s: number; altitude_loss_m: number; inflation_start_s: number; ground_speed_ms: number; sink_ms: number }
-export interface CarpPoint { distance_m: number; time_s: number; north_m: number; east_m: number; altitude_margin: number; latitude_deg: number | null; longitude_deg: number | null; opening_north_m: number; opening_east_m: number }
-export interface CarpWindow { green: CarpPoint; red: CarpPoint; open_at_entry: boolean; open_at_end: boolean; duration_s: number }
-export interface Carp {
-  carp: CarpPoint | null; windows: CarpWindow[]; reserve: number; entry_north_m: number; entry_east_m: number; heading_deg: number; length_m: number; ground_speed_ms: number; altitude_agl_m: number;
-  opening_offset_north_m: number; opening_offset_east_m: number; opening_height_agl_m: number; opening_heading_deg: number; deployment_time_s: number; evaluations: number;
-}
-export interface ReachProgress { rows_done: number; rows: number; finished: boolean }
-export interface ReachMapResult { spec: Required<ReachMapSpec>; failed_realisations: number; max_probability: number; contours: { level: number; segments: [number, number, number, number][] }[]; probability: Float64Array }
-export interface GlidePerformance { glide_angle_deg: number; sink_rate_ms: number; min_turn_radius_m: number; planning_turn_radius_m: number; altitude_per_turn_m: number }
-export interface WindReport {
-  format: string; station: Record<string, string | number | null>; time: string | null; wind_units: string | null;
-  ground_elevation_m: number; level_count: number; wind_level_count: number; density_level_count: number;
-  warnings: { line: number; message: string }[]; soundings: { index: number; station: string; time: string; level_count: number }[];
-  levels: { height_msl_m: number; height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number; density_kg_m3: number }[];
-}
-export interface Plan {
-  kind: PlanKind; reachable: boolean; altitude_margin: number; tau_f_m: number; tau_min_m: number; tau_360_m: number; word: string | null;
-  final_heading_deg: number; planning_turn_radius_m: number; min_turn_radius_m: number; surface_wind_from_deg: number; surface_wind_ms: number; wind_adjustment: WindAdjustment | null;
-  tau_m: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; wind_fixed_x_m: Float64Array; wind_fixed_y_m: Float64Array;
-}
-export interface InFlightPlan { time_s: number; kind: PlanKind; altitude_margin: number; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array }
-export interface Flight {
-  guidance: GuidanceKind; landing_north_m: number; landing_east_m: number; miss_m: number; final_heading_deg: number; required_heading_deg: number; heading_error_deg: number;
-  touchdown_horizontal_ms: number; touchdown_vertical_ms: number; flight_time_s: number; hash: string; phases: Phase[]; initial_plan: Plan | null; plan_count: number; plans: InFlightPlan[];
-  t_s: Float64Array; north_m: Float64Array; east_m: Float64Array; height_agl_m: Float64Array; heading_deg: Float64Array; bank_deg: Float64Array; brake: Float64Array;
-  altitude_margin: Float64Array; along_track_m: Float64Array; cross_track_m: Float64Array; phase: Uint8Array;
-}
-export interface MarginMap { resolution: number; half_width_m: number; altitude_agl_m: number; heading_deg: number; feasible_fraction: number; eta: Float64Array }
-export interface ReleasePoint { north_m: number; east_m: number; altitude_margin: number; along_track_m: number }
-export interface Progress { done: number; total: number; finished: boolean }
-export interface RunRecord {
-  run: number; seed: number; north_m: number; east_m: number; miss_m: number; heading_error_deg: number; touchdown_horizontal_ms: number; touchdown_vertical_ms: number;
-  release_margin: number; wind_index: number; failed: boolean;
-}
-export interface CampaignRecords { campaign: number; results: RunRecord[]; failures: { run: number; reason?: string; error: string }[] }
-export interface Statistics {
-  runs: number; failed_runs: number; failures_by_reason: Record<string, number>; unreachable_runs: number; miss_mean_m: number; miss_median_m: number; miss_p90_m: number; miss_max_m: number; cep50_m: number; cep90_m: number;
-  rmin_m: number; within_rmin: number; within_2rmin: number; heading_error_mean_deg: number; heading_error_max_deg: number; touchdown_horizontal_mean_ms: number; touchdown_vertical_mean_ms: number;
-  mean_landing_m: [number, number]; landing_covariance_m2: [number, number, number]; failures: { run: number; reason: string; error: string }[];
-  run: Float64Array; seed: string[]; north_m: Float64Array; east_m: Float64Array; miss_m: Float64Array; heading_error_deg: Float64Array; failed: Uint8Array;
-}
-/** The stable codes of a ParafoilError (the package README lists what each means). */
-export type ErrorCode = "invalid-value" | "malformed-input" | "invalid-scenario" | "parse-error" | "planning-failed" | "flight-failed" | "invalid-argument" | "internal" | "not-initialised" | "object-freed";
+/** A plan (the Rust `api::PlanOutput`). */
+export type Plan = PlanOutput;
+/** A point of the run-in with its opening point (the Rust `drop_plan::TrackPointOutput`). */
+export type CarpPoint = TrackPointOutput;
+/** A release window (the Rust `drop_plan::WindowOutput`). */
+export type CarpWindow = WindowOutput;
+/** One drop of a campaign (the Rust `montecarlo::RunResult`). */
+export type RunRecord = RunResult;
 /** Every error the package throws. `path` is the JSON path or argument at fault (`release.heading_deg`, `pick`), `line`/`column` the position in text input, `reason` the message without its location. */
 export class ParafoilError extends Error {
   constructor(message: string, details?: { code?: ErrorCode; path?: string | null; line?: number | null; column?: number | null; reason?: string });
@@ -103,7 +57,6 @@ export class ParafoilError extends Error {
   readonly reason: string;
   toJSON(): { name: "ParafoilError"; code: ErrorCode; path: string | null; line: number | null; column: number | null; reason: string; message: string };
 }
-export interface GuidanceCommand { bank_deg: number; longitudinal: number; phase: Phase; altitude_margin: number; along_track_m: number; cross_track_m: number }
 "#;
 
 fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
@@ -171,7 +124,7 @@ pub fn scenario_defaults() -> Result<JsValue, JsValue> {
 }
 
 /// Every canopy preset: `{ id, spec }[]`.
-#[wasm_bindgen(js_name = canopyPresets, unchecked_return_type = "{ id: string; spec: CanopySpec }[]")]
+#[wasm_bindgen(js_name = canopyPresets, unchecked_return_type = "{ id: Preset; spec: CanopySpec }[]")]
 pub fn canopy_presets() -> Result<JsValue, JsValue> {
     #[derive(Serialize)]
     struct Entry {
@@ -319,6 +272,43 @@ pub fn best_release(
     }
 }
 
+/// What `MonteCarlo.result()` returns: the landing statistics, the failures, and every run's
+/// landing as columns in run order (failed runs included, with `failed` set).
+#[derive(Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+struct CampaignResult<'a> {
+    #[serde(flatten)]
+    statistics: &'a crate::montecarlo::Statistics,
+    /// The runs that produced no landing, with the reason.
+    failures: &'a [crate::montecarlo::RunFailure],
+    /// The seed of each run, as decimal text (seeds may exceed 2^53).
+    seed: Vec<String>,
+    /// Run index.
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
+    run: Vec<f64>,
+    /// Landing point, m north of the target (NaN for a failed run).
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
+    north_m: Vec<f64>,
+    /// Landing point, m east of the target.
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
+    east_m: Vec<f64>,
+    /// Miss distance, m.
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
+    miss_m: Vec<f64>,
+    /// |final heading − required heading|, degrees.
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
+    heading_error_deg: Vec<f64>,
+    /// 1 where the run failed (no landing), else 0.
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Uint8Array"))]
+    failed: Vec<u8>,
+}
+
 /// A Monte Carlo campaign run in chunks (`step(n)`), for a Web Worker that reports progress and
 /// can stop. Holds wasm memory: call `free()` when done.
 #[wasm_bindgen]
@@ -416,35 +406,39 @@ impl MonteCarlo {
     }
 
     /// Statistics and per-run landings of the drops so far.
-    #[wasm_bindgen(unchecked_return_type = "Statistics")]
+    #[wasm_bindgen(unchecked_return_type = "CampaignResult")]
     pub fn result(&self) -> Result<JsValue, JsValue> {
-        let stats = self.campaign.statistics();
-        let obj = to_js(&stats)?;
+        let statistics = self.campaign.statistics();
         let results = self.campaign.results();
         let col = |f: &dyn Fn(&crate::montecarlo::RunResult) -> f64| {
             results.iter().map(f).collect::<Vec<f64>>()
         };
+        let out = CampaignResult {
+            statistics: &statistics,
+            failures: self.campaign.failures(),
+            seed: results.iter().map(|r| r.seed.to_string()).collect(),
+            run: col(&|r| r.run as f64),
+            north_m: col(&|r| r.north_m),
+            east_m: col(&|r| r.east_m),
+            miss_m: col(&|r| r.miss_m),
+            heading_error_deg: col(&|r| r.heading_error_deg),
+            failed: results.iter().map(|r| u8::from(r.failed)).collect(),
+        };
         let obj = with_series(
-            obj,
+            to_js(&out)?,
             &[
-                ("run", &col(&|r| r.run as f64)),
-                ("north_m", &col(&|r| r.north_m)),
-                ("east_m", &col(&|r| r.east_m)),
-                ("miss_m", &col(&|r| r.miss_m)),
-                ("heading_error_deg", &col(&|r| r.heading_error_deg)),
+                ("run", &out.run),
+                ("north_m", &out.north_m),
+                ("east_m", &out.east_m),
+                ("miss_m", &out.miss_m),
+                ("heading_error_deg", &out.heading_error_deg),
             ],
         )?;
-        let failed: Vec<u8> = results.iter().map(|r| u8::from(r.failed)).collect();
-        set(&obj, "failed", &Uint8Array::from(failed.as_slice()).into())?;
-        let seeds: Vec<String> = results.iter().map(|r| r.seed.to_string()).collect();
-        set(&obj, "seed", &to_js(&seeds)?)?;
-        let failures: Vec<serde_json::Value> = self
-            .campaign
-            .failures()
-            .iter()
-            .map(|f| serde_json::json!({ "run": f.run, "reason": f.reason, "error": f.error }))
-            .collect();
-        set(&obj, "failures", &to_js(&failures)?)?;
+        set(
+            &obj,
+            "failed",
+            &Uint8Array::from(out.failed.as_slice()).into(),
+        )?;
         Ok(obj)
     }
 

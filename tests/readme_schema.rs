@@ -123,3 +123,47 @@ fn the_readme_examples_default_blocks_are_the_defaults() {
         );
     }
 }
+
+/// The package README's (scripts/pkg-README.md) "Scenario format" table: `| `field` | … |` rows.
+fn package_readme_rows() -> Vec<(String, String)> {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scripts/pkg-README.md"
+    ))
+    .expect("scripts/pkg-README.md");
+    let section = scenario_section(&text);
+    section
+        .lines()
+        .filter_map(|line| {
+            let cell = line.strip_prefix("| `")?;
+            let name = cell.split('`').next()?;
+            Some((name.to_string(), line.to_string()))
+        })
+        .collect()
+}
+
+#[test]
+fn the_package_readme_scenario_table_lists_every_field_and_each_objects_fields() {
+    let rows = package_readme_rows();
+    let schema = scenario_schema().unwrap();
+    let documented: Vec<&str> = rows.iter().map(|(n, _)| n.as_str()).collect();
+    let mut listed: Vec<&str> = schema.fields.iter().map(|f| f.name).collect();
+    let mut sorted = documented.clone();
+    sorted.sort_unstable();
+    listed.sort_unstable();
+    assert_eq!(
+        sorted, listed,
+        "scripts/pkg-README.md scenario table vs the Scenario type"
+    );
+    for field in &schema.fields {
+        let (_, row) = rows.iter().find(|(n, _)| n == field.name).unwrap();
+        for sub in &field.fields {
+            assert!(
+                row.contains(&format!("`{}`", sub.name)),
+                "scripts/pkg-README.md: the `{}` row does not name its field `{}`",
+                field.name,
+                sub.name
+            );
+        }
+    }
+}

@@ -20,29 +20,37 @@ pub const MAX_TRACK_SAMPLES: usize = 512;
 
 /// A plan made in flight, as recorded by [`simulate`].
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct InFlightPlan {
     /// When, s after release.
     pub time_s: f64,
     /// Kind (kebab-case).
+    #[cfg_attr(feature = "ts", tsify(type = "PlanKind"))]
     pub kind: &'static str,
     /// η at that time.
     pub altitude_margin: f64,
     /// Ground-frame north per sample, m (at most [`MAX_TRACK_SAMPLES`]; empty when the track
     /// was not kept, see [`MAX_PLAN_TRACKS`]).
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub north_m: Vec<f64>,
     /// Ground-frame east per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub east_m: Vec<f64>,
     /// Height AGL per sample, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub height_agl_m: Vec<f64>,
 }
 
 /// A simulated drop as the fronts show it.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[cfg_attr(feature = "ts", tsify(rename = "Flight"))]
 pub struct FlightOutput {
     /// Guidance law flown.
+    #[cfg_attr(feature = "ts", tsify(type = "GuidanceKind"))]
     pub guidance: &'static str,
     /// Landing point, m north of the target.
     pub landing_north_m: f64,
@@ -65,6 +73,7 @@ pub struct FlightOutput {
     /// Deterministic hash of the flight (hex), for reproducibility checks.
     pub hash: String,
     /// Names of the phase codes in `phase`.
+    #[cfg_attr(feature = "ts", tsify(type = "Phase[]"))]
     pub phases: Vec<&'static str>,
     /// The plan made at release (paper guidance).
     pub initial_plan: Option<PlanOutput>,
@@ -78,37 +87,48 @@ pub struct FlightOutput {
     /// (the flight's times and `flight_time_s` count from this opening, not from the exit).
     pub opening: Option<crate::deployment::Opening>,
     /// Time, s.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub t_s: Vec<f64>,
     /// North, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub north_m: Vec<f64>,
     /// East, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub east_m: Vec<f64>,
     /// Height AGL, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub height_agl_m: Vec<f64>,
     /// Heading, degrees true.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub heading_deg: Vec<f64>,
     /// Bank σ, degrees.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub bank_deg: Vec<f64>,
     /// Longitudinal control ε (brake fraction relative to trim).
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub brake: Vec<f64>,
     /// Altitude margin η.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub altitude_margin: Vec<f64>,
     /// Along-track error, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub along_track_m: Vec<f64>,
     /// Cross-track error, m.
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
     pub cross_track_m: Vec<f64>,
     /// Phase code per row (index into `phases`).
-    #[serde(skip)]
+    #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
+    #[cfg_attr(feature = "ts", tsify(type = "Uint8Array"))]
     pub phase: Vec<u8>,
 }
 
@@ -302,4 +322,38 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
         cross_track_m: record.cross_track_error.clone(),
         phase: record.phase.iter().map(|&p| phase_code(p)).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guidance::Phase;
+    use crate::planning::hybrid::PlanKind;
+
+    // The outputs hold these names as strings; the TypeScript `Phase` and `PlanKind` unions are
+    // generated from the enums' serde names: they must be the same strings.
+    #[test]
+    fn phase_and_plan_kind_names_are_the_enums_serde_names() {
+        use Phase::*;
+        for p in [
+            EnergyManagement,
+            MinimumControlEnergy,
+            ModifiedDubins,
+            Homing,
+            FinalApproach,
+            Flare,
+        ] {
+            let name = PHASE_NAMES[phase_code(p) as usize];
+            assert_eq!(serde_json::to_value(p).unwrap(), name);
+        }
+        use PlanKind as K;
+        for k in [
+            K::EnergyManagement,
+            K::MinimumControlEnergy,
+            K::ModifiedDubins,
+            K::Homing,
+        ] {
+            assert_eq!(serde_json::to_value(k).unwrap(), k.id());
+        }
+    }
 }

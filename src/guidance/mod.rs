@@ -39,6 +39,7 @@ pub struct Command {
 /// The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
 /// 0 ≤ η ≤ 1); the rest name the terminal and fallback modes shared with the baselines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
     /// Losing excess altitude (paper: Dubins path to the energy-management circle; T-approach:

@@ -10,9 +10,8 @@ pub(crate) fn paper_ld(brake: f64) -> f64 {
 }
 
 /// Which way L/D changes with brake (a reading of Sec. VI; [`crate::model::aero`] explains it).
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, tsify::Tsify,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum BrakeModel {
     /// More brake, higher L/D: 1.7 / 2.1 / 2.9 at 50 / 70 / 90 % (default).

@@ -25,7 +25,8 @@ pub const CANOPY_RESULTANT_RANGE: (f64, f64) = (0.3, 2.0);
 pub const MIN_SEA_LEVEL_AIRSPEED: f64 = 3.0;
 
 /// The canopy as users and JSON describe it (degrees, per-second fractions).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct CanopySpec {
     /// Display name.
@@ -484,7 +485,8 @@ impl Performance {
 }
 
 /// Named canopy presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
     /// The paper's Parafoil 1.

@@ -8,6 +8,7 @@ use super::RunResult;
 /// Landing statistics (miss distances about the target, not about the mean impact point), over
 /// the runs that landed; `failed_runs` says how many did not (and `failures_by_reason` why).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct Statistics {
     /// Runs counted (landed).
     pub runs: usize,
@@ -15,6 +16,7 @@ pub struct Statistics {
     pub failed_runs: usize,
     /// Failed runs by [`super::RunFailure::reason`] (filled by [`super::Campaign::statistics`]; empty from
     /// [`Statistics::of`], which sees no reasons).
+    #[cfg_attr(feature = "ts", tsify(type = "Record<string, number>"))]
     pub failures_by_reason: std::collections::BTreeMap<String, usize>,
     /// Runs released with η < 0 (target unreachable from the start).
     pub unreachable_runs: usize,

@@ -41,7 +41,8 @@ pub const MAX_RUN_IN_M: f64 = 200_000.0;
 /// The run-in as the scenario gives it (`run_in`): an entry point and a length, or a line
 /// through a point with a half-length either side. Heading, ground speed and altitude are the
 /// `aircraft`'s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct RunInSpec {
     /// Entry point, m north of the target (with `entry_east_m` and `length_m`).
@@ -154,6 +155,7 @@ impl RunInSpec {
 
 /// A point of the run-in.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct TrackPoint {
     /// Distance from the entry point, m.
     pub distance_m: f64,

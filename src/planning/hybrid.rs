@@ -28,6 +28,7 @@ const PLANNING_STARTS: usize = 4;
 
 /// What kind of trajectory a plan is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum PlanKind {
     /// Loiter-circle energy management (η > 5).

@@ -50,7 +50,8 @@ pub const MAX_REALISATIONS: usize = 100_000;
 pub const MAX_RESOLUTION: usize = 1001;
 
 /// The dispersions and grid of a reach map (scenario `reach_map`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields, default)]
 pub struct ReachMapSpec {
     /// Realisations per grid point.

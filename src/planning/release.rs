@@ -51,7 +51,8 @@ impl ReleaseGeometry<'_> {
 }
 
 /// A margin map request.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct MarginMapSpec {
     /// Half the side of the square map, m (centred on the target).
@@ -104,7 +105,8 @@ pub fn margin_map(
 }
 
 /// What "best" means along a track.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case", tag = "objective")]
 pub enum ReleaseObjective {
     /// The largest altitude margin.
@@ -117,7 +119,8 @@ pub enum ReleaseObjective {
 }
 
 /// An aircraft track: a straight line through a point with a heading.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct Track {
     /// A point of the track, m north of the target.
@@ -132,6 +135,7 @@ pub struct Track {
 
 /// The chosen release point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ReleasePoint {
     /// m north of the target.
     pub north_m: f64,

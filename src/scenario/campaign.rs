@@ -107,7 +107,8 @@ impl CampaignSpec {
 /// A campaign document as written: [`CampaignSpec`]'s fields, plus the two release fields of
 /// documents written before `release_dispersion` ([`LegacyRelease`] says what they mean). Naming
 /// both the old fields and `release_dispersion` is an error.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct CampaignDoc {
     /// Number of drops (default 100).

@@ -32,7 +32,8 @@ pub const DEFAULT_HEADING_SIGMA_DEG: f64 = 15.0;
 pub const PAPER_HALF_WIDTH_M: f64 = 400.0;
 
 /// How a campaign disperses the start of each drop.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ReleaseDispersion {
     /// Normal errors about the scenario's release point (ground frame) and heading.

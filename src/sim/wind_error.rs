@@ -86,7 +86,8 @@ impl Gaussian {
 }
 
 /// Which reading of eq. 107's bounded random walk (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum WindErrorModel {
     /// Magnitude uniform in [0, k·V0] at release, then a reflected walk in magnitude and direction.

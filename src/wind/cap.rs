@@ -16,7 +16,8 @@ use serde::{Deserialize, Serialize};
 use crate::wind::profile::{WindLevel, WindProfile};
 
 /// How a wind speed cap changes a profile.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum CapRule {
     /// Clip the speed of the levels the drop flies through (at or below the release height, and
@@ -29,6 +30,7 @@ pub enum CapRule {
 
 /// One level a cap changed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct CappedLevel {
     /// Height, m AGL.
     pub height_agl_m: f64,
@@ -40,6 +42,7 @@ pub struct CappedLevel {
 
 /// What a cap changed (absent when it changed nothing).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct WindAdjustment {
     /// The rule applied.
     pub rule: CapRule,

@@ -18,7 +18,8 @@ use crate::wind::profile::{DensityLevel, WindLevel, WindProfile};
 use crate::wind::sounding::{parse_wind_text, HeightDatum, SpeedUnit, Station, Warning};
 
 /// One level of a [`WindSource::Table`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct TableLevel {
     /// Height above ground, m.
@@ -30,7 +31,8 @@ pub struct TableLevel {
 }
 
 /// The wind input of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum WindSource {
     /// A sounding in any supported text format (see [`crate::wind::sounding`]).
@@ -67,6 +69,7 @@ pub enum WindSource {
 
 /// One level as understood, for display.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ReportLevel {
     /// Height, m MSL.
     pub height_msl_m: f64,
@@ -86,6 +89,7 @@ pub struct ReportLevel {
 
 /// What [`WindSource::build`] understood.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ParseReport {
     /// Format (`uwyo-list-html`, …, `constant`, `table`).
     pub format: String,

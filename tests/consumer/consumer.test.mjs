@@ -46,11 +46,13 @@ after(async () => {
   if (work) await rm(work, { recursive: true, force: true });
 });
 
-test('the tarball holds both builds, the README and no stray files', async () => {
+test('the tarball holds both builds, the README, both licence files and no stray files', async () => {
   const { stdout } = await sh('npm', ['pack', PKG, '--dry-run', '--json', ...NPM_FLAGS], work);
   const files = JSON.parse(stdout)[0].files.map((f) => f.path).sort();
   for (const f of [
     'README.md',
+    'LICENSE-MIT',
+    'LICENSE-APACHE',
     'package.json',
     'node/package.json',
     'node/parafoil_planner.js',
@@ -66,7 +68,48 @@ test('the tarball holds both builds, the README and no stray files', async () =>
   ]) {
     assert.ok(files.includes(f), `missing ${f} in ${files}`);
   }
-  assert.ok(files.every((f) => /^(README\.md|package\.json|node\/|web\/|inline\/)/.test(f)), `stray files: ${files}`);
+  assert.ok(files.every((f) => /^(README\.md|LICENSE-MIT|LICENSE-APACHE|package\.json|node\/|web\/|inline\/)/.test(f)), `stray files: ${files}`);
+});
+
+test('the installed package carries its licences, the repository and the homepage', async () => {
+  const installed = join(project, 'node_modules', 'parafoil-planner');
+  const meta = JSON.parse(await readFile(join(installed, 'package.json'), 'utf8'));
+  assert.equal(meta.license, 'MIT OR Apache-2.0');
+  assert.match(meta.repository?.url ?? '', /^git\+https:\/\/.+\.git$/);
+  assert.match(meta.homepage ?? '', /^https:\/\/.+#readme$/);
+  for (const [file, first] of [['LICENSE-MIT', 'MIT License'], ['LICENSE-APACHE', 'Apache License']]) {
+    const text = await readFile(join(installed, file), 'utf8');
+    assert.equal(text, await readFile(join(ROOT, file), 'utf8'), `${file} is the repository's`);
+    assert.ok(text.includes(first) && text.includes('the parafoil-planner authors'), `${file}: ${text.slice(0, 80)}`);
+  }
+});
+
+// The declarations are generated (tsify on the Rust types, wasm-bindgen for the functions): a
+// change of the Rust types shows here as a diff of the committed snapshot, to be reviewed as an
+// API change. After a deliberate change: UPDATE_TYPES=1 node --test tests/consumer/consumer.test.mjs
+const SNAPSHOT = join(ROOT, 'tests', 'consumer', 'parafoil_planner.d.ts');
+
+test('the built declarations are the committed snapshot, and no data type is hand-written', async () => {
+  const built = await readFile(join(PKG, 'web', 'parafoil_planner.d.ts'), 'utf8');
+  if (process.env.UPDATE_TYPES === '1') await writeFile(SNAPSHOT, built);
+  const committed = await readFile(SNAPSHOT, 'utf8');
+  if (built !== committed) {
+    const a = built.split('\n');
+    const b = committed.split('\n');
+    const i = a.findIndex((line, k) => line !== b[k]);
+    assert.fail(`pkg/web/parafoil_planner.d.ts drifted from tests/consumer/parafoil_planner.d.ts at line ${i + 1}:\n  built:     ${a[i]}\n  committed: ${b[i]}\n(review, then rerun with UPDATE_TYPES=1)`);
+  }
+  // The only TypeScript written by hand in src/wasm.rs: aliases and the ParafoilError class.
+  const source = await readFile(join(ROOT, 'src', 'wasm.rs'), 'utf8');
+  const sections = [...source.matchAll(/typescript_custom_section\)\]\s*const \w+: &str = r#"([\s\S]*?)"#;/g)].map((m) => m[1]);
+  assert.equal(sections.length, 1, 'one hand-written section');
+  assert.doesNotMatch(sections[0], /export interface|export type \w+ = ["{]/, 'a data type written by hand in src/wasm.rs');
+  for (const name of ['Scenario', 'PlanOutput', 'Flight', 'Statistics', 'CampaignResult', 'WindReport', 'Carp', 'GuidanceCommand', 'RunResult']) {
+    assert.match(built, new RegExp(`export interface ${name} (extends [\\w, ]+ )?\\{`), `${name} generated`);
+  }
+  for (const name of ['ErrorCode', 'Phase', 'PlanKind', 'Preset', 'GuidanceKind']) {
+    assert.match(built, new RegExp(`export type ${name} = "`), `${name} a generated literal union`);
+  }
 });
 
 test('ESM import', async () => {

@@ -72,6 +72,7 @@ impl SoundingFormat {
 
 /// Unit of the wind speed in the source text (levels always hold m/s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
 pub enum SpeedUnit {
     /// Knots (1 kt = 1852/3600 m/s).
@@ -118,6 +119,7 @@ pub enum HeightDatum {
 
 /// Station metadata; every field is optional because real files omit any of them.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct Station {
     /// Identifier (e.g. `OTX`, or the IGRA id `USM00072357`).
     pub identifier: Option<String>,
@@ -196,6 +198,7 @@ impl SoundingLevel {
 
 /// Something the parser trimmed, merged, skipped or assumed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct Warning {
     /// 1-based line of the input the warning is about (0 when it concerns the whole input).
     pub line: usize,
@@ -248,6 +251,7 @@ impl Sounding {
 
 /// One entry of a multi-sounding input.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct SoundingSummary {
     /// 0-based index to pass as `pick`.
     pub index: usize,

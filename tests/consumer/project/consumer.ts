@@ -23,6 +23,7 @@ import {
   type ReleasePoint,
   type WindReport,
   type Progress,
+  type CampaignResult,
   type Statistics,
   type CampaignRecords,
   type RunRecord,
@@ -63,7 +64,10 @@ const best: ReleasePoint | null = bestRelease(
 
 const mc = new MonteCarlo(scenario, { runs: 4, seed: 3 });
 const progress: Progress = mc.step(2);
-const stats: Statistics = mc.result();
+const stats: CampaignResult = mc.result();
+const landing: Statistics = stats; // the statistics without the per-run columns
+const firstNorth: number | undefined = stats.north_m[0];
+const firstSeed: string | undefined = stats.seed[0];
 const replay: Scenario = mc.runScenario(1);
 mc.free();
 
