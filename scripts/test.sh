@@ -34,7 +34,7 @@ STAGES=(
   "setup|bash scripts/setup.sh"
   "fmt|cargo fmt --check"
   "clippy|cargo clippy --all-targets -- -D warnings"
-  "clippy wasm32 (src/wasm.rs + tests/wasm.rs)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm -- -D warnings"
+  "clippy wasm32 (src/wasm.rs + tests/wasm.rs, with the ts feature of the package build)|cargo clippy --target wasm32-unknown-unknown --lib --test wasm --features ts -- -D warnings"
   "rustdoc warnings|env RUSTDOCFLAGS='-D warnings' cargo doc --no-deps"
   "native tests, optimised (fast profile: with the acceptance gates, the experiment protocol and the 2,000-case property test)|env ROBUSTNESS_CASES=${ROBUSTNESS_CASES:-2000} cargo test --profile fast"
   "wasm tests (Node)|cargo test --target wasm32-unknown-unknown --test wasm"
