@@ -54,16 +54,13 @@ web_wasm=$OUT/web/parafoil_planner_bg.wasm
 node_wasm=$OUT/node/parafoil_planner_bg.wasm
 # npm binaryen's wasm-opt is itself wasm (slow): the two targets' modules are usually
 # byte-identical, so optimise once and copy; otherwise optimise each.
-if cmp -s "$web_wasm" "$node_wasm"; then
-  optimise "$web_wasm" "$web_wasm.opt"
-  mv "$web_wasm.opt" "$web_wasm"
-  cp "$web_wasm" "$node_wasm"
-else
-  for f in "$web_wasm" "$node_wasm"; do
-    optimise "$f" "$f.opt"
-    mv "$f.opt" "$f"
-  done
-fi
+# One wasm file serves both builds (the Node glue reads web/'s, write-pkg-entries.mjs), so the
+# two modules must be the same: wasm-bindgen emits byte-identical ones for web and nodejs.
+cmp -s "$web_wasm" "$node_wasm" ||
+  die "wasm-bindgen's web and nodejs modules differ: the Node build can no longer share web/'s .wasm"
+optimise "$web_wasm" "$web_wasm.opt"
+mv "$web_wasm.opt" "$web_wasm"
+rm "$node_wasm"
 
 node "$ROOT/scripts/write-pkg-entries.mjs" "$OUT"
 node "$ROOT/scripts/write-pkg-json.mjs" "$OUT" "$version"

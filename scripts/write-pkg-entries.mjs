@@ -5,12 +5,16 @@
 //     `require` in one program share one wasm memory and one ParafoilError class), with
 //     node/parafoil_planner.d.mts as its types (TypeScript `nodenext` reads a `.d.ts` under
 //     "type": "commonjs" as CommonJS, whose default import is the whole module: TS2349).
+//     Its glue reads the web build's .wasm (one file in the package, not two copies).
 //  2. inline/: the web build with the wasm embedded as base64, for bundlers that do not emit
 //     the `.wasm` of `new URL(…, import.meta.url)` (esbuild), server bundles (no file beside
 //     the bundle) and edge runtimes. `init()` / `initSync()` take no argument.
 // Usage: node write-pkg-entries.mjs PKG_DIR
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const HERE = dirname(fileURLToPath(import.meta.url));
 
 const [out] = process.argv.slice(2);
 if (!out) {
@@ -27,6 +31,11 @@ function fail(message) {
 const nodeDir = join(out, 'node');
 const nodeJs = join(nodeDir, 'parafoil_planner.js');
 let glue = readFileSync(nodeJs, 'utf8');
+// One wasm file for both builds: the Node glue reads the web build's (build-pkg.sh checks that
+// wasm-bindgen made the same module for both and keeps only web/'s).
+const WASM_PATH = 'const wasmPath = `${__dirname}/parafoil_planner_bg.wasm`;';
+if (glue.split(WASM_PATH).length !== 2) fail(`the Node glue does not read its wasm as \`${WASM_PATH}\` exactly once`);
+glue = glue.replace(WASM_PATH, () => "const wasmPath = require('path').join(__dirname, '..', 'web', 'parafoil_planner_bg.wasm');");
 if (/^exports\.(init|initSync|default) = /m.test(glue)) fail('the Node glue already exports init, initSync or default');
 glue += `
 // parafoil-planner (scripts/write-pkg-entries.mjs): the web build's init story in Node. This
@@ -39,11 +48,20 @@ function initSync() {}
 exports.init = init;
 exports.initSync = initSync;
 exports.default = init;
+
+// runMonteCarlo: the campaign over a pool of worker_threads (node/run-montecarlo.js, whose
+// workers run node/montecarlo-worker.js), loaded on first use.
+function runMonteCarlo(scenario, campaign, options) {
+  return require('./run-montecarlo.js').runMonteCarlo(module.exports, scenario, campaign, options);
+}
+exports.runMonteCarlo = runMonteCarlo;
 `;
 writeFileSync(nodeJs, glue);
+copyFileSync(join(HERE, 'pkg', 'run-montecarlo.cjs'), join(nodeDir, 'run-montecarlo.js'));
+copyFileSync(join(HERE, 'pkg', 'montecarlo-worker.cjs'), join(nodeDir, 'montecarlo-worker.js'));
 
 const names = [...glue.matchAll(/^exports\.([A-Za-z_$][\w$]*) = /gm)].map((m) => m[1]).filter((n) => n !== 'default');
-for (const required of ['plan', 'simulate', 'MonteCarlo', 'Guidance', 'ParafoilError', 'init', 'initSync']) {
+for (const required of ['plan', 'simulate', 'MonteCarlo', 'Guidance', 'ParafoilError', 'init', 'initSync', 'runMonteCarlo']) {
   if (!names.includes(required)) fail(`the Node glue does not export ${required} (found ${names.join(', ')})`);
 }
 writeFileSync(
@@ -66,6 +84,25 @@ declare function init(module_or_path?: unknown): Promise<void>;
 export { init, init as default };
 /** Returns at once: the Node build is ready on import (arguments are ignored). */
 export function initSync(module?: unknown): void;
+/** What runMonteCarlo accepts besides the scenario and campaign. */
+export interface RunMonteCarloOptions {
+  /** Called after every chunk of every worker with the runs done over all workers. */
+  onProgress?: (progress: Progress) => void;
+  /** Aborting terminates the workers and rejects the promise with the signal's reason. */
+  signal?: { readonly aborted: boolean; readonly reason?: unknown; addEventListener(type: 'abort', listener: () => void): void; removeEventListener(type: 'abort', listener: () => void): void };
+  /** Worker threads (1–256; default: the available cores, at most one per run). */
+  workers?: number;
+  /** Runs a worker flies between two progress reports (default 10). */
+  chunk?: number;
+}
+/**
+ * The campaign (\`campaign\` absent or null: the scenario's \`campaign\` block, else the defaults)
+ * flown over a pool of worker threads, each flying one shard; resolves with the whole campaign's
+ * \`MonteCarlo.result()\`, the same bits whatever the number of workers. Rejects with a
+ * ParafoilError (bad scenario, campaign or options, a failed worker) or the abort reason.
+ * Node build only.
+ */
+export function runMonteCarlo(scenario: Scenario | string, campaign?: CampaignSpec | null, options?: RunMonteCarloOptions): Promise<CampaignResult>;
 `;
 const nodeDts = join(nodeDir, 'parafoil_planner.d.ts');
 const nodeTypes = readFileSync(nodeDts, 'utf8') + NODE_INIT_TYPES;

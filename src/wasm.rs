@@ -309,6 +309,22 @@ struct CampaignResult<'a> {
     failed: Vec<u8>,
 }
 
+/// The scenario and campaign arguments of a campaign: without `campaign` (or with `null`), the
+/// scenario's `campaign` block, else the defaults.
+fn campaign_args(
+    scenario: &JsValue,
+    campaign: Option<JsValue>,
+) -> Result<(Prepared, CampaignSpec), JsValue> {
+    let p = prepared(scenario)?;
+    let spec: CampaignSpec = match campaign {
+        Some(c) if !c.is_undefined() && !c.is_null() => {
+            js(boundary::parse_arg(&c, "campaign", "a campaign object"))?
+        }
+        _ => p.scenario.campaign.unwrap_or_default(),
+    };
+    Ok((p, spec))
+}
+
 /// A Monte Carlo campaign run in chunks (`step(n)`), for a Web Worker that reports progress and
 /// can stop. Holds wasm memory: call `free()` when done.
 #[wasm_bindgen]
@@ -328,13 +344,24 @@ impl MonteCarlo {
             JsValue,
         >,
     ) -> Result<MonteCarlo, JsValue> {
-        let p = prepared(&scenario)?;
-        let spec: CampaignSpec = match campaign {
-            Some(c) => js(boundary::parse_arg(&c, "campaign", "a campaign object"))?,
-            None => p.scenario.campaign.unwrap_or_default(),
-        };
+        let (p, spec) = campaign_args(&scenario, campaign)?;
         Ok(Self {
             campaign: js(Campaign::new(p, spec))?,
+        })
+    }
+
+    /// The same campaign as a collector: it flies nothing and only `merge`s every shard's
+    /// `records()` (a pool whose workers each fly one shard, as `runMonteCarlo` does); its
+    /// `result()` is then the unsplit campaign's exactly.
+    pub fn collector(
+        #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "CampaignSpec | null")] campaign: Option<
+            JsValue,
+        >,
+    ) -> Result<MonteCarlo, JsValue> {
+        let (p, spec) = campaign_args(&scenario, campaign)?;
+        Ok(Self {
+            campaign: js(Campaign::collector(p, spec))?,
         })
     }
 

@@ -7,7 +7,7 @@ import { cp, mkdtemp, readFile, readdir, rm, writeFile } from 'node:fs/promises'
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { after, before, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { promisify } from 'node:util';
 
 const run = promisify(execFile);
@@ -57,7 +57,6 @@ test('the tarball holds both builds, the README, both licence files and no stray
     'node/package.json',
     'node/parafoil_planner.js',
     'node/parafoil_planner.d.ts',
-    'node/parafoil_planner_bg.wasm',
     'web/parafoil_planner.js',
     'web/parafoil_planner.d.ts',
     'web/parafoil_planner_bg.wasm',
@@ -68,6 +67,8 @@ test('the tarball holds both builds, the README, both licence files and no stray
   ]) {
     assert.ok(files.includes(f), `missing ${f} in ${files}`);
   }
+  // One wasm file: the Node build reads web/'s.
+  assert.deepEqual(files.filter((f) => f.endsWith('.wasm')), ['web/parafoil_planner_bg.wasm'], 'one .wasm in the tarball');
   assert.ok(files.every((f) => /^(README\.md|LICENSE-MIT|LICENSE-APACHE|package\.json|node\/|web\/|inline\/)/.test(f)), `stray files: ${files}`);
 });
 
@@ -140,5 +141,83 @@ test('every JS example in the package README runs against the installed package'
     await writeFile(file, code);
     const { stdout } = await sh(process.execPath, [file], project);
     assert.notEqual(stdout.trim(), '', `README example ${i} printed nothing`);
+  }
+});
+
+// runMonteCarlo (Node build): a worker_threads pool over shards, merged by a collector.
+async function installedNodeBuild() {
+  return import(pathToFileURL(join(project, 'node_modules', 'parafoil-planner', 'node', 'parafoil_planner.mjs')).href);
+}
+const POOL_SCENARIO = {
+  wind: { kind: 'constant', from_deg: 270, speed_ms: 5 },
+  release: { north_m: -300, east_m: -200, altitude_agl_m: 300, heading_deg: 45 },
+};
+const POOL_CAMPAIGN = { runs: 12, seed: 5 };
+
+test('runMonteCarlo over 3 worker threads gives the single-thread campaign bit for bit, with progress', async () => {
+  const pkg = await installedNodeBuild();
+  const mc = new pkg.MonteCarlo(POOL_SCENARIO, POOL_CAMPAIGN);
+  while (!mc.step(5).finished) {}
+  const alone = mc.result();
+  mc.free();
+  const reports = [];
+  const pooled = await pkg.runMonteCarlo(POOL_SCENARIO, POOL_CAMPAIGN, { workers: 3, chunk: 2, onProgress: (p) => reports.push(p) });
+  assert.equal(pooled.runs + pooled.failed_runs, 12);
+  for (const key of ['runs', 'failed_runs', 'miss_mean_m', 'cep50_m', 'cep90_m', 'miss_max_m', 'touchdown_vertical_mean_ms']) {
+    assert.ok(Object.is(pooled[key], alone[key]), `${key}: pooled ${pooled[key]}, alone ${alone[key]}`);
+  }
+  assert.deepEqual(pooled.seed, alone.seed);
+  assert.deepEqual([...pooled.north_m], [...alone.north_m]);
+  assert.deepEqual([...pooled.run], [...Array(12).keys()]);
+  assert.ok(pooled.north_m instanceof Float64Array && pooled.failed instanceof Uint8Array);
+  // Progress: over all workers, never backwards, ending at every run.
+  assert.ok(reports.length >= 6, `${reports.length} progress reports`);
+  for (let i = 1; i < reports.length; i++) assert.ok(reports[i].done >= reports[i - 1].done, 'progress went backwards');
+  assert.deepEqual(reports.at(-1), { done: 12, total: 12, finished: true });
+  // One worker and the scenario's own campaign block give the same.
+  const one = await pkg.runMonteCarlo({ ...POOL_SCENARIO, campaign: POOL_CAMPAIGN }, null, { workers: 1 });
+  assert.deepEqual(one.seed, alone.seed);
+  assert.ok(Object.is(one.cep50_m, alone.cep50_m));
+});
+
+test('runMonteCarlo: an AbortSignal stops the workers and rejects with its reason', async () => {
+  const pkg = await installedNodeBuild();
+  const controller = new AbortController();
+  let reports = 0;
+  const run = pkg.runMonteCarlo(POOL_SCENARIO, { runs: 400, seed: 1 }, {
+    workers: 2,
+    chunk: 1,
+    signal: controller.signal,
+    onProgress: (p) => {
+      reports += 1;
+      if (p.done >= 2) controller.abort();
+    },
+  });
+  await assert.rejects(run, (e) => e.name === 'AbortError');
+  const after = reports;
+  await new Promise((r) => setTimeout(r, 300));
+  assert.equal(reports, after, 'progress after the abort: the workers kept running');
+  // Aborted before the call: rejects at once.
+  await assert.rejects(pkg.runMonteCarlo(POOL_SCENARIO, POOL_CAMPAIGN, { signal: AbortSignal.abort() }), (e) => e.name === 'AbortError');
+});
+
+test('runMonteCarlo rejects bad input with a ParafoilError naming it, before any worker starts', async () => {
+  const pkg = await installedNodeBuild();
+  const cases = [
+    [[{ release: POOL_SCENARIO.release }, POOL_CAMPAIGN], 'malformed-input', null],
+    [[POOL_SCENARIO, { runs: 'many' }], 'malformed-input', 'campaign.runs'],
+    [[POOL_SCENARIO, POOL_CAMPAIGN, { workers: 0 }], 'invalid-argument', 'options.workers'],
+    [[POOL_SCENARIO, POOL_CAMPAIGN, { workers: 1.5 }], 'invalid-argument', 'options.workers'],
+    [[POOL_SCENARIO, POOL_CAMPAIGN, { onProgress: 'yes' }], 'invalid-argument', 'options.onProgress'],
+    [[POOL_SCENARIO, POOL_CAMPAIGN, { signal: {} }], 'invalid-argument', 'options.signal'],
+    [[POOL_SCENARIO, POOL_CAMPAIGN, 7], 'invalid-argument', 'options'],
+  ];
+  for (const [args, code, path] of cases) {
+    await assert.rejects(pkg.runMonteCarlo(...args), (e) => {
+      assert.ok(e instanceof pkg.ParafoilError, `${JSON.stringify(args)}: ${e}`);
+      assert.equal(e.code, code, e.message);
+      if (path !== null) assert.equal(e.path, path, e.message);
+      return true;
+    });
   }
 });

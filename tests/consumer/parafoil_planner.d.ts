@@ -1871,6 +1871,12 @@ export class MonteCarlo {
     free(): void;
     [Symbol.dispose](): void;
     /**
+     * The same campaign as a collector: it flies nothing and only `merge`s every shard's
+     * `records()` (a pool whose workers each fly one shard, as `runMonteCarlo` does); its
+     * `result()` is then the unsplit campaign's exactly.
+     */
+    static collector(scenario: Scenario | string, campaign?: CampaignSpec | null): MonteCarlo;
+    /**
      * Adds another shard's `records()` (each record checked against this campaign; nothing
      * is added when one is at fault). `result()` then counts them.
      */

@@ -340,6 +340,8 @@ function badCalls(pkg, scenario) {
   add('MonteCarlo', () => new pkg.MonteCarlo(scenario, 5));
   add('MonteCarlo', () => new pkg.MonteCarlo(scenario, { runs: 'many' }));
   add('MonteCarlo', () => new pkg.MonteCarlo(scenario, { runz: 3 }));
+  add('MonteCarlo.collector', () => pkg.MonteCarlo.collector({ release: scenario.release }));
+  add('MonteCarlo.collector', () => pkg.MonteCarlo.collector(scenario, { runs: 'many' }));
   add('MonteCarlo.step', () => mc().step(-1));
   add('MonteCarlo.step', () => mc().step('2'));
   add('MonteCarlo.step', () => freed(mc).step(1));
@@ -367,8 +369,10 @@ function badCalls(pkg, scenario) {
   return calls;
 }
 
-/** Exports that take no input (nothing to get wrong) or are not calls into the wasm. */
-const NO_INPUT = new Set(['version', 'canopyPresets', 'scenarioSchema', 'scenarioDefaults', 'start', 'init', 'initSync', 'default', 'ParafoilError']);
+/** Exports that take no input (nothing to get wrong) or are not calls into the wasm; the Node
+ * build's runMonteCarlo rejects instead of throwing (tests/consumer/consumer.test.mjs drives it
+ * with bad input). */
+const NO_INPUT = new Set(['version', 'canopyPresets', 'scenarioSchema', 'scenarioDefaults', 'start', 'init', 'initSync', 'default', 'ParafoilError', 'runMonteCarlo']);
 
 async function checkEveryBadCall(label, pkg) {
   const codes = await publishedCodes();
@@ -394,7 +398,7 @@ async function checkEveryBadCall(label, pkg) {
     // Every name is an export (or a method of an exported class).
     const [owner, method] = name.split('.');
     assert.equal(typeof pkg[owner], 'function', `${what}: ${owner} is exported`);
-    if (method) assert.equal(typeof pkg[owner].prototype[method], 'function', `${what}: ${name} exists`);
+    if (method) assert.equal(typeof (pkg[owner].prototype[method] ?? pkg[owner][method]), 'function', `${what}: ${name} exists`);
   }
   // Every export and public method that takes input is driven with bad input.
   const named = new Set(calls.map(([name]) => name));
