@@ -88,7 +88,7 @@ test('the installed package carries its licences, the repository and the homepag
 // The declarations are generated (tsify on the Rust types, wasm-bindgen for the functions): a
 // change of the Rust types shows here as a diff of the committed snapshot, to be reviewed as an
 // API change. After a deliberate change: UPDATE_TYPES=1 node --test tests/consumer/consumer.test.mjs
-const SNAPSHOT = join(ROOT, 'tests', 'consumer', 'parafoil_planner.d.ts');
+const SNAPSHOT = join(ROOT, 'tests', 'data', 'parafoil_planner.d.ts');
 
 test('the built declarations are the committed snapshot, and no data type is hand-written', async () => {
   const built = await readFile(join(PKG, 'web', 'parafoil_planner.d.ts'), 'utf8');
@@ -98,7 +98,7 @@ test('the built declarations are the committed snapshot, and no data type is han
     const a = built.split('\n');
     const b = committed.split('\n');
     const i = a.findIndex((line, k) => line !== b[k]);
-    assert.fail(`pkg/web/parafoil_planner.d.ts drifted from tests/consumer/parafoil_planner.d.ts at line ${i + 1}:\n  built:     ${a[i]}\n  committed: ${b[i]}\n(review, then rerun with UPDATE_TYPES=1)`);
+    assert.fail(`pkg/web/parafoil_planner.d.ts drifted from tests/data/parafoil_planner.d.ts at line ${i + 1}:\n  built:     ${a[i]}\n  committed: ${b[i]}\n(review, then rerun with UPDATE_TYPES=1)`);
   }
   // The only TypeScript written by hand in src/wasm.rs: aliases and the ParafoilError class.
   const source = await readFile(join(ROOT, 'src', 'wasm.rs'), 'utf8');
