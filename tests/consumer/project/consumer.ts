@@ -12,6 +12,10 @@ import {
   bestRelease,
   MonteCarlo,
   Guidance,
+  runMonteCarlo,
+  type RunMonteCarloOptions,
+  type Preset,
+  type Phase,
   ParafoilError,
   type ErrorCode,
   type CanopySpec,
@@ -82,6 +86,18 @@ const records: CampaignRecords = shard1.records();
 const firstRecord: RunRecord | undefined = records.results[0];
 shard0.merge(records);
 const merged: Statistics = shard0.result();
+const collector: MonteCarlo = MonteCarlo.collector(scenario, null);
+collector.merge(records);
+collector.free();
+
+// The Node build's worker pool (type-checked only: nothing here runs).
+const poolOptions: RunMonteCarloOptions = { workers: 2, chunk: 5, signal: new AbortController().signal, onProgress: (p: Progress) => void p.done };
+const pooled: Promise<CampaignResult> = runMonteCarlo(scenario, { runs: 4 }, poolOptions);
+// @ts-expect-error: workers is a number.
+runMonteCarlo(scenario, null, { workers: '2' });
+const presetIds: Preset[] = canopyPresets().map((p) => p.id);
+// @ts-expect-error: not a phase.
+const notAPhase: Phase = 'cruise';
 shard0.free();
 shard1.free();
 
