@@ -24,7 +24,7 @@ pub use crate::scenario::campaign::{CampaignDoc, CampaignSpec, MAX_RUNS};
 /// The release dispersion is part of the campaign document ([`crate::scenario::dispersion`]);
 /// re-exported here, where it was first written.
 pub use crate::scenario::dispersion::{self, DrawnStart, LegacyRelease, ReleaseDispersion};
-pub use statistics::Statistics;
+pub use statistics::{quantile, Statistics};
 
 /// One drop of a campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -693,8 +693,7 @@ impl Campaign {
         }
         let d = self.draw(run);
         let mut s = self.prepared.scenario.clone();
-        s.release.north_m = d.release.x;
-        s.release.east_m = d.release.y;
+        s.release.move_to(d.release.x, d.release.y);
         s.release.heading_deg = d.heading_deg;
         s.errors = crate::scenario::Dispersions {
             navigation: self.spec.navigation,

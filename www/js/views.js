@@ -1,6 +1,8 @@
+// @ts-check
 // The views: layers for the plots, built from a plan, a flight, the wind levels and the state.
 // Data arrive in SI and leave in display units.
 
+/** @typedef {import('./scale.js').Layer} Layer */
 import { factor, unitLabel } from './units.js';
 import { contourSegments, rampColor } from './plot.js';
 
@@ -25,6 +27,27 @@ export function phaseColor(name, index = 0) {
   if (PHASE_COLORS[k]) return PHASE_COLORS[k];
   for (const [key, c] of Object.entries(PHASE_COLORS)) if (k.includes(key.split('-')[0])) return c;
   return FALLBACK[index % FALLBACK.length];
+}
+
+/**
+ * Dash pattern of a phase: the flown path's phases are told apart by dash as well as colour
+ * (energy management solid, minimum control energy long dashes, modified Dubins dots, homing
+ * dash-dot), and the legend shows both.
+ */
+const PHASE_DASHES = {
+  'energy-management': [],
+  'minimum-control-energy': [12, 5],
+  'modified-dubins': [2, 4],
+  homing: [12, 4, 2, 4],
+};
+const FALLBACK_DASHES = [[6, 3], [1, 3], [9, 3, 1, 3, 1, 3], [4, 6]];
+
+/** @returns {number[]} */
+export function phaseDash(name, index = 0) {
+  const k = phaseKey(name);
+  if (PHASE_DASHES[k]) return PHASE_DASHES[k];
+  for (const [key, d] of Object.entries(PHASE_DASHES)) if (k.includes(key.split('-')[0])) return d;
+  return FALLBACK_DASHES[index % FALLBACK_DASHES.length];
 }
 
 export function phaseLabel(name) {
@@ -150,6 +173,7 @@ function windArrowItems(levels, top, L, S) {
 export function trackLayers({ state, plan, flight, levels, windFixed }) {
   const L = factor('length');
   const S = factor('speed');
+  /** @type {Layer[]} */
   const layers = [];
   const legend = [];
   const shownPlan = flight?.initial_plan || plan;
@@ -169,7 +193,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     if (!flight?.t_s?.length) windFixedPlan();
     if (flight?.t_s?.length) {
       const wf = windFixedFlight(flight, levels);
-      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
+      layers.push({ type: 'colorline', x: scale(wf.east, L), y: scale(wf.north, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 4, alpha: 0.6 });
       layers.push({ type: 'line', x: scale(wf.targetEast, L), y: scale(wf.targetNorth, L), color: '#444', width: 1, dash: [2, 3], label: 'target in the air frame' });
       layers.push({ type: 'points', x: [wf.east[0] * L], y: [wf.north[0] * L], r: 5, shape: 'square', color: '#333', label: 'release' });
       addPhaseLegend(legend, flight);
@@ -182,7 +206,7 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
     }
     if (flight?.t_s?.length) {
       // Flown path wide and light, the plan thin and dashed on top of it: both stay visible.
-      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 4, alpha: 0.6 });
+      layers.push({ type: 'colorline', x: scale(flight.east_m, L), y: scale(flight.north_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 4, alpha: 0.6 });
       addPhaseLegend(legend, flight);
     }
     if (shownPlan?.north_m?.length) {
@@ -214,20 +238,24 @@ export function trackLayers({ state, plan, flight, levels, windFixed }) {
 function addPhaseLegend(legend, flight) {
   const seen = new Set(flight.phase);
   for (const code of [...seen].sort((a, b) => a - b)) {
-    legend.push({ label: `flown: ${phaseLabel(flight.phases?.[code])}`, color: phaseColor(flight.phases?.[code], code) });
+    legend.push({ label: `flown: ${phaseLabel(flight.phases?.[code])}`, color: phaseColor(flight.phases?.[code], code), dash: phaseDash(flight.phases?.[code], code) });
   }
 }
 
 /** Altitude against distance to the target or against time. */
 export function altitudeLayers({ plan, flight, axis }) {
   const L = factor('length');
+  /** @type {Layer[]} */
   const layers = [];
   const shownPlan = flight?.initial_plan || plan;
   const dist = (n, e) => Array.from(n, (v, i) => Math.hypot(v, e[i]) * L);
   if (axis === 'time') {
     if (flight?.t_s?.length) {
-      layers.push({ type: 'colorline', x: flight.t_s, y: scale(flight.height_agl_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), width: 2 });
-      layers.push({ type: 'legend', items: [{ label: 'flown (colour = phase)', color: '#1f6fd1' }] });
+      layers.push({ type: 'colorline', x: flight.t_s, y: scale(flight.height_agl_m, L), codes: flight.phase, colorOf: (c) => phaseColor(flight.phases?.[c], c), dashOf: (c) => phaseDash(flight.phases?.[c], c), width: 2 });
+      /** @type {{ label: string, color: string, dash: number[] }[]} */
+      const items = [];
+      addPhaseLegend(items, flight);
+      layers.push({ type: 'legend', items });
       for (const p of flight.plans || []) layers.push({ type: 'vline', x: p.time_s, color: '#999', dash: [2, 3], width: 1 });
     }
     return { layers, xLabel: 'time since release (s)', yLabel: `height (${unitLabel('length')} AGL)` };
@@ -243,6 +271,7 @@ export function altitudeLayers({ plan, flight, axis }) {
 
 /** Bank (°) and brake (%) against time. */
 export function controlLayers({ flight }) {
+  /** @type {Layer[]} */
   const layers = [];
   if (flight?.t_s?.length) {
     layers.push({ type: 'hline', y: 0, color: '#999', width: 1 });
@@ -254,6 +283,7 @@ export function controlLayers({ flight }) {
 
 /** Altitude margin η over the flight, with the planner's thresholds. */
 export function marginLayers({ flight, plan, state }) {
+  /** @type {Layer[]} */
   const layers = [];
   if (flight?.t_s?.length) {
     layers.push({ type: 'hline', y: 0, color: '#b3261e', width: 1, label: 'η = 0' });
@@ -275,6 +305,7 @@ export function marginLayers({ flight, plan, state }) {
 export function windLayers({ levels, mode, state, groundMsl }) {
   const L = factor('length');
   const S = factor('speed');
+  /** @type {Layer[]} */
   const layers = [];
   const hs = levels.map((l) => l.h * L);
   const top = state.release.altitude_agl_m * L;
@@ -289,7 +320,7 @@ export function windLayers({ levels, mode, state, groundMsl }) {
       if (i % step === 0 || i === use.length - 1) layers.push({ type: 'text', x: l.east * S, y: l.north * S, text: `${(l.h * L).toFixed(0)}`, dx: 5, dy: -6, color: '#444' });
     });
     layers.push({ type: 'points', x: [0], y: [0], r: 3, shape: 'cross', color: '#000', include: true });
-    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')})`, title: `Hodograph (labels: ${unitLabel('length')} AGL)${msl}`, equal: true, include: [[0, 0]] };
+    return { layers, xLabel: `wind toward east (${unitLabel('speed')})`, yLabel: `toward north (${unitLabel('speed')})`, title: `Hodograph (labels: ${unitLabel('length')} AGL)${msl}`, equal: true, include: /** @type {[number, number][]} */ ([[0, 0]]) };
   }
   if (levels.length) {
     const x = mode === 'direction' ? levels.map((l) => ((l.from % 360) + 360) % 360) : levels.map((l) => l.speed * S);
@@ -341,6 +372,7 @@ export function etaColor(v, range) {
 /** Release map: η over release points, η = 0 outlined, target and current release marked. */
 export function releaseMapLayers({ map, state, plan }) {
   const L = factor('length');
+  /** @type {Layer[]} */
   const layers = [];
   if (map) {
     const n = map.resolution;
