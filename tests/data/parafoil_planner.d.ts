@@ -1472,17 +1472,35 @@ export interface ReachMapSpec {
 }
 
 /**
- * The release: where, how high and which way the canopy starts.
+ * The release: where, how high and which way the canopy starts. The point is given one way:
+ * `north_m`/`east_m`, `latitude_deg`/`longitude_deg` (with `target`), or
+ * `bearing_deg`/`distance_m` from the target ([`geo::resolve_release`] fills north/east).
  */
 export interface Release {
     /**
      * Release point north of the target, m (ground frame).
      */
-    north_m: number;
+    north_m?: number;
     /**
      * Release point east of the target, m.
      */
-    east_m: number;
+    east_m?: number;
+    /**
+     * Release point latitude, degrees north (instead of `north_m`/`east_m`; needs `target`).
+     */
+    latitude_deg?: number;
+    /**
+     * Release point longitude, degrees east.
+     */
+    longitude_deg?: number;
+    /**
+     * True bearing from the target to the release point, degrees (with `distance_m`).
+     */
+    bearing_deg?: number;
+    /**
+     * Distance from the target to the release point, m (with `bearing_deg`).
+     */
+    distance_m?: number;
     /**
      * Release height above the target's ground, m.
      */

@@ -10,7 +10,7 @@ import { phaseLabel } from './views.js';
  * @typedef {import('../../pkg/web/parafoil_planner.js').Plan} Plan
  * @typedef {import('../../pkg/web/parafoil_planner.js').Flight} Flight
  * @typedef {import('../../pkg/web/parafoil_planner.js').MarginMap} MarginMap
- * @typedef {import('../../pkg/web/parafoil_planner.js').Statistics} Statistics
+ * @typedef {import('../../pkg/web/parafoil_planner.js').CampaignResult} Statistics
  */
 
 const n0 = (v) => (Number.isFinite(v) ? v.toFixed(0) : '–');

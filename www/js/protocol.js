@@ -17,7 +17,7 @@
  * @typedef {import('../../pkg/web/parafoil_planner.js').Scenario} Scenario
  * @typedef {import('../../pkg/web/parafoil_planner.js').CampaignSpec} CampaignSpec
  * @typedef {import('../../pkg/web/parafoil_planner.js').CampaignRecords} CampaignRecords
- * @typedef {import('../../pkg/web/parafoil_planner.js').Statistics} Statistics
+ * @typedef {import('../../pkg/web/parafoil_planner.js').CampaignResult} Statistics
  * @typedef {import('../../pkg/web/parafoil_planner.js').Plan} Plan
  * @typedef {import('../../pkg/web/parafoil_planner.js').Flight} Flight
  * @typedef {import('../../pkg/web/parafoil_planner.js').MarginMap} MarginMap
