@@ -3,7 +3,8 @@
 #   cargo (release, wasm32) → wasm-bindgen (web + nodejs) → scripts/patch-glue.mjs (ParafoilError
 #   exported, glue errors as ParafoilErrors, DOM-free types) → wasm-opt -Oz (npm binaryen) →
 #   scripts/write-pkg-entries.mjs (Node init/initSync and ES-module face, inline/ with the wasm
-#   embedded) → pkg/package.json (conditional exports) + pkg/README.md (from scripts/pkg-README.md).
+#   embedded) → pkg/package.json (conditional exports) + pkg/README.md (from scripts/pkg-README.md) + the
+#   two licence files.
 # Needs scripts/setup.sh to have run (wasm-bindgen in .tools/bin, binaryen in node_modules).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,8 +26,8 @@ have=$("$WASM_BINDGEN" --version 2>/dev/null | awk '{print $2}' || true)
 version=$(awk '/^\[package\]/{p=1;next} /^\[/{p=0} p && $1=="version"{gsub(/"/,"",$3); print $3; exit}' Cargo.toml)
 [ -n "$version" ] || die "could not read the package version from Cargo.toml"
 
-log "cargo build --release --target wasm32-unknown-unknown --lib"
-cargo build --release --target wasm32-unknown-unknown --lib
+log "cargo build --release --target wasm32-unknown-unknown --lib --features ts"
+cargo build --release --target wasm32-unknown-unknown --lib --features ts
 WASM=$TARGET_DIR/wasm32-unknown-unknown/release/parafoil_planner.wasm
 [ -f "$WASM" ] || die "cargo did not produce $WASM"
 
@@ -53,20 +54,18 @@ web_wasm=$OUT/web/parafoil_planner_bg.wasm
 node_wasm=$OUT/node/parafoil_planner_bg.wasm
 # npm binaryen's wasm-opt is itself wasm (slow): the two targets' modules are usually
 # byte-identical, so optimise once and copy; otherwise optimise each.
-if cmp -s "$web_wasm" "$node_wasm"; then
-  optimise "$web_wasm" "$web_wasm.opt"
-  mv "$web_wasm.opt" "$web_wasm"
-  cp "$web_wasm" "$node_wasm"
-else
-  for f in "$web_wasm" "$node_wasm"; do
-    optimise "$f" "$f.opt"
-    mv "$f.opt" "$f"
-  done
-fi
+# One wasm file serves both builds (the Node glue reads web/'s, write-pkg-entries.mjs), so the
+# two modules must be the same: wasm-bindgen emits byte-identical ones for web and nodejs.
+cmp -s "$web_wasm" "$node_wasm" ||
+  die "wasm-bindgen's web and nodejs modules differ: the Node build can no longer share web/'s .wasm"
+optimise "$web_wasm" "$web_wasm.opt"
+mv "$web_wasm.opt" "$web_wasm"
+rm "$node_wasm"
 
 node "$ROOT/scripts/write-pkg-entries.mjs" "$OUT"
 node "$ROOT/scripts/write-pkg-json.mjs" "$OUT" "$version"
 sed "s/@VERSION@/$version/g" scripts/pkg-README.md >"$OUT/README.md"
+cp LICENSE-MIT LICENSE-APACHE "$OUT/"
 
 size=$(wc -c <"$OUT/web/parafoil_planner_bg.wasm")
 gz=$(gzip -9 -c "$OUT/web/parafoil_planner_bg.wasm" | wc -c)

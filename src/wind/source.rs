@@ -22,7 +22,8 @@ use crate::wind::sounding::{
 };
 
 /// One level of a [`WindSource::Table`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(deny_unknown_fields)]
 pub struct TableLevel {
     /// Height above ground, m.
@@ -34,7 +35,8 @@ pub struct TableLevel {
 }
 
 /// The wind input of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, tsify::Tsify)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum WindSource {
     /// A sounding in any supported text format (see [`crate::wind::sounding`]).
@@ -80,6 +82,7 @@ pub enum WindSource {
 
 /// One level as understood, for display.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ReportLevel {
     /// Height, m MSL.
     pub height_msl_m: f64,
@@ -99,6 +102,7 @@ pub struct ReportLevel {
 
 /// What [`WindSource::build`] understood.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct ParseReport {
     /// Format (`uwyo-list-html`, …, `constant`, `table`).
     pub format: String,
