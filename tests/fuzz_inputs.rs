@@ -1,3 +1,5 @@
+//! size-reason: one fuzz target per input format (eleven), all on the one shared mutation harness
+//! of this file; split per format they would each need the harness or a common module of it.
 //! Fuzz targets, one per parser (each sounding format of `src/wind/sounding/`, the format
 //! detection that routes pasted text, and the scenario JSON), as proptest properties: arbitrary
 //! bytes, plus structure-aware mutation of the real samples in tests/data (byte flips, cut,

@@ -1640,7 +1640,7 @@ export interface Opening {
 /**
  * The wind input of a scenario.
  */
-export type WindSource = { kind: "sounding"; text: string; pick?: number | null; ground_elevation_m?: number | null } | { kind: "constant"; from_deg: number; speed_ms: number; ground_elevation_m?: number | null } | { kind: "table"; levels: TableLevel[]; ground_elevation_m?: number | null };
+export type WindSource = { kind: "sounding"; text: string; pick?: number | null; ground_elevation_m?: number | null; station?: string | null; time?: string | null } | { kind: "constant"; from_deg: number; speed_ms: number; ground_elevation_m?: number | null } | { kind: "table"; levels: TableLevel[]; ground_elevation_m?: number | null };
 
 /**
  * The winds the planner uses and what the cap changed (what the wind views draw).
@@ -1993,9 +1993,10 @@ export function glidePerformance(spec: CanopySpec): GlidePerformance;
 export function marginMap(scenario: Scenario | string, spec: MarginMapSpec): MarginMap;
 
 /**
- * Parses a wind sounding or CSV; `pick` chooses a sounding of a multi-sounding page.
+ * Parses a wind sounding or CSV; `pick`, `station` and `time` choose a sounding of a
+ * multi-sounding input (an FB product's station, a forecast's hour: ISO 8601 UTC).
  */
-export function parseWind(text: string, pick?: number | null, groundElevationM?: number | null): WindReport;
+export function parseWind(text: string, pick?: number | null, groundElevationM?: number | null, station?: string | null, time?: string | null): WindReport;
 
 /**
  * Plans the drop from the release (the first plan the guidance would make).
