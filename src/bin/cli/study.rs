@@ -16,7 +16,7 @@ use super::shards::ShardSet;
 use serde::{Deserialize, Serialize};
 
 /// The format tag of a study's records file.
-pub const FORMAT: &str = "parafoil-study-records/1";
+pub const FORMAT: &str = "parafoil-study-records/2";
 
 /// Study options that shape the rows (recorded in the fingerprint).
 pub struct StudyArgs {
