@@ -212,12 +212,22 @@ pub struct WindUsed {
     pub ground_elevation_m: f64,
     /// What the cap changed (`None`: the winds are the input's).
     pub adjustment: Option<WindAdjustment>,
+    /// Set when the winds stop below the release (the top level's wind is held up to it,
+    /// [`crate::wind::coverage::release_warning`]): the one coverage warning that needs the
+    /// scenario, so [`parse_wind`]'s report cannot hold it.
+    pub release_warning: Option<String>,
 }
 
 /// [`WindUsed`] of a scenario.
 pub fn wind_used(scenario: &Scenario) -> Result<WindUsed> {
     scenario.validate()?;
-    let (wind, _, adjustment) = planning_wind(scenario)?;
+    let (wind, report, adjustment) = planning_wind(scenario)?;
+    let release_warning = if report.format == "constant" {
+        None
+    } else {
+        crate::wind::coverage::release_warning(wind.wind_heights(), scenario.release.altitude_agl_m)
+            .map(|w| w.message)
+    };
     let levels = wind
         .levels()
         .map(|l| {
@@ -235,6 +245,7 @@ pub fn wind_used(scenario: &Scenario) -> Result<WindUsed> {
         levels,
         ground_elevation_m: wind.ground_elevation(),
         adjustment,
+        release_warning,
     })
 }
 
@@ -474,6 +485,12 @@ pub fn parse_wind_chosen(text: &str, choice: WindChoice) -> Result<WindParse> {
         report,
         soundings: crate::wind::sounding::list_soundings(text).unwrap_or_default(),
     })
+}
+
+/// The soundings a pasted input holds (the stations of an FB product, the hours of a forecast,
+/// the soundings of a page): what a user chooses `station`, `time` or `pick` from.
+pub fn list_soundings(text: &str) -> Result<Vec<crate::wind::sounding::SoundingSummary>> {
+    crate::wind::sounding::list_soundings(text)
 }
 
 /// What [`parse_wind`] understood, plus the list of soundings of a multi-sounding input.

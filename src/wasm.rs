@@ -38,7 +38,7 @@ export interface WindAdjustment {
 }
 export interface WindUsed {
   levels: { height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number }[];
-  ground_elevation_m: number; adjustment: WindAdjustment | null;
+  ground_elevation_m: number; adjustment: WindAdjustment | null; release_warning: string | null;
 }
 /** A Monte Carlo campaign (generated from the Rust `CampaignDoc`, the form documents are read in). */
 export type CampaignSpec = CampaignDoc;
@@ -58,10 +58,15 @@ export interface Carp {
 export interface ReachProgress { rows_done: number; rows: number; finished: boolean }
 export interface ReachMapResult { spec: Required<ReachMapSpec>; failed_realisations: number; max_probability: number; contours: { level: number; segments: [number, number, number, number][] }[]; probability: Float64Array }
 export interface GlidePerformance { glide_angle_deg: number; sink_rate_ms: number; min_turn_radius_m: number; planning_turn_radius_m: number; altitude_per_turn_m: number }
+/** One sounding of a wind input (`listSoundings`). */
+export interface SoundingSummary {
+  index: number; station: { identifier: string | null; number: number | null; name: string | null; latitude_deg: number | null; longitude_deg: number | null; elevation_m: number | null };
+  time: string | null; level_count: number; wind_level_count: number;
+}
 export interface WindReport {
   format: string; station: Record<string, string | number | null>; time: string | null; wind_units: string | null;
   ground_elevation_m: number; level_count: number; wind_level_count: number; density_level_count: number;
-  warnings: { line: number; message: string }[]; soundings: { index: number; station: string; time: string; level_count: number }[];
+  warnings: { line: number; message: string }[]; soundings: SoundingSummary[];
   levels: { height_msl_m: number; height_agl_m: number; from_deg: number; speed_ms: number; toward_north_ms: number; toward_east_ms: number; density_kg_m3: number }[];
 }
 export interface Plan {
@@ -235,6 +240,17 @@ pub fn parse_wind(
     };
     let report = js(crate::api::parse_wind_chosen(&text, choice))?;
     to_js(&report)
+}
+
+/// The soundings of a wind input, to choose `station`, `time` or `pick` from before parsing:
+/// one entry for a single-sounding input.
+#[wasm_bindgen(js_name = listSoundings, unchecked_return_type = "SoundingSummary[]")]
+pub fn list_soundings(
+    #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+) -> Result<JsValue, JsValue> {
+    let text = js(boundary::string_arg(&text, "text"))?;
+    let list = js(api::list_soundings(&text))?;
+    to_js(&list)
 }
 
 /// The winds the planner, simulation and Monte Carlo use for this scenario (after its wind speed

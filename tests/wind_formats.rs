@@ -480,6 +480,30 @@ fn scenario_wind_document_takes_station_and_time() {
     .is_err());
 }
 
+#[test]
+fn wind_used_says_when_the_winds_stop_below_the_release() {
+    use parafoil_planner::scenario::Scenario;
+    let text = read("fb-winds-aloft-fd1us1-excerpt-251200.txt");
+    let at = |altitude: f64, wind: serde_json::Value| {
+        let doc = serde_json::json!({ "wind": wind, "release": { "north_m": -300, "east_m": 0, "altitude_agl_m": altitude, "heading_deg": 0 } });
+        parafoil_planner::api::wind_used(&Scenario::from_json(&doc.to_string()).unwrap()).unwrap()
+    };
+    let fb = serde_json::json!({ "kind": "sounding", "text": text, "station": "CAR" });
+    // CAR's top group, 39000 ft MSL, is 11696 m above its ground (the test above).
+    let used = at(12_000.0, fb.clone());
+    assert_eq!(
+        used.release_warning.as_deref(),
+        Some(
+            "the winds stop at 11696 m AGL, below the release at 12000 m AGL: above 11696 m the \
+             top level's wind is held"
+        )
+    );
+    assert_eq!(at(11_700.0, fb).release_warning, None);
+    // A constant wind has no top.
+    let constant = serde_json::json!({ "kind": "constant", "from_deg": 270, "speed_ms": 5 });
+    assert_eq!(at(12_000.0, constant).release_warning, None);
+}
+
 // ---------------------------------------------------------------------------------------------
 // A wind table typed by a pilot
 

@@ -112,3 +112,31 @@ test('the release form: old states (north/east only) keep loading; a document re
   assert.deepEqual(Object.keys(state.toScenario(polar, presets).release).sort(), ['altitude_agl_m', 'east_m', 'heading_deg', 'north_m']);
   assert.throws(() => state.fromScenario({ ...doc, release: { latitude_deg: 47, longitude_deg: 8, altitude_agl_m: 900, heading_deg: 0 } }, fresh(), presets), /scenario\.release\.latitude_deg: .*target/);
 });
+
+test('the station and time of a sounding wind survive the link and the scenario file, checked', () => {
+  // The link / localStorage: kept when the core would take them, dropped otherwise.
+  const s = state.sanitizeState({ v: 2, wind: { kind: 'sounding', text: 'FD1US1', station: ' CAR ', time: '2026-06-21 13:00Z' } }, presets);
+  assert.equal(s.wind.station, 'CAR');
+  assert.equal(s.wind.time, '2026-06-21 13:00Z');
+  for (const [station, time] of [[7, 'x'.repeat(41)], ['', null], ['CA\u0000R', ['t']]]) {
+    const bad = state.sanitizeState({ v: 2, wind: { kind: 'sounding', text: 'x', station, time } }, presets);
+    assert.equal(bad.wind.station, null, JSON.stringify(station));
+    assert.equal(bad.wind.time, null, JSON.stringify(time));
+  }
+  assert.equal(fresh().wind.station, null);
+  // The scenario document: written only when set, read back as written.
+  const doc = state.toScenario(s, presets);
+  assert.equal(doc.wind.station, 'CAR');
+  assert.equal(doc.wind.time, '2026-06-21 13:00Z');
+  const back = state.fromScenario(JSON.parse(JSON.stringify(doc)), fresh(), presets);
+  assert.deepEqual([back.wind.station, back.wind.time], ['CAR', '2026-06-21 13:00Z']);
+  assert.deepEqual(state.toScenario(back, presets).wind, doc.wind);
+  const plain = state.toScenario({ ...s, wind: { ...s.wind, station: null, time: null } }, presets);
+  assert.equal('station' in plain.wind || 'time' in plain.wind, false);
+  // A scenario file with a station the core would refuse is refused with the field named.
+  assert.throws(() => state.fromScenario({ wind: { kind: 'sounding', text: 'x', station: 42 } }, fresh(), presets), /scenario\.wind\.station/);
+  assert.throws(() => state.fromScenario({ wind: { kind: 'sounding', text: 'x', time: '' } }, fresh(), presets), /scenario\.wind\.time/);
+  // Loading a document without them clears an earlier choice.
+  const cleared = state.fromScenario({ wind: { kind: 'sounding', text: 'x' } }, s, presets);
+  assert.deepEqual([cleared.wind.station, cleared.wind.time], [null, null]);
+});

@@ -61,3 +61,33 @@ fn fb_station_and_forecast_hours() {
     );
     assert_eq!(e.path.as_deref(), Some("wind.time"));
 }
+
+#[wasm_bindgen_test]
+fn list_soundings_offers_the_stations_and_hours_to_choose_from() {
+    use parafoil_planner::wasm::list_soundings;
+    let entries = |text: &str| js_sys::Array::from(&list_soundings(s(text)).unwrap());
+    // The FD1US1 excerpt: three station lines, in the file's order.
+    let fb = entries(FB);
+    let ids: Vec<String> = fb
+        .iter()
+        .map(|e| get(&get(&e, "station"), "identifier").as_string().unwrap())
+        .collect();
+    assert_eq!(ids, ["BDL", "PSB", "CAR"]);
+    assert_eq!(get(&fb.get(2), "index").as_f64(), Some(2.0));
+    // Each entry's time chooses it in parseWind: the BUFKIT file's second hour is 05:00.
+    let buf = entries(BUFKIT);
+    assert!(buf.length() > 2, "{} forecast hours", buf.length());
+    let time = get(&buf.get(1), "time").as_string().unwrap();
+    assert_eq!(time, "2018-12-19 05:00Z");
+    let r = parse_wind(s(BUFKIT), None, None, None, Some(s(&time))).unwrap();
+    assert_eq!(get(&r, "time").as_string().as_deref(), Some(time.as_str()));
+    // Open-Meteo: one entry per hour, 13:00 among them.
+    let om = entries(OPEN_METEO);
+    assert!(om
+        .iter()
+        .any(|e| get(&e, "time").as_string().as_deref() == Some("2026-06-21 13:00Z")));
+    // Not text: a ParafoilError on the argument.
+    let e =
+        super::wasm_errors::parafoil_error(&list_soundings(JsValue::from_f64(3.0)).unwrap_err());
+    assert_eq!(e.path.as_deref(), Some("text"));
+}

@@ -25,7 +25,7 @@ import {
 } from './store.js';
 import { startCompute, pendingCompute } from './compute.js';
 import { makePlots, drawAll, drawTrack, drawAltitude, drawWind, drawRelease, computeMap } from './draw.js';
-import { showWindPanels, setWindError, parseWindNow, refreshUsedWind, parseTable, renderReport } from './wind-panel.js';
+import { showWindPanels, setWindError, parseWindNow, refreshUsedWind, parseTable, renderReport, chooseSounding } from './wind-panel.js';
 import {
   syncFinalHeading, renderReleaseGeo, checkCanopy, planNow, simulateNow, showReplay, renderSummaries,
 } from './results.js';
@@ -148,7 +148,7 @@ function wire() {
       return;
     }
     store.state.wind.text = text;
-    store.state.wind.pick = 0;
+    Object.assign(store.state.wind, { pick: 0, station: null, time: null });
     debounce('parse', 250, () => {
       parseWindNow();
       changed('wind.text');
@@ -164,7 +164,7 @@ function wire() {
     const text = await file.text();
     $textarea('wind-text').value = text;
     store.state.wind.text = text;
-    store.state.wind.pick = 0;
+    Object.assign(store.state.wind, { pick: 0, station: null, time: null });
     store.state.wind.kind = 'sounding';
     refreshRadios();
     showWindPanels();
@@ -172,7 +172,7 @@ function wire() {
     changed('wind.text');
   });
   $('wind-pick').addEventListener('change', (e) => {
-    store.state.wind.pick = Number(inputOf(e).value) || 0;
+    chooseSounding(inputOf(e).value);
     parseWindNow();
     changed('wind.pick');
   });

@@ -73,6 +73,7 @@ function warnings() {
   const windWarnings = store.state.wind.kind === 'sounding' ? store.report?.warnings || [] : [];
   for (const w of windWarnings.slice(0, 8)) out.push(`wind ${w.line ? `line ${w.line}` : 'file'}: ${w.message}`);
   if (windWarnings.length > 8) out.push(`… and ${windWarnings.length - 8} more wind warnings (parse report)`);
+  if (store.state.wind.kind !== 'constant' && store.usedWind?.release_warning) out.push(`wind: ${store.usedWind.release_warning}`);
   if (store.drop?.carp && !store.drop.carp.carp) out.push('no CARP on this run-in');
   if (store.mc?.stats && failedCount(store.mc.stats)) out.push(`${failedCount(store.mc.stats)} Monte Carlo runs failed (left out of the CEPs)`);
   if (geoReference() && groundElevation() === null) out.push('ground elevation not set: MSL heights take the ground as 0 MSL');

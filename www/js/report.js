@@ -1,8 +1,9 @@
 // @ts-check
 // The wind parse report: what a pasted or opened sounding holds (format, station, time, units,
-// ground, levels, warnings), and the picker of a multi-sounding page. Text only (textContent).
+// ground, levels, warnings). Text only (textContent). The chooser of a multi-sounding input is
+// wind-panel.js's.
 
-import { h, $, $select, replaceChildren } from './dom.js';
+import { h, $, replaceChildren } from './dom.js';
 import { showLength } from './units.js';
 
 /** "72786 · OTX · Spokane" from a station object (or a string). */
@@ -12,13 +13,11 @@ function stationText(st) {
   return [st.number, st.identifier, st.name].filter((v) => v !== null && v !== undefined && v !== '').join(' · ');
 }
 
-/** The parse report of a sounding (`report`: parseWind's answer, or null) and its sounding picker. */
-export function renderWindReport(report, pick) {
+/** The parse report of a sounding (`report`: parseWind's answer, or null). */
+export function renderWindReport(report) {
   const box = $('wind-report');
-  const pickRow = $('wind-pick-row');
   if (!report) {
     box.replaceChildren();
-    pickRow.hidden = true;
     return;
   }
   const r = report;
@@ -49,14 +48,4 @@ export function renderWindReport(report, pick) {
     if (r.warnings.length > 50) children.push(h('p', { class: 'note', text: `… and ${r.warnings.length - 50} more.` }));
   }
   replaceChildren(box, children);
-  const list = r.soundings || [];
-  pickRow.hidden = list.length < 2;
-  if (list.length > 1) {
-    const sel = $select('wind-pick');
-    replaceChildren(
-      sel,
-      list.map((x) => h('option', { value: String(x.index), text: `${x.index + 1}: ${stationText(x.station)} ${x.time || ''} (${x.level_count} levels)` })),
-    );
-    sel.value = String(pick);
-  }
 }

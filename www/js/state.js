@@ -3,6 +3,7 @@
 // and the CLI read, and its persistence in localStorage and the URL hash (versioned, size-bounded).
 
 import { resolveReleasePoint } from './geo.js';
+import { sanitizeChoice, MAX_STATION_CHARS, MAX_TIME_CHARS } from './wind-choice.js';
 
 export const STATE_VERSION = 2;
 /** Older page states still read (v1: wind cap 30 m/s and the paper's release square by default). */
@@ -131,7 +132,7 @@ export function adoptPackageDefaults(defaults) {
  *   v: number,
  *   units: { length: 'm' | 'ft', speed: 'ms' | 'kt' },
  *   canopy: { preset: string, spec: CanopySpec },
- *   wind: { kind: 'sounding' | 'constant' | 'table', text: string, pick: number, from_deg: number, speed_ms: number, levels: Level[] },
+ *   wind: { kind: 'sounding' | 'constant' | 'table', text: string, pick: number, station: string | null, time: string | null, from_deg: number, speed_ms: number, levels: Level[] },
  *   wind_speed_cap_ms: number | null,
  *   wind_speed_cap_rule: 'clip-flown' | 'scale-profile',
  *   target: { mode: 'local' | 'geo', latitude_deg: number | null, longitude_deg: number | null, elevation_m: number | null },
@@ -161,7 +162,7 @@ export function defaultState(presetSpec) {
     v: STATE_VERSION,
     units: { length: 'm', speed: 'ms' },
     canopy: { preset: 'parafoil-1', spec: /** @type {CanopySpec} */ (presetSpec ? { ...presetSpec } : null) },
-    wind: { kind: 'constant', text: '', pick: 0, from_deg: 270, speed_ms: 5, levels: [] },
+    wind: { kind: 'constant', text: '', pick: 0, station: null, time: null, from_deg: 270, speed_ms: 5, levels: [] },
     wind_speed_cap_ms: null,
     wind_speed_cap_rule: 'clip-flown',
     target: { mode: 'local', latitude_deg: null, longitude_deg: null, elevation_m: null },
@@ -235,6 +236,8 @@ export function sanitizeState(raw, presetSpecs) {
     if (['sounding', 'constant', 'table'].includes(w.kind)) s.wind.kind = w.kind;
     if (typeof w.text === 'string') s.wind.text = w.text.slice(0, MAX_TEXT_CHARS);
     if (Number.isInteger(w.pick) && w.pick >= 0) s.wind.pick = w.pick;
+    s.wind.station = sanitizeChoice(w.station, MAX_STATION_CHARS);
+    s.wind.time = sanitizeChoice(w.time, MAX_TIME_CHARS);
     if (isNum(w.from_deg)) s.wind.from_deg = w.from_deg;
     if (isNum(w.speed_ms)) s.wind.speed_ms = w.speed_ms;
     s.wind.levels = sanitizeLevels(w.levels);
@@ -369,8 +372,10 @@ export function toScenario(state, presetSpecs) {
   const w = state.wind;
   const elevation = state.target.elevation_m;
   let wind;
-  if (w.kind === 'sounding') wind = { kind: 'sounding', text: w.text, pick: w.pick, ground_elevation_m: elevation ?? null };
-  else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })), ground_elevation_m: elevation ?? null };
+  if (w.kind === 'sounding') {
+    const choice = { ...(w.station !== null ? { station: w.station } : {}), ...(w.time !== null ? { time: w.time } : {}) };
+    wind = { kind: 'sounding', text: w.text, pick: w.pick, ...choice, ground_elevation_m: elevation ?? null };
+  } else if (w.kind === 'table') wind = { kind: 'table', levels: w.levels.map((l) => ({ ...l })), ground_elevation_m: elevation ?? null };
   else wind = { kind: 'constant', from_deg: w.from_deg, speed_ms: w.speed_ms, ground_elevation_m: elevation ?? null };
   /** @type {Scenario & Record<string, unknown>} */
   const doc = { canopy, wind: /** @type {Scenario['wind']} */ (wind) };
@@ -490,6 +495,11 @@ export function fromScenario(doc, current, presetSpecs) {
       s.wind.kind = 'sounding';
       s.wind.text = w.text;
       s.wind.pick = Number.isInteger(w.pick) && w.pick >= 0 ? w.pick : 0;
+      for (const [key, max] of /** @type {const} */ ([['station', MAX_STATION_CHARS], ['time', MAX_TIME_CHARS]])) {
+        const v = w[key];
+        if (v !== undefined && v !== null && sanitizeChoice(v, max) === null) throw new Error(`scenario.wind.${key}: expected printable text of 1 to ${max} characters`);
+        s.wind[key] = v === undefined || v === null ? null : sanitizeChoice(v, max);
+      }
       if (isNum(w.ground_elevation_m)) s.target.elevation_m = w.ground_elevation_m;
     } else if (w.kind === 'constant') {
       s.wind.kind = 'constant';

@@ -33,6 +33,8 @@ import { windLevels } from './views.js';
  * @property {Map<string, CanopySpec>} presets the package's canopy presets by id
  * @property {State} state the inputs (SI)
  * @property {WindReport | null} report parse report of the current sounding
+ * @property {import('../../pkg/web/parafoil_planner.js').SoundingSummary[]} soundings the soundings of the wind input (listSoundings)
+ * @property {boolean} windAsksChoice the package asked for a station or time (a forecast product)
  * @property {WindUsed | null} usedWind the winds the planner uses (after the cap), what the views draw
  * @property {string | null} windError why the wind input cannot be used
  * @property {Plan | null} plan
@@ -55,6 +57,8 @@ import { windLevels } from './views.js';
 export const store = /** @type {Store} */ ({
   presets: new Map(),
   report: null,
+  soundings: /** @type {import('../../pkg/web/parafoil_planner.js').SoundingSummary[]} */ ([]),
+  windAsksChoice: false,
   usedWind: null,
   windError: null,
   plan: null,

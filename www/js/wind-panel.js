@@ -1,8 +1,11 @@
 // @ts-check
 // The wind input: parsing the sounding or the table into the store, the error shown beside it,
-// and the winds the planner uses (after the wind speed cap) that every view draws.
+// the chooser of a multi-sounding input (station, forecast hour, sounding of a page:
+// wind-choice.js), and the winds the planner uses (after the wind speed cap) that every view draws.
 
-import { $, $textarea } from './dom.js';
+import { h, $, $select, $textarea, replaceChildren } from './dom.js';
+import { showError, clearError } from './inputs.js';
+import { asksForChoice, chooserOptions, chosenIndex, choiceOf, stationKey } from './wind-choice.js';
 import { toScenario } from './state.js';
 import { renderWindReport } from './report.js';
 import { store, describe } from './store.js';
@@ -23,9 +26,30 @@ export function setWindError(message) {
   else ta.removeAttribute('aria-invalid');
 }
 
+/** The ground-elevation field, where an FB station outside the package's table asks for one. */
+function groundElevationError(message) {
+  const input = $('ground-elev');
+  if (message) {
+    showError(input, message);
+    input.dataset.windError = 'true';
+  } else if (input.dataset.windError) {
+    delete input.dataset.windError;
+    clearError(input);
+  }
+}
+
+/** Whether the sounding is chosen by station/time (forecast products), not by `pick` alone. */
+function choosingByName() {
+  const w = store.state.wind;
+  return store.windAsksChoice || w.station !== null || w.time !== null;
+}
+
 export function parseWindNow() {
   store.report = null;
+  store.soundings = [];
+  store.windAsksChoice = false;
   setWindError(null);
+  groundElevationError(null);
   if (store.state.wind.kind === 'table') {
     parseTable($textarea('wind-table-text').value);
     if (!store.state.wind.levels.length && !store.windError) setWindError('Table: enter at least one level (height m AGL, from °, speed m/s).');
@@ -34,11 +58,21 @@ export function parseWindNow() {
     if (!store.state.wind.text.trim()) {
       setWindError('Paste a sounding or open a file (or choose a constant wind).');
     } else {
+      const w = store.state.wind;
+      try {
+        store.soundings = store.pp.listSoundings(w.text);
+      } catch {
+        store.soundings = []; // parseWind below says why
+      }
       try {
         const elev = store.state.target.elevation_m;
-        store.report = store.pp.parseWind(store.state.wind.text, store.state.wind.pick, Number.isFinite(elev) ? elev : undefined);
+        store.report = store.pp.parseWind(w.text, w.pick, Number.isFinite(elev) ? elev : undefined, w.station ?? undefined, w.time ?? undefined);
       } catch (e) {
+        store.windAsksChoice = asksForChoice(e);
         setWindError(`Sounding: ${describe(e)}`);
+        if (e && typeof e === 'object' && 'path' in e && e.path === 'wind.ground_elevation_m') {
+          groundElevationError(`${'reason' in e ? e.reason : describe(e)} (the sounding needs the ground elevation here)`);
+        }
       }
     }
   }
@@ -62,6 +96,10 @@ export function refreshUsedWind() {
   } catch {
     store.usedWind = null; // the plan reports the error next to its input
   }
+  const top = $('wind-release-warning');
+  const warning = store.state.wind.kind === 'constant' ? null : store.usedWind?.release_warning;
+  top.hidden = !warning;
+  top.textContent = warning ? `Warning: ${warning}.` : '';
   const notice = $('wind-notice');
   const a = store.usedWind?.adjustment;
   notice.hidden = !a;
@@ -100,5 +138,42 @@ export function parseTable(text) {
 }
 
 export function renderReport() {
-  renderWindReport(store.report, store.state.wind.pick);
+  renderWindReport(store.report);
+  renderChooser();
+}
+
+/**
+ * The chooser of a multi-sounding input: hidden for one sounding; by station/time when the input
+ * asks for one (with a "Choose…" entry until then), else by index (a Wyoming month page).
+ */
+function renderChooser() {
+  const row = $('wind-pick-row');
+  const list = store.state.wind.kind === 'sounding' ? store.soundings : [];
+  row.hidden = list.length < 2;
+  $('wind-fieldset').dataset.soundings = String(list.length);
+  if (list.length < 2) return;
+  const byName = choosingByName();
+  const { label, placeholder, options } = chooserOptions(list);
+  $('wind-pick-label').textContent = byName ? label : 'Sounding on this page';
+  const w = store.state.wind;
+  const chosen = !byName
+    ? w.pick
+    : store.report
+      ? chosenIndex(list, { station: stationKey(store.report.station), time: store.report.time }, w.pick)
+      : chosenIndex(list, { station: w.station, time: w.time }, w.pick);
+  const sel = $select('wind-pick');
+  const entries = options.map((o) => h('option', { value: o.value, text: byName ? o.text : `${Number(o.value) + 1}: ${o.text}` }));
+  if (chosen === null) entries.unshift(h('option', { value: '', text: placeholder }));
+  replaceChildren(sel, entries);
+  sel.value = chosen === null ? '' : String(chosen);
+  sel.dataset.by = byName ? 'name' : 'index';
+}
+
+/** The choice of entry `value` (an index of the chooser) into the wind state. @param {string} value */
+export function chooseSounding(value) {
+  if (value === '') return;
+  const index = Number(value);
+  const w = store.state.wind;
+  if (choosingByName()) Object.assign(w, choiceOf(store.soundings, index));
+  else w.pick = index;
 }
