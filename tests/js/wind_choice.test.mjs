@@ -52,6 +52,7 @@ test('the entry a report or a state is of is found back, every choice round-trip
   assert.equal(wc.chosenIndex(fb, { station: 'car', time: null }, 0), 2, 'case-insensitive like the core');
   assert.equal(wc.chosenIndex(fb, { station: 'XYZ', time: null }, 0), null);
   assert.equal(wc.chosenIndex(fb, null, 0), null);
+  assert.equal(wc.chosenIndex(fb, { station: null, time: null }, 0), null, 'nothing chosen');
 });
 
 test('a station or time kept only as printable text the core accepts', () => {

@@ -70,14 +70,14 @@ export function choiceOf(list, index) {
 /**
  * The index of the entry chosen by `at` (the station and time of a parse report, or those the
  * state holds: a null field matches any; the station case-insensitively, as the core matches
- * it), the `pick`-th among equal ones; null when no entry matches.
+ * it), the `pick`-th among equal ones; null when no entry matches or nothing is chosen.
  * @param {Entry[]} list
  * @param {{ station: string | null, time: string | null } | null} at
  * @param {number} pick
  * @returns {number | null}
  */
 export function chosenIndex(list, at, pick) {
-  if (!at) return null;
+  if (!at || (at.station === null && at.time === null)) return null;
   const want = at.station?.toUpperCase() ?? null;
   const same = list.filter((e) => (want === null || stationKey(e.station)?.toUpperCase() === want) && (at.time === null || e.time === at.time));
   const entry = same[Math.min(pick, same.length - 1)];

@@ -66,7 +66,9 @@ export function parseWindNow() {
       }
       try {
         const elev = store.state.target.elevation_m;
-        store.report = store.pp.parseWind(w.text, w.pick, Number.isFinite(elev) ? elev : undefined, w.station ?? undefined, w.time ?? undefined);
+        // Pick 0 alone is no choice: a forecast product then asks for its station or hour.
+        const pick = w.pick > 0 || w.station !== null || w.time !== null ? w.pick : undefined;
+        store.report = store.pp.parseWind(w.text, pick, Number.isFinite(elev) ? elev : undefined, w.station ?? undefined, w.time ?? undefined);
       } catch (e) {
         store.windAsksChoice = asksForChoice(e);
         setWindError(`Sounding: ${describe(e)}`);
