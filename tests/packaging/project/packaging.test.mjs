@@ -321,6 +321,8 @@ function badCalls(pkg, scenario) {
   add('parseWind', () => pkg.parseWind('height_m_agl,from_deg,speed_ms\n0,270,abc\n'));
   add('parseWind', () => pkg.parseWind('height_m_agl,from_deg,speed_ms\n0,270,5\n', '0'));
   add('parseWind', () => pkg.parseWind('height_m_agl,from_deg,speed_ms\n0,270,5\n', 0, NaN));
+  add('listSoundings', () => pkg.listSoundings(42));
+  add('listSoundings', () => pkg.listSoundings('not a sounding'));
   for (const bad of BAD_SCENARIOS) {
     add('plan', () => pkg.plan(bad));
     add('simulate', () => pkg.simulate(bad));
