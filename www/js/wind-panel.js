@@ -60,16 +60,17 @@ export function parseWindNow() {
     } else {
       const w = store.state.wind;
       try {
-        store.soundings = store.pp.listSoundings(w.text);
-      } catch {
-        store.soundings = []; // parseWind below says why
-      }
-      try {
         const elev = store.state.target.elevation_m;
         // Pick 0 alone is no choice: a forecast product then asks for its station or hour.
         const pick = w.pick > 0 || w.station !== null || w.time !== null ? w.pick : undefined;
         store.report = store.pp.parseWind(w.text, pick, Number.isFinite(elev) ? elev : undefined, w.station ?? undefined, w.time ?? undefined);
+        store.soundings = store.report.soundings; // the report lists them: no second parse
       } catch (e) {
+        try {
+          store.soundings = store.pp.listSoundings(w.text);
+        } catch {
+          store.soundings = []; // the error below says why
+        }
         store.windAsksChoice = asksForChoice(e);
         setWindError(`Sounding: ${describe(e)}`);
         if (e && typeof e === 'object' && 'path' in e && e.path === 'wind.ground_elevation_m') {
