@@ -190,6 +190,17 @@ pub fn parse_wind(
     to_js(&report)
 }
 
+/// The soundings of a wind input, to choose `station`, `time` or `pick` from before parsing:
+/// one entry for a single-sounding input.
+#[wasm_bindgen(js_name = listSoundings, unchecked_return_type = "SoundingSummary[]")]
+pub fn list_soundings(
+    #[wasm_bindgen(unchecked_param_type = "string")] text: JsValue,
+) -> Result<JsValue, JsValue> {
+    let text = js(boundary::string_arg(&text, "text"))?;
+    let list = js(api::list_soundings(&text))?;
+    to_js(&list)
+}
+
 /// The winds the planner, simulation and Monte Carlo use for this scenario (after its wind speed
 /// cap, if any) and what the cap changed: what wind views should draw.
 #[wasm_bindgen(js_name = windUsed, unchecked_return_type = "WindUsed")]
