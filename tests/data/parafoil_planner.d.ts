@@ -1658,6 +1658,12 @@ export interface WindUsed {
      * What the cap changed (`None`: the winds are the input's).
      */
     adjustment: WindAdjustment | null;
+    /**
+     * Set when the winds stop below the release (the top level's wind is held up to it,
+     * [`crate::wind::coverage::release_warning`]): the one coverage warning that needs the
+     * scenario, so [`parse_wind`]'s report cannot hold it.
+     */
+    release_warning: string | null;
 }
 
 /**
@@ -1985,6 +1991,12 @@ export function carp(scenario: Scenario | string): Carp;
  * Validates a canopy and returns its glide performance (throws naming `canopy.<field>`).
  */
 export function glidePerformance(spec: CanopySpec): GlidePerformance;
+
+/**
+ * The soundings of a wind input, to choose `station`, `time` or `pick` from before parsing:
+ * one entry for a single-sounding input.
+ */
+export function listSoundings(text: string): SoundingSummary[];
 
 /**
  * η over a square of release points centred on the target (release altitude and heading from

@@ -204,6 +204,14 @@ export class DropPanel {
     if (carpChanged || reachKey(doc, this.#reachSpec()) !== this.reachKeyDone) {
       if (this.carp) markStale('panel-drop', true);
       this.#schedule();
+    } else if (this.busy()) {
+      // Work in flight is for other inputs than these (an edit and its undo): settle it afresh.
+      this.#schedule();
+    } else {
+      // The inputs are back to those of the results shown (a field edited and restored, or one
+      // the drop plan does not depend on): the results are current for this generation.
+      this.requestGen = this.deps.gen();
+      this.#current();
     }
   }
 
