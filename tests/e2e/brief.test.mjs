@@ -4,28 +4,17 @@
 // in print media only the brief shows. Printing itself is stubbed (headless has no dialog); the
 // print media is emulated. Waits are on states the page sets, never on timeouts.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openFreshPage, closeChecked, settled, ROOT, OUTPUT_DIR } from './helpers.mjs';
+import { pageSuite, closeChecked, settled, ROOT, OUTPUT_DIR } from './helpers.mjs';
 import { pdfText } from './pdf-text.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const suite = pageSuite();
 
 test('the drop brief: its facts, pictures and warnings; in print only the brief shows', async () => {
-  const s = await openFreshPage(browser, server.url, { width: 1280, height: 900 });
+  const s = await suite.open();
   const { page } = s;
   await page.check('#wind-kind-sounding');
   const text = fs.readFileSync(path.join(ROOT, 'tests/data/soundings/uwyo-otx-2021021112.html'), 'utf8');

@@ -6,29 +6,17 @@
 // the canvases, a drop-plan scenario file loaded; no console errors. Every wait is on a state
 // the page sets (settled, data-gen), never on a timeout.
 
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openFreshPage, closeChecked, ROOT, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
+import { pageSuite, closeChecked, ROOT, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
 
 const OUT = path.join(OUTPUT_DIR, 'drop');
 
-let server;
-let browser;
-
-before(async () => {
-  fs.mkdirSync(OUT, { recursive: true });
-  server = await serve();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-const openPage = () => openFreshPage(browser, server.url, { width: 1280, height: 900 });
+before(() => fs.mkdirSync(OUT, { recursive: true }));
+const suite = pageSuite();
+const openPage = () => suite.open();
 const done = closeChecked;
 
 const gen = (page) => page.evaluate(() => window.__parafoilTest.gen());

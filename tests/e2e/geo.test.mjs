@@ -4,27 +4,16 @@
 // track, read through the plot's data → pixel transform and layers (the test hook), not pixels.
 // Waits are on states the page sets (settled), never on timeouts.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve, launchBrowser, openFreshPage, closeChecked, settled, OUTPUT_DIR } from './helpers.mjs';
+import { pageSuite, closeChecked, settled, OUTPUT_DIR } from './helpers.mjs';
 import path from 'node:path';
 import fs from 'node:fs';
 import { toLatLon, fromLatLon } from '../../www/js/geo.js';
 
-let server;
-let browser;
+const suite = pageSuite();
 
-before(async () => {
-  server = await serve();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-const openPage = () => openFreshPage(browser, server.url, { width: 1280, height: 900 });
+const openPage = () => suite.open();
 const num = async (page, sel) => Number(await page.inputValue(sel));
 
 test('release point as lat/lon or bearing/distance: north/east follow, every form shown', async () => {

@@ -4,6 +4,7 @@ import { mkdtemp, mkdir, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 import { startServer } from '../../scripts/serve.mjs';
@@ -83,6 +84,28 @@ export async function openFreshPage(browser, url, { width = 1280, height = 800, 
 }
 
 /** Asserts that `page` logged no problem, then closes it. */
+/**
+ * One server and one browser for a test file: registers node:test's `before`/`after` for them and
+ * returns `open(url?, options?)`, a fresh page on them ([`openFreshPage`]; `url` defaults to the
+ * server's, `options` to a 1280 × 900 viewport), and `url()`, the server's address.
+ */
+export function pageSuite({ width = 1280, height = 900 } = {}) {
+  let server;
+  let browser;
+  before(async () => {
+    server = await serve();
+    browser = await launchBrowser();
+  });
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+  return {
+    open: (url = server.url, options = {}) => openFreshPage(browser, url, { width, height, ...options }),
+    url: () => server.url,
+  };
+}
+
 export async function closeChecked({ page, problems }) {
   const found = problems();
   if (found.length) throw new Error(`problems: ${found.join('\n')}`);

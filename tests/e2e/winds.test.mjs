@@ -4,27 +4,16 @@
 // outside the package's table asks for the ground elevation at that field; the coverage warnings
 // (winds stopping below the release) show in the wind panel. Waits are on states the page sets.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, launchBrowser, openFreshPage, closeChecked, settled, ROOT } from './helpers.mjs';
+import { pageSuite, closeChecked, settled, ROOT } from './helpers.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const suite = pageSuite();
 
 const sample = (name) => fs.readFileSync(path.join(ROOT, 'tests/data/wind-formats', name), 'utf8');
-const openPage = (url = server.url, keep = false) => openFreshPage(browser, url, { width: 1280, height: 900, keep });
+const openPage = (url = suite.url(), keep = false) => suite.open(url, { keep });
 
 async function paste(page, text) {
   await page.check('#wind-kind-sounding');
@@ -83,7 +72,7 @@ test('an FB product: choose a station, see its levels and a plan; the choice sur
   assert.match((await options(page)).find(([v]) => v === '2')?.[1] ?? '', /^CAR/);
   assert.equal(await page.inputValue('#wind-pick'), '2');
   await closeChecked(s);
-  const other = await openPage(server.url + hash);
+  const other = await openPage(suite.url() + hash);
   assert.match(await field(other.page, 'station'), /CAR/);
   assert.equal(await other.page.inputValue('#wind-pick'), '2');
   await planShown(other.page);
