@@ -97,6 +97,25 @@ export function showResults() {
   $('panel-track').dataset.surfaceWindMs = p ? String(p.surface_wind_ms) : '';
 }
 
+/**
+ * Simulates `scenario` in the compute worker and keeps the flight (and `replay`: which Monte Carlo
+ * run it is, or null) unless a newer request (`seq`) has superseded it; returns the answer, or
+ * null when superseded.
+ * @param {import('./protocol.js').Scenario} scenario
+ * @param {number} seq
+ * @param {{ run: number, release: import('./protocol.js').Scenario['release'] } | null} replay
+ */
+async function flyAndKeep(scenario, seq, replay) {
+  const answer = await compute('simulate', { scenario });
+  if (seq !== store.resultSeq) return null;
+  store.flight = answer.flight;
+  // Baseline guidance flies without a plan: the plan view then shows the paper planner's for
+  // comparison (the one the Plan button makes).
+  store.plan = answer.flight.initial_plan || store.plan;
+  store.replay = replay;
+  return answer;
+}
+
 export async function simulateNow() {
   disarm('plan');
   const seq = ++store.resultSeq;
@@ -111,14 +130,8 @@ export async function simulateNow() {
   status('Simulating…');
   $('panel-track').dataset.busy = 'simulate';
   try {
-    const answer = await compute('simulate', { scenario });
-    if (seq !== store.resultSeq) return;
-    const flight = answer.flight;
-    store.flight = flight;
-    // Baseline guidance flies without a plan: the plan view then shows the paper planner's for
-    // comparison (the one the Plan button makes).
-    store.plan = flight.initial_plan || store.plan;
-    store.replay = null;
+    const answer = await flyAndKeep(scenario, seq, null);
+    if (!answer) return;
     status(`Simulated in ${(answer.elapsed_ms / 1000).toFixed(2)} s.`);
   } catch (e) {
     if (seq !== store.resultSeq) return;
@@ -147,12 +160,7 @@ export async function showReplay(scenario, run) {
   const seq = ++store.resultSeq;
   status(`Simulating Monte Carlo run ${run + 1}…`);
   try {
-    const answer = await compute('simulate', { scenario });
-    if (seq !== store.resultSeq) return;
-    const flight = answer.flight;
-    store.flight = flight;
-    store.plan = flight.initial_plan || store.plan;
-    store.replay = { run, release: scenario.release };
+    if (!(await flyAndKeep(scenario, seq, { run, release: scenario.release }))) return;
     status(`Showing Monte Carlo run ${run + 1}. Plan or simulate to return to the scenario.`);
   } catch (e) {
     if (seq !== store.resultSeq) return;
