@@ -1,5 +1,5 @@
 //! Monte Carlo speed: one full closed-loop drop of Parafoil 1 from 600 m with the paper guidance
-//! (target ≤ 5 ms) and 100 drops with all the paper's dispersions on one thread through
+//! and with `adaptive` under every error (its wind-error filter busy; target ≤ 5 ms each) and 100 drops with all the paper's dispersions on one thread through
 //! `Campaign::step` (target ≤ 1 s), plus the same 100 on 2 threads (`run_parallel`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -27,6 +27,22 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             let mut law = Guidance::new(api::guidance_config(&prepared)).expect("guidance");
             fly(&setup, &mut law, &mut record).expect("flight")
+        })
+    });
+
+    // `adaptive` (every addition, the wind-error Kalman filter among them) with navigation errors,
+    // the wind error at its bound and a heavy canopy: the costliest per-cycle path.
+    let adaptive = Prepared::from_json(&SCENARIO.replace(
+        r#""guidance": "paper""#,
+        r#""guidance": "adaptive",
+  "errors": { "navigation": true, "wind_error_fraction": 0.2, "wind_error_model": "bound", "mass_factor": 1.1 }"#,
+    ))
+    .expect("adaptive scenario");
+    let adaptive_setup = api::drop_setup(&adaptive);
+    c.bench_function("adaptive_drop_p1_600m_all_errors_fly", |b| {
+        b.iter(|| {
+            let mut law = Guidance::new(api::guidance_config(&adaptive)).expect("guidance");
+            fly(&adaptive_setup, &mut law, &mut record).expect("flight")
         })
     });
 

@@ -50,7 +50,7 @@ use crate::frames::{heading_from_deg, wind_toward};
 use crate::montecarlo::{Campaign, CampaignSpec, RunFailure, RunResult};
 use crate::scenario::canopy::Preset;
 use crate::scenario::wind_source::WindSource;
-use crate::scenario::{CanopyChoice, GuidanceKind, Release, Scenario};
+use crate::scenario::{CanopyChoice, GuidanceKind, GuidanceOptions, Release, Scenario};
 use crate::sim::wind_error::WindErrorModel;
 use crate::wind::profile::{WindLevel, WindProfile};
 
@@ -333,6 +333,12 @@ pub struct ExperimentOptions {
     pub cap: WindCap,
     /// Release heights.
     pub release: ReleaseHeights,
+    /// The cases to fly, by id (`p1-wind`, ...), in table order; empty: all of [`CASES`].
+    pub cases: Vec<String>,
+    /// Switches of the paper guidance's additions applied to every cell (as the scenario's
+    /// `guidance_options`: over `paper`'s all-off or `adaptive`'s all-on; the baselines ignore
+    /// them). Empty: the guidance kinds as named. For ablations.
+    pub guidance_options: GuidanceOptions,
 }
 
 impl Default for ExperimentOptions {
@@ -344,8 +350,32 @@ impl Default for ExperimentOptions {
             wind_error: WindErrorModel::Bound,
             cap: WindCap::DropColumn,
             release: ReleaseHeights::Eta,
+            cases: Vec::new(),
+            guidance_options: GuidanceOptions::default(),
         }
     }
+}
+
+/// Parses a comma-separated list of case ids (`p1-wind,p2-all`) into the ids of [`CASES`], in
+/// the order given, each once; an unknown id is an error naming it and the known ones.
+pub fn parse_cases(list: &str) -> Result<Vec<String>> {
+    let mut out: Vec<String> = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        if !CASES.iter().any(|c| c.id == item) {
+            let known: Vec<&str> = CASES.iter().map(|c| c.id).collect();
+            return Err(invalid(
+                "--cases",
+                format!("unknown case {item:?}; known: {}", known.join(", ")),
+            ));
+        }
+        if !out.iter().any(|c| c == item) {
+            out.push(item.to_string());
+        }
+    }
+    if out.is_empty() {
+        return Err(invalid("--cases", "no case given"));
+    }
+    Ok(out)
 }
 
 /// The greatest wind speed a drop from `release_m` m AGL meets in `profile` (the levels up to that
@@ -542,11 +572,9 @@ pub fn case_campaign(
         return Err(invalid("winds", "at least one wind profile is needed"));
     }
     let winds = case_winds(case, winds, options);
-    let base = Prepared::new(case_scenario(
-        case,
-        &winds[0],
-        case.release_m(options.release),
-    ))?;
+    let mut scenario = case_scenario(case, &winds[0], case.release_m(options.release));
+    scenario.guidance_options = options.guidance_options;
+    let base = Prepared::new(scenario)?;
     Campaign::with_winds(
         base,
         case_spec(case, options, longitudinal, guidance),
@@ -574,8 +602,15 @@ pub fn run(
         return Err(invalid("guidance", "no guidance kind given"));
     }
     let mut cells = Vec::new();
-    let total = CASES.len() * MODES.len() * options.guidances.len();
-    for case in &CASES {
+    let cases: Vec<&PaperCase> = CASES
+        .iter()
+        .filter(|c| options.cases.is_empty() || options.cases.iter().any(|id| id == c.id))
+        .collect();
+    if cases.is_empty() {
+        return Err(invalid("cases", "none of the cases asked for is known"));
+    }
+    let total = cases.len() * MODES.len() * options.guidances.len();
+    for case in cases {
         for &(mode, longitudinal) in &MODES {
             for &guidance in &options.guidances {
                 let mut campaign = case_campaign(case, winds, options, longitudinal, guidance)?;

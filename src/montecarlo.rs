@@ -539,6 +539,22 @@ impl Campaign {
         }
     }
 
+    /// Flies run `run` again, as [`Campaign::step`] flew it, and leaves its flight in `record`
+    /// (truth, commands, phase, η, tracking errors): for looking at one drop of a campaign over
+    /// many winds, which [`Campaign::run_scenario`] cannot rebuild as a scenario.
+    pub fn replay(&self, run: usize, record: &mut FlightRecord) -> Result<RunResult> {
+        if run >= self.spec.runs {
+            return Err(invalid(
+                "run",
+                format!("must be below {}, got {run}", self.spec.runs),
+            ));
+        }
+        match self.run_one(run, record) {
+            (_, Some(e)) => Err(e),
+            (result, None) => Ok(result),
+        }
+    }
+
     /// Runs the shard's next `n` drops (in order) and reports progress.
     pub fn step(&mut self, n: usize) -> Progress {
         let mut record = FlightRecord::new();

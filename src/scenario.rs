@@ -279,6 +279,15 @@ pub struct GuidanceOptions {
     /// [`Additions::eta_at_planning_rate`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub eta_at_planning_rate: Option<bool>,
+    /// [`Additions::wind_error_full_horizon`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_full_horizon: Option<bool>,
+    /// [`Additions::wind_error_kalman`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_kalman: Option<bool>,
+    /// [`Additions::relaxation_nearest_heading`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relaxation_nearest_heading: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -301,6 +310,15 @@ impl GuidanceOptions {
             bank_feed_forward: pick(self.bank_feed_forward, base.bank_feed_forward),
             energy_height: pick(self.energy_height, base.energy_height),
             eta_at_planning_rate: pick(self.eta_at_planning_rate, base.eta_at_planning_rate),
+            wind_error_full_horizon: pick(
+                self.wind_error_full_horizon,
+                base.wind_error_full_horizon,
+            ),
+            wind_error_kalman: pick(self.wind_error_kalman, base.wind_error_kalman),
+            relaxation_nearest_heading: pick(
+                self.relaxation_nearest_heading,
+                base.relaxation_nearest_heading,
+            ),
         }
     }
 
@@ -316,6 +334,9 @@ impl GuidanceOptions {
             "bank_feed_forward" => &mut self.bank_feed_forward,
             "energy_height" => &mut self.energy_height,
             "eta_at_planning_rate" => &mut self.eta_at_planning_rate,
+            "wind_error_full_horizon" => &mut self.wind_error_full_horizon,
+            "wind_error_kalman" => &mut self.wind_error_kalman,
+            "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

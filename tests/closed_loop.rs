@@ -226,7 +226,17 @@ fn tracking_error_is_bounded_and_longitudinal_control_shrinks_along_track_error(
             on.plans.len(),
             off.plans.len()
         );
-        assert!(max_cross < 25.0, "seed {seed}: max cross-track {max_cross}");
+        // The bound: the replanning threshold plus what the booked wind error (issue 19's
+        // whole-descent booking, which follows the estimate no faster than V0 moves it) can add
+        // before the next plan at the 0.2 Hz rate limit. Measured: 34.4 m (seed 1), 34.2 m
+        // (seed 2); 241 m (seed 1) when the booking followed the estimate at once; under 25 m
+        // with the booking capped at τ_360's descent (`wind_error_full_horizon` off).
+        let airspeed = Preset::Parafoil1.canopy().airspeed;
+        let bound = 10.0 + airspeed / 0.2;
+        assert!(
+            max_cross < bound,
+            "seed {seed}: max cross-track {max_cross} ≥ {bound}"
+        );
         rms_on_all += rms_on;
         rms_off_all += rms_off;
     }
@@ -264,7 +274,7 @@ fn golden_flight_hash() {
 /// short of the target and flying at it at 300 m, told to land heading south (behind it). The
 /// paper's rule homes (η < 0) and overflies (338.6 m miss with the earlier rule, which tried one
 /// candidate heading once); the guidance gives the final heading up, plans a path that burns the
-/// spare height and lands on the target.
+/// spare height and keeps the target (see the test for how near, by relaxation order).
 #[test]
 fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     let mut s = scenario(
@@ -292,5 +302,19 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     assert_eq!(first.kind, "homing");
     assert!(first.altitude_margin < 0.0);
     assert!(kinds.iter().any(|k| *k != "homing"), "{kinds:?}");
-    assert!(out.miss_m < 10.0, "miss {:.1} m", out.miss_m);
+    // `adaptive` relaxes to the reachable heading nearest the required one
+    // (`relaxation_nearest_heading`): here a plan with η 0.06 that the flight cannot hold, so it
+    // lands 25.4 m off (44° off the heading), within R_min (97 m); taking the heading with most
+    // η (η 0.47), the switch off, lands 2.0 m off (60°). The experiment's cells favour the
+    // nearest heading (README, "Issue 19"); this drop is a counter-example on the miss.
+    assert!(
+        out.miss_m < p.canopy.min_turn_radius(),
+        "miss {:.1} m",
+        out.miss_m
+    );
+    let mut s = p.scenario.clone();
+    s.guidance_options.relaxation_nearest_heading = Some(false);
+    let most_eta = api::simulate(&Prepared::new(s).unwrap()).unwrap();
+    println!("with the most-η heading: miss {:.1} m", most_eta.miss_m);
+    assert!(most_eta.miss_m < 10.0, "miss {:.1} m", most_eta.miss_m);
 }

@@ -5,7 +5,7 @@
 //! draws: ignored in debug builds, run by `scripts/test.sh` in its "acceptance gates" stage with
 //! `--profile fast`.
 
-use std::path::Path;
+mod common;
 
 use parafoil_planner::experiment::{
     self, ExperimentOptions, PaperCase, ReleaseHeights, CASES, DEFAULT_GUIDANCES,
@@ -21,21 +21,7 @@ use parafoil_planner::wind::profile::WindProfile;
 const DRAWS: usize = 2000;
 
 fn soundings() -> Vec<WindProfile> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soundings");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("tests/data/soundings")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x != "md"))
-        .collect();
-    files.sort();
-    let winds: Vec<WindProfile> = files
-        .iter()
-        .flat_map(|p| {
-            parafoil_planner::scenario::wind_source::all_profiles(
-                &std::fs::read_to_string(p).unwrap(),
-            )
-        })
-        .collect();
+    let winds = common::sounding_profiles();
     assert!(winds.len() >= 30, "{} profiles", winds.len());
     winds
 }

@@ -86,12 +86,16 @@ fn every_switch_changes_the_flight_it_applies_to() {
             &format!("\"{name}\": false"),
             lateral_only,
         ));
-        // Modified Dubins' short-middle words, the heading relaxation and the stay-near winding
-        // act only in the geometries that need them (this drop has none); their own tests show
-        // them acting (below, and in `planning::hybrid`).
+        // Modified Dubins' short-middle words, the heading relaxation (and its ordering) and the
+        // stay-near winding act only in the geometries that need them (this drop has none);
+        // their own tests show them acting (below, in `planning::hybrid` and in
+        // tests/experiment_options.rs).
         if matches!(
             name,
-            "short_middle_ccc" | "final_heading_relaxation" | "stay_near_min_energy"
+            "short_middle_ccc"
+                | "final_heading_relaxation"
+                | "relaxation_nearest_heading"
+                | "stay_near_min_energy"
         ) {
             continue;
         }
@@ -268,6 +272,85 @@ fn wind_error_estimate_learns_from_ground_velocity_and_moves_the_wind_fixed_posi
     // planning start, which differs: the plans made in the last minute differ.
     assert_eq!(pa, pb);
     assert_ne!(a.plan().reference.points, b.plan().reference.points);
+}
+
+#[test]
+fn kalman_wind_error_converges_in_seconds_where_the_low_pass_takes_a_minute() {
+    // The same 3 m/s unknown northward wind error as above, the canopy turning slowly (so that
+    // the filter's airspeed factor is observable): after 10 s the three-state filter has most of
+    // it, the 60 s low-pass a sixth; after a minute both have it.
+    let truth_at = |k: usize| {
+        let heading = 0.3 + 0.01 * k as f64;
+        let (s, c) = libm::sincos(heading);
+        (
+            heading,
+            DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0) + DVec2::new(3.0, 0.0),
+        )
+    };
+    let mut kalman = with("wind_error_estimate");
+    kalman.wind_error_kalman = true;
+    let mut lk = guidance(kalman, true);
+    let mut lp = guidance(with("wind_error_estimate"), true);
+    for k in 0..600 {
+        let (heading, v) = truth_at(k);
+        let n = Navigation {
+            heading,
+            ..nav(0.1 * k as f64, v)
+        };
+        lk.update(&n);
+        lp.update(&n);
+        if k == 100 {
+            let (wk, wp) = (lk.wind_error_estimate(), lp.wind_error_estimate());
+            assert!(wk.x > 1.8 && wk.x < 3.6, "kalman at 10 s {wk}");
+            assert!(wp.x < 0.8, "low-pass at 10 s {wp}");
+        }
+    }
+    let (wk, wp) = (lk.wind_error_estimate(), lp.wind_error_estimate());
+    assert!(wk.x > 2.0 && wk.x < 3.6 && wk.y.abs() < 1.5, "{wk}");
+    assert!(wp.x > 1.0 && wp.x < 3.5, "{wp}");
+    // The low-pass has no airspeed factor.
+    assert_eq!(lp.airspeed_factor_estimate(), 0.0);
+    assert!(lk.airspeed_factor_estimate().abs() <= 0.3);
+}
+
+#[test]
+fn full_horizon_books_the_wind_error_over_the_whole_descent() {
+    // With the estimate learnt, the booking at height h: capped at τ_360's descent, it is one
+    // turn's worth at 300 m and at 200 m (both above one turn's height); over the whole descent
+    // it grows with the energy height left.
+    let truth = DVec2::new(8.5, 6.0) + DVec2::new(3.0, 0.0);
+    let mut full = with("wind_error_estimate");
+    full.wind_error_full_horizon = true;
+    for (additions, whole) in [(with("wind_error_estimate"), false), (full, true)] {
+        let mut g = guidance(additions, true);
+        for k in 0..600 {
+            g.update(&nav(0.1 * k as f64, truth));
+        }
+        let (hi, lo) = (g.wind_error_booking(300.0), g.wind_error_booking(200.0));
+        let w = g.wind_error_estimate();
+        assert!(w.length() > 0.5, "{w}");
+        // Along the estimate in both cases.
+        assert!(hi.normalize().dot(w.normalize()) > 0.999_999);
+        // Time to descend at the straight sink rate, which is faster in the thinner air aloft
+        // (V_G ∝ 1/√ρ, eq. 20): the energy height left, or one turn's height.
+        let (canopy, air) = (
+            Preset::Parafoil1.canopy(),
+            WindProfile::constant(270.0, 6.0, 0.0).unwrap(),
+        );
+        let speed = |h: f64| canopy.performance(air.density(h)).straight_airspeed;
+        let ratio = hi.length() / lo.length();
+        let expected = if whole {
+            (g.energy_height(300.0) / speed(300.0)) / (g.energy_height(200.0) / speed(200.0))
+        } else {
+            speed(200.0) / speed(300.0)
+        };
+        assert!((ratio - expected).abs() < 1e-9, "{ratio} vs {expected}");
+        assert_eq!(g.wind_error_booking(0.0), DVec2::ZERO);
+    }
+    assert_eq!(
+        guidance(Additions::PAPER, true).wind_error_booking(300.0),
+        DVec2::ZERO
+    );
 }
 
 #[test]

@@ -8,6 +8,7 @@ pub mod paper;
 pub mod select;
 pub mod tracking;
 pub mod variant;
+pub mod wind_estimate;
 
 /// What the navigation system tells the guidance each cycle (never the truth state).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

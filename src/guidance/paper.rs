@@ -37,6 +37,7 @@ use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
 use crate::guidance::variant::{Additions, PaperSettings};
+use crate::guidance::wind_estimate::{WindEstimateTuning, WindEstimator};
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
@@ -164,6 +165,13 @@ pub struct PaperGuidance {
     bank_estimate: f64,
     brake_estimate: f64,
     last_command: Command,
+    /// The wind-error filter ([`Additions::wind_error_kalman`]).
+    estimator: WindEstimator,
+    /// The estimate as booked, following the estimate at a bounded rate
+    /// ([`Additions::wind_error_full_horizon`]).
+    booked_wind_error: DVec2,
+    /// The required final heading (ground frame, radians), kept when the frame is relaxed.
+    required_heading: f64,
 }
 
 impl PaperGuidance {
@@ -201,6 +209,12 @@ impl PaperGuidance {
             bank_estimate: 0.0,
             brake_estimate: 0.0,
             last_command: Command::default(),
+            required_heading: config.final_heading,
+            booked_wind_error: DVec2::ZERO,
+            estimator: WindEstimator::new(WindEstimateTuning::for_airspeed(
+                canopy.airspeed,
+                WIND_ERROR_BOUND * canopy.airspeed,
+            )),
             brake_limits: (
                 canopy.min_brake - canopy.trim_brake,
                 canopy.max_brake - canopy.trim_brake,
@@ -266,6 +280,30 @@ impl PaperGuidance {
     /// [`Additions::wind_error_estimate`]).
     pub fn wind_error_estimate(&self) -> DVec2 {
         self.wind_error
+    }
+
+    /// What the wind-error estimate shifts the wind-fixed position by at height `h`, ground
+    /// frame, m: W̃ (as booked, following the estimate at a bounded rate, under
+    /// [`Additions::wind_error_full_horizon`], else the current estimate) times the booking
+    /// horizon (see `wind_error_horizon`); zero without [`Additions::wind_error_estimate`].
+    pub fn wind_error_booking(&self, h: f64) -> DVec2 {
+        if !self.additions.wind_error_estimate {
+            return DVec2::ZERO;
+        }
+        let h = h.max(0.0);
+        let rho = self.wind.density(h);
+        let booked = if self.additions.wind_error_full_horizon {
+            self.booked_wind_error
+        } else {
+            self.wind_error
+        };
+        booked * self.wind_error_horizon(self.energy_height_at(h, rho), rho)
+    }
+
+    /// The wind-error filter's airspeed factor s (the canopy flies at (1 + s) × nominal; zero
+    /// unless [`Additions::wind_error_kalman`]).
+    pub fn airspeed_factor_estimate(&self) -> f64 {
+        self.estimator.airspeed_factor()
     }
 
     /// Wind-fixed planning configuration of a navigation fix (Sec. IV step 1).
@@ -365,16 +403,22 @@ impl PaperGuidance {
     }
 
     /// How far ahead the wind-error estimate is booked into the wind-fixed position, s: the
-    /// time to descend the rest of the energy height at the straight sink rate, but at most the
-    /// time to descend one full turn's height τ_360. Beyond that horizon the plan still has the
-    /// lateral authority to absorb the wind error as it shows up (and the estimate will have
+    /// time to descend the rest of the energy height at the straight sink rate (eq. 30's drift
+    /// integral of a wind error that persists, [`Additions::wind_error_full_horizon`]), or else
+    /// at most the time to descend one full turn's height τ_360. Beyond that horizon, the
+    /// reading without the switch goes, the plan still has the lateral authority to absorb the wind error as it shows up (and the estimate will have
     /// changed); within it — the last turn and the final approach, where a shortfall can only be
     /// made good by brake, which into a strong headwind has none — it has to be known in advance.
     fn wind_error_horizon(&self, energy: f64, rho: f64) -> f64 {
         let k = self.planner.performance.glide_slope;
         let sink = self.canopy.straight_airspeed(rho) * k / libm::sqrt(1.0 + k * k);
         if sink > 0.0 && sink.is_finite() {
-            energy.clamp(0.0, self.planner.performance.tau_360()) / sink
+            let reach = if self.additions.wind_error_full_horizon {
+                f64::INFINITY
+            } else {
+                self.planner.performance.tau_360()
+            };
+            energy.clamp(0.0, reach) / sink
         } else {
             0.0
         }
@@ -387,7 +431,10 @@ impl PaperGuidance {
     /// correlation of the heading and track errors, short against the wind error's own drift)
     /// and bounded by [`WIND_ERROR_BOUND`] × V0. Canopy dispersions land in the estimate too, as
     /// an apparent wind along the heading: booked ahead over the horizon, that is what they
-    /// will cost along track.
+    /// will cost along track. With [`Additions::wind_error_kalman`] the same measurement feeds
+    /// the Kalman filter of [`crate::guidance::wind_estimate`] instead, which tells the airspeed
+    /// factor and the navigation's angle errors from the wind error and converges within
+    /// seconds of release.
     fn estimate_wind_error(&mut self, nav: &Navigation, perf: &Performance, rho: f64, h: f64) {
         let dt = if self.last_time.is_finite() {
             (nav.time - self.last_time).max(0.0)
@@ -415,6 +462,12 @@ impl PaperGuidance {
         let (s, co) = libm::sincos(nav.heading);
         let air = DVec2::new(co, s) * horizontal;
         let measured = nav.ground_velocity - self.wind.wind(h) - air;
+        if self.additions.wind_error_kalman {
+            self.estimator
+                .update(dt, measured, air, nav.ground_velocity);
+            self.wind_error = self.estimator.wind_error();
+            return;
+        }
         if !(measured.x.is_finite() && measured.y.is_finite()) {
             return;
         }
@@ -426,6 +479,33 @@ impl PaperGuidance {
         }
     }
 
+    /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
+    /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
+    /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
+    /// at once, the first seconds of a 1,500 m drop saw 241 m cross-track errors. So the booked
+    /// value follows the estimate only as fast as moves the booked position at the canopy's
+    /// airspeed V0: the tracking error it makes grows no faster than the canopy flies, and a
+    /// replan (10 m threshold) takes it up.
+    fn slew_booking(&mut self, time: f64, horizon: f64) {
+        let dt = if self.last_time.is_finite() {
+            (time - self.last_time).max(0.0)
+        } else {
+            0.0
+        };
+        let change = self.wind_error - self.booked_wind_error;
+        let step = if horizon > 0.0 {
+            self.canopy.airspeed * dt / horizon
+        } else {
+            f64::INFINITY
+        };
+        let size = change.length();
+        self.booked_wind_error += if size > step {
+            change * (step / size)
+        } else {
+            change
+        };
+    }
+
     /// When the plan just made is homing (η < 0: the final heading is out of reach), plans
     /// again with the final heading given up: homing arrives from the bearing anyway, and with
     /// energy to spare it would overfly the target (or, inside a turn radius of it, orbit it),
@@ -435,8 +515,9 @@ impl PaperGuidance {
     /// headings 30° apart (wind-fixed frame). Those with η ≥ 0 are planned in order of η, most
     /// first, until one gives a plan that is not homing (a margin can fall in the gap no word
     /// bridges: too much height for the direct path, too little for a loop), at most
-    /// [`RELAX_ATTEMPTS`] of them. When none does at the planning limit (80 % of ψ̇max), the
-    /// same is tried at the full turn rate: near the target the planning limit's wider circles
+    /// [`RELAX_ATTEMPTS`] of them; with [`Additions::relaxation_nearest_heading`] in order of
+    /// their angle to the required heading instead, nearest first. When none does at the
+    /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target the planning limit's wider circles
     /// can put it out of reach while the canopy can still turn onto it, and homing then
     /// overflies it. Returns the start in the adopted frame.
     fn relax_final_heading(
@@ -503,7 +584,15 @@ impl PaperGuidance {
             }
         }
         let candidates = &mut candidates[..n];
-        candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+        if self.additions.relaxation_nearest_heading {
+            // Nearest the required heading first: what the relaxation gives up is the landing
+            // into the wind, so give up as little of it as the canopy can still fly.
+            let required = self.required_heading;
+            let off = |c: &(f64, f64)| libm::fabs(crate::frames::wrap_pi(c.1 - required));
+            candidates.sort_by(|a, b| off(a).total_cmp(&off(b)).then(b.0.total_cmp(&a.0)));
+        } else {
+            candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+        }
         // Candidates that fail must not leave their solver state behind.
         let warm_start = self.planner.warm_start();
         let mut tried = 0;
@@ -558,10 +647,22 @@ impl GuidanceLaw for PaperGuidance {
         let rho = self.wind.density(h);
         let wind = self.wind.wind(h);
         let energy = self.energy_height_at(h, rho);
-        let mut wind_fixed = nav.position + self.drift_at(h);
-        if self.additions.wind_error_estimate {
-            wind_fixed += self.wind_error * self.wind_error_horizon(energy, rho);
+        let horizon = if self.additions.wind_error_estimate {
+            self.wind_error_horizon(energy, rho)
+        } else {
+            0.0
+        };
+        let slewed = self.additions.wind_error_full_horizon;
+        if slewed {
+            self.slew_booking(nav.time, horizon);
         }
+        let ground_fixed = nav.position + self.drift_at(h);
+        let booked = if slewed {
+            self.booked_wind_error
+        } else {
+            self.wind_error
+        };
+        let wind_fixed = ground_fixed + booked * horizon;
         let mut start = {
             let p = self.frame.to_planning(wind_fixed);
             Config {

@@ -46,6 +46,18 @@ pub struct Additions {
     /// η's τ_360 at the planning limit (80 % of ψ̇max) instead of eq. 65's "one full turn at
     /// maximum turn rate" (ψ̇max of Table 2).
     pub eta_at_planning_rate: bool,
+    /// With [`Additions::wind_error_estimate`]: book the estimate over the whole remaining
+    /// descent (eq. 30's drift integral for a wind error that persists), not at most τ_360's;
+    /// the booked estimate follows the estimate no faster than moves the booked position at V0.
+    pub wind_error_full_horizon: bool,
+    /// With [`Additions::wind_error_estimate`]: estimate W̃ with the Kalman filter of
+    /// [`crate::guidance::wind_estimate`] (W̃, the airspeed factor and the navigation's two angle
+    /// errors), not the 60 s low-pass.
+    pub wind_error_kalman: bool,
+    /// With [`Additions::final_heading_relaxation`]: try the reachable final headings nearest
+    /// the required one first (otherwise: most η first, which in a strong wind is often
+    /// downwind).
+    pub relaxation_nearest_heading: bool,
 }
 
 impl Additions {
@@ -60,6 +72,9 @@ impl Additions {
         bank_feed_forward: false,
         energy_height: false,
         eta_at_planning_rate: false,
+        wind_error_full_horizon: false,
+        wind_error_kalman: false,
+        relaxation_nearest_heading: false,
     };
 
     /// Ours: every addition on.
@@ -73,10 +88,13 @@ impl Additions {
         bank_feed_forward: true,
         energy_height: true,
         eta_at_planning_rate: true,
+        wind_error_full_horizon: true,
+        wind_error_kalman: true,
+        relaxation_nearest_heading: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 9] = [
+    pub const NAMES: [&'static str; 12] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -86,6 +104,9 @@ impl Additions {
         "bank_feed_forward",
         "energy_height",
         "eta_at_planning_rate",
+        "wind_error_full_horizon",
+        "wind_error_kalman",
+        "relaxation_nearest_heading",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -100,6 +121,9 @@ impl Additions {
             "bank_feed_forward" => &mut self.bank_feed_forward,
             "energy_height" => &mut self.energy_height,
             "eta_at_planning_rate" => &mut self.eta_at_planning_rate,
+            "wind_error_full_horizon" => &mut self.wind_error_full_horizon,
+            "wind_error_kalman" => &mut self.wind_error_kalman,
+            "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -28,3 +28,22 @@ pub fn sample_path(name: &str) -> PathBuf {
         .find(|p| p.is_file())
         .unwrap_or_else(|| panic!("no test sample named {name} under tests/data"))
 }
+
+/// Every profile of every file of the sounding set (`tests/data/soundings`), files in name order.
+#[allow(dead_code)]
+pub fn sounding_profiles() -> Vec<parafoil_planner::wind::profile::WindProfile> {
+    let mut files: Vec<_> = std::fs::read_dir(soundings_dir())
+        .expect("tests/data/soundings")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x != "md"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .flat_map(|p| {
+            parafoil_planner::scenario::wind_source::all_profiles(
+                &std::fs::read_to_string(p).unwrap(),
+            )
+        })
+        .collect()
+}

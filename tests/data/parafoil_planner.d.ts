@@ -1271,6 +1271,18 @@ export interface GuidanceOptions {
      * [`Additions::eta_at_planning_rate`].
      */
     eta_at_planning_rate?: boolean;
+    /**
+     * [`Additions::wind_error_full_horizon`].
+     */
+    wind_error_full_horizon?: boolean;
+    /**
+     * [`Additions::wind_error_kalman`].
+     */
+    wind_error_kalman?: boolean;
+    /**
+     * [`Additions::relaxation_nearest_heading`].
+     */
+    relaxation_nearest_heading?: boolean;
 }
 
 /**

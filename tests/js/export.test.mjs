@@ -37,8 +37,9 @@ test('path CSV: a header, one row per plan point and per flight sample, numbers 
     assert.ok(Math.abs(v - values[i]) <= 1e-9 * Math.max(1, Math.abs(values[i])), `${name}: ${v} vs ${values[i]}`);
   }
   const [lat, lon] = toLatLon(flight.north_m[i], flight.east_m[i], geo.latitude_deg, geo.longitude_deg);
-  assert.ok(Math.abs(Number(last[col.latitude_deg]) - lat) < 1e-9);
-  assert.ok(Math.abs(Number(last[col.longitude_deg]) - lon) < 1e-9);
+  // The same 10 significant digits: relative, not 1e-9° absolute (46.5° is written to 1e-8°).
+  assert.ok(Math.abs(Number(last[col.latitude_deg]) - lat) <= 1e-9 * Math.abs(lat), `latitude ${last[col.latitude_deg]} vs ${lat}`);
+  assert.ok(Math.abs(Number(last[col.longitude_deg]) - lon) <= 1e-9 * Math.abs(lon), `longitude ${last[col.longitude_deg]} vs ${lon}`);
   assert.equal(planRows[0][col.phase], plan.kind);
   assert.ok(flight.phases.includes(last[col.phase]), `phase name ${last[col.phase]}`);
   // Without a geographic target the latitude/longitude cells are empty, not 0 or NaN.

@@ -36,7 +36,7 @@ export const OPTION_FIELDS = [
 
 /** The paper guidance's additions (README, "Departures from the paper"); all on = adaptive. */
 export const ADDITION_FIELDS = [
-  { key: 'wind_error_estimate', label: 'Wind-error estimate booked ahead (60 s filter on GPS velocity)', type: 'checkbox' },
+  { key: 'wind_error_estimate', label: 'Wind-error estimate from GPS velocity, booked ahead', type: 'checkbox' },
   { key: 'periodic_replanning', label: 'Lateral-only: replan every 5 s above one turn’s height', type: 'checkbox' },
   { key: 'final_heading_relaxation', label: 'Give up the final heading instead of homing (η < 0)', type: 'checkbox' },
   { key: 'measured_cross_track_rate', label: 'Cross-track rate from GPS velocity (eq. 101, not 102)', type: 'checkbox' },
@@ -45,6 +45,9 @@ export const ADDITION_FIELDS = [
   { key: 'bank_feed_forward', label: 'Bank feed-forward (current density, τσ lead)', type: 'checkbox' },
   { key: 'energy_height', label: 'Plan in energy height, not height', type: 'checkbox' },
   { key: 'eta_at_planning_rate', label: 'η with τ360 at 80 % turn rate (eq. 65: full rate)', type: 'checkbox' },
+  { key: 'wind_error_full_horizon', label: 'Wind-error estimate booked over the whole descent (else one turn’s height)', type: 'checkbox' },
+  { key: 'wind_error_kalman', label: 'Wind-error Kalman filter with airspeed and angle errors (else a 60 s filter)', type: 'checkbox' },
+  { key: 'relaxation_nearest_heading', label: 'Giving up the final heading: the nearest reachable one first', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

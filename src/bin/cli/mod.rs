@@ -237,6 +237,14 @@ enum Command {
         /// Guidance kinds, comma-separated (as the scenario spells them).
         #[arg(long, default_value = "paper,homing,t-approach")]
         guidance: String,
+        /// Cases to fly, comma-separated (`p1-navigation`, `p1-mass`, `p1-aero`, `p1-wind`,
+        /// `p1-all`, `p2-all`); default: all six.
+        #[arg(long)]
+        cases: Option<String>,
+        /// A switch of the paper guidance's additions for every cell, over the guidance kind's
+        /// own (README "Departures from the paper"); repeatable. For ablations.
+        #[arg(long = "guidance-option", value_name = "NAME=on|off")]
+        guidance_options: Vec<String>,
         /// Wind-error reading: `bound` (|W̃| = 0.2 V0, Fig. 13) or `soft` (uniform in [0, 0.2 V0]
         /// at release, then a slow walk).
         #[arg(long, default_value = "bound")]
@@ -469,6 +477,8 @@ pub fn run() -> ExitCode {
             runs,
             seed,
             guidance,
+            cases,
+            guidance_options,
             wind_error,
             cap,
             release,
@@ -477,7 +487,11 @@ pub fn run() -> ExitCode {
             markdown,
             json_out,
         } => threads(t).and_then(|t| {
-            paper_options(runs, seed, &guidance, &wind_error, &cap, &release).and_then(|o| {
+            paper_options(runs, seed, &guidance, &wind_error, &cap, &release).and_then(|mut o| {
+                if let Some(list) = cases.as_deref() {
+                    o.cases = parafoil_planner::experiment::parse_cases(list)?;
+                }
+                sim::set_guidance_options(&mut o.guidance_options, &guidance_options)?;
                 let format = if json {
                     paper::Format::Json
                 } else if markdown {
@@ -515,6 +529,7 @@ fn paper_options(
             .map_err(|e| parafoil_planner::error::invalid("--wind-error", e.to_string()))?,
         cap: WindCap::from_id(cap)?,
         release: ReleaseHeights::from_id(release)?,
+        ..Default::default()
     })
 }
 

@@ -118,7 +118,30 @@ pub fn paper(
 
 fn header_line(r: &ExperimentReport, source: &str) -> String {
     let o = &r.options;
-    format!(
+    // The switches set over the guidance kinds' own (`--guidance-option`), as the scenario
+    // spells them; nothing when none is.
+    let switches = serde_json::to_value(o.guidance_options)
+        .ok()
+        .and_then(|v| v.as_object().cloned())
+        .filter(|m| !m.is_empty())
+        .map(|m| {
+            let set: Vec<String> = m
+                .iter()
+                .map(|(k, v)| {
+                    format!(
+                        "{k}={}",
+                        if v.as_bool() == Some(true) {
+                            "on"
+                        } else {
+                            "off"
+                        }
+                    )
+                })
+                .collect();
+            format!(" Guidance options: {}.", set.join(", "))
+        })
+        .unwrap_or_default();
+    let line = format!(
         "Paper experiment: {} drops per cell, seed {}, winds drawn from {} profiles ({source}), \
          capped at 30 m/s over the {}; wind error {}; release {}.",
         o.runs,
@@ -136,7 +159,8 @@ fn header_line(r: &ExperimentReport, source: &str) -> String {
             experiment::ReleaseHeights::Eta => "P1 360 m / P2 1000 m AGL (the paper's η ranges)",
             experiment::ReleaseHeights::Stated => "P1 600 m / P2 1200 m AGL (as stated)",
         }
-    )
+    );
+    line + &switches
 }
 
 fn max100(c: &CellReport) -> String {

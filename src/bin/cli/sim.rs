@@ -20,6 +20,14 @@ fn choose_guidance(
     if let Some(g) = guidance {
         scenario.guidance = GuidanceKind::from_id(g)?;
     }
+    set_guidance_options(&mut scenario.guidance_options, options)
+}
+
+/// Sets each `--guidance-option NAME=on|off` in `target`.
+pub fn set_guidance_options(
+    target: &mut parafoil_planner::scenario::GuidanceOptions,
+    options: &[String],
+) -> Result<(), Error> {
     for o in options {
         let bad = || Error::InvalidParameter {
             field: "--guidance-option".into(),
@@ -31,7 +39,7 @@ fn choose_guidance(
             "off" | "false" => false,
             _ => return Err(bad()),
         };
-        scenario.guidance_options.set(name, on)?;
+        target.set(name, on)?;
     }
     Ok(())
 }
