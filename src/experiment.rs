@@ -246,26 +246,38 @@ pub(crate) fn guidance_id(kind: GuidanceKind) -> String {
         .unwrap_or_else(|| format!("{kind:?}"))
 }
 
-/// Parses a comma-separated list of guidance kinds (`paper,homing,...`), each as the scenario
-/// spells it; repeated kinds are flown once.
-pub fn parse_guidances(list: &str) -> Result<Vec<GuidanceKind>> {
+/// The items of a comma-separated `list` (blanks skipped), each read by `item`, in the order
+/// given and each once; `field` names the option when the list is empty.
+fn parse_list<T: PartialEq>(
+    list: &str,
+    field: &str,
+    what: &str,
+    item: impl Fn(&str) -> Result<T>,
+) -> Result<Vec<T>> {
     let mut out = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let kind: GuidanceKind = serde_json::from_value(serde_json::Value::String(item.into()))
-            .map_err(|_| {
-                invalid(
-                    "--guidance",
-                    format!("unknown guidance {item:?} in {list:?}"),
-                )
-            })?;
-        if !out.contains(&kind) {
-            out.push(kind);
+    for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let value = item(name)?;
+        if !out.contains(&value) {
+            out.push(value);
         }
     }
     if out.is_empty() {
-        return Err(invalid("--guidance", "no guidance kind given"));
+        return Err(invalid(field, format!("no {what} given")));
     }
     Ok(out)
+}
+
+/// Parses a comma-separated list of guidance kinds (`paper,homing,...`), each as the scenario
+/// spells it; repeated kinds are flown once.
+pub fn parse_guidances(list: &str) -> Result<Vec<GuidanceKind>> {
+    parse_list(list, "--guidance", "guidance kind", |item| {
+        serde_json::from_value(serde_json::Value::String(item.into())).map_err(|_| {
+            invalid(
+                "--guidance",
+                format!("unknown guidance {item:?} in {list:?}"),
+            )
+        })
+    })
 }
 
 /// Where the experiment releases (see the module docs).
@@ -359,23 +371,16 @@ impl Default for ExperimentOptions {
 /// Parses a comma-separated list of case ids (`p1-wind,p2-all`) into the ids of [`CASES`], in
 /// the order given, each once; an unknown id is an error naming it and the known ones.
 pub fn parse_cases(list: &str) -> Result<Vec<String>> {
-    let mut out: Vec<String> = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        if !CASES.iter().any(|c| c.id == item) {
-            let known: Vec<&str> = CASES.iter().map(|c| c.id).collect();
-            return Err(invalid(
-                "--cases",
-                format!("unknown case {item:?}; known: {}", known.join(", ")),
-            ));
+    parse_list(list, "--cases", "case", |item| {
+        if CASES.iter().any(|c| c.id == item) {
+            return Ok(item.to_string());
         }
-        if !out.iter().any(|c| c == item) {
-            out.push(item.to_string());
-        }
-    }
-    if out.is_empty() {
-        return Err(invalid("--cases", "no case given"));
-    }
-    Ok(out)
+        let known: Vec<&str> = CASES.iter().map(|c| c.id).collect();
+        Err(invalid(
+            "--cases",
+            format!("unknown case {item:?}; known: {}", known.join(", ")),
+        ))
+    })
 }
 
 /// The greatest wind speed a drop from `release_m` m AGL meets in `profile` (the levels up to that

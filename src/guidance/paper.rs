@@ -292,12 +292,7 @@ impl PaperGuidance {
         }
         let h = h.max(0.0);
         let rho = self.wind.density(h);
-        let booked = if self.additions.wind_error_full_horizon {
-            self.booked_wind_error
-        } else {
-            self.wind_error
-        };
-        booked * self.wind_error_horizon(self.energy_height_at(h, rho), rho)
+        self.booked_wind_error() * self.wind_error_horizon(self.energy_height_at(h, rho), rho)
     }
 
     /// The wind-error filter's airspeed factor s (the canopy flies at (1 + s) × nominal; zero
@@ -405,10 +400,11 @@ impl PaperGuidance {
     /// How far ahead the wind-error estimate is booked into the wind-fixed position, s: the
     /// time to descend the rest of the energy height at the straight sink rate (eq. 30's drift
     /// integral of a wind error that persists, [`Additions::wind_error_full_horizon`]), or else
-    /// at most the time to descend one full turn's height τ_360. Beyond that horizon, the
-    /// reading without the switch goes, the plan still has the lateral authority to absorb the wind error as it shows up (and the estimate will have
-    /// changed); within it — the last turn and the final approach, where a shortfall can only be
-    /// made good by brake, which into a strong headwind has none — it has to be known in advance.
+    /// at most the time to descend one full turn's height τ_360. The capped reading: beyond
+    /// that horizon the plan still has the lateral authority to absorb the wind error as it
+    /// shows up (and the estimate will have changed); within it — the last turn and the final
+    /// approach, where a shortfall can only be made good by brake, which into a strong headwind
+    /// has none — it has to be known in advance.
     fn wind_error_horizon(&self, energy: f64, rho: f64) -> f64 {
         let k = self.planner.performance.glide_slope;
         let sink = self.canopy.straight_airspeed(rho) * k / libm::sqrt(1.0 + k * k);
@@ -436,11 +432,7 @@ impl PaperGuidance {
     /// factor and the navigation's angle errors from the wind error and converges within
     /// seconds of release.
     fn estimate_wind_error(&mut self, nav: &Navigation, perf: &Performance, rho: f64, h: f64) {
-        let dt = if self.last_time.is_finite() {
-            (nav.time - self.last_time).max(0.0)
-        } else {
-            0.0
-        };
+        let dt = self.since_last_estimate(nav.time);
         self.last_time = nav.time;
         if nav.ground_velocity == DVec2::ZERO || dt <= 0.0 {
             return;
@@ -479,6 +471,25 @@ impl PaperGuidance {
         }
     }
 
+    /// Seconds from the last wind-error update to `time` (0 before the first).
+    fn since_last_estimate(&self, time: f64) -> f64 {
+        if self.last_time.is_finite() {
+            (time - self.last_time).max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The wind error booked into the wind-fixed position: the slewed one under
+    /// [`Additions::wind_error_full_horizon`], else the estimate itself.
+    fn booked_wind_error(&self) -> DVec2 {
+        if self.additions.wind_error_full_horizon {
+            self.booked_wind_error
+        } else {
+            self.wind_error
+        }
+    }
+
     /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
     /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
     /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
@@ -487,11 +498,7 @@ impl PaperGuidance {
     /// airspeed V0: the tracking error it makes grows no faster than the canopy flies, and a
     /// replan (10 m threshold) takes it up.
     fn slew_booking(&mut self, time: f64, horizon: f64) {
-        let dt = if self.last_time.is_finite() {
-            (time - self.last_time).max(0.0)
-        } else {
-            0.0
-        };
+        let dt = self.since_last_estimate(time);
         let change = self.wind_error - self.booked_wind_error;
         let step = if horizon > 0.0 {
             self.canopy.airspeed * dt / horizon
@@ -517,7 +524,8 @@ impl PaperGuidance {
     /// bridges: too much height for the direct path, too little for a loop), at most
     /// [`RELAX_ATTEMPTS`] of them; with [`Additions::relaxation_nearest_heading`] in order of
     /// their angle to the required heading instead, nearest first. When none does at the
-    /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target the planning limit's wider circles
+    /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target
+    /// the planning limit's wider circles
     /// can put it out of reach while the canopy can still turn onto it, and homing then
     /// overflies it. Returns the start in the adopted frame.
     fn relax_final_heading(
@@ -652,17 +660,10 @@ impl GuidanceLaw for PaperGuidance {
         } else {
             0.0
         };
-        let slewed = self.additions.wind_error_full_horizon;
-        if slewed {
+        if self.additions.wind_error_full_horizon {
             self.slew_booking(nav.time, horizon);
         }
-        let ground_fixed = nav.position + self.drift_at(h);
-        let booked = if slewed {
-            self.booked_wind_error
-        } else {
-            self.wind_error
-        };
-        let wind_fixed = ground_fixed + booked * horizon;
+        let wind_fixed = nav.position + self.drift_at(h) + self.booked_wind_error() * horizon;
         let mut start = {
             let p = self.frame.to_planning(wind_fixed);
             Config {

@@ -127,15 +127,9 @@ fn header_line(r: &ExperimentReport, source: &str) -> String {
         .map(|m| {
             let set: Vec<String> = m
                 .iter()
-                .map(|(k, v)| {
-                    format!(
-                        "{k}={}",
-                        if v.as_bool() == Some(true) {
-                            "on"
-                        } else {
-                            "off"
-                        }
-                    )
+                .map(|(k, v)| match v.as_bool() {
+                    Some(true) => format!("{k}=on"),
+                    _ => format!("{k}=off"),
                 })
                 .collect();
             format!(" Guidance options: {}.", set.join(", "))

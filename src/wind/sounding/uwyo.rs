@@ -400,7 +400,6 @@ fn metadata_number(v: &str) -> Option<f64> {
     (x.is_finite() && x > -9000.0).then_some(x)
 }
 
-/// Splits the page into soundings and parses the one at `index`.
 /// Where sounding `index` lies in the page: its title line (if any) and the end (exclusive) of
 /// the station-information lines after its table.
 fn extent(lines: &[(usize, &str)], blocks: &[Block], index: usize) -> (Option<usize>, usize) {
@@ -451,6 +450,7 @@ pub(super) fn lines_of_sounding(text: &str, pick: usize) -> Result<Option<Vec<us
     ))
 }
 
+/// Parses sounding `index` of the page's blocks.
 fn parse_block(
     lines: &[(usize, &str)],
     blocks: &[Block],
