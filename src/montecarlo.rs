@@ -49,6 +49,11 @@ pub struct RunResult {
     /// Touchdown sink speed, m/s.
     #[serde(alias = "touchdown_vertical_ms")]
     pub touchdown_vertical_mps: f64,
+    /// Travel of the bank command over the flight, degrees (the control effort a miss does not
+    /// show; `sim::drop::DropOutcome::bank_travel`).
+    pub bank_travel_deg: f64,
+    /// Travel of the brake command over the flight, fractions of full brake.
+    pub brake_travel: f64,
     /// Altitude margin at release (a priori wind, nominal canopy).
     pub release_margin: f64,
     /// Index of the wind profile used (into the campaign's set).
@@ -336,6 +341,8 @@ impl Campaign {
                     ("heading_error_deg", r.heading_error_deg),
                     ("touchdown_horizontal_mps", r.touchdown_horizontal_mps),
                     ("touchdown_vertical_mps", r.touchdown_vertical_mps),
+                    ("bank_travel_deg", r.bank_travel_deg),
+                    ("brake_travel", r.brake_travel),
                 ] {
                     if !value.is_finite() {
                         return Err(invalid(
@@ -480,6 +487,8 @@ impl Campaign {
             heading_error_deg: f64::NAN,
             touchdown_horizontal_mps: f64::NAN,
             touchdown_vertical_mps: f64::NAN,
+            bank_travel_deg: f64::NAN,
+            brake_travel: f64::NAN,
             release_margin: f64::NAN,
             wind_index: draw.wind_index,
             failed: true,
@@ -532,6 +541,8 @@ impl Campaign {
                     rad_to_deg(libm::fabs(wrap_pi(outcome.final_heading - final_heading)));
                 result.touchdown_horizontal_mps = outcome.touchdown_ground_speed;
                 result.touchdown_vertical_mps = outcome.touchdown_vertical_speed;
+                result.bank_travel_deg = rad_to_deg(outcome.bank_travel);
+                result.brake_travel = outcome.brake_travel;
                 result.failed = false;
                 (result, None)
             }

@@ -353,3 +353,58 @@ fn bad_inputs_are_named() {
     let e = fly(&base, &mut Hold(nan), &mut record).unwrap_err();
     assert!(e.to_string().contains("non-finite-command"), "{e}");
 }
+
+/// A law that alternates between two commands, cycle by cycle.
+struct Alternate(Command, Command, usize);
+
+impl GuidanceLaw for Alternate {
+    fn update(&mut self, _nav: &Navigation) -> Command {
+        self.2 += 1;
+        if self.2 % 2 == 1 {
+            self.0
+        } else {
+            self.1
+        }
+    }
+    fn status(&self) -> GuidanceStatus {
+        Hold(self.0).status()
+    }
+}
+
+#[test]
+fn control_travel_sums_the_commands_changes() {
+    let setup = p1_setup(WindProfile::calm(), DVec2::ZERO, 0.0);
+    let mut record = FlightRecord::new();
+    // A held command moves the controls once, at release: from wings level and no brake.
+    let hold = Command {
+        bank: 0.2,
+        longitudinal: 0.1,
+    };
+    let held = fly(&setup, &mut Hold(hold), &mut record).unwrap();
+    assert_eq!(held.bank_travel, 0.2);
+    assert_eq!(held.brake_travel, 0.1);
+    // Alternating every cycle, it moves by the difference each cycle after the first.
+    let other = Command {
+        bank: -0.1,
+        longitudinal: 0.0,
+    };
+    let out = fly(&setup, &mut Alternate(hold, other, 0), &mut record).unwrap();
+    let changes = (out.guidance_cycles - 1) as f64;
+    assert!((out.bank_travel - (0.2 + 0.3 * changes)).abs() < 1e-9 * changes);
+    assert!((out.brake_travel - (0.1 + 0.1 * changes)).abs() < 1e-9 * changes);
+    // What counts is what the actuators get: clamped commands, and no brake without
+    // longitudinal control.
+    let mut lateral = setup.clone();
+    lateral.longitudinal_control = false;
+    let wild = Command {
+        bank: 10.0,
+        longitudinal: 5.0,
+    };
+    let clamped = fly(&lateral, &mut Hold(wild), &mut record).unwrap();
+    assert!(
+        clamped.bank_travel < core::f64::consts::FRAC_PI_2,
+        "{}",
+        clamped.bank_travel
+    );
+    assert_eq!(clamped.brake_travel, 0.0);
+}

@@ -70,6 +70,11 @@ pub struct FlightOutput {
     pub touchdown_vertical_mps: f64,
     /// Flight time, s.
     pub flight_time_s: f64,
+    /// Travel of the bank command over the flight, degrees (sum of its cycle-to-cycle changes:
+    /// how much the steering winch moved).
+    pub bank_travel_deg: f64,
+    /// Travel of the brake command over the flight, fractions of full brake.
+    pub brake_travel: f64,
     /// Deterministic hash of the flight (hex), for reproducibility checks.
     pub hash: String,
     /// Names of the phase codes in `phase`.
@@ -304,6 +309,8 @@ pub fn simulate(prepared: &Prepared) -> Result<FlightOutput> {
         touchdown_horizontal_mps: outcome.touchdown_ground_speed,
         touchdown_vertical_mps: outcome.touchdown_vertical_speed,
         flight_time_s: outcome.flight_time,
+        bank_travel_deg: rad_to_deg(outcome.bank_travel),
+        brake_travel: outcome.brake_travel,
         hash: format!("{:016x}", flight_hash(&record, &outcome)),
         phases: PHASE_NAMES.to_vec(),
         initial_plan,

@@ -223,6 +223,11 @@ pub struct CellStatistics {
     pub touchdown_horizontal_mps: Summary,
     /// Touchdown sink speed, m/s.
     pub touchdown_vertical_mps: Summary,
+    /// Travel of the bank command per drop, degrees (control effort: a lower miss bought with a
+    /// winch that never rests shows here).
+    pub bank_travel_deg: Summary,
+    /// Travel of the brake command per drop, fractions of full brake.
+    pub brake_travel: Summary,
     /// η at release, over every run (landed or not).
     pub release_eta: ReleaseMargins,
 }
@@ -275,6 +280,8 @@ impl CellStatistics {
             touchdown_vertical_mps: Summary::of(
                 landed.iter().map(|r| r.touchdown_vertical_mps).collect(),
             ),
+            bank_travel_deg: Summary::of(landed.iter().map(|r| r.bank_travel_deg).collect()),
+            brake_travel: Summary::of(landed.iter().map(|r| r.brake_travel).collect()),
             release_eta: ReleaseMargins {
                 min: etas.first().copied().unwrap_or(f64::NAN),
                 p01: quantile(&etas, 0.01),
@@ -304,6 +311,8 @@ mod tests {
             heading_error_deg: 0.0,
             touchdown_horizontal_mps: 5.0,
             touchdown_vertical_mps: 4.0,
+            bank_travel_deg: 90.0,
+            brake_travel: 0.5,
             release_margin: 2.0,
             wind_index: 0,
             failed: false,

@@ -46,6 +46,10 @@ pub struct Statistics {
     pub touchdown_horizontal_mean_mps: f64,
     /// Mean touchdown sink speed, m/s.
     pub touchdown_vertical_mean_mps: f64,
+    /// Mean travel of the bank command per drop, degrees (control effort).
+    pub bank_travel_mean_deg: f64,
+    /// Mean travel of the brake command per drop, fractions of full brake.
+    pub brake_travel_mean: f64,
     /// Mean landing point (north, east), m.
     pub mean_landing_m: [f64; 2],
     /// Landing covariance [nn, ne, ee], m².
@@ -112,6 +116,8 @@ impl Statistics {
                 .fold(0.0, f64::max),
             touchdown_horizontal_mean_mps: mean(&|r| r.touchdown_horizontal_mps),
             touchdown_vertical_mean_mps: mean(&|r| r.touchdown_vertical_mps),
+            bank_travel_mean_deg: mean(&|r| r.bank_travel_deg),
+            brake_travel_mean: mean(&|r| r.brake_travel),
             mean_landing_m: [mn, me],
             landing_covariance_m2: [
                 cov(&|r| (r.north_m - mn) * (r.north_m - mn)),

@@ -257,6 +257,14 @@ pub struct DropOutcome {
     pub steps: usize,
     /// Guidance cycles run.
     pub guidance_cycles: usize,
+    /// Travel of the bank command over the flight, radians: the sum of its changes from cycle
+    /// to cycle (as clamped to the canopy's limits), from wings level at release. With
+    /// [`DropOutcome::brake_travel`], the control effort a miss distance does not show: how
+    /// much the winches move (the paper's reason for minimum control energy).
+    pub bank_travel: f64,
+    /// Travel of the brake increment command over the flight (fractions of full brake, as
+    /// clamped), from none at release; zero without longitudinal control.
+    pub brake_travel: f64,
 }
 
 /// What the flown altitude band allows (module docs): the flight-time limit and the limits of
@@ -440,6 +448,11 @@ pub fn fly(
     );
     let mut steps = 0usize;
     let mut cycle = 0usize;
+    let mut last_controls = Controls {
+        bank: 0.0,
+        brake_increment: 0.0,
+    };
+    let (mut bank_travel, mut brake_travel) = (0.0, 0.0);
     loop {
         let t = cycle as f64 * period;
         if t > bound {
@@ -476,6 +489,9 @@ pub fn fly(
                 0.0
             },
         });
+        bank_travel += libm::fabs(controls.bank - last_controls.bank);
+        brake_travel += libm::fabs(controls.brake_increment - last_controls.brake_increment);
+        last_controls = controls;
         cycle += 1;
         for j in 0..substeps {
             let ts = t + j as f64 * dt;
@@ -501,6 +517,8 @@ pub fn fly(
                     flight_time: t_td,
                     steps,
                     guidance_cycles: cycle,
+                    bank_travel,
+                    brake_travel,
                 });
             }
             state = next;
@@ -542,6 +560,8 @@ pub fn flight_hash(record: &FlightRecord, outcome: &DropOutcome) -> u64 {
         outcome.touchdown_ground_speed,
         outcome.touchdown_vertical_speed,
         outcome.flight_time,
+        outcome.bank_travel,
+        outcome.brake_travel,
     ] {
         eat(x.to_bits());
     }

@@ -547,6 +547,15 @@ export interface Flight {
      */
     flight_time_s: number;
     /**
+     * Travel of the bank command over the flight, degrees (sum of its cycle-to-cycle changes:
+     * how much the steering winch moved).
+     */
+    bank_travel_deg: number;
+    /**
+     * Travel of the brake command over the flight, fractions of full brake.
+     */
+    brake_travel: number;
+    /**
      * Deterministic hash of the flight (hex), for reproducibility checks.
      */
     hash: string;
@@ -909,6 +918,14 @@ export interface Statistics {
      */
     touchdown_vertical_mean_mps: number;
     /**
+     * Mean travel of the bank command per drop, degrees (control effort).
+     */
+    bank_travel_mean_deg: number;
+    /**
+     * Mean travel of the brake command per drop, fractions of full brake.
+     */
+    brake_travel_mean: number;
+    /**
      * Mean landing point (north, east), m.
      */
     mean_landing_m: [number, number];
@@ -959,6 +976,15 @@ export interface RunResult {
      * Touchdown sink speed, m/s.
      */
     touchdown_vertical_mps: number;
+    /**
+     * Travel of the bank command over the flight, degrees (the control effort a miss does not
+     * show; `sim::drop::DropOutcome::bank_travel`).
+     */
+    bank_travel_deg: number;
+    /**
+     * Travel of the brake command over the flight, fractions of full brake.
+     */
+    brake_travel: number;
     /**
      * Altitude margin at release (a priori wind, nominal canopy).
      */

@@ -426,6 +426,7 @@ export class MonteCarloPanel {
       ['R_min', len(s.rmin_m)],
       ['Touchdown horizontal, mean', speed(s.touchdown_horizontal_mean_mps)],
       ['Touchdown vertical, mean', speed(s.touchdown_vertical_mean_mps)],
+      ['Control travel per drop, mean', `bank ${degs(s.bank_travel_mean_deg)}, brake ${Number.isFinite(s.brake_travel_mean) ? s.brake_travel_mean.toFixed(2) : '–'} of full`],
       ['Mean landing (north, east)', `${len(s.mean_landing_m[0])}, ${len(s.mean_landing_m[1])}`],
     ];
     replaceChildren(

@@ -211,6 +211,7 @@ export function renderSummaries() {
       ['Heading error', `${fmt(store.flight.heading_error_deg, 1)}° (flown ${fmt(store.flight.final_heading_deg, 0)}°, required ${fmt(store.flight.required_heading_deg, 0)}°)`],
       ['Touchdown', `${showSpeed(store.flight.touchdown_horizontal_mps)} horizontal, ${showSpeed(store.flight.touchdown_vertical_mps)} vertical`],
       ['Flight time', `${fmt(store.flight.flight_time_s, 1)} s`],
+      ['Control travel', `bank ${fmt(store.flight.bank_travel_deg, 0)}°, brake ${fmt(store.flight.brake_travel, 2)} of full`],
     ]);
   } else replaceChildren($('flight-summary'));
   syncFinalHeading();

@@ -176,7 +176,7 @@ fn published(c: &CellReport) -> String {
 /// Columns: (header, width, value).
 type Column = (&'static str, usize, fn(&CellReport) -> String);
 
-const COLUMNS: [Column; 13] = [
+const COLUMNS: [Column; 14] = [
     ("mean", 7, |c| format!("{:.2}", c.statistics.miss_m.mean)),
     ("median", 7, |c| {
         format!("{:.2}", c.statistics.miss_m.median)
@@ -213,6 +213,12 @@ const COLUMNS: [Column; 13] = [
         format!(
             "{:.1}/{:.1}",
             c.statistics.touchdown_horizontal_mps.mean, c.statistics.touchdown_vertical_mps.mean
+        )
+    }),
+    ("travel bank°/brake", 18, |c| {
+        format!(
+            "{:.0}/{:.2}",
+            c.statistics.bank_travel_deg.mean, c.statistics.brake_travel.mean
         )
     }),
     ("fail", 4, |c| c.statistics.failed.to_string()),
@@ -275,6 +281,8 @@ max/100: median and 5–95 % interval of the largest miss in each block of 100 r
 maxima are of 100 drops). out R/2R: landings outside R_min / 2 R_min. hdg: |final heading − \
 into-wind heading|, share above 30°. along/cross: landing in the landing-heading frame (along > 0 \
 long, cross > 0 right), mean and 90th percentile of |·|. td: mean touchdown ground / sink speed. \
+travel: mean travel of the bank command (degrees) and of the brake command (fractions of full \
+brake) per drop, the sum of the commands' changes cycle to cycle (control effort). \
 η: altitude margin at release, min–max over all runs. Paper: mean/max miss of its 100 drops \
 (landings outside R_min/2 R_min where the text gives them).";
 

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use super::sim::{build_campaign, print_report, CampaignArgs};
 
 /// The format tag of a records file.
-pub const FORMAT: &str = "parafoil-montecarlo-records/1";
+pub const FORMAT: &str = "parafoil-montecarlo-records/2";
 
 /// Largest records file read: 100,000 runs at ~350 bytes each, and the scenario, with room.
 const MAX_RECORDS_BYTES: usize = 64 << 20;
@@ -69,6 +69,10 @@ struct FileRun {
     #[serde(with = "exact")]
     touchdown_vertical_mps: f64,
     #[serde(with = "exact")]
+    bank_travel_deg: f64,
+    #[serde(with = "exact")]
+    brake_travel: f64,
+    #[serde(with = "exact")]
     release_margin: f64,
     wind_index: usize,
     failed: bool,
@@ -85,6 +89,8 @@ impl From<&RunResult> for FileRun {
             heading_error_deg: r.heading_error_deg,
             touchdown_horizontal_mps: r.touchdown_horizontal_mps,
             touchdown_vertical_mps: r.touchdown_vertical_mps,
+            bank_travel_deg: r.bank_travel_deg,
+            brake_travel: r.brake_travel,
             release_margin: r.release_margin,
             wind_index: r.wind_index,
             failed: r.failed,
@@ -103,6 +109,8 @@ impl From<&FileRun> for RunResult {
             heading_error_deg: r.heading_error_deg,
             touchdown_horizontal_mps: r.touchdown_horizontal_mps,
             touchdown_vertical_mps: r.touchdown_vertical_mps,
+            bank_travel_deg: r.bank_travel_deg,
+            brake_travel: r.brake_travel,
             release_margin: r.release_margin,
             wind_index: r.wind_index,
             failed: r.failed,
