@@ -288,6 +288,9 @@ pub struct GuidanceOptions {
     /// [`Additions::relaxation_nearest_heading`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relaxation_nearest_heading: Option<bool>,
+    /// [`Additions::wind_error_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_gate: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -319,6 +322,7 @@ impl GuidanceOptions {
                 self.relaxation_nearest_heading,
                 base.relaxation_nearest_heading,
             ),
+            wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
         }
     }
 
@@ -337,6 +341,7 @@ impl GuidanceOptions {
             "wind_error_full_horizon" => &mut self.wind_error_full_horizon,
             "wind_error_kalman" => &mut self.wind_error_kalman,
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
+            "wind_error_gate" => &mut self.wind_error_gate,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

@@ -296,16 +296,21 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     assert_finite(&out);
     let kinds: Vec<&str> = out.plans.iter().map(|p| p.kind).collect();
     println!(
-        "P2 300 m short at 300 m, final heading south: first plan {} (η {:.2}), plans {kinds:?}, miss {:.1} m",
-        first.kind, first.altitude_margin, out.miss_m
+        "P2 300 m short at 300 m, final heading south: first plan {} (η {:.2}), plans {kinds:?} (η {:?}), miss {:.1} m, {:.0}° off",
+        first.kind,
+        first.altitude_margin,
+        out.plans.iter().map(|p| p.altitude_margin).collect::<Vec<_>>(),
+        out.miss_m,
+        out.heading_error_deg
     );
     assert_eq!(first.kind, "homing");
     assert!(first.altitude_margin < 0.0);
     assert!(kinds.iter().any(|k| *k != "homing"), "{kinds:?}");
     // `adaptive` relaxes to the reachable heading nearest the required one
     // (`relaxation_nearest_heading`): here a plan with η 0.06 that the flight cannot hold, so it
-    // lands 25.4 m off (44° off the heading), within R_min (97 m); taking the heading with most
-    // η (η 0.47), the switch off, lands 2.0 m off (60°). The experiment's cells favour the
+    // lands 24.9 m off (44° off the heading), within R_min (97 m); taking the heading with most
+    // η (η 0.47), the switch off, lands 8.4 m off (50°; 2.0 m and 60° before session 9's
+    // minimum-control-energy grid change). The experiment's cells favour the
     // nearest heading (README, "Issue 19"); this drop is a counter-example on the miss.
     assert!(
         out.miss_m < p.canopy.min_turn_radius(),
@@ -315,6 +320,15 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     let mut s = p.scenario.clone();
     s.guidance_options.relaxation_nearest_heading = Some(false);
     let most_eta = api::simulate(&Prepared::new(s).unwrap()).unwrap();
-    println!("with the most-η heading: miss {:.1} m", most_eta.miss_m);
+    println!(
+        "with the most-η heading: miss {:.1} m, {:.0}° off, plans η {:?}",
+        most_eta.miss_m,
+        most_eta.heading_error_deg,
+        most_eta
+            .plans
+            .iter()
+            .map(|p| p.altitude_margin)
+            .collect::<Vec<_>>()
+    );
     assert!(most_eta.miss_m < 10.0, "miss {:.1} m", most_eta.miss_m);
 }

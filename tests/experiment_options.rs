@@ -135,28 +135,40 @@ fn replay_flies_a_run_as_the_campaign_flew_it() {
     assert!(e.contains("run") && e.contains("below 3"), "{e}");
 }
 
+/// The experiment's cell `case` (1,000 drops, seed 1, `adaptive`) with the switch `switch` set to
+/// `on`.
+fn seed_1_cell(
+    winds: &[parafoil_planner::wind::profile::WindProfile],
+    case: &str,
+    longitudinal: bool,
+    switch: &str,
+    on: bool,
+) -> parafoil_planner::montecarlo::Campaign {
+    let mut switches = GuidanceOptions::default();
+    switches.set(switch, on).unwrap();
+    let o = ExperimentOptions {
+        runs: 1000,
+        seed: 1,
+        guidance_options: switches,
+        ..Default::default()
+    };
+    let case = CASES.iter().find(|c| c.id == case).unwrap();
+    experiment::case_campaign(case, winds, &o, longitudinal, GuidanceKind::Adaptive).unwrap()
+}
+
 #[test]
 fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
-    // Three drops of the experiment (p1-all, lateral + longitudinal, seed 1) in which the heading
-    // relaxation, taking the candidate with the most η, lands them 116–178° off the required
-    // heading at 12.8–17.7 m/s over the ground; taking the reachable heading nearest the required
-    // one lands them 27–80° off at 3.9–10.2 m/s, all within 5 m of the target (0.3–3.6 m before).
+    // The two drops of the experiment (p1-all, lateral + longitudinal, seed 1, 1,000 drops) in
+    // which the heading relaxation, taking the candidate with the most η, lands them 115–116° off
+    // the required heading at 12.8–15.3 m/s over the ground, and taking the reachable heading
+    // nearest the required one lands them 45–46° off at 5.2–8.7 m/s, within 5 m of the target
+    // (0.6 and 12.7 m before). (Three such drops before session 9's minimum-control-energy grid
+    // change and `wind_error_gate`; the two others now land within 90° either way.)
     let winds = common::sounding_profiles();
-    let case = CASES.iter().find(|c| c.id == "p1-all").unwrap();
-    let campaign = |switch: bool| {
-        let mut switches = GuidanceOptions::default();
-        switches.set("relaxation_nearest_heading", switch).unwrap();
-        let o = ExperimentOptions {
-            runs: 1000,
-            seed: 1,
-            guidance_options: switches,
-            ..Default::default()
-        };
-        experiment::case_campaign(case, &winds, &o, true, GuidanceKind::Adaptive).unwrap()
-    };
+    let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "relaxation_nearest_heading", on);
     let (off, on) = (campaign(false), campaign(true));
     let mut record = FlightRecord::new();
-    for run in [237, 491, 726] {
+    for run in [237, 500] {
         let a = off.replay(run, &mut record).unwrap();
         let b = on.replay(run, &mut record).unwrap();
         println!(
@@ -172,5 +184,38 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
         assert!(b.heading_error_deg < 90.0, "run {run}: {b:?}");
         assert!(b.touchdown_horizontal_mps < a.touchdown_horizontal_mps);
         assert!(b.miss_m < 5.0, "run {run}: {b:?}");
+    }
+}
+
+#[test]
+fn wind_error_gate_keeps_navigation_noise_out_of_the_plan() {
+    // p1-navigation has no wind error: what the filter finds is the navigation's noise, which
+    // booked over the whole descent moves the plan for nothing. Over the first 200 drops of the
+    // experiment (seed 1) the gate takes the mean miss from 1.65 to 1.39 m (lateral +
+    // longitudinal) and from 3.63 to 2.97 m (lateral only). (With a wind error at the bound it
+    // books in full: p1-wind's 1,000 drops move by 0.02 m either way, README "Issue 19".)
+    let winds = common::sounding_profiles();
+    for longitudinal in [true, false] {
+        let mean_miss = |gate: bool| {
+            let mut c = seed_1_cell(
+                &winds,
+                "p1-navigation",
+                longitudinal,
+                "wind_error_gate",
+                gate,
+            );
+            c.step(200);
+            let landed: Vec<f64> = c
+                .results()
+                .iter()
+                .filter(|r| !r.failed)
+                .map(|r| r.miss_m)
+                .collect();
+            assert_eq!(landed.len(), 200);
+            landed.iter().sum::<f64>() / 200.0
+        };
+        let (on, off) = (mean_miss(true), mean_miss(false));
+        println!("longitudinal {longitudinal}: gate {on:.3} m, without {off:.3} m");
+        assert!(on < 0.9 * off, "longitudinal {longitudinal}: {on} vs {off}");
     }
 }

@@ -354,6 +354,50 @@ fn full_horizon_books_the_wind_error_over_the_whole_descent() {
 }
 
 #[test]
+fn wind_error_gate_books_an_estimate_within_two_sigma_in_part_and_a_larger_one_in_full() {
+    // Navigation noise read as wind (a 0.15 m/s residual) and a wind error at the paper's
+    // bound (0.2 V0 ≈ 1.7 m/s): the gate books the first in proportion |W̃| / 2σ, the second
+    // as the ungated filter does.
+    let (s, c) = libm::sincos(0.3);
+    let base = DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0);
+    for (error, gated_in_full) in [(0.15, false), (1.7, true)] {
+        let mut open = with("wind_error_estimate");
+        open.wind_error_kalman = true;
+        open.wind_error_full_horizon = true;
+        let mut gated = open;
+        gated.wind_error_gate = true;
+        let (mut g, mut o) = (guidance(gated, true), guidance(open, true));
+        // A cycle books what the previous cycle estimated: keep the estimates before the last.
+        let (mut w, mut sigma, mut w_open) = (DVec2::ZERO, 0.0, DVec2::ZERO);
+        for k in 0..600 {
+            (w, sigma, w_open) = (
+                g.wind_error_estimate(),
+                g.wind_error_sigma(),
+                o.wind_error_estimate(),
+            );
+            let n = nav(0.1 * k as f64, base + DVec2::new(error, 0.0));
+            g.update(&n);
+            o.update(&n);
+        }
+        // The gate acts on what is booked, not on the estimate; the booking horizon is the
+        // same function of height in both (the ungated booking is its estimate × horizon).
+        let (booked, open_booked) = (g.wind_error_booking(200.0), o.wind_error_booking(200.0));
+        let horizon = open_booked.length() / w_open.length();
+        assert!(horizon > 10.0 && sigma > 0.0, "{horizon} s, σ {sigma}");
+        assert!(booked.normalize().dot(w.normalize()) > 0.999_999);
+        let share = booked.length() / horizon / w.length();
+        let expected = if gated_in_full {
+            assert!(w.length() > 2.0 * sigma, "{w} vs σ {sigma}");
+            1.0
+        } else {
+            assert!(w.length() < 2.0 * sigma, "{w} vs σ {sigma}");
+            w.length() / (2.0 * sigma)
+        };
+        assert!((share - expected).abs() < 1e-9, "{share} vs {expected}");
+    }
+}
+
+#[test]
 fn eq_101_reads_the_ground_velocity_and_eq_102_does_not() {
     let v1 = DVec2::new(8.0, 8.0);
     let v2 = DVec2::new(8.0, 4.0);

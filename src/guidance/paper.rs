@@ -36,7 +36,7 @@ use crate::frames::PlanningFrame;
 use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
-use crate::guidance::variant::{Additions, PaperSettings};
+use crate::guidance::variant::{Additions, PaperSettings, WIND_ERROR_GATE_SIGMAS};
 use crate::guidance::wind_estimate::{WindEstimateTuning, WindEstimator};
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
@@ -91,39 +91,6 @@ pub(crate) fn phase_of(kind: PlanKind) -> Phase {
         PlanKind::ModifiedDubins => Phase::ModifiedDubins,
         PlanKind::Homing => Phase::Homing,
     }
-}
-
-/// The bank that gives horizontal curvature `kappa` under `perf`, by two Newton steps on
-/// κ(σ) = A sin σ (cos²σ + k_G²) / cos²σ (eq. 77 with eq. 22, A = g cos γ_G / V_G²) from `guess`
-/// (the reference's own bank at the planning density, a few per cent off): the exact inverse
-/// [`Performance::bank_for_curvature`] costs a safeguarded iteration every guidance cycle.
-///
-/// [`Performance::bank_for_curvature`]: crate::model::canopy::Performance::bank_for_curvature
-fn bank_near(perf: &crate::model::canopy::Performance, kappa: f64, guess: f64) -> f64 {
-    if kappa == 0.0 || !kappa.is_finite() {
-        return 0.0;
-    }
-    let limit = 0.5 * perf.max_bank + 0.5 * core::f64::consts::FRAC_PI_2;
-    if !guess.is_finite() || guess.abs() >= limit || guess * kappa <= 0.0 {
-        return perf.bank_for_curvature(kappa);
-    }
-    let a = perf.cos_glide_angle * crate::frames::GRAVITY
-        / (perf.straight_airspeed * perf.straight_airspeed);
-    let k2 = perf.glide_slope * perf.glide_slope;
-    let mut sigma = guess;
-    for _ in 0..2 {
-        let (s, c) = libm::sincos(sigma);
-        let c2 = c * c;
-        let f = a * s * (c2 + k2) / c2 - kappa;
-        let df = a * (c + k2 * (c2 + 2.0 * s * s) / (c2 * c));
-        sigma -= f / df;
-    }
-    // Far from the guess (a curvature planned at a denser level, flown in thin air) Newton can
-    // leave (−π/2, π/2), where eqs. 19–22 have no airspeed: take the safeguarded inverse.
-    if sigma.is_nan() || sigma.abs() >= limit {
-        return perf.bank_for_curvature(kappa);
-    }
-    sigma
 }
 
 /// The paper guidance as a stepping object.
@@ -299,6 +266,13 @@ impl PaperGuidance {
     /// unless [`Additions::wind_error_kalman`]).
     pub fn airspeed_factor_estimate(&self) -> f64 {
         self.estimator.airspeed_factor()
+    }
+
+    /// The wind-error filter's 1σ per axis (the larger), m/s: what
+    /// [`Additions::wind_error_gate`] compares the estimate with (meaningful under
+    /// [`Additions::wind_error_kalman`]).
+    pub fn wind_error_sigma(&self) -> f64 {
+        self.estimator.wind_sigma()
     }
 
     /// Wind-fixed planning configuration of a navigation fix (Sec. IV step 1).
@@ -490,6 +464,25 @@ impl PaperGuidance {
         }
     }
 
+    /// The estimate the booking follows: under [`Additions::wind_error_gate`] (with the Kalman
+    /// filter) one within 2σ of the filter's own uncertainty only in proportion to its size
+    /// over 2σ. Booked over the whole descent, 0.2 m/s of navigation noise read as wind moves
+    /// the plan by 20 m at 100 s to go; a wind error at the paper's bound (0.2 V0) is several
+    /// σ and booked in full.
+    fn gated_wind_error(&self) -> DVec2 {
+        let estimate = self.wind_error;
+        if !(self.additions.wind_error_gate && self.additions.wind_error_kalman) {
+            return estimate;
+        }
+        let gate = WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma();
+        let size = estimate.length();
+        if size < gate {
+            estimate * (size / gate)
+        } else {
+            estimate
+        }
+    }
+
     /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
     /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
     /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
@@ -499,7 +492,7 @@ impl PaperGuidance {
     /// replan (10 m threshold) takes it up.
     fn slew_booking(&mut self, time: f64, horizon: f64) {
         let dt = self.since_last_estimate(time);
-        let change = self.wind_error - self.booked_wind_error;
+        let change = self.gated_wind_error() - self.booked_wind_error;
         let step = if horizon > 0.0 {
             self.canopy.airspeed * dt / horizon
         } else {
@@ -726,7 +719,7 @@ impl GuidanceLaw for PaperGuidance {
         // halfway down, and high up (thin air, fast glide) its curvature can need more bank
         // than the canopy can fly, or than eqs. 19–22 allow (σ → 90°: infinite airspeed).
         let bank_here = if self.additions.bank_feed_forward {
-            bank_near(&perf, reference.curvature, reference.bank)
+            perf.bank_near(reference.curvature, reference.bank)
         } else {
             // Eq. 103's σ*: the reference's own (planning-model) bank.
             reference.bank
@@ -744,7 +737,7 @@ impl GuidanceLaw for PaperGuidance {
             self.plan
                 .reference
                 .at_tau(tau + lead)
-                .map_or(bank_here, |r| bank_near(&perf, r.curvature, r.bank))
+                .map_or(bank_here, |r| perf.bank_near(r.curvature, r.bank))
         } else {
             bank_here
         };

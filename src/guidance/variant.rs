@@ -58,7 +58,16 @@ pub struct Additions {
     /// the required one first (otherwise: most η first, which in a strong wind is often
     /// downwind).
     pub relaxation_nearest_heading: bool,
+    /// With [`Additions::wind_error_kalman`] and [`Additions::wind_error_full_horizon`]: book
+    /// an estimate smaller than [`WIND_ERROR_GATE_SIGMAS`] times the filter's own 1σ only in
+    /// proportion to its size over that (W̃ |W̃| / (2σ)), an estimate that large in full; else
+    /// every estimate in full, which with no wind error books the navigation's noise over the
+    /// whole descent.
+    pub wind_error_gate: bool,
 }
+
+/// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
+pub const WIND_ERROR_GATE_SIGMAS: f64 = 2.0;
 
 impl Additions {
     /// The published algorithm: every addition off.
@@ -75,6 +84,7 @@ impl Additions {
         wind_error_full_horizon: false,
         wind_error_kalman: false,
         relaxation_nearest_heading: false,
+        wind_error_gate: false,
     };
 
     /// Ours: every addition on.
@@ -91,10 +101,11 @@ impl Additions {
         wind_error_full_horizon: true,
         wind_error_kalman: true,
         relaxation_nearest_heading: true,
+        wind_error_gate: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 12] = [
+    pub const NAMES: [&'static str; 13] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -107,6 +118,7 @@ impl Additions {
         "wind_error_full_horizon",
         "wind_error_kalman",
         "relaxation_nearest_heading",
+        "wind_error_gate",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -124,6 +136,7 @@ impl Additions {
             "wind_error_full_horizon" => &mut self.wind_error_full_horizon,
             "wind_error_kalman" => &mut self.wind_error_kalman,
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
+            "wind_error_gate" => &mut self.wind_error_gate,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

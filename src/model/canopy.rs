@@ -204,14 +204,12 @@ impl Performance {
             libm::asin((target / self.curvature(core::f64::consts::FRAC_PI_2 * 0.999)).min(1.0));
         s = s.clamp(1e-9, limit);
         for _ in 0..60 {
-            let f = self.curvature(s) - target;
+            let (f, df) = self.curvature_residual(s, target);
             if f > 0.0 {
                 hi = s;
             } else {
                 lo = s;
             }
-            let h = 1e-7;
-            let df = (self.curvature(s + h) - self.curvature(s - h)) / (2.0 * h);
             let mut next = if df > 0.0 {
                 s - f / df
             } else {
@@ -227,6 +225,70 @@ impl Performance {
             s = next;
         }
         s.copysign(kappa)
+    }
+
+    /// [`Performance::bank_for_curvature`] by plain Newton from `guess`, the bank of a nearby
+    /// curvature (the previous sample of a reference): two or three iterations instead of the
+    /// safeguarded iteration's six or more from its generic start. Falls back to the safeguarded
+    /// inverse when Newton leaves (0°, 89°) or does not settle in a few steps.
+    pub(crate) fn bank_for_curvature_from(&self, kappa: f64, guess: f64) -> f64 {
+        let limit = deg_to_rad(89.0);
+        let mut s = libm::fabs(guess);
+        if kappa == 0.0 || !kappa.is_finite() || !(s > 0.0 && s < limit) || guess * kappa < 0.0 {
+            return self.bank_for_curvature(kappa);
+        }
+        let target = libm::fabs(kappa);
+        for _ in 0..6 {
+            let (f, df) = self.curvature_residual(s, target);
+            let next = s - f / df;
+            if !(next > 0.0 && next < limit) {
+                break;
+            }
+            if libm::fabs(next - s) < 1e-14 {
+                return next.copysign(kappa);
+            }
+            s = next;
+        }
+        self.bank_for_curvature(kappa)
+    }
+
+    /// The bank that gives curvature `kappa` (signed), by two Newton steps from `guess` (the
+    /// reference's own bank at the planning density, a few per cent off): the guidance's bank
+    /// feed-forward every cycle, where the exact inverse [`Performance::bank_for_curvature`]
+    /// would cost a safeguarded iteration. Takes the exact inverse when the guess is unusable or
+    /// Newton leaves (−π/2, π/2), where eqs. 19–22 have no airspeed (a curvature planned at a
+    /// denser level, flown in thin air).
+    pub(crate) fn bank_near(&self, kappa: f64, guess: f64) -> f64 {
+        if kappa == 0.0 || !kappa.is_finite() {
+            return 0.0;
+        }
+        let limit = 0.5 * self.max_bank + 0.5 * core::f64::consts::FRAC_PI_2;
+        if !guess.is_finite() || guess.abs() >= limit || guess * kappa <= 0.0 {
+            return self.bank_for_curvature(kappa);
+        }
+        let mut sigma = guess;
+        for _ in 0..2 {
+            let (f, df) = self.curvature_residual(sigma, kappa);
+            sigma -= f / df;
+        }
+        if sigma.is_nan() || sigma.abs() >= limit {
+            return self.bank_for_curvature(kappa);
+        }
+        sigma
+    }
+
+    /// κ(σ) − `target` and dκ/dσ at bank `s` (either sign), with κ(σ) = A sin σ (cos²σ + k²) /
+    /// cos²σ and A = g cos γ_G / V_G² ([`Performance::curvature`], eq. 77 with eq. 22): one sincos.
+    #[inline]
+    fn curvature_residual(&self, s: f64, target: f64) -> (f64, f64) {
+        let a = self.cos_glide_angle * GRAVITY / (self.straight_airspeed * self.straight_airspeed);
+        let k2 = self.glide_slope * self.glide_slope;
+        let (sn, cs) = libm::sincos(s);
+        let c2 = cs * cs;
+        (
+            a * sn * (c2 + k2) / c2 - target,
+            a * (cs + k2 * (c2 + 2.0 * sn * sn) / (c2 * cs)),
+        )
     }
 
     /// k(κ): altitude lost per metre of horizontal path at curvature κ (eq. 18 through σ(κ)).
@@ -330,6 +392,35 @@ mod tests {
         let v = perf.airspeed(s);
         let r = v * v * libm::cos(perf.glide_angle(s)) / (GRAVITY * libm::tan(s));
         assert!((perf.radius(s) / r - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bank_for_curvature_from_a_nearby_bank_is_the_inverse() {
+        let perf = Preset::Parafoil1.canopy().performance(1.1);
+        for deg in [0.5, 5.0, 15.0, 30.0, 60.0, 88.0] {
+            let kappa = perf.curvature(deg_to_rad(deg));
+            let exact = perf.bank_for_curvature(kappa);
+            // From a guess a few degrees off, from the exact bank and from the other side.
+            for guess in [deg - 3.0, deg, deg + 0.7].map(deg_to_rad) {
+                let near = perf.bank_for_curvature_from(kappa, guess);
+                assert!(
+                    (near - exact).abs() < 1e-12,
+                    "{deg}° from {guess}: {near} vs {exact}"
+                );
+                let near = perf.bank_for_curvature_from(-kappa, -guess);
+                assert!((near + exact).abs() < 1e-12, "{deg}°, left");
+            }
+        }
+        // A useless guess (wrong side, zero, beyond the limit, NaN) falls back to the inverse.
+        let kappa = perf.curvature(deg_to_rad(20.0));
+        for guess in [-0.3, 0.0, 2.0, f64::NAN] {
+            assert_eq!(
+                perf.bank_for_curvature_from(kappa, guess),
+                perf.bank_for_curvature(kappa)
+            );
+        }
+        assert_eq!(perf.bank_for_curvature_from(0.0, 0.2), 0.0);
+        assert_eq!(perf.bank_for_curvature_from(f64::INFINITY, 0.2), 0.0);
     }
 
     #[test]

@@ -1309,6 +1309,10 @@ export interface GuidanceOptions {
      * [`Additions::relaxation_nearest_heading`].
      */
     relaxation_nearest_heading?: boolean;
+    /**
+     * [`Additions::wind_error_gate`].
+     */
+    wind_error_gate?: boolean;
 }
 
 /**

@@ -287,10 +287,9 @@ impl MinEnergySolver {
     pub(super) fn distance_continuation(
         &mut self,
         problem: &MinEnergyProblem,
-        samples: usize,
     ) -> Option<(Attempt, i32, Setup, usize)> {
         let tau_360 = problem.perf.tau_360();
-        let full = self.prepare(problem, samples).ok()?;
+        let full = self.prepare(problem).ok()?;
         let margin = (problem.tau_f - self.tau_min_csc(&full)?) / tau_360;
         if !(margin > 0.0) {
             return None;
@@ -299,7 +298,7 @@ impl MinEnergySolver {
             let mut p = *problem;
             p.start.0 *= lambda;
             p.start.1 *= lambda;
-            let mut s = solver.prepare(&p, samples).ok()?;
+            let mut s = solver.prepare(&p).ok()?;
             s.tau_f = solver.tau_min_csc(&s)? + margin * tau_360;
             if lambda >= 1.0 {
                 s.tau_f = problem.tau_f;

@@ -192,18 +192,23 @@ impl MinEnergySolver {
         d
     }
 
+    /// The state's rate d(x, y, ψ)/dτ under the law with constants `c` (the state part of
+    /// [`MinEnergySolver::derivative`]).
+    #[inline]
+    pub(super) fn state_rate(&self, s: &[f64; 3], c: &[f64; 3], kmax: f64) -> [f64; 3] {
+        let raw = -(c[0] * s[0] + c[1] * s[1] + c[2]);
+        let kappa = raw.clamp(-kmax, kmax);
+        let (k, _) = self.table.eval(kappa);
+        let g = 1.0 / k;
+        let (sn, cs) = libm::sincos(s[2]);
+        [cs * g, sn * g, kappa * g]
+    }
+
     /// One RK4 step of the state alone (bit-identical to the state part of
     /// [`MinEnergySolver::rk4_step`]: the state derivatives do not depend on the sensitivities).
     #[inline]
     pub(super) fn rk4_state_step(&self, a: &[f64; 3], c: &[f64; 3], h: f64, kmax: f64) -> [f64; 3] {
-        let f = |s: &[f64; 3]| {
-            let raw = -(c[0] * s[0] + c[1] * s[1] + c[2]);
-            let kappa = raw.clamp(-kmax, kmax);
-            let (k, _) = self.table.eval(kappa);
-            let g = 1.0 / k;
-            let (sn, cs) = libm::sincos(s[2]);
-            [cs * g, sn * g, kappa * g]
-        };
+        let f = |s: &[f64; 3]| self.state_rate(s, c, kmax);
         let k1 = f(a);
         let mut t = [0.0; 3];
         for i in 0..3 {
@@ -272,7 +277,7 @@ impl MinEnergySolver {
         coefficients: &Coefficients,
         steps: usize,
     ) -> Result<(f64, f64, f64), MinEnergyFailure> {
-        let setup = self.prepare(problem, 2)?;
+        let setup = self.prepare(problem)?;
         let c = [coefficients.c1, coefficients.c2, coefficients.c3];
         let e = self.integrate(&setup, &c, steps.clamp(1, MAX_STEPS * 16));
         Ok((e.state[0], e.state[1], e.state[2]))

@@ -125,9 +125,9 @@ pub use problem::{Coefficients, MinEnergyPath, MinEnergyProblem};
 pub use replay::{replay, ReplayCheck};
 pub use settings::{
     Preference, DIRECT_MAX_SEGMENTS, DIRECT_MIN_SEGMENTS, MAX_ITERATIONS_PER_START, MAX_STEPS,
-    MIN_STEPS, REPLAY_HEADING_TOLERANCE, REPLAY_POSITION_TOLERANCE, RESIDUAL_TOLERANCE,
-    SCREENED_STARTS, SLOPE_TABLE_NODES, SOLUTIONS_COMPARED, STALLED_TOLERANCE, STEP_TURN_FRACTION,
-    WARM_START_ITERATIONS,
+    MIN_STEPS, REPLAY_HEADING_TOLERANCE, REPLAY_MAX_SUBSTEPS, REPLAY_POSITION_TOLERANCE,
+    REPLAY_SUBSTEP_TURN, RESIDUAL_TOLERANCE, SCREENED_STARTS, SLOPE_TABLE_NODES,
+    SOLUTIONS_COMPARED, STALLED_TOLERANCE, STEP_TURN_FRACTION, WARM_START_ITERATIONS,
 };
 pub use status::MinEnergyFailure;
 
@@ -200,14 +200,12 @@ impl MinEnergySolver {
         }
     }
 
-    /// Validates, refreshes the table if `problem.perf` changed, and sets the grid: the step count
-    /// is [`MinEnergySolver::steps_for`] rounded up to a multiple of the sample intervals, so the
-    /// sampled path is exactly the solved one.
-    fn prepare(
-        &mut self,
-        problem: &MinEnergyProblem,
-        samples: usize,
-    ) -> Result<Setup, MinEnergyFailure> {
+    /// Validates, refreshes the table if `problem.perf` changed, and sets the grid:
+    /// [`MinEnergySolver::steps_for`] steps, whatever the sample count (the samples are read off
+    /// the solved steps, see [`MinEnergySolver::sample`]). Rounding the steps up to a multiple of
+    /// the sample intervals, as this once did, made a 400-sample reference of a P1 path needing
+    /// 131 steps integrate 399 in every Levenberg–Marquardt iteration.
+    fn prepare(&mut self, problem: &MinEnergyProblem) -> Result<Setup, MinEnergyFailure> {
         problem.validate().map_err(MinEnergyFailure::Invalid)?;
         if problem.perf != self.perf {
             self.perf = problem.perf;
@@ -218,10 +216,7 @@ impl MinEnergySolver {
         Ok(Setup {
             start: [x, y, psi],
             tau_f: problem.tau_f,
-            steps: {
-                let intervals = samples.max(2) - 1;
-                Self::steps_for(problem).div_ceil(intervals) * intervals
-            },
+            steps: Self::steps_for(problem),
             length,
             position: libm::hypot(x, y).max(length),
             max_curvature: problem.perf.max_curvature(),
@@ -275,7 +270,7 @@ impl MinEnergySolver {
         if samples < 2 {
             return Err(MinEnergyFailure::TooFewSamples(samples));
         }
-        let setup = self.prepare(problem, samples)?;
+        let setup = self.prepare(problem)?;
         let mut total_iterations = 0;
         let mut best_failure: Option<(f64, [f64; 3], i32)> = None;
         let note_failure = |att: &Attempt, m: i32, best: &mut Option<(f64, [f64; 3], i32)>| {
@@ -322,7 +317,7 @@ impl MinEnergySolver {
         }
         let mut final_setup = setup;
         if best.is_none() && self.continuation {
-            if let Some((att, m, s, iterations)) = self.distance_continuation(problem, samples) {
+            if let Some((att, m, s, iterations)) = self.distance_continuation(problem) {
                 total_iterations += iterations;
                 best = Some((att, m));
                 final_setup = s;
@@ -376,7 +371,10 @@ impl MinEnergySolver {
         }
     }
 
-    /// Integrates the solution once more and records `samples` evenly spaced samples.
+    /// Writes `samples` evenly spaced samples (τ = 0 … τ_f) of the solved path: the solver's own
+    /// RK4 steps (the same grid and arithmetic as the solve, so the last sample is the solved end
+    /// point), with the RK4 dense output between steps (cubic Hermite interpolation of the states
+    /// and rates at the step ends, fourth order like the steps themselves).
     fn sample(
         &self,
         setup: &Setup,
@@ -387,27 +385,76 @@ impl MinEnergySolver {
         out.clear();
         let c = [coefficients.c1, coefficients.c2, coefficients.c3];
         let intervals = samples - 1;
-        let sub = setup.steps / intervals;
-        let h = setup.tau_f / setup.steps as f64;
-        let mut a = setup.start;
+        let steps = setup.steps;
+        let h = setup.tau_f / steps as f64;
         let kmax = setup.max_curvature;
+        // The step `step` … `step` + 1 that holds the next sample: its end states and rates.
+        let mut step = 0;
+        let mut a = setup.start;
+        let mut rate_a = self.state_rate(&a, &c, kmax);
+        let mut b = self.rk4_state_step(&a, &c, h, kmax);
+        let mut rate_b = self.state_rate(&b, &c, kmax);
+        let mut bank = f64::NAN;
         for i in 0..samples {
-            let kappa = (-(c[0] * a[0] + c[1] * a[1] + c[2])).clamp(-kmax, kmax);
-            out.push(PathSample {
-                tau: setup.tau_f * i as f64 / intervals as f64,
-                x: a[0],
-                y: a[1],
-                psi: a[2],
-                curvature: kappa,
-                bank: self.perf.bank_for_curvature(kappa),
-            });
-            if i < intervals {
-                for _ in 0..sub {
-                    a = self.rk4_state_step(&a, &c, h, kmax);
+            // Sample i sits i·steps/intervals steps along: `whole` steps and a fraction θ.
+            let whole = i * steps / intervals;
+            let fraction = i * steps % intervals;
+            while step < whole {
+                step += 1;
+                a = b;
+                rate_a = rate_b;
+                if step < steps {
+                    b = self.rk4_state_step(&a, &c, h, kmax);
+                    rate_b = self.state_rate(&b, &c, kmax);
                 }
             }
+            let p = if fraction == 0 {
+                a
+            } else {
+                hermite(
+                    &a,
+                    &rate_a,
+                    &b,
+                    &rate_b,
+                    h,
+                    fraction as f64 / intervals as f64,
+                )
+            };
+            let kappa = (-(c[0] * p[0] + c[1] * p[1] + c[2])).clamp(-kmax, kmax);
+            bank = self.perf.bank_for_curvature_from(kappa, bank);
+            out.push(PathSample {
+                tau: setup.tau_f * i as f64 / intervals as f64,
+                x: p[0],
+                y: p[1],
+                psi: p[2],
+                curvature: kappa,
+                bank,
+            });
         }
     }
+}
+
+/// Cubic Hermite interpolation a fraction `theta` into a step of length `h` from state `a` (rate
+/// `rate_a`) to state `b` (rate `rate_b`).
+fn hermite(
+    a: &[f64; 3],
+    rate_a: &[f64; 3],
+    b: &[f64; 3],
+    rate_b: &[f64; 3],
+    h: f64,
+    theta: f64,
+) -> [f64; 3] {
+    let t2 = theta * theta;
+    let t3 = t2 * theta;
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + theta;
+    let h01 = 3.0 * t2 - 2.0 * t3;
+    let h11 = t3 - t2;
+    let mut p = [0.0; 3];
+    for k in 0..3 {
+        p[k] = h00 * a[k] + h10 * h * rate_a[k] + h01 * b[k] + h11 * h * rate_b[k];
+    }
+    p
 }
 
 /// Solves `problem` with a fresh solver (convenience; a guidance loop should keep a

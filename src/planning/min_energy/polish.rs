@@ -166,7 +166,7 @@ impl MinEnergySolver {
         if samples < 2 {
             return Err(MinEnergyFailure::TooFewSamples(samples));
         }
-        let setup = self.prepare(problem, samples)?;
+        let setup = self.prepare(problem)?;
         let c = [guess.c1, guess.c2, guess.c3];
         if !c.iter().all(|v| v.is_finite()) {
             return Err(MinEnergyFailure::Invalid(invalid(

@@ -33,6 +33,17 @@ pub const REPLAY_POSITION_TOLERANCE: f64 = 0.5;
 /// Heading tolerance of [`ReplayCheck::reaches_target`](super::ReplayCheck::reaches_target), radians (0.5°).
 pub const REPLAY_HEADING_TOLERANCE: f64 = 0.5 * core::f64::consts::PI / 180.0;
 
+/// Largest turn of one RK4 sub-step of [`replay`](super::replay), radians: RK4's error per
+/// sub-step grows with the fifth power of its turn, so at 0.1 rad a 2 km path at full curvature
+/// replays to a few millimetres, far inside [`REPLAY_POSITION_TOLERANCE`]. (Four sub-steps per
+/// sample interval whatever the turn, as before, cost four times the work on a 400-sample
+/// reference of a gentle path.)
+pub const REPLAY_SUBSTEP_TURN: f64 = 0.1;
+
+/// Most RK4 sub-steps of [`replay`](super::replay) per sample interval (a bound on its time for a
+/// reference with few samples over a long path).
+pub const REPLAY_MAX_SUBSTEPS: usize = 64;
+
 /// Which converged solution the solver returns when several windings converge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Preference {

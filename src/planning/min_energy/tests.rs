@@ -7,6 +7,19 @@ use super::transcription::Transcription;
 use super::*;
 use crate::scenario::canopy::Preset;
 
+/// Parafoil 1 at sea level from `start` with altitude `tau_f`: the problem, a solver and its
+/// set-up.
+fn p1_problem(
+    start: (f64, f64, f64),
+    tau_f: f64,
+) -> (MinEnergyProblem, MinEnergySolver, super::Setup) {
+    let perf = Preset::Parafoil1.canopy().performance(1.225);
+    let problem = MinEnergyProblem { start, tau_f, perf };
+    let mut solver = MinEnergySolver::new(perf);
+    let setup = solver.prepare(&problem).unwrap();
+    (problem, solver, setup)
+}
+
 #[test]
 fn slope_table_matches_newton_inversion() {
     for p in Preset::ALL {
@@ -35,14 +48,7 @@ fn slope_table_matches_newton_inversion() {
 
 #[test]
 fn variational_jacobian_matches_finite_differences() {
-    let perf = Preset::Parafoil1.canopy().performance(1.225);
-    let problem = MinEnergyProblem {
-        start: (-300.0, 200.0, 1.0),
-        tau_f: 500.0,
-        perf,
-    };
-    let mut solver = MinEnergySolver::new(perf);
-    let setup = solver.prepare(&problem, 2).unwrap();
+    let (_, solver, setup) = p1_problem((-300.0, 200.0, 1.0), 500.0);
     let a = [0.1, 0.3, -0.2];
     let e = solver.integrate(&setup, &setup.coefficients(&a), setup.steps);
     let j = MinEnergySolver::jacobian(&setup, &e);
@@ -140,14 +146,7 @@ fn transcription_derivatives_match_finite_differences() {
 /// The condensed and the dense multiple-shooting steps solve the same linear system.
 #[test]
 fn condensed_and_dense_shooting_steps_agree() {
-    let perf = Preset::Parafoil1.canopy().performance(1.225);
-    let problem = MinEnergyProblem {
-        start: (-400.0, 250.0, 1.0),
-        tau_f: 450.0,
-        perf,
-    };
-    let mut solver = MinEnergySolver::new(perf);
-    let setup = solver.prepare(&problem, 2).unwrap();
+    let (_, solver, setup) = p1_problem((-400.0, 250.0, 1.0), 450.0);
     let a = [0.1, 0.3, -0.2];
     let count = 5;
     let mut nodes = [[0.0; 3]; 5];
@@ -192,5 +191,77 @@ fn condensed_and_dense_shooting_steps_agree() {
                 "node {j}: {x} vs {y}"
             );
         }
+    }
+}
+
+/// Largest position difference, m, of the states of `path` at its samples' τ from a fine RK4
+/// integration of the same law (`fine` steps per sample interval).
+fn sample_position_error(
+    solver: &MinEnergySolver,
+    setup: &super::Setup,
+    c: &[f64; 3],
+    samples: &[PathSample],
+    fine: usize,
+) -> f64 {
+    let intervals = samples.len() - 1;
+    let h = setup.tau_f / (intervals * fine) as f64;
+    let mut a = setup.start;
+    let mut worst: f64 = 0.0;
+    for (i, s) in samples.iter().enumerate() {
+        worst = worst.max(libm::hypot(s.x - a[0], s.y - a[1]));
+        if i < intervals {
+            for _ in 0..fine {
+                a = solver.rk4_state_step(&a, c, h, setup.max_curvature);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn samples_are_the_solved_steps_with_dense_output() {
+    let (problem, mut solver, setup) = p1_problem((-300.0, 200.0, 1.0), 500.0);
+    // Fewer sample intervals than steps and more: samples between steps and several per step.
+    for count in [40, 400] {
+        let mut samples = Vec::new();
+        let path = solver.solve(&problem, None, count, &mut samples).unwrap();
+        let c = [
+            path.coefficients.c1,
+            path.coefficients.c2,
+            path.coefficients.c3,
+        ];
+        assert_eq!(samples.len(), count);
+        assert_ne!(
+            setup.steps % (count - 1),
+            0,
+            "the test needs samples between steps"
+        );
+        // The last sample is the solved end point, bit for bit.
+        let end = solver.integrate(&setup, &c, setup.steps).state;
+        let last = samples.last().unwrap();
+        assert_eq!([last.x, last.y, last.psi], end);
+        // The solver grid's own error at its nodes, against 64 substeps per step.
+        let nodes = {
+            let (h, fine) = (setup.tau_f / setup.steps as f64, 64);
+            let (mut a, mut f) = (setup.start, setup.start);
+            let mut worst: f64 = 0.0;
+            for _ in 0..setup.steps {
+                a = solver.rk4_state_step(&a, &c, h, setup.max_curvature);
+                for _ in 0..fine {
+                    f = solver.rk4_state_step(&f, &c, h / fine as f64, setup.max_curvature);
+                }
+                worst = worst.max(libm::hypot(a[0] - f[0], a[1] - f[1]));
+            }
+            worst
+        };
+        // Dense output is fourth order like the steps: between steps no worse than twice the
+        // grid's error at its nodes; and both a small part of the replay check's tolerance, so
+        // that check measures the law, not its sampling.
+        let between = sample_position_error(&solver, &setup, &c, &samples, 64);
+        assert!(
+            between <= 2.0 * nodes + 1e-12,
+            "{between} m vs {nodes} m at the nodes"
+        );
+        assert!(between < REPLAY_POSITION_TOLERANCE / 100.0, "{between} m");
     }
 }
