@@ -291,6 +291,9 @@ pub struct GuidanceOptions {
     /// [`Additions::wind_error_gate`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wind_error_gate: Option<bool>,
+    /// [`Additions::cross_track_rate_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_track_rate_gate: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -323,6 +326,7 @@ impl GuidanceOptions {
                 base.relaxation_nearest_heading,
             ),
             wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
+            cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
         }
     }
 
@@ -342,6 +346,7 @@ impl GuidanceOptions {
             "wind_error_kalman" => &mut self.wind_error_kalman,
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             "wind_error_gate" => &mut self.wind_error_gate,
+            "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

@@ -308,8 +308,8 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     assert!(kinds.iter().any(|k| *k != "homing"), "{kinds:?}");
     // `adaptive` relaxes to the reachable heading nearest the required one
     // (`relaxation_nearest_heading`): here a plan with η 0.06 that the flight cannot hold, so it
-    // lands 24.9 m off (44° off the heading), within R_min (97 m); taking the heading with most
-    // η (η 0.47), the switch off, lands 8.4 m off (50°; 2.0 m and 60° before session 9's
+    // lands 24.4 m off (44° off the heading), within R_min (97 m); taking the heading with most
+    // η (η 0.47), the switch off, lands 7.7 m off (50°; 2.0 m and 60° before session 9's
     // minimum-control-energy grid change). The experiment's cells favour the
     // nearest heading (README, "Issue 19"); this drop is a counter-example on the miss.
     assert!(

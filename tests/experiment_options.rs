@@ -159,16 +159,16 @@ fn seed_1_cell(
 #[test]
 fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     // The two drops of the experiment (p1-all, lateral + longitudinal, seed 1, 1,000 drops) in
-    // which the heading relaxation, taking the candidate with the most η, lands them 115–116° off
-    // the required heading at 12.8–15.3 m/s over the ground, and taking the reachable heading
-    // nearest the required one lands them 45–46° off at 5.2–8.7 m/s, within 5 m of the target
-    // (0.6 and 12.7 m before). (Three such drops before session 9's minimum-control-energy grid
-    // change and `wind_error_gate`; the two others now land within 90° either way.)
+    // which the heading relaxation, taking the candidate with the most η, lands them 104–118° off
+    // the required heading at 13.0–13.8 m/s over the ground, and taking the reachable heading
+    // nearest the required one lands them 17–48° off at 4.1–5.4 m/s, within 5 m of the target
+    // (0.6 and 2.7 m before). (Which drops these are moves with the flights' bits: runs 237, 491
+    // and 726 until session 9, then 237 and 500 until `cross_track_rate_gate`.)
     let winds = common::sounding_profiles();
     let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "relaxation_nearest_heading", on);
     let (off, on) = (campaign(false), campaign(true));
     let mut record = FlightRecord::new();
-    for run in [237, 500] {
+    for run in [237, 503] {
         let a = off.replay(run, &mut record).unwrap();
         let b = on.replay(run, &mut record).unwrap();
         println!(
@@ -187,35 +187,58 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     }
 }
 
+/// Means of the miss (m) and of the bank command's travel (degrees) over the first 200 drops of
+/// the seed-1 p1-navigation cell, with `switch` on and off: ((miss, travel) on, (miss, travel) off).
+fn navigation_drops_with_and_without(switch: &str, longitudinal: bool) -> [(f64, f64); 2] {
+    let winds = common::sounding_profiles();
+    let means = |on: bool| {
+        let mut c = seed_1_cell(&winds, "p1-navigation", longitudinal, switch, on);
+        c.step(200);
+        let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
+        assert_eq!(landed.len(), 200);
+        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(|r| f(r)).sum::<f64>() / 200.0;
+        (mean(&|r| r.miss_m), mean(&|r| r.bank_travel_deg))
+    };
+    let (on, off) = (means(true), means(false));
+    println!(
+        "{switch}, longitudinal {longitudinal}: on {:.3} m {:.0}°, off {:.3} m {:.0}°",
+        on.0, on.1, off.0, off.1
+    );
+    [on, off]
+}
+
 #[test]
 fn wind_error_gate_keeps_navigation_noise_out_of_the_plan() {
     // p1-navigation has no wind error: what the filter finds is the navigation's noise, which
     // booked over the whole descent moves the plan for nothing. Over the first 200 drops of the
-    // experiment (seed 1) the gate takes the mean miss from 1.65 to 1.39 m (lateral +
-    // longitudinal) and from 3.63 to 2.97 m (lateral only). (With a wind error at the bound it
-    // books in full: p1-wind's 1,000 drops move by 0.02 m either way, README "Issue 19".)
-    let winds = common::sounding_profiles();
+    // experiment (seed 1) the gate takes the mean miss from 1.48 to 1.35 m (lateral +
+    // longitudinal) and from 3.18 to 2.51 m (lateral only), `cross_track_rate_gate` on. (With a wind error at the bound it
+    // books in full: README "Issue 19" has the ablation.)
     for longitudinal in [true, false] {
-        let mean_miss = |gate: bool| {
-            let mut c = seed_1_cell(
-                &winds,
-                "p1-navigation",
-                longitudinal,
-                "wind_error_gate",
-                gate,
-            );
-            c.step(200);
-            let landed: Vec<f64> = c
-                .results()
-                .iter()
-                .filter(|r| !r.failed)
-                .map(|r| r.miss_m)
-                .collect();
-            assert_eq!(landed.len(), 200);
-            landed.iter().sum::<f64>() / 200.0
-        };
-        let (on, off) = (mean_miss(true), mean_miss(false));
-        println!("longitudinal {longitudinal}: gate {on:.3} m, without {off:.3} m");
-        assert!(on < 0.9 * off, "longitudinal {longitudinal}: {on} vs {off}");
+        let [on, off] = navigation_drops_with_and_without("wind_error_gate", longitudinal);
+        assert!(
+            on.0 < 0.95 * off.0,
+            "longitudinal {longitudinal}: {on:?} vs {off:?}"
+        );
+    }
+}
+
+#[test]
+fn cross_track_rate_gate_keeps_velocity_noise_out_of_the_tracking() {
+    // With no wind error to take out, eq. 101's measured velocity brings only the GPS velocity's
+    // noise and latency into the cross-track rate; the gate flies eq. 102 until the estimate is
+    // significant. First 200 p1-navigation drops of seed 1: the bank travels 222° per drop
+    // instead of 406° and the mean miss is 1.35 m instead of 1.39 m (lateral + longitudinal);
+    // 326° instead of 499° and 2.51 m instead of 2.97 m (lateral only).
+    for longitudinal in [true, false] {
+        let [on, off] = navigation_drops_with_and_without("cross_track_rate_gate", longitudinal);
+        assert!(
+            on.0 < off.0,
+            "longitudinal {longitudinal}: {on:?} vs {off:?}"
+        );
+        assert!(
+            on.1 < 0.75 * off.1,
+            "longitudinal {longitudinal}: {on:?} vs {off:?}"
+        );
     }
 }

@@ -397,13 +397,26 @@ fn wind_error_gate_books_an_estimate_within_two_sigma_in_part_and_a_larger_one_i
     }
 }
 
+/// eq. 101 with the Kalman filter, and the same with `cross_track_rate_gate`.
+fn filtered_rate(gate: bool) -> Additions {
+    let mut a = with("measured_cross_track_rate");
+    a.wind_error_estimate = true;
+    a.wind_error_kalman = true;
+    a.cross_track_rate_gate = gate;
+    a
+}
+
 #[test]
 fn eq_101_reads_the_ground_velocity_and_eq_102_does_not() {
+    // The next cycle's command reads a change of the ground velocity under eq. 101 at once, and
+    // with `cross_track_rate_gate` not while the estimate is within 2σ (at release).
     let v1 = DVec2::new(8.0, 8.0);
     let v2 = DVec2::new(8.0, 4.0);
     for (additions, reads) in [
         (Additions::PAPER, false),
         (with("measured_cross_track_rate"), true),
+        (filtered_rate(false), true),
+        (filtered_rate(true), false),
     ] {
         let mut a = guidance(additions, true);
         let mut b = guidance(additions, true);
@@ -413,6 +426,23 @@ fn eq_101_reads_the_ground_velocity_and_eq_102_does_not() {
         assert_eq!(ca != cb, reads, "{additions:?}: {ca:?} {cb:?}");
     }
     assert!(!Additions::PAPER.uses_ground_velocity());
+}
+
+#[test]
+fn cross_track_rate_gate_reads_the_velocity_once_the_wind_error_is_significant() {
+    // A 3 m/s wind error learnt over a minute is beyond 2σ: eq. 101 reads the velocity again.
+    let gated = filtered_rate(true);
+    let (s, c) = libm::sincos(0.3);
+    let truth = DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0) + DVec2::new(3.0, 0.0);
+    let mut a = guidance(gated, true);
+    for k in 0..600 {
+        a.update(&nav(0.1 * k as f64, truth));
+    }
+    assert!(a.wind_error_estimate().length() > 2.0 * a.wind_error_sigma());
+    let mut b = a.clone();
+    let next = nav(60.0, truth);
+    let moved = nav(60.0, truth + DVec2::new(0.0, 0.5));
+    assert_ne!(a.update(&next), b.update(&moved));
 }
 
 #[test]

@@ -483,6 +483,14 @@ impl PaperGuidance {
         }
     }
 
+    /// Whether eq. 101 may read the measured velocity ([`Additions::cross_track_rate_gate`]):
+    /// always without the gate (or without the filter's σ), else while the estimate is at
+    /// least 2σ.
+    fn wind_error_significant(&self) -> bool {
+        !(self.additions.cross_track_rate_gate && self.additions.wind_error_kalman)
+            || self.wind_error.length() >= WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma()
+    }
+
     /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
     /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
     /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
@@ -749,6 +757,7 @@ impl GuidanceLaw for PaperGuidance {
         // Wind-fixed velocity: measured ground velocity less the a priori wind and the estimated
         // wind error (d/dt of eq. 30), for eq. 101; eq. 102 (`None`) needs no velocity.
         let velocity = (self.additions.measured_cross_track_rate
+            && self.wind_error_significant()
             && nav.ground_velocity != DVec2::ZERO)
             .then(|| self.frame.to_planning(nav.ground_velocity) - wind - wind_error);
         self.errors = tracking_errors(

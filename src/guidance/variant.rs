@@ -64,6 +64,12 @@ pub struct Additions {
     /// every estimate in full, which with no wind error books the navigation's noise over the
     /// whole descent.
     pub wind_error_gate: bool,
+    /// With [`Additions::measured_cross_track_rate`] and [`Additions::wind_error_kalman`]: the
+    /// cross-track rate from eq. 101 (measured ground velocity) only while the wind-error
+    /// estimate is at least [`WIND_ERROR_GATE_SIGMAS`] of the filter's σ, else eq. 102 (the
+    /// paper's): with no wind error to take out, the GPS velocity's noise and latency only add
+    /// noise to the rate.
+    pub cross_track_rate_gate: bool,
 }
 
 /// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
@@ -85,6 +91,7 @@ impl Additions {
         wind_error_kalman: false,
         relaxation_nearest_heading: false,
         wind_error_gate: false,
+        cross_track_rate_gate: false,
     };
 
     /// Ours: every addition on.
@@ -102,10 +109,11 @@ impl Additions {
         wind_error_kalman: true,
         relaxation_nearest_heading: true,
         wind_error_gate: true,
+        cross_track_rate_gate: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 13] = [
+    pub const NAMES: [&'static str; 14] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -119,6 +127,7 @@ impl Additions {
         "wind_error_kalman",
         "relaxation_nearest_heading",
         "wind_error_gate",
+        "cross_track_rate_gate",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -137,6 +146,7 @@ impl Additions {
             "wind_error_kalman" => &mut self.wind_error_kalman,
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             "wind_error_gate" => &mut self.wind_error_gate,
+            "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -1313,6 +1313,10 @@ export interface GuidanceOptions {
      * [`Additions::wind_error_gate`].
      */
     wind_error_gate?: boolean;
+    /**
+     * [`Additions::cross_track_rate_gate`].
+     */
+    cross_track_rate_gate?: boolean;
 }
 
 /**

@@ -49,6 +49,7 @@ export const ADDITION_FIELDS = [
   { key: 'wind_error_kalman', label: 'Wind-error Kalman filter with airspeed and angle errors (else a 60 s filter)', type: 'checkbox' },
   { key: 'relaxation_nearest_heading', label: 'Giving up the final heading: the nearest reachable one first', type: 'checkbox' },
   { key: 'wind_error_gate', label: 'Wind-error estimates within 2σ of the filter booked in part only', type: 'checkbox' },
+  { key: 'cross_track_rate_gate', label: 'Measured cross-track rate only while the wind-error estimate exceeds 2σ', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [
