@@ -372,14 +372,18 @@ impl Default for ExperimentOptions {
 /// the order given, each once; an unknown id is an error naming it and the known ones.
 pub fn parse_cases(list: &str) -> Result<Vec<String>> {
     parse_list(list, "--cases", "case", |item| {
-        if CASES.iter().any(|c| c.id == item) {
-            return Ok(item.to_string());
-        }
+        case_by_id(item, "--cases").map(|c| c.id.to_string())
+    })
+}
+
+/// The case `id` of [`CASES`], or an error at `field` naming it and the known ones.
+fn case_by_id(id: &str, field: &str) -> Result<&'static PaperCase> {
+    CASES.iter().find(|c| c.id == id).ok_or_else(|| {
         let known: Vec<&str> = CASES.iter().map(|c| c.id).collect();
-        Err(invalid(
-            "--cases",
-            format!("unknown case {item:?}; known: {}", known.join(", ")),
-        ))
+        invalid(
+            field,
+            format!("unknown case {id:?}; known: {}", known.join(", ")),
+        )
     })
 }
 
@@ -606,14 +610,16 @@ pub fn run(
     if options.guidances.is_empty() {
         return Err(invalid("guidance", "no guidance kind given"));
     }
+    // Every id asked for must be known (the CLI's `parse_cases` checks the same): an unknown
+    // one among known ones was once skipped without a word.
+    for id in &options.cases {
+        case_by_id(id, "cases")?;
+    }
     let mut cells = Vec::new();
     let cases: Vec<&PaperCase> = CASES
         .iter()
         .filter(|c| options.cases.is_empty() || options.cases.iter().any(|id| id == c.id))
         .collect();
-    if cases.is_empty() {
-        return Err(invalid("cases", "none of the cases asked for is known"));
-    }
     let total = cases.len() * MODES.len() * options.guidances.len();
     for case in cases {
         for &(mode, longitudinal) in &MODES {

@@ -71,6 +71,22 @@ fn cases_pick_the_cells_and_unknown_ones_are_named() {
 }
 
 #[test]
+fn an_unknown_case_among_known_ones_is_named_by_the_library_too() {
+    let o = options(
+        vec![GuidanceKind::Adaptive],
+        &["p1-wind", "p3"],
+        Default::default(),
+    );
+    let e = experiment::run(&experiment::synthetic_winds(), &o, 1, &mut |_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cases") && e.contains("\"p3\"") && e.contains("p1-aero"),
+        "{e}"
+    );
+}
+
+#[test]
 fn guidance_options_reach_every_cell() {
     // `adaptive` with every switch off flies `paper`'s drops bit for bit; one new switch off
     // changes the drops with wind error.

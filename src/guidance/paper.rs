@@ -474,7 +474,7 @@ impl PaperGuidance {
         if !(self.additions.wind_error_gate && self.additions.wind_error_kalman) {
             return estimate;
         }
-        let gate = WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma();
+        let gate = self.wind_error_gate_size();
         let size = estimate.length();
         if size < gate {
             estimate * (size / gate)
@@ -484,11 +484,15 @@ impl PaperGuidance {
     }
 
     /// Whether eq. 101 may read the measured velocity ([`Additions::cross_track_rate_gate`]):
-    /// always without the gate (or without the filter's σ), else while the estimate is at
-    /// least 2σ.
+    /// always without the gate or the filter, else while the estimate is at least 2σ.
     fn wind_error_significant(&self) -> bool {
         !(self.additions.cross_track_rate_gate && self.additions.wind_error_kalman)
-            || self.wind_error.length() >= WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma()
+            || self.wind_error.length() >= self.wind_error_gate_size()
+    }
+
+    /// Below this size (m/s) a wind-error estimate is not significant: 2σ of the filter's.
+    fn wind_error_gate_size(&self) -> f64 {
+        WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma()
     }
 
     /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
@@ -526,9 +530,8 @@ impl PaperGuidance {
     /// [`RELAX_ATTEMPTS`] of them; with [`Additions::relaxation_nearest_heading`] in order of
     /// their angle to the required heading instead, nearest first. When none does at the
     /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target
-    /// the planning limit's wider circles
-    /// can put it out of reach while the canopy can still turn onto it, and homing then
-    /// overflies it. Returns the start in the adopted frame.
+    /// the planning limit's wider circles can put it out of reach while the canopy can still
+    /// turn onto it, and homing then overflies it. Returns the start in the adopted frame.
     fn relax_final_heading(
         &mut self,
         nav: &Navigation,
