@@ -294,6 +294,9 @@ pub struct GuidanceOptions {
     /// [`Additions::cross_track_rate_gate`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cross_track_rate_gate: Option<bool>,
+    /// [`Additions::landing_heading_fence`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing_heading_fence: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -327,6 +330,7 @@ impl GuidanceOptions {
             ),
             wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
             cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
+            landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
         }
     }
 
@@ -347,6 +351,7 @@ impl GuidanceOptions {
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             "wind_error_gate" => &mut self.wind_error_gate,
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
+            "landing_heading_fence" => &mut self.landing_heading_fence,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

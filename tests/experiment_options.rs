@@ -160,8 +160,20 @@ fn seed_1_cell(
     switch: &str,
     on: bool,
 ) -> parafoil_planner::montecarlo::Campaign {
+    seed_1_cell_with(winds, case, longitudinal, &[(switch, on)])
+}
+
+/// [`seed_1_cell`] with several switches set.
+fn seed_1_cell_with(
+    winds: &[parafoil_planner::wind::profile::WindProfile],
+    case: &str,
+    longitudinal: bool,
+    set: &[(&str, bool)],
+) -> parafoil_planner::montecarlo::Campaign {
     let mut switches = GuidanceOptions::default();
-    switches.set(switch, on).unwrap();
+    for (switch, on) in set {
+        switches.set(switch, *on).unwrap();
+    }
     let o = ExperimentOptions {
         runs: 1000,
         seed: 1,
@@ -180,8 +192,16 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     // nearest the required one lands them 17–48° off at 4.1–5.4 m/s, within 5 m of the target
     // (0.6 and 2.7 m before). (Which drops these are moves with the flights' bits: runs 237, 491
     // and 726 until session 9, then 237 and 500 until `cross_track_rate_gate`.)
+    // The fence (`landing_heading_fence`, which came later) is off in both: it would turn the
+    // downwind landing of the most-η order back toward the wind by itself.
     let winds = common::sounding_profiles();
-    let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "relaxation_nearest_heading", on);
+    let campaign = |on: bool| {
+        let set = [
+            ("relaxation_nearest_heading", on),
+            ("landing_heading_fence", false),
+        ];
+        seed_1_cell_with(&winds, "p1-all", true, &set)
+    };
     let (off, on) = (campaign(false), campaign(true));
     let mut record = FlightRecord::new();
     for run in [237, 503] {
@@ -227,8 +247,9 @@ fn navigation_drops_with_and_without(switch: &str, longitudinal: bool) -> [(f64,
 fn wind_error_gate_keeps_navigation_noise_out_of_the_plan() {
     // p1-navigation has no wind error: what the filter finds is the navigation's noise, which
     // booked over the whole descent moves the plan for nothing. Over the first 200 drops of the
-    // experiment (seed 1) the gate takes the mean miss from 1.48 to 1.35 m (lateral +
-    // longitudinal) and from 3.18 to 2.51 m (lateral only), `cross_track_rate_gate` on. (With a wind error at the bound it
+    // experiment (seed 1) the gate takes the mean miss from 1.48 to 1.33 m (lateral +
+    // longitudinal) and from 3.21 to 2.58 m (lateral only), `cross_track_rate_gate` and
+    // `landing_heading_fence` on. (With a wind error at the bound it
     // books in full: README "Issue 19" has the ablation.)
     for longitudinal in [true, false] {
         let [on, off] = navigation_drops_with_and_without("wind_error_gate", longitudinal);
@@ -243,9 +264,10 @@ fn wind_error_gate_keeps_navigation_noise_out_of_the_plan() {
 fn cross_track_rate_gate_keeps_velocity_noise_out_of_the_tracking() {
     // With no wind error to take out, eq. 101's measured velocity brings only the GPS velocity's
     // noise and latency into the cross-track rate; the gate flies eq. 102 until the estimate is
-    // significant. First 200 p1-navigation drops of seed 1: the bank travels 222° per drop
-    // instead of 406° and the mean miss is 1.35 m instead of 1.39 m (lateral + longitudinal);
-    // 326° instead of 499° and 2.51 m instead of 2.97 m (lateral only).
+    // significant. First 200 p1-navigation drops of seed 1: the bank travels 221° per drop
+    // instead of 406° and the mean miss is 1.33 m instead of 1.39 m (lateral + longitudinal);
+    // 327° instead of 499° and 2.58 m instead of 3.07 m (lateral only; `landing_heading_fence`
+    // on, since session 10).
     for longitudinal in [true, false] {
         let [on, off] = navigation_drops_with_and_without("cross_track_rate_gate", longitudinal);
         assert!(
@@ -255,6 +277,42 @@ fn cross_track_rate_gate_keeps_velocity_noise_out_of_the_tracking() {
         assert!(
             on.1 < 0.75 * off.1,
             "longitudinal {longitudinal}: {on:?} vs {off:?}"
+        );
+    }
+}
+
+#[test]
+fn landing_heading_fence_turns_downwind_landings_back_toward_the_wind() {
+    // The two drops of the experiment (p1-all, lateral + longitudinal, seed 1, 1,000 drops) that
+    // land more than 90° off the required heading without the fence: run 203 homes downwind on a
+    // target it cannot reach into the wind (η < 0 from 40 s on) and lands 140° off at 12.0 m/s
+    // over the ground, 17.4 m short; run 921 turns away from a 9 m/s surface wind in its last
+    // 20 m and lands 90.5° off. With the fence they land 73° and 88° off; 203 then lands
+    // 40.7 m off, the 23 m the fence is allowed to cost (`LANDING_FENCE_MISS_BUDGET`, 25 m),
+    // 921 12.2 m (12.9 m).
+    let winds = common::sounding_profiles();
+    let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "landing_heading_fence", on);
+    let (off, on) = (campaign(false), campaign(true));
+    let mut record = FlightRecord::new();
+    for run in [203, 921] {
+        let a = off.replay(run, &mut record).unwrap();
+        let b = on.replay(run, &mut record).unwrap();
+        println!(
+            "run {run}: unfenced {:.1}° {:.1} m/s {:.1} m; fenced {:.1}° {:.1} m/s {:.1} m",
+            a.heading_error_deg,
+            a.touchdown_horizontal_mps,
+            a.miss_m,
+            b.heading_error_deg,
+            b.touchdown_horizontal_mps,
+            b.miss_m
+        );
+        assert!(a.heading_error_deg > 90.0, "run {run}: {a:?}");
+        assert!(b.heading_error_deg < 90.0, "run {run}: {b:?}");
+        assert!(b.touchdown_horizontal_mps < a.touchdown_horizontal_mps);
+        assert!(
+            b.miss_m - a.miss_m
+                <= parafoil_planner::guidance::landing_fence::LANDING_FENCE_MISS_BUDGET,
+            "run {run}: {a:?} → {b:?}"
         );
     }
 }

@@ -86,9 +86,10 @@ fn every_switch_changes_the_flight_it_applies_to() {
             &format!("\"{name}\": false"),
             lateral_only,
         ));
-        // Modified Dubins' short-middle words, the heading relaxation (and its ordering) and the
-        // stay-near winding act only in the geometries that need them (this drop has none);
-        // their own tests show them acting (below, in `planning::hybrid` and in
+        // Modified Dubins' short-middle words, the heading relaxation (and its ordering), the
+        // stay-near winding and the landing heading fence act only in the geometries that need
+        // them (this drop, which lands into the wind, has none); their own tests show them
+        // acting (below, in `planning::hybrid`, `guidance::landing_fence` and in
         // tests/experiment_options.rs).
         if matches!(
             name,
@@ -96,6 +97,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "final_heading_relaxation"
                 | "relaxation_nearest_heading"
                 | "stay_near_min_energy"
+                | "landing_heading_fence"
         ) {
             continue;
         }

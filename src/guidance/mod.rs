@@ -4,6 +4,7 @@
 use glam::DVec2;
 
 pub mod baseline;
+pub mod landing_fence;
 pub mod paper;
 pub mod select;
 pub mod tracking;
@@ -56,6 +57,19 @@ pub enum Phase {
     FinalApproach,
     /// Flare just above the ground.
     Flare,
+}
+
+impl Phase {
+    /// The phase reported in records while the paper guidance flies a plan of `kind`.
+    pub(crate) fn of_plan(kind: crate::planning::hybrid::PlanKind) -> Phase {
+        use crate::planning::hybrid::PlanKind;
+        match kind {
+            PlanKind::EnergyManagement => Phase::EnergyManagement,
+            PlanKind::MinimumControlEnergy => Phase::MinimumControlEnergy,
+            PlanKind::ModifiedDubins => Phase::ModifiedDubins,
+            PlanKind::Homing => Phase::Homing,
+        }
+    }
 }
 
 /// What a guidance law reports about itself each cycle.

@@ -33,6 +33,7 @@ use glam::DVec2;
 
 use crate::error::Result;
 use crate::frames::PlanningFrame;
+use crate::guidance::landing_fence;
 use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
@@ -81,16 +82,6 @@ pub struct PaperGuidanceConfig {
     pub settings: PaperSettings,
     /// Longitudinal control available.
     pub longitudinal_control: bool,
-}
-
-/// Maps a plan kind to the phase reported in records.
-pub(crate) fn phase_of(kind: PlanKind) -> Phase {
-    match kind {
-        PlanKind::EnergyManagement => Phase::EnergyManagement,
-        PlanKind::MinimumControlEnergy => Phase::MinimumControlEnergy,
-        PlanKind::ModifiedDubins => Phase::ModifiedDubins,
-        PlanKind::Homing => Phase::Homing,
-    }
 }
 
 /// The paper guidance as a stepping object.
@@ -770,7 +761,13 @@ impl GuidanceLaw for PaperGuidance {
             speed,
             velocity,
         );
-        let bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
+        let mut bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
+        if self.additions.landing_heading_fence {
+            let off = landing_fence::heading_off(nav.heading, self.required_heading);
+            let lag = self.canopy.bank_time_constant;
+            let budget = landing_fence::LANDING_FENCE_MISS_BUDGET;
+            bank = landing_fence::fenced_bank(bank, off, h, &perf, self.max_bank, lag, budget);
+        }
         let longitudinal = if self.longitudinal_control {
             // The a priori wind along the reference heading sets how much distance brake buys.
             let (s, c) = libm::sincos(reference.psi);
@@ -785,7 +782,7 @@ impl GuidanceLaw for PaperGuidance {
             0.0
         };
         self.status = GuidanceStatus {
-            phase: phase_of(self.plan.kind),
+            phase: Phase::of_plan(self.plan.kind),
             altitude_margin: eta,
             along_track_error: self.errors.along_track,
             cross_track_error: self.errors.cross_track,

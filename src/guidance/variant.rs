@@ -70,6 +70,12 @@ pub struct Additions {
     /// paper's): with no wind error to take out, the GPS velocity's noise and latency only add
     /// noise to the rate.
     pub cross_track_rate_gate: bool,
+    /// In the last seconds, keep the heading the canopy would land on within
+    /// [`crate::guidance::landing_fence::LANDING_HEADING_LIMIT`] of the required final heading
+    /// (a bank that would carry it further is cut back, one that would bring it back is
+    /// commanded; [`crate::guidance::landing_fence`]); else the tracker's or homing's bank
+    /// whatever the heading it lands on (paper Sec. IV step 4d homes when η < 0).
+    pub landing_heading_fence: bool,
 }
 
 /// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
@@ -92,6 +98,7 @@ impl Additions {
         relaxation_nearest_heading: false,
         wind_error_gate: false,
         cross_track_rate_gate: false,
+        landing_heading_fence: false,
     };
 
     /// Ours: every addition on.
@@ -110,10 +117,11 @@ impl Additions {
         relaxation_nearest_heading: true,
         wind_error_gate: true,
         cross_track_rate_gate: true,
+        landing_heading_fence: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 15] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -128,6 +136,7 @@ impl Additions {
         "relaxation_nearest_heading",
         "wind_error_gate",
         "cross_track_rate_gate",
+        "landing_heading_fence",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -147,6 +156,7 @@ impl Additions {
             "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
             "wind_error_gate" => &mut self.wind_error_gate,
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
+            "landing_heading_fence" => &mut self.landing_heading_fence,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

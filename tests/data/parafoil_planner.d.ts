@@ -1317,6 +1317,10 @@ export interface GuidanceOptions {
      * [`Additions::cross_track_rate_gate`].
      */
     cross_track_rate_gate?: boolean;
+    /**
+     * [`Additions::landing_heading_fence`].
+     */
+    landing_heading_fence?: boolean;
 }
 
 /**

@@ -50,6 +50,7 @@ export const ADDITION_FIELDS = [
   { key: 'relaxation_nearest_heading', label: 'Giving up the final heading: the nearest reachable one first', type: 'checkbox' },
   { key: 'wind_error_gate', label: 'Wind-error estimates within 2σ of the filter booked in part only', type: 'checkbox' },
   { key: 'cross_track_rate_gate', label: 'Measured cross-track rate only while the wind-error estimate exceeds 2σ', type: 'checkbox' },
+  { key: 'landing_heading_fence', label: 'Land within 80° of the required heading (fence in the last seconds)', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

@@ -63,6 +63,7 @@ export const ADDITION_KEYS = [
   'short_middle_ccc', 'stay_near_min_energy', 'bank_feed_forward', 'energy_height', 'eta_at_planning_rate',
   'wind_error_full_horizon', 'wind_error_kalman', 'relaxation_nearest_heading', 'wind_error_gate',
   'cross_track_rate_gate',
+  'landing_heading_fence',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

@@ -1,0 +1,245 @@
+//! The landing heading fence ([`crate::guidance::variant::Additions::landing_heading_fence`], a
+//! departure from the paper): in the last seconds of the descent, the bank command is limited so
+//! that the heading the canopy lands on stays within [`LANDING_HEADING_LIMIT`] of the required
+//! final heading (into the surface wind).
+//!
+//! Why: when η goes negative near the ground the paper homes on the target (Sec. IV step 4d)
+//! whatever the heading, and a tracker that is still correcting cross-track in the last seconds
+//! can turn the canopy away from the wind. Both land downwind or crosswind at two to three times
+//! the ground speed of a landing into the wind (the experiment's p1-all drops that landed more
+//! than 90° off touched down at 9.8–12.5 m/s over the ground against 5.3 m/s on average). An
+//! airdrop planner takes a few metres more miss over a downwind landing.
+//!
+//! The fence works on the prediction "the commanded turn rate held until touchdown": with t_go
+//! the time to touchdown at the commanded bank's sink rate and Δψ the heading's angle to the
+//! required one, it allows the turn rates ψ̇ with |Δψ + ψ̇ (t_go − τ_σ)| ≤ limit (the bank
+//! reaches its command after about τ_σ, eq. 7) and clamps the command's turn rate (eq. 19) into
+//! that interval. It acts only while t_go is within the time of a turn from 180° off to the limit
+//! at the planning turn rate plus two bank lags: earlier, any heading can still be turned onto the
+//! fence, and a held-rate prediction over a long time to go would forbid the plan's own turns.
+//! Outside the fence the command is returned unchanged, bit for bit.
+
+use crate::frames::GRAVITY;
+use crate::model::canopy::Performance;
+
+/// Largest angle between the landing heading and the required one the fence allows, radians
+/// (80°: 10° short of a crosswind landing, room for the bank lag and the heading's noise).
+pub const LANDING_HEADING_LIMIT: f64 = 80.0 * core::f64::consts::PI / 180.0;
+
+/// Most miss the fence may cost, m: its predicted cost is the landing's move between the fenced
+/// and the unfenced headings (about V δ t / 2 for headings that part by δ over t seconds). A
+/// fence that would cost more is not put up (it is again next cycle, nearer the ground, where
+/// the same heading costs less). Chosen on seed 3 of the experiment among 12, 25 and 50 m and
+/// none: 25 m brought every P1 lat+lon cell to no landing more than 90° off at 0.01 m of mean
+/// miss or less; without a budget P2's strong-wind drops were turned into the wind 20 s up and
+/// blown back by up to 380 m.
+pub const LANDING_FENCE_MISS_BUDGET: f64 = 25.0;
+
+/// Shortest time the prediction is spread over, s (keeps the allowed rate finite at touchdown).
+const MIN_PREDICTION_TIME: f64 = 0.2;
+
+/// The time to touchdown within which the fence acts, s: a turn from 180° off to the limit at
+/// `perf`'s planning turn rate, plus two bank lags `bank_lag` (τ_σ).
+pub fn fence_window(perf: &Performance, bank_lag: f64) -> f64 {
+    (core::f64::consts::PI - LANDING_HEADING_LIMIT) / perf.max_turn_rate + 2.0 * bank_lag
+}
+
+/// `bank` (the tracker's or homing's command, radians, positive right) with the fence applied,
+/// at height `height` (m above the target) with the heading `heading_off` (radians, wrapped to
+/// (−π, π], positive right of the required heading). `perf` is the planning model at the
+/// current density, `max_bank` the command limit, `bank_lag` τ_σ. Returns `bank` itself when
+/// the fence does not act (far from the ground, or the predicted landing heading inside it).
+pub fn fenced_bank(
+    bank: f64,
+    heading_off: f64,
+    height: f64,
+    perf: &Performance,
+    max_bank: f64,
+    bank_lag: f64,
+    miss_budget: f64,
+) -> f64 {
+    let airspeed = perf.airspeed(bank);
+    let sink = -airspeed * libm::sin(perf.glide_angle(bank));
+    if !(height > 0.0 && sink > 0.0 && heading_off.is_finite() && bank.is_finite()) {
+        return bank;
+    }
+    let time_to_go = height / sink;
+    if time_to_go > fence_window(perf, bank_lag) {
+        return bank;
+    }
+    let prediction_time = (time_to_go - bank_lag).max(MIN_PREDICTION_TIME);
+    let low = (-LANDING_HEADING_LIMIT - heading_off) / prediction_time;
+    let high = (LANDING_HEADING_LIMIT - heading_off) / prediction_time;
+    let rate = perf.turn_rate(bank);
+    if rate >= low && rate <= high {
+        return bank;
+    }
+    let wanted = rate.clamp(low, high);
+    // What the fence costs: the two headings part linearly over the prediction time, by δ at
+    // touchdown, so the landing moves by about V δ t / 2 (small angles; δ at most π).
+    let parting = libm::fabs(rate - wanted) * prediction_time;
+    let horizontal = airspeed * libm::cos(perf.glide_angle(bank));
+    let cost = horizontal * parting.min(core::f64::consts::PI) * prediction_time / 2.0;
+    if !cost.is_finite() || cost > miss_budget {
+        return bank;
+    }
+    // ψ̇ = g tan σ / V (eq. 19), with V at the commanded bank (eq. 22's change of V with σ is
+    // small next to the fence's 10° of room).
+    libm::atan(wanted * airspeed / GRAVITY).clamp(-max_bank, max_bank)
+}
+
+/// The angle of heading `heading` right of `required` (both radians clockwise from north),
+/// wrapped to (−π, π].
+pub fn heading_off(heading: f64, required: f64) -> f64 {
+    crate::frames::wrap_pi(heading - required)
+}
+
+/// [`LANDING_HEADING_LIMIT`] in degrees (for reports).
+pub fn limit_deg() -> f64 {
+    crate::frames::rad_to_deg(LANDING_HEADING_LIMIT)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frames::deg_to_rad;
+
+    fn p1() -> (Performance, f64, f64) {
+        let canopy = crate::scenario::canopy::Preset::Parafoil1.canopy();
+        let perf = canopy.performance(1.225);
+        let full = canopy.performance_with_fraction(1.225, 1.0);
+        (perf, full.max_bank, canopy.bank_time_constant)
+    }
+
+    fn sink(perf: &Performance, bank: f64) -> f64 {
+        -perf.airspeed(bank) * libm::sin(perf.glide_angle(bank))
+    }
+
+    #[test]
+    fn far_from_the_ground_the_command_is_untouched() {
+        let (perf, max_bank, lag) = p1();
+        let window = fence_window(&perf, lag);
+        assert!(window > 2.0 * lag && window < 30.0, "{window}");
+        for off in [-3.0, -1.5, 0.0, 1.5, 3.0] {
+            for bank in [-0.5, -0.1, 0.0, 0.2, 0.5] {
+                let h = sink(&perf, bank) * window * 1.01;
+                let fenced = fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY);
+                assert_eq!(
+                    fenced.to_bits(),
+                    f64::to_bits(bank),
+                    "off {off} bank {bank}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn near_the_ground_a_turn_away_from_the_wind_is_cut_back_to_the_limit() {
+        let (perf, max_bank, lag) = p1();
+        let bank = 0.4; // a right turn
+        let h = sink(&perf, bank) * 3.0; // 3 s to go
+                                         // 60° right of the required heading and turning right: the held rate lands far past 80°.
+        let off = deg_to_rad(60.0);
+        let fenced = fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY);
+        assert!(fenced < bank && fenced > 0.0, "{fenced}");
+        // The cut-back rate lands on the limit: Δψ + ψ̇ (t_go − τ_σ) = 80°, to the model's
+        // change of airspeed with bank (the fence uses V at the commanded bank).
+        let t = h / sink(&perf, bank) - lag;
+        let landed = off + perf.turn_rate(fenced) * t;
+        assert!(
+            (rad_deg(landed) - 80.0).abs() < 1.0,
+            "lands {:.2}°",
+            rad_deg(landed)
+        );
+        // The same turn toward the required heading is left alone.
+        let mirrored = fenced_bank(bank, -off, h, &perf, max_bank, lag, f64::INFINITY);
+        assert_eq!(mirrored.to_bits(), f64::to_bits(bank));
+    }
+
+    #[test]
+    fn beyond_the_limit_near_the_ground_the_fence_turns_back_toward_the_wind() {
+        let (perf, max_bank, lag) = p1();
+        // Homing straight (no bank) 111° left of the required heading with 4 s to go.
+        let off = deg_to_rad(-111.0);
+        let h = sink(&perf, 0.0) * 4.0;
+        let fenced = fenced_bank(0.0, off, h, &perf, max_bank, lag, f64::INFINITY);
+        assert!(
+            fenced > 0.0,
+            "turns right, toward the required heading: {fenced}"
+        );
+        let needed = (deg_to_rad(-80.0) - off) / (4.0 - lag);
+        assert!(
+            (perf.turn_rate(fenced) - needed).abs() < 0.02 * needed,
+            "{fenced}"
+        );
+        // At touchdown with nothing left the command saturates at the limit bank, not beyond.
+        let last = fenced_bank(
+            0.0,
+            deg_to_rad(-170.0),
+            0.01,
+            &perf,
+            max_bank,
+            lag,
+            f64::INFINITY,
+        );
+        assert_eq!(last, max_bank);
+    }
+
+    #[test]
+    fn a_fence_that_costs_more_than_the_budget_is_not_put_up() {
+        let (perf, max_bank, lag) = p1();
+        // Homing straight 140° left of the required heading with 5 s to go: bringing the landing
+        // heading to 80° parts the two paths by 60°, about V · 1.05 rad · 4.5 s / 2 ≈ 20 m.
+        let off = deg_to_rad(-140.0);
+        let h = sink(&perf, 0.0) * 5.0;
+        let v = perf.airspeed(0.0) * libm::cos(perf.glide_angle(0.0));
+        let cost = v * deg_to_rad(60.0) * (5.0 - lag) / 2.0;
+        assert!(cost > 10.0 && cost < 40.0, "{cost}");
+        let fenced = fenced_bank(0.0, off, h, &perf, max_bank, lag, cost * 1.01);
+        assert!(
+            fenced > 0.0,
+            "within the budget: turns toward the wind, {fenced}"
+        );
+        let kept = fenced_bank(0.0, off, h, &perf, max_bank, lag, cost * 0.99);
+        assert_eq!(
+            kept.to_bits(),
+            0f64.to_bits(),
+            "over the budget: homing kept"
+        );
+        // Nearer the ground the same heading costs less: the fence goes up once it is cheap.
+        let later = fenced_bank(0.0, off, h * 0.5, &perf, max_bank, lag, cost * 0.99);
+        assert!(later > 0.0, "{later}");
+    }
+
+    #[test]
+    fn bad_inputs_leave_the_command_alone() {
+        let (perf, max_bank, lag) = p1();
+        for (bank, off, h) in [
+            (0.1, f64::NAN, 5.0),
+            (0.1, 0.5, 0.0),
+            (0.1, 0.5, -1.0),
+            (0.1, 0.5, f64::NAN),
+        ] {
+            assert_eq!(
+                fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY).to_bits(),
+                f64::to_bits(bank)
+            );
+        }
+        assert!(fenced_bank(f64::NAN, 0.5, 1.0, &perf, max_bank, lag, f64::INFINITY).is_nan());
+    }
+
+    #[test]
+    fn heading_off_is_signed_right_of_the_required_heading_and_wrapped() {
+        assert!(
+            (heading_off(deg_to_rad(100.0), deg_to_rad(90.0)) - deg_to_rad(10.0)).abs() < 1e-12
+        );
+        assert!(
+            (heading_off(deg_to_rad(350.0), deg_to_rad(10.0)) + deg_to_rad(20.0)).abs() < 1e-12
+        );
+        assert!((limit_deg() - 80.0).abs() < 1e-12);
+    }
+
+    fn rad_deg(r: f64) -> f64 {
+        crate::frames::rad_to_deg(r)
+    }
+}
