@@ -151,6 +151,37 @@ fn replay_flies_a_run_as_the_campaign_flew_it() {
     assert!(e.contains("run") && e.contains("below 3"), "{e}");
 }
 
+/// Runs `runs` replayed in campaigns `a` and `b`, printed side by side under `labels` (heading
+/// error, touchdown ground speed, miss): (run, result in `a`, result in `b`).
+fn replay_pairs(
+    a: &parafoil_planner::montecarlo::Campaign,
+    b: &parafoil_planner::montecarlo::Campaign,
+    runs: &[usize],
+    labels: [&str; 2],
+) -> Vec<(usize, RunResult, RunResult)> {
+    let mut record = FlightRecord::new();
+    let mut pairs = Vec::new();
+    for &run in runs {
+        let x = a.replay(run, &mut record).unwrap();
+        let y = b.replay(run, &mut record).unwrap();
+        let show = |r: &RunResult| {
+            format!(
+                "{:.1}° {:.1} m/s {:.1} m",
+                r.heading_error_deg, r.touchdown_horizontal_mps, r.miss_m
+            )
+        };
+        println!(
+            "run {run}: {} {}; {} {}",
+            labels[0],
+            show(&x),
+            labels[1],
+            show(&y)
+        );
+        pairs.push((run, x, y));
+    }
+    pairs
+}
+
 /// The experiment's cell `case` (1,000 drops, seed 1, `adaptive`) with the switch `switch` set to
 /// `on`.
 fn seed_1_cell(
@@ -203,19 +234,7 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
     let (off, on) = (campaign(false), campaign(true));
-    let mut record = FlightRecord::new();
-    for run in [237, 503] {
-        let a = off.replay(run, &mut record).unwrap();
-        let b = on.replay(run, &mut record).unwrap();
-        println!(
-            "run {run}: most η {:.0}° {:.1} m/s {:.1} m; nearest {:.0}° {:.1} m/s {:.1} m",
-            a.heading_error_deg,
-            a.touchdown_horizontal_mps,
-            a.miss_m,
-            b.heading_error_deg,
-            b.touchdown_horizontal_mps,
-            b.miss_m
-        );
+    for (run, a, b) in replay_pairs(&off, &on, &[237, 503], ["most η", "nearest"]) {
         assert!(a.heading_error_deg > 90.0, "run {run}: {a:?}");
         assert!(b.heading_error_deg < 90.0, "run {run}: {b:?}");
         assert!(b.touchdown_horizontal_mps < a.touchdown_horizontal_mps);
@@ -293,19 +312,7 @@ fn landing_heading_fence_turns_downwind_landings_back_toward_the_wind() {
     let winds = common::sounding_profiles();
     let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "landing_heading_fence", on);
     let (off, on) = (campaign(false), campaign(true));
-    let mut record = FlightRecord::new();
-    for run in [203, 921] {
-        let a = off.replay(run, &mut record).unwrap();
-        let b = on.replay(run, &mut record).unwrap();
-        println!(
-            "run {run}: unfenced {:.1}° {:.1} m/s {:.1} m; fenced {:.1}° {:.1} m/s {:.1} m",
-            a.heading_error_deg,
-            a.touchdown_horizontal_mps,
-            a.miss_m,
-            b.heading_error_deg,
-            b.touchdown_horizontal_mps,
-            b.miss_m
-        );
+    for (run, a, b) in replay_pairs(&off, &on, &[203, 921], ["unfenced", "fenced"]) {
         assert!(a.heading_error_deg > 90.0, "run {run}: {a:?}");
         assert!(b.heading_error_deg < 90.0, "run {run}: {b:?}");
         assert!(b.touchdown_horizontal_mps < a.touchdown_horizontal_mps);
