@@ -297,6 +297,9 @@ pub struct GuidanceOptions {
     /// [`Additions::landing_heading_fence`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landing_heading_fence: Option<bool>,
+    /// [`Additions::stay_near_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stay_near_gate: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -331,6 +334,7 @@ impl GuidanceOptions {
             wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
             cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
             landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
+            stay_near_gate: pick(self.stay_near_gate, base.stay_near_gate),
         }
     }
 
@@ -352,6 +356,7 @@ impl GuidanceOptions {
             "wind_error_gate" => &mut self.wind_error_gate,
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             "landing_heading_fence" => &mut self.landing_heading_fence,
+            "stay_near_gate" => &mut self.stay_near_gate,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

@@ -88,9 +88,10 @@ fn every_switch_changes_the_flight_it_applies_to() {
         ));
         // Modified Dubins' short-middle words, the heading relaxation (and its ordering), the
         // stay-near winding and the landing heading fence act only in the geometries that need
-        // them (this drop, which lands into the wind, has none); their own tests show them
-        // acting (below, in `planning::hybrid`, `guidance::landing_fence` and in
-        // tests/experiment_options.rs).
+        // them (this drop, which lands into the wind, has none), and the stay-near gate only
+        // where the filter finds no model error (this drop has a wind error of 0.2 V0); their
+        // own tests show them acting (below, in `planning::hybrid`, `guidance::landing_fence`,
+        // `guidance::wind_estimate` and in tests/experiment_options.rs).
         if matches!(
             name,
             "short_middle_ccc"
@@ -98,6 +99,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "relaxation_nearest_heading"
                 | "stay_near_min_energy"
                 | "landing_heading_fence"
+                | "stay_near_gate"
         ) {
             continue;
         }

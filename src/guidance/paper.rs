@@ -24,7 +24,8 @@
 //!   target; with energy to spare that overflies it. Instead, whenever a plan would be homing, the
 //!   final heading is given up for one the planner can still fly (the heading-free approach, the
 //!   bearing, a 30° grid; at the planning limit, then at the full turn rate) and the hybrid
-//!   planner plans again (see `relax_final_heading`); homing remains the fallback.
+//!   planner plans again (see `relax_final_heading`, in `paper/relaxation.rs`); homing remains the
+//!   fallback.
 //!
 //! Allocation-free per [`GuidanceLaw::update`] after construction: the two plans (current and
 //! scratch) own their buffers and are swapped.
@@ -37,7 +38,9 @@ use crate::guidance::landing_fence;
 use crate::guidance::tracking::{
     bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
 };
-use crate::guidance::variant::{Additions, PaperSettings, WIND_ERROR_GATE_SIGMAS};
+use crate::guidance::variant::{
+    Additions, PaperSettings, STAY_NEAR_LEARNING_S, WIND_ERROR_GATE_SIGMAS,
+};
 use crate::guidance::wind_estimate::{WindEstimateTuning, WindEstimator};
 use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
@@ -46,6 +49,8 @@ use crate::planning::dubins::Config;
 use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
+
+mod relaxation;
 
 /// Below this height no new plan is made: the canopy flies out the last reference.
 const MIN_REPLAN_HEIGHT: f64 = 5.0;
@@ -348,6 +353,9 @@ impl PaperGuidance {
                 Some(self.canopy.performance_with_fraction(rho, 1.0).tau_360());
         }
         let tau_f = self.energy_height(h);
+        if self.additions.stay_near_gate {
+            self.gate_stay_near(nav.time);
+        }
         self.plan_attempts += 1;
         if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
             core::mem::swap(&mut self.plan, &mut self.scratch);
@@ -359,6 +367,24 @@ impl PaperGuidance {
             // Keep the last good trajectory (Sec. IV); try again after the rate limit.
             self.last_plan_time = nav.time;
             false
+        }
+    }
+
+    /// [`Additions::stay_near_gate`]: after [`STAY_NEAR_LEARNING_S`] of flight, the
+    /// stay-near winding only while the filter finds a model error (wind error or airspeed
+    /// factor at least [`WIND_ERROR_GATE_SIGMAS`] of its σ), else the least-energy one; the warm
+    /// start is dropped when the choice changes, so the new winding is chosen afresh.
+    fn gate_stay_near(&mut self, time: f64) {
+        if !(self.additions.stay_near_min_energy && self.additions.wind_error_kalman) {
+            return;
+        }
+        let want = time < STAY_NEAR_LEARNING_S
+            || self
+                .estimator
+                .model_error_significant(WIND_ERROR_GATE_SIGMAS);
+        if want != self.planner.stay_near_target {
+            self.planner.stay_near_target = want;
+            self.planner.reset();
         }
     }
 
@@ -507,140 +533,6 @@ impl PaperGuidance {
         } else {
             change
         };
-    }
-
-    /// When the plan just made is homing (η < 0: the final heading is out of reach), plans
-    /// again with the final heading given up: homing arrives from the bearing anyway, and with
-    /// energy to spare it would overfly the target (or, inside a turn radius of it, orbit it),
-    /// whereas the planner burns the excess and lands on it. Candidate final headings: the
-    /// heading-free approach ([`crate::planning::dubins::free_heading_approach`], the heading
-    /// that needs least altitude), the bearing from the canopy to the target and twelve
-    /// headings 30° apart (wind-fixed frame). Those with η ≥ 0 are planned in order of η, most
-    /// first, until one gives a plan that is not homing (a margin can fall in the gap no word
-    /// bridges: too much height for the direct path, too little for a loop), at most
-    /// [`RELAX_ATTEMPTS`] of them; with [`Additions::relaxation_nearest_heading`] in order of
-    /// their angle to the required heading instead, nearest first. When none does at the
-    /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target
-    /// the planning limit's wider circles can put it out of reach while the canopy can still
-    /// turn onto it, and homing then overflies it. Returns the start in the adopted frame.
-    fn relax_final_heading(
-        &mut self,
-        nav: &Navigation,
-        start: Config,
-        wind_fixed: DVec2,
-    ) -> Option<Config> {
-        if !self.has_plan || self.plan.kind != PlanKind::Homing {
-            return None;
-        }
-        let h = nav.height.max(0.0);
-        let tau_f = self.energy_height(h);
-        let planning = self.planner.performance;
-        if let Some(relaxed) = self.relax_with(nav, start, wind_fixed, tau_f) {
-            return Some(relaxed);
-        }
-        self.planner.performance = self
-            .canopy
-            .performance_with_fraction(self.wind.density(0.5 * h), 1.0);
-        let relaxed = self.relax_with(nav, start, wind_fixed, tau_f);
-        self.planner.performance = planning;
-        relaxed
-    }
-
-    /// One pass of [`PaperGuidance::relax_final_heading`] with the planner's current
-    /// performance.
-    fn relax_with(
-        &mut self,
-        nav: &Navigation,
-        start: Config,
-        wind_fixed: DVec2,
-        tau_f: f64,
-    ) -> Option<Config> {
-        let h = nav.height.max(0.0);
-        let perf = &self.planner.performance;
-        let bearing = libm::atan2(-start.y, -start.x);
-        let approach = crate::planning::dubins::free_heading_approach(
-            start,
-            perf.min_radius,
-            perf.turn_slope(perf.max_bank),
-            perf.glide_slope,
-        );
-        // (η, ground-frame final heading) of every candidate with η ≥ 0 (closed-form word
-        // costs, cheap); planning-frame headings turned to the ground by the current frame.
-        let mut candidates = [(f64::NAN, 0.0); 13];
-        let mut n = 0;
-        for i in 0..13 {
-            // Grid heading 0 is the bearing itself.
-            let planning_heading = match i {
-                12 => match approach {
-                    Some(a) => a,
-                    None => continue,
-                },
-                _ => bearing + core::f64::consts::PI * i as f64 / 6.0,
-            };
-            let heading = self.frame.heading_to_ground(planning_heading);
-            let candidate = relaxed_start(heading, wind_fixed, nav.heading);
-            if let Ok(margin) = self.planner.margin(candidate, tau_f) {
-                if margin.eta >= 0.0 {
-                    candidates[n] = (margin.eta, heading);
-                    n += 1;
-                }
-            }
-        }
-        let candidates = &mut candidates[..n];
-        if self.additions.relaxation_nearest_heading {
-            // Nearest the required heading first: what the relaxation gives up is the landing
-            // into the wind, so give up as little of it as the canopy can still fly.
-            let required = self.required_heading;
-            let off = |c: &(f64, f64)| libm::fabs(crate::frames::wrap_pi(c.1 - required));
-            candidates.sort_by(|a, b| off(a).total_cmp(&off(b)).then(b.0.total_cmp(&a.0)));
-        } else {
-            candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-        }
-        // Candidates that fail must not leave their solver state behind.
-        let warm_start = self.planner.warm_start();
-        let mut tried = 0;
-        for k in 0..candidates.len() {
-            let (_, heading) = candidates[k];
-            // The heading-free approach can repeat a grid heading.
-            let repeated = candidates[..k]
-                .iter()
-                .any(|c| libm::fabs(crate::frames::wrap_pi(c.1 - heading)) < 1e-9);
-            if repeated {
-                continue;
-            }
-            if tried == RELAX_ATTEMPTS || self.plan_attempts >= MAX_PLAN_ATTEMPTS_PER_FLIGHT {
-                break;
-            }
-            tried += 1;
-            self.plan_attempts += 1;
-            let relaxed = relaxed_start(heading, wind_fixed, nav.heading);
-            let ok = self.planner.try_plan(relaxed, h, tau_f, &mut self.scratch)
-                && self.scratch.kind != PlanKind::Homing;
-            if ok {
-                core::mem::swap(&mut self.plan, &mut self.scratch);
-                self.plan_count += 1;
-                self.frame = PlanningFrame::new(heading);
-                return Some(relaxed);
-            }
-        }
-        self.planner.set_warm_start(warm_start);
-        None
-    }
-}
-
-/// Most candidate final headings [`PaperGuidance::relax_final_heading`] plans per pass: all
-/// distinct ones (the twelve of the grid and the heading-free approach).
-const RELAX_ATTEMPTS: usize = 13;
-
-/// The planning configuration of wind-fixed position `wind_fixed` and ground heading `heading`
-/// in the frame of final heading `final_heading`.
-fn relaxed_start(final_heading: f64, wind_fixed: DVec2, heading: f64) -> Config {
-    let frame = PlanningFrame::new(final_heading);
-    let p = frame.to_planning(wind_fixed);
-    Config {
-        x: p.x,
-        y: p.y,
-        psi: frame.heading_to_planning(heading),
     }
 }
 

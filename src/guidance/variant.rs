@@ -76,7 +76,21 @@ pub struct Additions {
     /// commanded; [`crate::guidance::landing_fence`]); else the tracker's or homing's bank
     /// whatever the heading it lands on (paper Sec. IV step 4d homes when η < 0).
     pub landing_heading_fence: bool,
+    /// With [`Additions::stay_near_min_energy`] and [`Additions::wind_error_kalman`]: after
+    /// [`STAY_NEAR_LEARNING_S`] of flight, plan the stay-near winding only while the filter finds
+    /// a wind or airspeed error (at least [`WIND_ERROR_GATE_SIGMAS`] of its σ), else the
+    /// least-energy one (the paper's); else the stay-near winding throughout. The stay-near
+    /// winding is a hedge against errors the plan does not know; with none found it costs.
+    pub stay_near_gate: bool,
 }
+
+/// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
+/// whatever the filter says, s: the plan made at release must hedge before the filter knows
+/// (it has 85 % of a step in W̃ after 10 s; the airspeed factor needs turns). Chosen on seed 3
+/// of the experiment among 10, 20, 30 and 40 s: 30 s kept every cell with a wind error within
+/// 0.01 m of the ungated mean and took p1-navigation lateral-only 2.45 → 2.32 m, p1-mass
+/// lateral-only 3.35 → 3.23 m; 10 s cost P2 0.4–1.0 m, 40 s lost the lat+lon gains.
+pub const STAY_NEAR_LEARNING_S: f64 = 30.0;
 
 /// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
 pub const WIND_ERROR_GATE_SIGMAS: f64 = 2.0;
@@ -99,6 +113,7 @@ impl Additions {
         wind_error_gate: false,
         cross_track_rate_gate: false,
         landing_heading_fence: false,
+        stay_near_gate: false,
     };
 
     /// Ours: every addition on.
@@ -118,10 +133,11 @@ impl Additions {
         wind_error_gate: true,
         cross_track_rate_gate: true,
         landing_heading_fence: true,
+        stay_near_gate: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 15] = [
+    pub const NAMES: [&'static str; 16] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -137,6 +153,7 @@ impl Additions {
         "wind_error_gate",
         "cross_track_rate_gate",
         "landing_heading_fence",
+        "stay_near_gate",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -157,6 +174,7 @@ impl Additions {
             "wind_error_gate" => &mut self.wind_error_gate,
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             "landing_heading_fence" => &mut self.landing_heading_fence,
+            "stay_near_gate" => &mut self.stay_near_gate,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -145,6 +145,18 @@ impl WindEstimator {
         self.state[2]
     }
 
+    /// 1σ of the airspeed factor estimate.
+    pub fn airspeed_factor_sigma(&self) -> f64 {
+        libm::sqrt(self.covariance[2][2])
+    }
+
+    /// Whether the filter finds a model error: the wind error estimate at least `sigmas` of its
+    /// 1σ ([`WindEstimator::wind_sigma`]), or the airspeed factor at least `sigmas` of its own.
+    pub fn model_error_significant(&self, sigmas: f64) -> bool {
+        self.wind_error().length() >= sigmas * self.wind_sigma()
+            || libm::fabs(self.airspeed_factor()) >= sigmas * self.airspeed_factor_sigma()
+    }
+
     /// The estimated heading and ground-track angle errors (δψ, δχ), radians.
     pub fn angle_errors(&self) -> (f64, f64) {
         (self.state[3], self.state[4])
@@ -391,6 +403,65 @@ mod tests {
         );
         let apparent = f.wind_error().x + V0 * f.airspeed_factor();
         assert!((apparent - 0.05 * V0).abs() < 0.02, "{apparent}");
+    }
+
+    #[test]
+    fn a_model_error_is_significant_once_learnt_and_noise_is_not() {
+        // At the prior nothing is found; no error with GPS noise and a slow turn: still nothing
+        // (what `stay_near_gate` reads); the bound's wind error is found within a minute, a
+        // canopy 5 % fast and turning within two (after one minute the factor is 0.041 at σ
+        // 0.021: not yet 2σ).
+        let circling = |t: f64| core::f64::consts::TAU * t / 40.0;
+        let none = Truth {
+            heading: &circling,
+            wind: &|_| DVec2::ZERO,
+            scale: 0.0,
+            heading_error: 0.0,
+            noise: 0.1,
+        };
+        let mut f = WindEstimator::new(tuning());
+        assert!(!f.model_error_significant(2.0));
+        fly(&mut f, &none, 60.0, 0.0, 4);
+        assert!(
+            !f.model_error_significant(2.0),
+            "{} {}",
+            f.wind_error(),
+            f.airspeed_factor()
+        );
+        let w = DVec2::new(0.0, 0.2 * V0);
+        let mut f = WindEstimator::new(tuning());
+        fly(
+            &mut f,
+            &Truth {
+                wind: &|_| w,
+                ..none
+            },
+            60.0,
+            0.0,
+            4,
+        );
+        assert!(f.model_error_significant(2.0), "{}", f.wind_error());
+        let mut f = WindEstimator::new(tuning());
+        fly(
+            &mut f,
+            &Truth {
+                scale: 0.05,
+                ..none
+            },
+            120.0,
+            0.0,
+            4,
+        );
+        assert!(
+            f.model_error_significant(2.0),
+            "{} {}",
+            f.airspeed_factor(),
+            f.airspeed_factor_sigma()
+        );
+        assert!(
+            f.wind_error().length() < 2.0 * f.wind_sigma(),
+            "the 5 % is not read as wind"
+        );
     }
 
     #[test]

@@ -1321,6 +1321,10 @@ export interface GuidanceOptions {
      * [`Additions::landing_heading_fence`].
      */
     landing_heading_fence?: boolean;
+    /**
+     * [`Additions::stay_near_gate`].
+     */
+    stay_near_gate?: boolean;
 }
 
 /**

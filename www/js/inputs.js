@@ -51,6 +51,7 @@ export const ADDITION_FIELDS = [
   { key: 'wind_error_gate', label: 'Wind-error estimates within 2σ of the filter booked in part only', type: 'checkbox' },
   { key: 'cross_track_rate_gate', label: 'Measured cross-track rate only while the wind-error estimate exceeds 2σ', type: 'checkbox' },
   { key: 'landing_heading_fence', label: 'Land within 80° of the required heading (fence in the last seconds)', type: 'checkbox' },
+  { key: 'stay_near_gate', label: 'Stay-near winding only while a wind or airspeed error is found (after 30 s)', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

@@ -64,6 +64,7 @@ export const ADDITION_KEYS = [
   'wind_error_full_horizon', 'wind_error_kalman', 'relaxation_nearest_heading', 'wind_error_gate',
   'cross_track_rate_gate',
   'landing_heading_fence',
+  'stay_near_gate',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];
