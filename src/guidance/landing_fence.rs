@@ -59,7 +59,8 @@ pub fn fenced_bank(
     miss_budget: f64,
 ) -> f64 {
     let airspeed = perf.airspeed(bank);
-    let sink = -airspeed * libm::sin(perf.glide_angle(bank));
+    let glide_angle = perf.glide_angle(bank);
+    let sink = -airspeed * libm::sin(glide_angle);
     if !(height > 0.0 && sink > 0.0 && heading_off.is_finite() && bank.is_finite()) {
         return bank;
     }
@@ -78,7 +79,7 @@ pub fn fenced_bank(
     // What the fence costs: the two headings part linearly over the prediction time, by δ at
     // touchdown, so the landing moves by about V δ t / 2 (small angles; δ at most π).
     let parting = libm::fabs(rate - wanted) * prediction_time;
-    let horizontal = airspeed * libm::cos(perf.glide_angle(bank));
+    let horizontal = airspeed * libm::cos(glide_angle);
     let cost = horizontal * parting.min(core::f64::consts::PI) * prediction_time / 2.0;
     if !cost.is_finite() || cost > miss_budget {
         return bank;
@@ -86,17 +87,6 @@ pub fn fenced_bank(
     // ψ̇ = g tan σ / V (eq. 19), with V at the commanded bank (eq. 22's change of V with σ is
     // small next to the fence's 10° of room).
     libm::atan(wanted * airspeed / GRAVITY).clamp(-max_bank, max_bank)
-}
-
-/// The angle of heading `heading` right of `required` (both radians clockwise from north),
-/// wrapped to (−π, π].
-pub fn heading_off(heading: f64, required: f64) -> f64 {
-    crate::frames::wrap_pi(heading - required)
-}
-
-/// [`LANDING_HEADING_LIMIT`] in degrees (for reports).
-pub fn limit_deg() -> f64 {
-    crate::frames::rad_to_deg(LANDING_HEADING_LIMIT)
 }
 
 #[cfg(test)]
@@ -136,9 +126,10 @@ mod tests {
     #[test]
     fn near_the_ground_a_turn_away_from_the_wind_is_cut_back_to_the_limit() {
         let (perf, max_bank, lag) = p1();
-        let bank = 0.4; // a right turn
-        let h = sink(&perf, bank) * 3.0; // 3 s to go
-                                         // 60° right of the required heading and turning right: the held rate lands far past 80°.
+        // A right turn, 3 s to go, 60° right of the required heading: the held rate lands far
+        // past 80°.
+        let bank = 0.4;
+        let h = sink(&perf, bank) * 3.0;
         let off = deg_to_rad(60.0);
         let fenced = fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY);
         assert!(fenced < bank && fenced > 0.0, "{fenced}");
@@ -230,13 +221,11 @@ mod tests {
 
     #[test]
     fn heading_off_is_signed_right_of_the_required_heading_and_wrapped() {
-        assert!(
-            (heading_off(deg_to_rad(100.0), deg_to_rad(90.0)) - deg_to_rad(10.0)).abs() < 1e-12
-        );
-        assert!(
-            (heading_off(deg_to_rad(350.0), deg_to_rad(10.0)) + deg_to_rad(20.0)).abs() < 1e-12
-        );
-        assert!((limit_deg() - 80.0).abs() < 1e-12);
+        // What the guidance passes as `heading_off`: wrap_pi(heading − required).
+        let off = |heading: f64, required: f64| crate::frames::wrap_pi(heading - required);
+        assert!((off(deg_to_rad(100.0), deg_to_rad(90.0)) - deg_to_rad(10.0)).abs() < 1e-12);
+        assert!((off(deg_to_rad(350.0), deg_to_rad(10.0)) + deg_to_rad(20.0)).abs() < 1e-12);
+        assert!((rad_deg(LANDING_HEADING_LIMIT) - 80.0).abs() < 1e-12);
     }
 
     fn rad_deg(r: f64) -> f64 {

@@ -504,7 +504,9 @@ impl PaperGuidance {
     /// always without the gate or the filter, else while the estimate is at least 2σ.
     fn wind_error_significant(&self) -> bool {
         !(self.additions.cross_track_rate_gate && self.additions.wind_error_kalman)
-            || self.wind_error.length() >= self.wind_error_gate_size()
+            || self
+                .estimator
+                .wind_error_significant(WIND_ERROR_GATE_SIGMAS)
     }
 
     /// Below this size (m/s) a wind-error estimate is not significant: 2σ of the filter's.
@@ -655,7 +657,7 @@ impl GuidanceLaw for PaperGuidance {
         );
         let mut bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
         if self.additions.landing_heading_fence {
-            let off = landing_fence::heading_off(nav.heading, self.required_heading);
+            let off = crate::frames::wrap_pi(nav.heading - self.required_heading);
             let lag = self.canopy.bank_time_constant;
             let budget = landing_fence::LANDING_FENCE_MISS_BUDGET;
             bank = landing_fence::fenced_bank(bank, off, h, &perf, self.max_bank, lag, budget);

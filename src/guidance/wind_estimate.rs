@@ -150,10 +150,17 @@ impl WindEstimator {
         libm::sqrt(self.covariance[2][2])
     }
 
-    /// Whether the filter finds a model error: the wind error estimate at least `sigmas` of its
-    /// 1σ ([`WindEstimator::wind_sigma`]), or the airspeed factor at least `sigmas` of its own.
-    pub fn model_error_significant(&self, sigmas: f64) -> bool {
+    /// Whether the wind error estimate is at least `sigmas` of its 1σ
+    /// ([`WindEstimator::wind_sigma`]).
+    pub fn wind_error_significant(&self, sigmas: f64) -> bool {
         self.wind_error().length() >= sigmas * self.wind_sigma()
+    }
+
+    /// Whether the filter finds a model error: the wind error significant
+    /// ([`WindEstimator::wind_error_significant`]), or the airspeed factor at least `sigmas` of
+    /// its own 1σ.
+    pub fn model_error_significant(&self, sigmas: f64) -> bool {
+        self.wind_error_significant(sigmas)
             || libm::fabs(self.airspeed_factor()) >= sigmas * self.airspeed_factor_sigma()
     }
 
