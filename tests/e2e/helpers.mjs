@@ -172,10 +172,20 @@ export async function clickPlot(page, name, selector, x, y) {
   return [px, py];
 }
 
-/** Pastes `text` as the wind sounding and waits until the page has parsed exactly that text. */
+/**
+ * Pastes `text` as the wind sounding the way a planner does (clipboard, select all, Ctrl+V) and
+ * waits until the page has parsed exactly that text. Not `page.fill`: Playwright fills a textarea
+ * through `execCommand('insertText')`, which Chromium runs in time quadratic in the text's lines
+ * (the 231 KB, 3,221-line TFX page of tests/data/soundings took 47-53 s of the 60 s timeout, and
+ * once went over it in CI); a real paste of that page takes 0.14 s.
+ */
 export async function pasteSounding(page, text) {
   await page.check('#wind-kind-sounding');
-  await page.fill('#wind-text', text);
+  await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(page.url()).origin });
+  await page.evaluate((t) => navigator.clipboard.writeText(t), text);
+  await page.focus('#wind-text');
+  await page.keyboard.press('ControlOrMeta+A');
+  await page.keyboard.press('ControlOrMeta+V');
   await page.waitForFunction((n) => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith(`sounding:${n}:`), text.length);
   await settled(page);
 }

@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serve, launchBrowser, openFreshPage, closeChecked, OUTPUT_DIR, settled, clickPlot } from './helpers.mjs';
+import { serve, launchBrowser, openFreshPage, closeChecked, OUTPUT_DIR, settled, clickPlot, pasteSounding } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const OUT = path.join(OUTPUT_DIR, 'page');
@@ -37,14 +37,6 @@ const openPage = ({ width = 1280, height = 800, url = server.url, into = browser
 
 /** Asserts that the page logged no problem, then closes it. */
 const done = closeChecked;
-
-async function pasteSounding(page, text) {
-  await page.check('#wind-kind-sounding');
-  await page.fill('#wind-text', text);
-  // Parsing is debounced; the report (or the error) follows.
-  await page.waitForFunction((n) => (document.querySelector('#wind-fieldset').dataset.parsed || '').startsWith(`sounding:${n}:`), text.length);
-  await settled(page);
-}
 
 /** Clicks Simulate and waits for the flight (the simulation runs in a worker). */
 async function simulate(page) {
