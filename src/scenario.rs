@@ -300,6 +300,9 @@ pub struct GuidanceOptions {
     /// [`Additions::stay_near_gate`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stay_near_gate: Option<bool>,
+    /// [`Additions::performance_estimate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub performance_estimate: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -335,6 +338,7 @@ impl GuidanceOptions {
             cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
             landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
             stay_near_gate: pick(self.stay_near_gate, base.stay_near_gate),
+            performance_estimate: pick(self.performance_estimate, base.performance_estimate),
         }
     }
 
@@ -357,6 +361,7 @@ impl GuidanceOptions {
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             "landing_heading_fence" => &mut self.landing_heading_fence,
             "stay_near_gate" => &mut self.stay_near_gate,
+            "performance_estimate" => &mut self.performance_estimate,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

@@ -207,7 +207,9 @@ fn tracked(out: &FlightOutput) -> impl Iterator<Item = usize> + '_ {
 fn tracking_error_is_bounded_and_longitudinal_control_shrinks_along_track_error() {
     let mut rms_on_all = 0.0;
     let mut rms_off_all = 0.0;
-    for seed in [1, 2] {
+    // Six seeds: seed 6 is the drop in which the performance estimate once read the first
+    // plan's brake swing as a 7 % sink error (127 m off the reference; `PERFORMANCE_LEARNING_S`).
+    for seed in 1..=6 {
         let on = long_drop(true, seed);
         let off = long_drop(false, seed);
         assert_finite(&on);
@@ -228,9 +230,11 @@ fn tracking_error_is_bounded_and_longitudinal_control_shrinks_along_track_error(
         );
         // The bound: the replanning threshold plus what the booked wind error (issue 19's
         // whole-descent booking, which follows the estimate no faster than V0 moves it) can add
-        // before the next plan at the 0.2 Hz rate limit. Measured: 34.4 m (seed 1), 34.2 m
-        // (seed 2); 241 m (seed 1) when the booking followed the estimate at once; under 25 m
-        // with the booking capped at τ_360's descent (`wind_error_full_horizon` off).
+        // before the next plan at the 0.2 Hz rate limit. Measured: 38.6, 33.7, 29.1, 32.9, 31.2
+        // and 26.3 m (seeds 1–6; 35.8 and 34.0 m for seeds 1 and 2 without
+        // `performance_estimate`); 241 m (seed 1) when the booking followed the estimate at
+        // once; under 25 m with the booking capped at τ_360's descent
+        // (`wind_error_full_horizon` off).
         let airspeed = Preset::Parafoil1.canopy().airspeed;
         let bound = 10.0 + airspeed / 0.2;
         assert!(

@@ -245,9 +245,14 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
 /// Means of the miss (m) and of the bank command's travel (degrees) over the first 200 drops of
 /// the seed-1 p1-navigation cell, with `switch` on and off: ((miss, travel) on, (miss, travel) off).
 fn navigation_drops_with_and_without(switch: &str, longitudinal: bool) -> [(f64, f64); 2] {
+    first_drops_with_and_without("p1-navigation", switch, longitudinal)
+}
+
+/// [`navigation_drops_with_and_without`] for the cell `case`.
+fn first_drops_with_and_without(case: &str, switch: &str, longitudinal: bool) -> [(f64, f64); 2] {
     let winds = common::sounding_profiles();
     let means = |on: bool| {
-        let mut c = seed_1_cell(&winds, "p1-navigation", longitudinal, switch, on);
+        let mut c = seed_1_cell(&winds, case, longitudinal, switch, on);
         c.step(200);
         let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
         assert_eq!(landed.len(), 200);
@@ -256,7 +261,7 @@ fn navigation_drops_with_and_without(switch: &str, longitudinal: bool) -> [(f64,
     };
     let (on, off) = (means(true), means(false));
     println!(
-        "{switch}, longitudinal {longitudinal}: on {:.3} m {:.0}°, off {:.3} m {:.0}°",
+        "{case} {switch}, longitudinal {longitudinal}: on {:.3} m {:.0}°, off {:.3} m {:.0}°",
         on.0, on.1, off.0, off.1
     );
     [on, off]
@@ -333,4 +338,23 @@ fn stay_near_gate_plans_the_least_energy_winding_when_no_error_is_found() {
     let [on, off] = navigation_drops_with_and_without("stay_near_gate", false);
     assert!(on.0 < 0.95 * off.0, "{on:?} vs {off:?}");
     assert!(on.1 < off.1, "{on:?} vs {off:?}");
+}
+
+#[test]
+fn performance_estimate_plans_with_the_canopy_that_flies() {
+    // Mass (±10 %) and lift/drag (±5 %) dispersions make the canopy sink and fly faster or
+    // slower than the nominal plan's; the filter's vertical channel measures the sink rate and
+    // the plan books the drift over the time to go it gives. First 200 drops of seed 1:
+    // p1-mass lateral + longitudinal 0.95 → 0.69 m (bank travel 44° → 54° per drop), p1-aero
+    // lateral only 6.44 → 2.59 m (149° → 128°).
+    for (case, longitudinal) in [("p1-mass", true), ("p1-aero", false)] {
+        let [on, off] = first_drops_with_and_without(case, "performance_estimate", longitudinal);
+        assert!(on.0 < 0.8 * off.0, "{case}: {on:?} vs {off:?}");
+    }
+    // Without a canopy error q stays mostly within its 2σ gate and the plan near nominal: the
+    // same drops of p1-navigation lateral only 2.36 → 2.47 m (the whole cell of 1,000 drops
+    // 2.34 → 2.35 m). Booked in full, the 0.6 % the filter makes of the altitude error cost the
+    // whole seed-3 cell 2.32 → 2.56 m, +10 %; this bound is between the two.
+    let [on, off] = navigation_drops_with_and_without("performance_estimate", false);
+    assert!(on.0 < 1.06 * off.0, "{on:?} vs {off:?}");
 }

@@ -50,6 +50,7 @@ use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
+mod performance;
 mod relaxation;
 
 /// Below this height no new plan is made: the canopy flies out the last reference.
@@ -73,6 +74,10 @@ pub const WIND_ERROR_TIME: f64 = 60.0;
 /// The wind-error estimate is bounded by this fraction of V0 (above the Monte Carlo's 0.2 V0:
 /// a bound, not a prior).
 pub const WIND_ERROR_BOUND: f64 = 0.3;
+
+/// A change of the estimated airspeed or sink-rate factor larger than this (relative) asks for a
+/// new plan ([`Additions::performance_estimate`]).
+pub const PERFORMANCE_REPLAN_CHANGE: f64 = 0.01;
 
 /// Everything the paper guidance needs to know before release.
 #[derive(Debug, Clone)]
@@ -135,6 +140,14 @@ pub struct PaperGuidance {
     booked_wind_error: DVec2,
     /// The required final heading (ground frame, radians), kept when the frame is relaxed.
     required_heading: f64,
+    /// The navigation's height at the previous cycle, m (NaN before the first): the vertical
+    /// channel of the filter ([`Additions::performance_estimate`]).
+    last_height: f64,
+    /// Times of the first and the latest wind-error (and vertical) update, s (NaN before).
+    first_estimate_time: f64,
+    estimate_time: f64,
+    /// The (airspeed, sink-rate) factors the current plan was made with (1, 1: nominal).
+    performance_factors: (f64, f64),
 }
 
 impl PaperGuidance {
@@ -173,6 +186,10 @@ impl PaperGuidance {
             brake_estimate: 0.0,
             last_command: Command::default(),
             required_heading: config.final_heading,
+            last_height: f64::NAN,
+            first_estimate_time: f64::NAN,
+            estimate_time: f64::NAN,
+            performance_factors: (1.0, 1.0),
             booked_wind_error: DVec2::ZERO,
             estimator: WindEstimator::new(WindEstimateTuning::for_airspeed(
                 canopy.airspeed,
@@ -274,9 +291,8 @@ impl PaperGuidance {
     /// Wind-fixed planning configuration of a navigation fix (Sec. IV step 1).
     pub fn wind_fixed_config(&self, nav: &Navigation) -> Config {
         let h = nav.height.max(0.0);
-        let p = self
-            .frame
-            .to_planning(self.drift.to_wind_fixed(nav.position, h));
+        let drift = self.drift.drift(h) / self.performance_factors.1;
+        let p = self.frame.to_planning(nav.position + drift);
         Config {
             x: p.x,
             y: p.y,
@@ -346,11 +362,10 @@ impl PaperGuidance {
         let h = nav.height.max(0.0);
         // Plan with the density halfway down: the mean over what is left to fly.
         let rho = self.wind.density(0.5 * h);
-        self.planner.performance = self.canopy.performance(rho);
+        self.planner.performance = self.performance_at(rho, self.canopy.planning_turn_fraction);
         if !self.additions.eta_at_planning_rate {
             // Eq. 65: τ_360 of one full turn at the maximum turn rate (ψ̇max, Table 2).
-            self.planner.margin_tau_360 =
-                Some(self.canopy.performance_with_fraction(rho, 1.0).tau_360());
+            self.planner.margin_tau_360 = Some(self.performance_at(rho, 1.0).tau_360());
         }
         let tau_f = self.energy_height(h);
         if self.additions.stay_near_gate {
@@ -397,8 +412,10 @@ impl PaperGuidance {
     /// approach, where a shortfall can only be made good by brake, which into a strong headwind
     /// has none — it has to be known in advance.
     fn wind_error_horizon(&self, energy: f64, rho: f64) -> f64 {
-        let k = self.planner.performance.glide_slope;
-        let sink = self.canopy.straight_airspeed(rho) * k / libm::sqrt(1.0 + k * k);
+        // The straight sink rate of the canopy the plan is made with (eq. 17 with its factors).
+        let (airspeed, sink_factor) = self.performance_factors;
+        let k = self.canopy.glide_slope() * sink_factor / airspeed;
+        let sink = self.canopy.straight_airspeed(rho) * airspeed * k / libm::sqrt(1.0 + k * k);
         if sink > 0.0 && sink.is_finite() {
             let reach = if self.additions.wind_error_full_horizon {
                 f64::INFINITY
@@ -440,14 +457,25 @@ impl PaperGuidance {
         braked.straight_airspeed = v;
         braked.glide_slope = libm::tan(-gamma);
         braked.cos_glide_angle = libm::cos(gamma);
-        let horizontal =
-            braked.airspeed(self.bank_estimate) * libm::cos(braked.glide_angle(self.bank_estimate));
+        let speed = braked.airspeed(self.bank_estimate);
+        let gamma_bank = braked.glide_angle(self.bank_estimate);
+        let horizontal = speed * libm::cos(gamma_bank);
+        let descent = (self.last_height - nav.height) / dt;
+        if self.first_estimate_time.is_nan() {
+            self.first_estimate_time = nav.time;
+        }
+        self.estimate_time = nav.time;
+        self.last_height = nav.height;
         let (s, co) = libm::sincos(nav.heading);
         let air = DVec2::new(co, s) * horizontal;
         let measured = nav.ground_velocity - self.wind.wind(h) - air;
         if self.additions.wind_error_kalman {
             self.estimator
                 .update(dt, measured, air, nav.ground_velocity);
+            if self.additions.performance_estimate {
+                self.estimator
+                    .update_sink(dt, descent, -speed * libm::sin(gamma_bank));
+            }
             self.wind_error = self.estimator.wind_error();
             return;
         }
@@ -552,15 +580,9 @@ impl GuidanceLaw for PaperGuidance {
         if self.additions.wind_error_full_horizon {
             self.slew_booking(nav.time, horizon);
         }
-        let wind_fixed = nav.position + self.drift_at(h) + self.booked_wind_error() * horizon;
-        let mut start = {
-            let p = self.frame.to_planning(wind_fixed);
-            Config {
-                x: p.x,
-                y: p.y,
-                psi: self.frame.heading_to_planning(nav.heading),
-            }
-        };
+        let mut wind_fixed =
+            nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
+        let mut start = self.planning_start(nav, wind_fixed);
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.settings.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
         let eta = self
@@ -585,12 +607,26 @@ impl GuidanceLaw for PaperGuidance {
                 && !self.longitudinal_control
                 && h > self.planner.performance.tau_360();
             want |= periodic
+                || (self.performance_changed() && h > self.planner.performance.tau_360())
                 || self.errors.magnitude() > self.settings.replan_threshold_m
                 || tau > self.plan.reference.tau_end()
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.settings.energy_management_margin);
         }
         if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) && self.within_plan_budget(nav, h) {
+            // A new plan is made with the canopy the filter finds now, from the wind-fixed
+            // position that canopy's drift and booking horizon give.
+            if self.additions.performance_estimate && self.performance_changed_at_all() {
+                self.performance_factors = self.estimated_factors();
+                let horizon = if self.additions.wind_error_estimate {
+                    self.wind_error_horizon(energy, rho)
+                } else {
+                    0.0
+                };
+                wind_fixed =
+                    nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
+                start = self.planning_start(nav, wind_fixed);
+            }
             self.replan(nav, start);
             if self.additions.final_heading_relaxation {
                 if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
@@ -610,7 +646,7 @@ impl GuidanceLaw for PaperGuidance {
         // on the airspeed at the current density (κ ∝ ρ at a given σ), not at the planning
         // density: feed the bank forward at the density the canopy is in now.
         let mut perf = self.planner.performance;
-        perf.straight_airspeed = self.canopy.straight_airspeed(rho);
+        perf.straight_airspeed = self.canopy.straight_airspeed(rho) * self.performance_factors.0;
         // At most the canopy's full-turn-rate bank: the reference is planned at the density
         // halfway down, and high up (thin air, fast glide) its curvature can need more bank
         // than the canopy can fly, or than eqs. 19–22 allow (σ → 90°: infinite airspeed).

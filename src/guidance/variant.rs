@@ -82,6 +82,14 @@ pub struct Additions {
     /// least-energy one (the paper's); else the stay-near winding throughout. The stay-near
     /// winding is a hedge against errors the plan does not know; with none found it costs.
     pub stay_near_gate: bool,
+    /// With [`Additions::wind_error_kalman`]: the filter's vertical channel estimates the
+    /// canopy's sink-rate factor from the measured heights (its prior coupled to the airspeed
+    /// factor, [`crate::guidance::wind_estimate`]), and each plan is made with the canopy it
+    /// finds (`Performance::scaled`: the drift of eq. 30 over the time to go it gives, the
+    /// glide and the turn radius), in proportion while the sink-rate factor is within 2σ
+    /// ([`WIND_ERROR_GATE_SIGMAS`]); a change of more than 1 % replans while a full turn's height
+    /// is left. Else the nominal canopy throughout (the paper).
+    pub performance_estimate: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -91,6 +99,16 @@ pub struct Additions {
 /// 0.01 m of the ungated mean and took p1-navigation lateral-only 2.45 → 2.32 m, p1-mass
 /// lateral-only 3.35 → 3.23 m; 10 s cost P2 0.4–1.0 m, 40 s lost the lat+lon gains.
 pub const STAY_NEAR_LEARNING_S: f64 = 30.0;
+
+/// The flight time before which [`Additions::performance_estimate`] plans with the nominal
+/// canopy, s: the first seconds of the vertical channel see the release and the first plan's
+/// bank and brake swings, whose height-for-speed exchanges the equilibrium model of the
+/// prediction does not know (a 1,500 m drop with a 0.2 V0 wind error read a 7 % sink error
+/// after 5 s, planned with it and ran 127 m off its reference: tests/closed_loop.rs, seed 6).
+/// Chosen on seed 3 of the experiment among 0, 10 and 20 s: 10 s cost no cell more than
+/// 0.2 m of mean miss (p1-all lat+lon 2.89 → 3.10 m; P2 lat+lon 10.35 → 10.24 m); 20 s cost
+/// p1-all lateral-only 0.5 m.
+pub const PERFORMANCE_LEARNING_S: f64 = 10.0;
 
 /// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
 pub const WIND_ERROR_GATE_SIGMAS: f64 = 2.0;
@@ -114,6 +132,7 @@ impl Additions {
         cross_track_rate_gate: false,
         landing_heading_fence: false,
         stay_near_gate: false,
+        performance_estimate: false,
     };
 
     /// Ours: every addition on.
@@ -134,10 +153,11 @@ impl Additions {
         cross_track_rate_gate: true,
         landing_heading_fence: true,
         stay_near_gate: true,
+        performance_estimate: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 16] = [
+    pub const NAMES: [&'static str; 17] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -154,6 +174,7 @@ impl Additions {
         "cross_track_rate_gate",
         "landing_heading_fence",
         "stay_near_gate",
+        "performance_estimate",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -175,6 +196,7 @@ impl Additions {
             "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
             "landing_heading_fence" => &mut self.landing_heading_fence,
             "stay_near_gate" => &mut self.stay_near_gate,
+            "performance_estimate" => &mut self.performance_estimate,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -25,12 +25,28 @@
 //! errors are told from the wind by their time scale (seconds, against the wind error's minutes).
 //! The prior covariance is the bound's, so the estimate is usable within seconds of release.
 //!
-//! Five states, 5×5 covariance in fixed arrays: nothing allocates per update.
+//! A sixth state, the sink-rate factor q − 1 (the canopy sinks (1 + q) × the nominal rate at the
+//! same bank and brake), is measured by the vertical channel ([`WindEstimator::update_sink`],
+//! the `performance_estimate` addition): the descent rate the navigation's heights give less
+//! the nominal model's, z_v = q·sink + v_v. Its prior couples it to s: a mass error moves the
+//! airspeed and the sink rate alike (eq. 20, the glide unchanged), a lift or drag error the glide
+//! (eq. 106), so q = s + g with g, the glide-slope factor, independent of s
+//! (var q = σ_s² + σ_g², cov(s, q) = σ_s²). A measured q then also moves s in straight flight,
+//! where the horizontal channel alone cannot tell s from the wind along the heading. The other
+//! five states never read the sixth (H has no sixth column, so their gains and covariances are
+//! those of the five-state filter): without vertical updates the sixth only follows s through
+//! the prior's coupling, and with `performance_estimate` off the flights are the five-state
+//! filter's bit for bit.
+//!
+//! Six states, 6×6 covariance in fixed arrays: nothing allocates per update.
 
 use glam::DVec2;
 
-/// Number of states: W̃_n, W̃_e, s, δψ, δχ.
-const N: usize = 5;
+/// Number of states: W̃_n, W̃_e, s, δψ, δχ, q.
+const N: usize = 6;
+
+/// Index of the sink-rate factor state q.
+const SINK: usize = 5;
 
 /// The estimator's tuning, in terms of the canopy (see the module docs for what each means).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +65,10 @@ pub struct WindEstimateTuning {
     pub angle_correlation_s: f64,
     /// Measurement error density per axis (white-noise equivalent), m²/s.
     pub noise_psd: f64,
+    /// 1σ of the glide-slope factor g = q − s before the first measurement (dimensionless).
+    pub prior_glide_sigma: f64,
+    /// Vertical measurement error density (white-noise equivalent), m²/s.
+    pub sink_noise_psd: f64,
     /// Bound on |W̃|, m/s (the estimate is scaled back onto it).
     pub wind_bound: f64,
     /// Bound on |s|.
@@ -76,10 +96,19 @@ impl WindEstimateTuning {
     ///   over [`MEASUREMENT_CORRELATION_S`] (the GPS's 0.1 m/s, and the tracking loop's transients
     ///   the first-order lag model misses), as a white density σ²·τ_c. Steady-state time constant
     ///   of the wind states √(noise_psd / drift_psd) = 5·√10 ≈ 16 s.
+    ///
+    /// and for the vertical channel ([`WindEstimator::update_sink`]):
+    /// - glide-slope factor: 7 % (eq. 106's 5 % on C_L and on C_D, independent: √2 × 5 %);
+    /// - measurement error: 0.01 V0 (0.09 m/s for Parafoil 1, 2 % of its sink rate) correlated
+    ///   over [`MEASUREMENT_CORRELATION_S`]: the bank and brake transients the lag model misses
+    ///   (Table 3's altitude error, a 0.5 m bias over a 60 s correlation, is less over a
+    ///   descent; the white part cancels in the sum of height differences). After 30 s of
+    ///   descent q is known to about 1.5 % of Parafoil 1's sink rate.
     pub fn for_airspeed(airspeed: f64, wind_bound: f64) -> Self {
         let v0 = airspeed;
         let drift = 0.01 * v0;
         let noise = 0.05 * v0;
+        let sink_noise = 0.01 * v0;
         Self {
             prior_wind_sigma: 0.15 * v0,
             prior_scale_sigma: 0.05,
@@ -88,6 +117,8 @@ impl WindEstimateTuning {
             angle_sigma: ANGLE_SIGMA_DEG.to_radians(),
             angle_correlation_s: ANGLE_CORRELATION_S,
             noise_psd: noise * noise * MEASUREMENT_CORRELATION_S,
+            prior_glide_sigma: 0.07,
+            sink_noise_psd: sink_noise * sink_noise * MEASUREMENT_CORRELATION_S,
             wind_bound,
             scale_bound: 0.3,
         }
@@ -99,7 +130,7 @@ impl WindEstimateTuning {
     }
 }
 
-/// The filter: state (W̃_n, W̃_e, s, δψ, δχ) and its covariance.
+/// The filter: state (W̃_n, W̃_e, s, δψ, δχ, q) and its covariance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindEstimator {
     tuning: WindEstimateTuning,
@@ -118,16 +149,15 @@ impl WindEstimator {
         let mut covariance = [[0.0; N]; N];
         let w = tuning.prior_wind_sigma * tuning.prior_wind_sigma;
         let a = tuning.angle_sigma * tuning.angle_sigma;
-        let diagonal = [
-            w,
-            w,
-            tuning.prior_scale_sigma * tuning.prior_scale_sigma,
-            a,
-            a,
-        ];
+        let scale = tuning.prior_scale_sigma * tuning.prior_scale_sigma;
+        let glide = tuning.prior_glide_sigma * tuning.prior_glide_sigma;
+        let diagonal = [w, w, scale, a, a, scale + glide];
         for (i, d) in diagonal.into_iter().enumerate() {
             covariance[i][i] = d;
         }
+        // q = s + g: a mass error moves both (module docs).
+        covariance[2][SINK] = scale;
+        covariance[SINK][2] = scale;
         Self {
             tuning,
             state: [0.0; N],
@@ -143,6 +173,16 @@ impl WindEstimator {
     /// The airspeed factor estimate s (the canopy flies at (1 + s) × the nominal airspeed).
     pub fn airspeed_factor(&self) -> f64 {
         self.state[2]
+    }
+
+    /// The sink-rate factor estimate q (the canopy sinks at (1 + q) × the nominal rate).
+    pub fn sink_factor(&self) -> f64 {
+        self.state[SINK]
+    }
+
+    /// 1σ of the sink-rate factor estimate.
+    pub fn sink_factor_sigma(&self) -> f64 {
+        libm::sqrt(self.covariance[SINK][SINK])
     }
 
     /// 1σ of the airspeed factor estimate.
@@ -190,7 +230,7 @@ impl WindEstimator {
         // Predict: the random walks add diffusion × dt; the Gauss–Markov angles decay by
         // φ = e^(−dt/T) and take σ²(1 − φ²) (their stationary variance is kept).
         let phi = libm::exp(-dt / t.angle_correlation_s);
-        let decay = [1.0, 1.0, 1.0, phi, phi];
+        let decay = [1.0, 1.0, 1.0, phi, phi, 1.0];
         for (i, row) in p.iter_mut().enumerate() {
             for (j, v) in row.iter_mut().enumerate() {
                 *v *= decay[i] * decay[j];
@@ -203,6 +243,7 @@ impl WindEstimator {
             t.scale_drift_psd * dt,
             angle_q,
             angle_q,
+            t.scale_drift_psd * dt,
         ];
         for (i, qi) in q.into_iter().enumerate() {
             p[i][i] += qi;
@@ -213,8 +254,8 @@ impl WindEstimator {
         // of density noise_psd sampled every dt).
         let (a_perp, v_perp) = (turned(air), turned(ground));
         let h = [
-            [1.0, 0.0, air.x, -a_perp.x, v_perp.x],
-            [0.0, 1.0, air.y, -a_perp.y, v_perp.y],
+            [1.0, 0.0, air.x, -a_perp.x, v_perp.x, 0.0],
+            [0.0, 1.0, air.y, -a_perp.y, v_perp.y, 0.0],
         ];
         let r = t.noise_psd / dt;
         // P Hᵀ (N×2).
@@ -269,13 +310,55 @@ impl WindEstimator {
                 *v = 0.5 * (next[i][j] + next[j][i]);
             }
         }
-        // Bounds: |W̃| onto the bound, s into ±scale_bound.
+        self.bound_state();
+    }
+
+    /// Bounds: |W̃| onto the bound, s and q into ±scale_bound.
+    fn bound_state(&mut self) {
+        let (t, x) = (&self.tuning, &mut self.state);
         let size = libm::sqrt(x[0] * x[0] + x[1] * x[1]);
         if size > t.wind_bound && size > 0.0 {
             x[0] *= t.wind_bound / size;
             x[1] *= t.wind_bound / size;
         }
         x[2] = x[2].clamp(-t.scale_bound, t.scale_bound);
+        x[SINK] = x[SINK].clamp(-t.scale_bound, t.scale_bound);
+    }
+
+    /// The vertical channel: `descent_rate`, the descent rate the navigation's heights give over
+    /// the last `dt` seconds (m/s, positive down), against `predicted_sink`, the nominal model's
+    /// over the same time at the guidance's bank and brake. A scalar update of q (and, through
+    /// the prior's coupling, of s; module docs). Call it after [`WindEstimator::update`] of the
+    /// same cycle, which has propagated the covariance over `dt`. Non-finite inputs, `dt` ≤ 0 or
+    /// `predicted_sink` ≤ 0 leave the filter as it was.
+    pub fn update_sink(&mut self, dt: f64, descent_rate: f64, predicted_sink: f64) {
+        if !(dt.is_finite() && descent_rate.is_finite() && predicted_sink.is_finite())
+            || dt <= 0.0
+            || predicted_sink <= 0.0
+        {
+            return;
+        }
+        let t = &self.tuning;
+        let p = &mut self.covariance;
+        let r = t.sink_noise_psd / dt;
+        // H = predicted_sink · e_q: P Hᵀ is column q of P times it.
+        let pht: [f64; N] = core::array::from_fn(|i| p[i][SINK] * predicted_sink);
+        let s = pht[SINK] * predicted_sink + r;
+        if !(s.is_finite() && s > 0.0) {
+            return;
+        }
+        let innovation = descent_rate - predicted_sink * (1.0 + self.state[SINK]);
+        let k: [f64; N] = core::array::from_fn(|i| pht[i] / s);
+        for (xi, ki) in self.state.iter_mut().zip(k.iter()) {
+            *xi += ki * innovation;
+        }
+        // P ← P − K (P Hᵀ)ᵀ, symmetric by construction.
+        for (i, row) in p.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v -= k[i] * pht[j];
+            }
+        }
+        self.bound_state();
     }
 }
 
@@ -556,5 +639,106 @@ mod tests {
         f.update(0.1, DVec2::ZERO, air, DVec2::new(0.0, f64::NEG_INFINITY));
         assert_eq!(f, before);
         assert!(f.wind_sigma() > 0.0 && f.angle_errors().0.is_finite());
+        // The vertical channel: bounded, and bad inputs change nothing.
+        for _ in 0..1000 {
+            f.update_sink(0.1, 40.0, 4.0);
+        }
+        assert!(f.sink_factor().abs() <= 0.3 + 1e-12);
+        let before = f;
+        f.update_sink(f64::NAN, 4.0, 4.0);
+        f.update_sink(0.1, f64::INFINITY, 4.0);
+        f.update_sink(0.0, 4.0, 4.0);
+        f.update_sink(0.1, 4.0, 0.0);
+        f.update_sink(0.1, 4.0, -1.0);
+        assert_eq!(f, before);
+    }
+
+    /// Nominal straight sink rate of the tests' canopy (L/D 2.5), m/s.
+    const SINK: f64 = V0 / 2.5;
+
+    /// Flies `seconds` straight north at 10 Hz, no wind error: the canopy flies `scale` × V0 too
+    /// fast and sinks `sink_scale` × its sink rate too fast; the measured height carries Table
+    /// 3's white noise (0.15 m) and a bias growing from 0 to `bias` m over the flight;
+    /// `vertical` feeds the vertical channel.
+    fn fly_down(
+        f: &mut WindEstimator,
+        seconds: f64,
+        (scale, sink_scale, bias): (f64, f64, f64),
+        vertical: bool,
+    ) {
+        let mut g = Gaussian::new(ChaCha8Rng::seed_from_u64(9));
+        let air = DVec2::new(V0, 0.0);
+        let ground = air * (1.0 + scale);
+        let (mut height, mut last) = (360.0, f64::NAN);
+        for i in 0..(seconds / DT) as usize {
+            height -= SINK * (1.0 + sink_scale) * DT;
+            let measured = height + bias * (i as f64 * DT / seconds) + 0.15 * g.normal();
+            f.update(DT, ground - air, air, ground);
+            if vertical && last.is_finite() {
+                f.update_sink(DT, (last - measured) / DT, SINK);
+            }
+            last = measured;
+        }
+    }
+
+    #[test]
+    fn the_sink_factor_is_learnt_from_the_heights_within_half_a_minute() {
+        // A canopy sinking 6 % fast, straight flight, Table 3's altitude noise: within 30 s q is
+        // 0.06 to within 0.5 %. With the altitude bias running up to Table 3's bound (1.7 m)
+        // over those 30 s — far faster than the navigation model's 60 s, 0.5 m bias — the
+        // measured descent is 1.7 m short of 111 m, 1.5 %: q to within 2 %. Nothing is known
+        // at the prior, and without vertical updates (and no airspeed error for the coupling to
+        // carry over) the sixth state stays there.
+        let mut f = WindEstimator::new(tuning());
+        assert_eq!(f.sink_factor(), 0.0);
+        let prior = f.sink_factor_sigma();
+        fly_down(&mut f, 30.0, (0.0, 0.06, 0.0), true);
+        assert!(
+            (f.sink_factor() - 0.06).abs() < 0.005,
+            "{}",
+            f.sink_factor()
+        );
+        assert!(
+            f.sink_factor_sigma() < 0.2 * prior,
+            "{}",
+            f.sink_factor_sigma()
+        );
+        let mut f = WindEstimator::new(tuning());
+        fly_down(&mut f, 30.0, (0.0, 0.06, 1.7), true);
+        assert!((f.sink_factor() - 0.06).abs() < 0.02, "{}", f.sink_factor());
+        let mut f = WindEstimator::new(tuning());
+        fly_down(&mut f, 30.0, (0.0, 0.06, 0.0), false);
+        assert_eq!(f.sink_factor(), 0.0);
+    }
+
+    #[test]
+    fn a_measured_sink_factor_moves_the_airspeed_factor_in_straight_flight() {
+        // A heavy canopy (5 % fast and 5 % quick to sink, the glide unchanged) flying straight:
+        // the horizontal channel alone cannot tell the 5 % from a wind along the heading, the
+        // vertical one can, and the prior's coupling (q = s + g) carries it over to s — about
+        // σ_s² / (σ_s² + σ_g²) = 0.34 of it from q alone, more with the horizontal channel.
+        let mut alone = WindEstimator::new(tuning());
+        fly_down(&mut alone, 60.0, (0.05, 0.05, 0.0), false);
+        let mut both = WindEstimator::new(tuning());
+        fly_down(&mut both, 60.0, (0.05, 0.05, 0.0), true);
+        assert!(
+            (both.sink_factor() - 0.05).abs() < 0.01,
+            "{}",
+            both.sink_factor()
+        );
+        assert!(
+            both.airspeed_factor() > alone.airspeed_factor() + 0.01,
+            "{} against {}",
+            both.airspeed_factor(),
+            alone.airspeed_factor()
+        );
+        assert!(
+            both.airspeed_factor() < 0.05 + 0.005,
+            "{}",
+            both.airspeed_factor()
+        );
+        // What is booked as wind plus the factor's share is still the 5 % along the heading.
+        let apparent = both.wind_error().x + V0 * both.airspeed_factor();
+        assert!((apparent - 0.05 * V0).abs() < 0.02, "{apparent}");
     }
 }

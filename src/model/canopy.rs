@@ -134,6 +134,24 @@ pub struct Performance {
 }
 
 impl Performance {
+    /// This performance for a canopy that flies `airspeed_factor` × the airspeed and sinks
+    /// `sink_factor` × the sink rate (both > 0; otherwise unchanged): V_G scaled, k_G by
+    /// sink / airspeed (eq. 17), and the bank and radius of the same turn-rate limit again
+    /// (eqs. 19, 77).
+    pub fn scaled(&self, airspeed_factor: f64, sink_factor: f64) -> Performance {
+        let mut p = *self;
+        let usable = |f: f64| f > 0.0 && f.is_finite();
+        if !(usable(airspeed_factor) && usable(sink_factor)) {
+            return p;
+        }
+        p.straight_airspeed *= airspeed_factor;
+        p.glide_slope *= sink_factor / airspeed_factor;
+        p.cos_glide_angle = 1.0 / libm::sqrt(1.0 + p.glide_slope * p.glide_slope);
+        p.max_bank = p.bank_for_turn_rate(p.max_turn_rate);
+        p.min_radius = p.radius(p.max_bank);
+        p
+    }
+
     /// k_T(σ) = −tan γ(σ) = k_G / cos σ (eq. 18): altitude lost per metre flown in a turn.
     #[inline]
     pub fn turn_slope(&self, bank: f64) -> f64 {
@@ -346,6 +364,40 @@ mod tests {
     use super::*;
     use crate::frames::rad_to_deg;
     use crate::scenario::canopy::{CanopySpec, Preset};
+
+    #[test]
+    fn scaled_performance_flies_the_dispersed_canopy() {
+        let c = Preset::Parafoil1.canopy();
+        let nominal = c.performance(1.1);
+        assert_eq!(nominal.scaled(1.0, 1.0), nominal);
+        // A heavy canopy: 5 % faster and 5 % quicker to sink, the same glide; at the same turn
+        // rate limit it needs more bank, and its radius r = V cos γ / ψ̇ grows by a little more
+        // than 5 % (at the steeper bank the turn's airspeed grows more, eq. 22).
+        let heavy = nominal.scaled(1.05, 1.05);
+        assert!((heavy.straight_airspeed / nominal.straight_airspeed - 1.05).abs() < 1e-12);
+        assert!((heavy.glide_slope - nominal.glide_slope).abs() < 1e-15);
+        let b = heavy.max_bank;
+        assert!((heavy.turn_rate(b) - nominal.max_turn_rate).abs() < 1e-9);
+        assert!(b > nominal.max_bank);
+        let kinematic = heavy.airspeed(b) * libm::cos(heavy.glide_angle(b)) / heavy.turn_rate(b);
+        assert!((heavy.min_radius / kinematic - 1.0).abs() < 1e-9);
+        let grown = heavy.min_radius / nominal.min_radius;
+        assert!(grown > 1.05 && grown < 1.06, "{grown}");
+        // A draggy canopy: the same speed, 6 % quicker to sink: a glide slope 6 % steeper.
+        let draggy = nominal.scaled(1.0, 1.06);
+        assert!((draggy.glide_slope / nominal.glide_slope - 1.06).abs() < 1e-12);
+        let k = draggy.glide_slope;
+        assert!((draggy.cos_glide_angle - 1.0 / libm::sqrt(1.0 + k * k)).abs() < 1e-15);
+        // Nonsense factors leave it alone.
+        for (a, q) in [
+            (0.0, 1.0),
+            (1.0, -1.0),
+            (f64::NAN, 1.0),
+            (1.0, f64::INFINITY),
+        ] {
+            assert_eq!(nominal.scaled(a, q), nominal);
+        }
+    }
 
     #[test]
     fn paper_glide_angle_and_airspeed() {

@@ -1325,6 +1325,10 @@ export interface GuidanceOptions {
      * [`Additions::stay_near_gate`].
      */
     stay_near_gate?: boolean;
+    /**
+     * [`Additions::performance_estimate`].
+     */
+    performance_estimate?: boolean;
 }
 
 /**

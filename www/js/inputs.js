@@ -52,6 +52,7 @@ export const ADDITION_FIELDS = [
   { key: 'cross_track_rate_gate', label: 'Measured cross-track rate only while the wind-error estimate exceeds 2σ', type: 'checkbox' },
   { key: 'landing_heading_fence', label: 'Land within 80° of the required heading (fence in the last seconds)', type: 'checkbox' },
   { key: 'stay_near_gate', label: 'Stay-near winding only while a wind or airspeed error is found (after 30 s)', type: 'checkbox' },
+  { key: 'performance_estimate', label: 'Estimate the canopy\'s sink rate and airspeed in flight and plan with them', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

@@ -65,6 +65,7 @@ export const ADDITION_KEYS = [
   'cross_track_rate_gate',
   'landing_heading_fence',
   'stay_near_gate',
+  'performance_estimate',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

@@ -41,9 +41,7 @@ impl PaperGuidance {
         if let Some(relaxed) = self.relax_with(nav, start, wind_fixed, tau_f) {
             return Some(relaxed);
         }
-        self.planner.performance = self
-            .canopy
-            .performance_with_fraction(self.wind.density(0.5 * h), 1.0);
+        self.planner.performance = self.performance_at(self.wind.density(0.5 * h), 1.0);
         let relaxed = self.relax_with(nav, start, wind_fixed, tau_f);
         self.planner.performance = planning;
         relaxed

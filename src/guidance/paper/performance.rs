@@ -1,0 +1,83 @@
+//! The in-flight performance estimate of the paper guidance
+//! ([`crate::guidance::variant::Additions::performance_estimate`]): the planning performance
+//! scaled by the airspeed and sink-rate factors of the wind-error filter
+//! ([`crate::guidance::wind_estimate`], its vertical channel), the drift of eq. 30 over the time
+//! to go they give, and when a change of them asks for a new plan. Its own file for the size of
+//! `paper.rs`; it is part of [`PaperGuidance`].
+
+use glam::DVec2;
+
+use super::{PaperGuidance, PERFORMANCE_REPLAN_CHANGE};
+use crate::guidance::variant::{PERFORMANCE_LEARNING_S, WIND_ERROR_GATE_SIGMAS};
+use crate::guidance::Navigation;
+use crate::model::canopy::Performance;
+use crate::planning::dubins::Config;
+
+impl PaperGuidance {
+    /// The canopy's planning performance at density `rho` and `fraction` of ψ̇max, scaled by
+    /// the factors the current plan is made with ([`crate::guidance::variant::Additions::performance_estimate`]).
+    pub(super) fn performance_at(&self, rho: f64, fraction: f64) -> Performance {
+        let (airspeed, sink) = self.performance_factors;
+        self.canopy
+            .performance_with_fraction(rho, fraction)
+            .scaled(airspeed, sink)
+    }
+
+    /// The (airspeed, sink-rate) factors the filter gives now: nominal for the first
+    /// [`PERFORMANCE_LEARNING_S`] of its updates, then both
+    /// taken in proportion |q| / 2σ_q while the sink-rate factor q is within
+    /// [`WIND_ERROR_GATE_SIGMAS`] of its own σ, in full beyond (the gate of
+    /// [`crate::guidance::variant::Additions::wind_error_gate`] on the estimate the vertical channel knows well: q to
+    /// about 0.5 % within 30 s, s to only 1–3 % without turns). Without a canopy error q is the
+    /// navigation's altitude error and the lag model's misses, some 0.6 %; booked in full, that
+    /// moves the drift of a strong-wind drop (800 m at 100 s to go) by 5 m.
+    pub(super) fn estimated_factors(&self) -> (f64, f64) {
+        let learnt = self.estimate_time - self.first_estimate_time;
+        if learnt.is_nan() || learnt < PERFORMANCE_LEARNING_S {
+            return (1.0, 1.0);
+        }
+        let e = &self.estimator;
+        let q = e.sink_factor();
+        let gate = WIND_ERROR_GATE_SIGMAS * e.sink_factor_sigma();
+        let weight = if libm::fabs(q) < gate {
+            libm::fabs(q) / gate
+        } else {
+            1.0
+        };
+        (1.0 + weight * e.airspeed_factor(), 1.0 + weight * q)
+    }
+
+    /// Whether the estimated performance differs from the plan's by more than
+    /// [`PERFORMANCE_REPLAN_CHANGE`] ([`crate::guidance::variant::Additions::performance_estimate`]): a new plan is due.
+    pub(super) fn performance_changed(&self) -> bool {
+        if !self.additions.performance_estimate {
+            return false;
+        }
+        let (a, s) = self.estimated_factors();
+        let (a0, s0) = self.performance_factors;
+        libm::fabs(a / a0 - 1.0) > PERFORMANCE_REPLAN_CHANGE
+            || libm::fabs(s / s0 - 1.0) > PERFORMANCE_REPLAN_CHANGE
+    }
+
+    /// The planning configuration at the wind-fixed position `wind_fixed` with the measured
+    /// heading (Sec. IV step 1).
+    pub(super) fn planning_start(&self, nav: &Navigation, wind_fixed: DVec2) -> Config {
+        let p = self.frame.to_planning(wind_fixed);
+        Config {
+            x: p.x,
+            y: p.y,
+            psi: self.frame.heading_to_planning(nav.heading),
+        }
+    }
+
+    /// D(h) of eq. 30 for a canopy sinking at the plan's sink-rate factor (the nominal table's
+    /// drift over a time to go shorter or longer by that factor).
+    pub(super) fn planned_drift_at(&mut self, h: f64) -> DVec2 {
+        self.drift_at(h) / self.performance_factors.1
+    }
+
+    /// Whether the filter's factors differ from the plan's at all (a replan then takes them).
+    pub(super) fn performance_changed_at_all(&self) -> bool {
+        self.estimated_factors() != self.performance_factors
+    }
+}
