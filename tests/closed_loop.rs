@@ -230,7 +230,7 @@ fn tracking_error_is_bounded_and_longitudinal_control_shrinks_along_track_error(
         );
         // The bound: the replanning threshold plus what the booked wind error (issue 19's
         // whole-descent booking, which follows the estimate no faster than V0 moves it) can add
-        // before the next plan at the 0.2 Hz rate limit. Measured: 38.6, 33.7, 29.1, 32.9, 31.2
+        // before the next plan at the 0.2 Hz rate limit. Measured: 38.6, 33.7, 29.1, 32.9, 31.0
         // and 26.3 m (seeds 1–6; 35.8 and 34.0 m for seeds 1 and 2 without
         // `performance_estimate`); 241 m (seed 1) when the booking followed the estimate at
         // once; under 25 m with the booking capped at τ_360's descent

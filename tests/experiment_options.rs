@@ -345,15 +345,15 @@ fn performance_estimate_plans_with_the_canopy_that_flies() {
     // Mass (±10 %) and lift/drag (±5 %) dispersions make the canopy sink and fly faster or
     // slower than the nominal plan's; the filter's vertical channel measures the sink rate and
     // the plan books the drift over the time to go it gives. First 200 drops of seed 1:
-    // p1-mass lateral + longitudinal 0.95 → 0.69 m (bank travel 44° → 54° per drop), p1-aero
-    // lateral only 6.44 → 2.59 m (149° → 128°).
+    // p1-mass lateral + longitudinal 0.95 → 0.68 m (bank travel 44° → 53° per drop), p1-aero
+    // lateral only 6.44 → 2.42 m (149° → 125°).
     for (case, longitudinal) in [("p1-mass", true), ("p1-aero", false)] {
         let [on, off] = first_drops_with_and_without(case, "performance_estimate", longitudinal);
         assert!(on.0 < 0.8 * off.0, "{case}: {on:?} vs {off:?}");
     }
     // Without a canopy error q stays mostly within its 2σ gate and the plan near nominal: the
-    // same drops of p1-navigation lateral only 2.36 → 2.47 m (the whole cell of 1,000 drops
-    // 2.34 → 2.35 m). Booked in full, the 0.6 % the filter makes of the altitude error cost the
+    // same drops of p1-navigation lateral only 2.36 → 2.42 m (the whole cell of 1,000 drops:
+    // README, "Issue 19"). Booked in full, the 0.6 % the filter makes of the altitude error cost the
     // whole seed-3 cell 2.32 → 2.56 m, +10 %; this bound is between the two.
     let [on, off] = navigation_drops_with_and_without("performance_estimate", false);
     assert!(on.0 < 1.06 * off.0, "{on:?} vs {off:?}");

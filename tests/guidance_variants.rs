@@ -593,3 +593,33 @@ fn cli_guidance_options_switch_the_additions() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_cycle_without_ground_velocity_does_not_corrupt_the_measured_sink_rate() {
+    // The API's "no velocity this cycle" (ground velocity zero) skips the wind-error update; the
+    // next cycle's descent rate must still be over its own 0.1 s, not over two cycles' height
+    // (which read as a sink rate twice the truth would move q by ~0.1 in one step). Lateral
+    // control only (no brake), a canopy sinking 3.6 m/s against the nominal ~4 m/s; every tenth
+    // cycle without velocity against none: the same sink-rate factor to within 0.005.
+    let (s, c) = libm::sincos(0.3);
+    let truth = DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0);
+    let fly = |gaps: bool| {
+        let mut g = guidance(Additions::ADAPTIVE, false);
+        for k in 0..200 {
+            let t = 0.1 * k as f64;
+            let v = if gaps && k % 10 == 5 {
+                DVec2::ZERO
+            } else {
+                truth
+            };
+            g.update(&Navigation {
+                height: 300.0 - 3.6 * t,
+                ..nav(t, v)
+            });
+        }
+        g.sink_factor_estimate()
+    };
+    let (every, gaps) = (fly(false), fly(true));
+    assert!(every < -0.05, "{every}");
+    assert!((every - gaps).abs() < 0.005, "{every} against {gaps}");
+}

@@ -275,6 +275,12 @@ impl PaperGuidance {
         self.booked_wind_error() * self.wind_error_horizon(self.energy_height_at(h, rho), rho)
     }
 
+    /// The wind-error filter's sink-rate factor q (the canopy sinks at (1 + q) × nominal; zero
+    /// unless [`Additions::performance_estimate`] feeds its vertical channel).
+    pub fn sink_factor_estimate(&self) -> f64 {
+        self.estimator.sink_factor()
+    }
+
     /// The wind-error filter's airspeed factor s (the canopy flies at (1 + s) × nominal; zero
     /// unless [`Additions::wind_error_kalman`]).
     pub fn airspeed_factor_estimate(&self) -> f64 {
@@ -360,13 +366,7 @@ impl PaperGuidance {
     /// Plans from `nav` into the scratch plan and adopts it on success.
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
-        // Plan with the density halfway down: the mean over what is left to fly.
-        let rho = self.wind.density(0.5 * h);
-        self.planner.performance = self.performance_at(rho, self.canopy.planning_turn_fraction);
-        if !self.additions.eta_at_planning_rate {
-            // Eq. 65: τ_360 of one full turn at the maximum turn rate (ψ̇max, Table 2).
-            self.planner.margin_tau_360 = Some(self.performance_at(rho, 1.0).tau_360());
-        }
+        self.set_planning_performance(h);
         let tau_f = self.energy_height(h);
         if self.additions.stay_near_gate {
             self.gate_stay_near(nav.time);
@@ -442,6 +442,8 @@ impl PaperGuidance {
     fn estimate_wind_error(&mut self, nav: &Navigation, perf: &Performance, rho: f64, h: f64) {
         let dt = self.since_last_estimate(nav.time);
         self.last_time = nav.time;
+        // The height of every cycle, so that a descent rate is always over the cycle's own dt.
+        let previous_height = core::mem::replace(&mut self.last_height, nav.height);
         if nav.ground_velocity == DVec2::ZERO || dt <= 0.0 {
             return;
         }
@@ -460,19 +462,19 @@ impl PaperGuidance {
         let speed = braked.airspeed(self.bank_estimate);
         let gamma_bank = braked.glide_angle(self.bank_estimate);
         let horizontal = speed * libm::cos(gamma_bank);
-        let descent = (self.last_height - nav.height) / dt;
+        let descent = (previous_height - nav.height) / dt;
         if self.first_estimate_time.is_nan() {
             self.first_estimate_time = nav.time;
         }
         self.estimate_time = nav.time;
-        self.last_height = nav.height;
         let (s, co) = libm::sincos(nav.heading);
         let air = DVec2::new(co, s) * horizontal;
         let measured = nav.ground_velocity - self.wind.wind(h) - air;
         if self.additions.wind_error_kalman {
-            self.estimator
+            let propagated = self
+                .estimator
                 .update(dt, measured, air, nav.ground_velocity);
-            if self.additions.performance_estimate {
+            if self.additions.performance_estimate && propagated {
                 self.estimator
                     .update_sink(dt, descent, -speed * libm::sin(gamma_bank));
             }
@@ -616,18 +618,18 @@ impl GuidanceLaw for PaperGuidance {
         if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) && self.within_plan_budget(nav, h) {
             // A new plan is made with the canopy the filter finds now, from the wind-fixed
             // position that canopy's drift and booking horizon give.
+            let kept = self.performance_factors;
             if self.additions.performance_estimate && self.performance_changed_at_all() {
                 self.performance_factors = self.estimated_factors();
-                let horizon = if self.additions.wind_error_estimate {
-                    self.wind_error_horizon(energy, rho)
-                } else {
-                    0.0
-                };
-                wind_fixed =
-                    nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
-                start = self.planning_start(nav, wind_fixed);
+                (wind_fixed, start) = self.wind_fixed_start(nav, h, energy, rho);
             }
-            self.replan(nav, start);
+            if !self.replan(nav, start) && self.performance_factors != kept {
+                // The last good trajectory is kept (Sec. IV), and so is the canopy it was
+                // planned for.
+                self.performance_factors = kept;
+                self.set_planning_performance(h);
+                (wind_fixed, start) = self.wind_fixed_start(nav, h, energy, rho);
+            }
             if self.additions.final_heading_relaxation {
                 if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
                     start = relaxed;

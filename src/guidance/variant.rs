@@ -82,12 +82,13 @@ pub struct Additions {
     /// least-energy one (the paper's); else the stay-near winding throughout. The stay-near
     /// winding is a hedge against errors the plan does not know; with none found it costs.
     pub stay_near_gate: bool,
-    /// With [`Additions::wind_error_kalman`]: the filter's vertical channel estimates the
-    /// canopy's sink-rate factor from the measured heights (its prior coupled to the airspeed
-    /// factor, [`crate::guidance::wind_estimate`]), and each plan is made with the canopy it
-    /// finds (`Performance::scaled`: the drift of eq. 30 over the time to go it gives, the
-    /// glide and the turn radius), in proportion while the sink-rate factor is within 2σ
-    /// ([`WIND_ERROR_GATE_SIGMAS`]); a change of more than 1 % replans while a full turn's height
+    /// With [`Additions::wind_error_kalman`] (and so [`Additions::wind_error_estimate`]): the
+    /// filter's vertical channel estimates the canopy's sink-rate factor from the measured
+    /// heights (its prior coupled to the airspeed factor, [`crate::guidance::wind_estimate`]),
+    /// and each plan is made with the canopy it finds (`Performance::scaled`: the drift of
+    /// eq. 30 over the time to go it gives, the glide and the turn radius), in proportion while
+    /// the sink-rate factor is within 2σ ([`WIND_ERROR_GATE_SIGMAS`]), nominal for the first
+    /// [`PERFORMANCE_LEARNING_S`]; a change of more than 1 % replans while a full turn's height
     /// is left. Else the nominal canopy throughout (the paper).
     pub performance_estimate: bool,
 }
@@ -100,8 +101,8 @@ pub struct Additions {
 /// lateral-only 3.35 → 3.23 m; 10 s cost P2 0.4–1.0 m, 40 s lost the lat+lon gains.
 pub const STAY_NEAR_LEARNING_S: f64 = 30.0;
 
-/// The flight time before which [`Additions::performance_estimate`] plans with the nominal
-/// canopy, s: the first seconds of the vertical channel see the release and the first plan's
+/// The time from the filter's first update (the first guidance cycle after release) before
+/// which [`Additions::performance_estimate`] plans with the nominal canopy, s: the first seconds of the vertical channel see the release and the first plan's
 /// bank and brake swings, whose height-for-speed exchanges the equilibrium model of the
 /// prediction does not know (a 1,500 m drop with a 0.2 V0 wind error read a 7 % sink error
 /// after 5 s, planned with it and ran 127 m off its reference: tests/closed_loop.rs, seed 6).

@@ -25,7 +25,7 @@
 //! errors are told from the wind by their time scale (seconds, against the wind error's minutes).
 //! The prior covariance is the bound's, so the estimate is usable within seconds of release.
 //!
-//! A sixth state, the sink-rate factor q − 1 (the canopy sinks (1 + q) × the nominal rate at the
+//! A sixth state, the sink-rate factor q (the canopy sinks (1 + q) × the nominal rate at the
 //! same bank and brake), is measured by the vertical channel ([`WindEstimator::update_sink`],
 //! the `performance_estimate` addition): the descent rate the navigation's heights give less
 //! the nominal model's, z_v = q·sink + v_v. Its prior couples it to s: a mass error moves the
@@ -217,13 +217,14 @@ impl WindEstimator {
     /// One cycle: propagate over `dt` seconds, then update with `residual` = measured ground
     /// velocity `ground` − a priori wind − `air` (the expected horizontal air velocity along the
     /// measured heading), all (north, east) m/s. A non-finite input or `dt` ≤ 0 leaves the filter
-    /// as it was.
-    pub fn update(&mut self, dt: f64, residual: DVec2, air: DVec2, ground: DVec2) {
+    /// as it was. Returns whether the covariance was propagated over `dt` (what
+    /// [`WindEstimator::update_sink`] of the same cycle needs).
+    pub fn update(&mut self, dt: f64, residual: DVec2, air: DVec2, ground: DVec2) -> bool {
         let finite = [residual, air, ground]
             .iter()
             .all(|v| v.x.is_finite() && v.y.is_finite());
         if !finite || !dt.is_finite() || dt <= 0.0 {
-            return;
+            return false;
         }
         let t = &self.tuning;
         let p = &mut self.covariance;
@@ -276,7 +277,8 @@ impl WindEstimator {
         s[1][1] += r;
         let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
         if !(det.is_finite() && det > 0.0) {
-            return;
+            // Propagated, not updated.
+            return true;
         }
         let s_inv = [
             [s[1][1] / det, -s[0][1] / det],
@@ -311,6 +313,7 @@ impl WindEstimator {
             }
         }
         self.bound_state();
+        true
     }
 
     /// Bounds: |W̃| onto the bound, s and q into ±scale_bound.
@@ -352,10 +355,10 @@ impl WindEstimator {
         for (xi, ki) in self.state.iter_mut().zip(k.iter()) {
             *xi += ki * innovation;
         }
-        // P ← P − K (P Hᵀ)ᵀ, symmetric by construction.
+        // P ← P − (P Hᵀ)(P Hᵀ)ᵀ / S: symmetric bit for bit (the product commutes).
         for (i, row) in p.iter_mut().enumerate() {
             for (j, v) in row.iter_mut().enumerate() {
-                *v -= k[i] * pht[j];
+                *v -= pht[i] * pht[j] / s;
             }
         }
         self.bound_state();

@@ -134,19 +134,20 @@ pub struct Performance {
 }
 
 impl Performance {
-    /// This performance for a canopy that flies `airspeed_factor` × the airspeed and sinks
-    /// `sink_factor` × the sink rate (both > 0; otherwise unchanged): V_G scaled, k_G by
-    /// sink / airspeed (eq. 17), and the bank and radius of the same turn-rate limit again
-    /// (eqs. 19, 77).
+    /// This performance for a canopy whose straight glide is `airspeed_factor` × as fast over
+    /// the air mass (horizontally) and sinks `sink_factor` × as fast (both > 0; otherwise
+    /// unchanged): k_G by sink / horizontal (eq. 17), V_G so that V_G cos γ_G is the scaled
+    /// horizontal speed (then V_G sin γ_G is the scaled sink rate), and the bank and radius of
+    /// the same turn-rate limit again (eqs. 19, 77).
     pub fn scaled(&self, airspeed_factor: f64, sink_factor: f64) -> Performance {
         let mut p = *self;
         let usable = |f: f64| f > 0.0 && f.is_finite();
         if !(usable(airspeed_factor) && usable(sink_factor)) {
             return p;
         }
-        p.straight_airspeed *= airspeed_factor;
         p.glide_slope *= sink_factor / airspeed_factor;
         p.cos_glide_angle = 1.0 / libm::sqrt(1.0 + p.glide_slope * p.glide_slope);
+        p.straight_airspeed *= airspeed_factor * self.cos_glide_angle / p.cos_glide_angle;
         p.max_bank = p.bank_for_turn_rate(p.max_turn_rate);
         p.min_radius = p.radius(p.max_bank);
         p
@@ -383,11 +384,23 @@ mod tests {
         assert!((heavy.min_radius / kinematic - 1.0).abs() < 1e-9);
         let grown = heavy.min_radius / nominal.min_radius;
         assert!(grown > 1.05 && grown < 1.06, "{grown}");
-        // A draggy canopy: the same speed, 6 % quicker to sink: a glide slope 6 % steeper.
+        // A draggy canopy: the same horizontal speed, 6 % quicker to sink: a glide slope 6 %
+        // steeper, and the straight glide's horizontal speed and sink rate scaled exactly.
         let draggy = nominal.scaled(1.0, 1.06);
         assert!((draggy.glide_slope / nominal.glide_slope - 1.06).abs() < 1e-12);
         let k = draggy.glide_slope;
         assert!((draggy.cos_glide_angle - 1.0 / libm::sqrt(1.0 + k * k)).abs() < 1e-15);
+        let speeds = |p: &Performance| {
+            let gamma = p.glide_angle(0.0);
+            (
+                p.airspeed(0.0) * libm::cos(gamma),
+                -p.airspeed(0.0) * libm::sin(gamma),
+            )
+        };
+        let ((h0, v0), (h1, v1)) = (speeds(&nominal), speeds(&draggy));
+        assert!((h1 / h0 - 1.0).abs() < 1e-12 && (v1 / v0 - 1.06).abs() < 1e-12);
+        let ((h2, v2), _) = (speeds(&nominal.scaled(0.97, 1.04)), ());
+        assert!((h2 / h0 - 0.97).abs() < 1e-12 && (v2 / v0 - 1.04).abs() < 1e-12);
         // Nonsense factors leave it alone.
         for (a, q) in [
             (0.0, 1.0),

@@ -76,6 +76,37 @@ impl PaperGuidance {
         self.drift_at(h) / self.performance_factors.1
     }
 
+    /// The planner's performance for a plan from height `h`: at the density halfway down (the
+    /// mean over what is left to fly), scaled by the factors now set; and, with
+    /// [`crate::guidance::variant::Additions::eta_at_planning_rate`] off, eq. 65's τ_360 of one
+    /// full turn at the maximum turn rate (ψ̇max, Table 2).
+    pub(super) fn set_planning_performance(&mut self, h: f64) {
+        let rho = self.wind.density(0.5 * h);
+        self.planner.performance = self.performance_at(rho, self.canopy.planning_turn_fraction);
+        if !self.additions.eta_at_planning_rate {
+            self.planner.margin_tau_360 = Some(self.performance_at(rho, 1.0).tau_360());
+        }
+    }
+
+    /// The wind-fixed position and planning start of `nav` for the factors now set (the
+    /// booking horizon at energy height `energy` and density `rho`).
+    pub(super) fn wind_fixed_start(
+        &mut self,
+        nav: &Navigation,
+        h: f64,
+        energy: f64,
+        rho: f64,
+    ) -> (DVec2, Config) {
+        let horizon = if self.additions.wind_error_estimate {
+            self.wind_error_horizon(energy, rho)
+        } else {
+            0.0
+        };
+        let wind_fixed =
+            nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
+        (wind_fixed, self.planning_start(nav, wind_fixed))
+    }
+
     /// Whether the filter's factors differ from the plan's at all (a replan then takes them).
     pub(super) fn performance_changed_at_all(&self) -> bool {
         self.estimated_factors() != self.performance_factors
