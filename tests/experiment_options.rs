@@ -224,12 +224,14 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     // (0.6 and 2.7 m before). (Which drops these are moves with the flights' bits: runs 237, 491
     // and 726 until session 9, then 237 and 500 until `cross_track_rate_gate`.)
     // The fence (`landing_heading_fence`, which came later) is off in both: it would turn the
-    // downwind landing of the most-η order back toward the wind by itself.
+    // downwind landing of the most-η order back toward the wind by itself; so is
+    // `performance_estimate` (later still), which flies these drops otherwise.
     let winds = common::sounding_profiles();
     let campaign = |on: bool| {
         let set = [
             ("relaxation_nearest_heading", on),
             ("landing_heading_fence", false),
+            ("performance_estimate", false),
         ];
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
@@ -312,9 +314,16 @@ fn landing_heading_fence_turns_downwind_landings_back_toward_the_wind() {
     // over the ground, 17.4 m short; run 921 turns away from a 9 m/s surface wind in its last
     // 20 m and lands 90.5° off. With the fence they land 73° and 88° off; 203 then lands
     // 40.7 m off, the 23 m the fence is allowed to cost (`LANDING_FENCE_MISS_BUDGET`, 25 m),
-    // 921 12.2 m (12.9 m).
+    // 921 12.2 m (12.9 m). `performance_estimate` (which came later, and flies these drops
+    // otherwise) is off in both.
     let winds = common::sounding_profiles();
-    let campaign = |on: bool| seed_1_cell(&winds, "p1-all", true, "landing_heading_fence", on);
+    let campaign = |on: bool| {
+        let set = [
+            ("landing_heading_fence", on),
+            ("performance_estimate", false),
+        ];
+        seed_1_cell_with(&winds, "p1-all", true, &set)
+    };
     let (off, on) = (campaign(false), campaign(true));
     for (run, a, b) in replay_pairs(&off, &on, &[203, 921], ["unfenced", "fenced"]) {
         assert!(a.heading_error_deg > 90.0, "run {run}: {a:?}");
