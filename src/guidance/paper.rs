@@ -298,7 +298,13 @@ impl PaperGuidance {
     pub fn wind_fixed_config(&self, nav: &Navigation) -> Config {
         let h = nav.height.max(0.0);
         let drift = self.drift.drift(h) / self.performance_factors.1;
-        let p = self.frame.to_planning(nav.position + drift);
+        self.planning_start(nav, nav.position + drift)
+    }
+
+    /// The planning configuration at the wind-fixed position `wind_fixed` with the measured
+    /// heading (Sec. IV step 1).
+    fn planning_start(&self, nav: &Navigation, wind_fixed: DVec2) -> Config {
+        let p = self.frame.to_planning(wind_fixed);
         Config {
             x: p.x,
             y: p.y,
@@ -574,17 +580,11 @@ impl GuidanceLaw for PaperGuidance {
         let rho = self.wind.density(h);
         let wind = self.wind.wind(h);
         let energy = self.energy_height_at(h, rho);
-        let horizon = if self.additions.wind_error_estimate {
-            self.wind_error_horizon(energy, rho)
-        } else {
-            0.0
-        };
+        let horizon = self.booking_horizon(energy, rho);
         if self.additions.wind_error_full_horizon {
             self.slew_booking(nav.time, horizon);
         }
-        let mut wind_fixed =
-            nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
-        let mut start = self.planning_start(nav, wind_fixed);
+        let (mut wind_fixed, mut start) = self.wind_fixed_start(nav, h, horizon);
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.settings.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
         let eta = self
@@ -619,16 +619,20 @@ impl GuidanceLaw for PaperGuidance {
             // A new plan is made with the canopy the filter finds now, from the wind-fixed
             // position that canopy's drift and booking horizon give.
             let kept = self.performance_factors;
-            if self.additions.performance_estimate && self.performance_changed_at_all() {
+            if self.additions.performance_estimate {
                 self.performance_factors = self.estimated_factors();
-                (wind_fixed, start) = self.wind_fixed_start(nav, h, energy, rho);
+                if self.performance_factors != kept {
+                    let horizon = self.booking_horizon(energy, rho);
+                    (wind_fixed, start) = self.wind_fixed_start(nav, h, horizon);
+                }
             }
             if !self.replan(nav, start) && self.performance_factors != kept {
                 // The last good trajectory is kept (Sec. IV), and so is the canopy it was
                 // planned for.
                 self.performance_factors = kept;
                 self.set_planning_performance(h);
-                (wind_fixed, start) = self.wind_fixed_start(nav, h, energy, rho);
+                let horizon = self.booking_horizon(energy, rho);
+                (wind_fixed, start) = self.wind_fixed_start(nav, h, horizon);
             }
             if self.additions.final_heading_relaxation {
                 if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {

@@ -59,17 +59,6 @@ impl PaperGuidance {
             || libm::fabs(s / s0 - 1.0) > PERFORMANCE_REPLAN_CHANGE
     }
 
-    /// The planning configuration at the wind-fixed position `wind_fixed` with the measured
-    /// heading (Sec. IV step 1).
-    pub(super) fn planning_start(&self, nav: &Navigation, wind_fixed: DVec2) -> Config {
-        let p = self.frame.to_planning(wind_fixed);
-        Config {
-            x: p.x,
-            y: p.y,
-            psi: self.frame.heading_to_planning(nav.heading),
-        }
-    }
-
     /// D(h) of eq. 30 for a canopy sinking at the plan's sink-rate factor (the nominal table's
     /// drift over a time to go shorter or longer by that factor).
     pub(super) fn planned_drift_at(&mut self, h: f64) -> DVec2 {
@@ -88,27 +77,27 @@ impl PaperGuidance {
         }
     }
 
-    /// The wind-fixed position and planning start of `nav` for the factors now set (the
-    /// booking horizon at energy height `energy` and density `rho`).
+    /// The time over which the wind-error estimate is booked ahead
+    /// ([`PaperGuidance::wind_error_horizon`]), zero without the estimate, at energy height
+    /// `energy` and density `rho` for the factors now set.
+    pub(super) fn booking_horizon(&self, energy: f64, rho: f64) -> f64 {
+        if self.additions.wind_error_estimate {
+            self.wind_error_horizon(energy, rho)
+        } else {
+            0.0
+        }
+    }
+
+    /// The wind-fixed position and planning start of `nav` for the factors now set, the
+    /// wind-error estimate booked over `horizon` seconds.
     pub(super) fn wind_fixed_start(
         &mut self,
         nav: &Navigation,
         h: f64,
-        energy: f64,
-        rho: f64,
+        horizon: f64,
     ) -> (DVec2, Config) {
-        let horizon = if self.additions.wind_error_estimate {
-            self.wind_error_horizon(energy, rho)
-        } else {
-            0.0
-        };
         let wind_fixed =
             nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
         (wind_fixed, self.planning_start(nav, wind_fixed))
-    }
-
-    /// Whether the filter's factors differ from the plan's at all (a replan then takes them).
-    pub(super) fn performance_changed_at_all(&self) -> bool {
-        self.estimated_factors() != self.performance_factors
     }
 }
