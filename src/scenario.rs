@@ -303,6 +303,9 @@ pub struct GuidanceOptions {
     /// [`Additions::performance_estimate`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub performance_estimate: Option<bool>,
+    /// [`Additions::cross_track_rate_blend`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_track_rate_blend: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -339,6 +342,7 @@ impl GuidanceOptions {
             landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
             stay_near_gate: pick(self.stay_near_gate, base.stay_near_gate),
             performance_estimate: pick(self.performance_estimate, base.performance_estimate),
+            cross_track_rate_blend: pick(self.cross_track_rate_blend, base.cross_track_rate_blend),
         }
     }
 
@@ -362,6 +366,7 @@ impl GuidanceOptions {
             "landing_heading_fence" => &mut self.landing_heading_fence,
             "stay_near_gate" => &mut self.stay_near_gate,
             "performance_estimate" => &mut self.performance_estimate,
+            "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
             other => {
                 // The guidance's own list names the known switches.
                 let mut probe = Additions::PAPER;

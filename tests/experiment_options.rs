@@ -225,13 +225,15 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     // and 726 until session 9, then 237 and 500 until `cross_track_rate_gate`.)
     // The fence (`landing_heading_fence`, which came later) is off in both: it would turn the
     // downwind landing of the most-η order back toward the wind by itself; so is
-    // `performance_estimate` (later still), which flies these drops otherwise.
+    // `performance_estimate` and `cross_track_rate_blend` (later still), which fly these drops
+    // otherwise.
     let winds = common::sounding_profiles();
     let campaign = |on: bool| {
         let set = [
             ("relaxation_nearest_heading", on),
             ("landing_heading_fence", false),
             ("performance_estimate", false),
+            ("cross_track_rate_blend", false),
         ];
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
@@ -314,13 +316,14 @@ fn landing_heading_fence_turns_downwind_landings_back_toward_the_wind() {
     // over the ground, 17.4 m short; run 921 turns away from a 9 m/s surface wind in its last
     // 20 m and lands 90.5° off. With the fence they land 73° and 88° off; 203 then lands
     // 40.7 m off, the 23 m the fence is allowed to cost (`LANDING_FENCE_MISS_BUDGET`, 25 m),
-    // 921 12.2 m (12.9 m). `performance_estimate` (which came later, and flies these drops
-    // otherwise) is off in both.
+    // 921 12.2 m (12.9 m). `performance_estimate` and `cross_track_rate_blend` (which came
+    // later, and fly these drops otherwise) are off in both.
     let winds = common::sounding_profiles();
     let campaign = |on: bool| {
         let set = [
             ("landing_heading_fence", on),
             ("performance_estimate", false),
+            ("cross_track_rate_blend", false),
         ];
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
@@ -366,4 +369,21 @@ fn performance_estimate_plans_with_the_canopy_that_flies() {
     // whole seed-3 cell 2.32 → 2.56 m, +10 %; this bound is between the two.
     let [on, off] = navigation_drops_with_and_without("performance_estimate", false);
     assert!(on.0 < 1.06 * off.0, "{on:?} vs {off:?}");
+}
+
+#[test]
+fn cross_track_rate_blend_flies_eq_102_with_its_own_damping_when_no_wind_error_is_found() {
+    // p1-navigation has no wind error: the gate flies eq. 102 most of the time, and with the
+    // switch off at eq. 101's damping ζ = 0.8, where the navigation's 2° heading error enters the
+    // rate as V δψ and the bank through k_d. The blend moves the rate and ζ with the model error
+    // the filter finds (eq. 102's ζ = 0.5 for Parafoil 1 when it finds none). First 200 drops of
+    // seed 1: lateral + longitudinal 1.33 → 1.15 m (bank travel 226° → 212° per drop), lateral
+    // only 2.42 → 2.30 m (314° → 296°); the whole cells: README, "Issue 19".
+    for (longitudinal, bound) in [(true, 0.93), (false, 0.97)] {
+        let [on, off] = navigation_drops_with_and_without("cross_track_rate_blend", longitudinal);
+        assert!(
+            on.0 < bound * off.0 && on.1 < off.1,
+            "longitudinal {longitudinal}: {on:?} vs {off:?}"
+        );
+    }
 }

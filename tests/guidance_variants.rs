@@ -450,6 +450,54 @@ fn cross_track_rate_gate_reads_the_velocity_once_the_wind_error_is_significant()
 }
 
 #[test]
+fn cross_track_rate_blend_reads_the_velocity_as_far_as_a_model_error_is_found() {
+    let mut blended = filtered_rate(true);
+    blended.cross_track_rate_blend = true;
+    // At release the estimate is within 2σ: the gate reads no velocity, eq. 101 all of it, the
+    // blend a part (the command moves, less than eq. 101's).
+    let v1 = DVec2::new(8.0, 8.0);
+    let v2 = DVec2::new(8.0, 4.0);
+    let response = |additions: Additions| {
+        let mut a = guidance(additions, true);
+        let mut b = guidance(additions, true);
+        a.update(&nav(0.0, v1));
+        b.update(&nav(0.0, v1));
+        let (ca, cb) = (a.update(&nav(0.1, v1)), b.update(&nav(0.1, v2)));
+        libm::fabs(ca.bank - cb.bank)
+    };
+    let (gate, blend, eq101) = (
+        response(filtered_rate(true)),
+        response(blended),
+        response(filtered_rate(false)),
+    );
+    assert!(
+        gate == 0.0 && blend > 0.0 && blend < eq101,
+        "{gate} {blend} {eq101}"
+    );
+    // A 3 m/s wind error learnt over a minute is beyond 2σ: the blend reads the velocity in full
+    // with eq. 101's damping, as the gate does (the same bank for the same change of velocity;
+    // the two flights' states differ a little from the first minute).
+    let (s, c) = libm::sincos(0.3);
+    let truth = DVec2::new(c, s) * 8.5 + DVec2::new(0.0, 6.0) + DVec2::new(3.0, 0.0);
+    let learnt = |additions: Additions| {
+        let mut a = guidance(additions, true);
+        for k in 0..600 {
+            a.update(&nav(0.1 * k as f64, truth));
+        }
+        assert!(a.wind_error_estimate().length() > 2.0 * a.wind_error_sigma());
+        let mut b = a.clone();
+        let (next, moved) = (nav(60.0, truth), nav(60.0, truth + DVec2::new(0.0, 0.3)));
+        libm::fabs(a.update(&next).bank - b.update(&moved).bank)
+    };
+    let (gate, blend) = (learnt(filtered_rate(true)), learnt(blended));
+    println!("learnt: gate {gate} blend {blend}");
+    assert!(
+        gate > 0.0 && libm::fabs(blend / gate - 1.0) < 1e-6,
+        "{gate} {blend}"
+    );
+}
+
+#[test]
 fn energy_height_switch_sets_tau() {
     let paper = guidance(Additions::PAPER, true);
     let energy = guidance(with("energy_height"), true);

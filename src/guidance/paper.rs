@@ -36,7 +36,8 @@ use crate::error::Result;
 use crate::frames::PlanningFrame;
 use crate::guidance::landing_fence;
 use crate::guidance::tracking::{
-    bank_command, longitudinal_command_with_gain, tracking_errors, TrackingErrors, TrackingGains,
+    bank_command, longitudinal_command_with_gain, tracking_errors, tracking_errors_blended,
+    TrackingErrors, TrackingGains,
 };
 use crate::guidance::variant::{
     Additions, PaperSettings, STAY_NEAR_LEARNING_S, WIND_ERROR_GATE_SIGMAS,
@@ -113,6 +114,9 @@ pub struct PaperGuidance {
     /// Planning attempts so far (see [`MAX_PLAN_ATTEMPTS_PER_FLIGHT`]).
     plan_attempts: usize,
     gains: TrackingGains,
+    /// The gains for eq. 102 (ζ lowered): [`Additions::cross_track_rate_blend`] moves the
+    /// damping between these and `gains`.
+    equilibrium_gains: TrackingGains,
     max_bank: f64,
     brake_limits: (f64, f64),
     errors: TrackingErrors,
@@ -163,10 +167,11 @@ impl PaperGuidance {
             min_control_energy: config.settings.min_control_energy_margin,
         };
         let samples = config.settings.reference_samples;
+        let equilibrium_gains = TrackingGains::for_equilibrium_rate(&canopy, &perf);
         let gains = if additions.measured_cross_track_rate {
             TrackingGains::for_canopy(&canopy, &perf)
         } else {
-            TrackingGains::for_equilibrium_rate(&canopy, &perf)
+            equilibrium_gains
         };
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
         let mut planner = Planner::new(perf, thresholds, samples);
@@ -215,6 +220,7 @@ impl PaperGuidance {
             plan_count: 0,
             plan_attempts: 0,
             gains,
+            equilibrium_gains,
             errors: TrackingErrors::default(),
             status: GuidanceStatus {
                 phase: Phase::Homing,
@@ -545,6 +551,31 @@ impl PaperGuidance {
                 .wind_error_significant(WIND_ERROR_GATE_SIGMAS)
     }
 
+    /// The weight of eq. 101 in the blended cross-track rate
+    /// ([`Additions::cross_track_rate_blend`]): how significant the model error the filter finds
+    /// is, the larger of |W̃| / 2σ and |s| / 2σ_s (the wind error's and the airspeed factor's),
+    /// at most 1; `None` where the blend does not apply (the switch or one it needs is off).
+    fn cross_track_rate_weight(&self) -> Option<f64> {
+        let a = &self.additions;
+        (a.cross_track_rate_blend
+            && a.cross_track_rate_gate
+            && a.measured_cross_track_rate
+            && a.wind_error_kalman)
+            .then(|| {
+                let e = &self.estimator;
+                let wind = e.wind_error().length() / self.wind_error_gate_size();
+                let airspeed = libm::fabs(e.airspeed_factor())
+                    / (WIND_ERROR_GATE_SIGMAS * e.airspeed_factor_sigma());
+                let w = wind.max(airspeed);
+                // A zero σ (never after the prior) books the estimate in full, as the gate does.
+                if w.is_finite() {
+                    w.min(1.0)
+                } else {
+                    1.0
+                }
+            })
+    }
+
     /// Below this size (m/s) a wind-error estimate is not significant: 2σ of the filter's.
     fn wind_error_gate_size(&self) -> f64 {
         WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma()
@@ -686,18 +717,31 @@ impl GuidanceLaw for PaperGuidance {
         let wind_error = self.frame.to_planning(self.wind_error);
         // Wind-fixed velocity: measured ground velocity less the a priori wind and the estimated
         // wind error (d/dt of eq. 30), for eq. 101; eq. 102 (`None`) needs no velocity.
-        let velocity = (self.additions.measured_cross_track_rate
-            && self.wind_error_significant()
-            && nav.ground_velocity != DVec2::ZERO)
-            .then(|| self.frame.to_planning(nav.ground_velocity) - wind - wind_error);
-        self.errors = tracking_errors(
-            DVec2::new(start.x, start.y),
-            start.psi,
-            &reference,
-            speed,
-            velocity,
-        );
-        let mut bank = bank_command(&self.gains, reference_bank, &self.errors, self.max_bank);
+        let wind_fixed_velocity = |v: DVec2| self.frame.to_planning(v) - wind - wind_error;
+        let position = DVec2::new(start.x, start.y);
+        let mut gains = self.gains;
+        match self.cross_track_rate_weight() {
+            Some(weight) => {
+                // No velocity this cycle: eq. 102 with its own gains.
+                let (velocity, weight) = if nav.ground_velocity == DVec2::ZERO {
+                    (DVec2::ZERO, 0.0)
+                } else {
+                    (wind_fixed_velocity(nav.ground_velocity), weight)
+                };
+                self.errors = tracking_errors_blended(
+                    position, start.psi, &reference, speed, velocity, weight,
+                );
+                gains = self.gains.blended_damping(&self.equilibrium_gains, weight);
+            }
+            None => {
+                let velocity = (self.additions.measured_cross_track_rate
+                    && self.wind_error_significant()
+                    && nav.ground_velocity != DVec2::ZERO)
+                    .then(|| wind_fixed_velocity(nav.ground_velocity));
+                self.errors = tracking_errors(position, start.psi, &reference, speed, velocity);
+            }
+        }
+        let mut bank = bank_command(&gains, reference_bank, &self.errors, self.max_bank);
         if self.additions.landing_heading_fence {
             let off = crate::frames::wrap_pi(nav.heading - self.required_heading);
             let lag = self.canopy.bank_time_constant;
@@ -709,7 +753,7 @@ impl GuidanceLaw for PaperGuidance {
             let (s, c) = libm::sincos(reference.psi);
             let along_wind = wind.x * c + wind.y * s;
             longitudinal_command_with_gain(
-                self.gains.along_track_gain(along_wind, rho, h),
+                gains.along_track_gain(along_wind, rho, h),
                 &self.errors,
                 self.brake_limits.0,
                 self.brake_limits.1,

@@ -101,6 +101,16 @@ impl TrackingGains {
         self.cross_track_rate / self.cross_track * wind_error
     }
 
+    /// These gains with the damping term moved `weight` of the way from `equilibrium`'s toward
+    /// these (0: `equilibrium`'s k_d, 1: these): the gains for a cross-track rate blended as
+    /// [`tracking_errors_blended`] blends it. k_p and the along-track gains are these.
+    pub(crate) fn blended_damping(&self, equilibrium: &TrackingGains, weight: f64) -> Self {
+        let mut gains = *self;
+        gains.cross_track_rate =
+            (1.0 - weight) * equilibrium.cross_track_rate + weight * self.cross_track_rate;
+        gains
+    }
+
     /// ω = 1 / (2 τ_σ + σ_ref/σ̇max) (module documentation).
     fn natural_frequency(canopy: &Canopy, perf: &Performance) -> f64 {
         let rate_time = perf.max_bank / canopy.max_bank_rate;
@@ -207,6 +217,35 @@ pub(crate) fn tracking_errors(
         cross_track: cross,
         cross_track_rate: rate + along * psi_rate,
         heading: e3,
+    }
+}
+
+/// Errors as [`tracking_errors`], with the cross-track rate `weight` of the way from eq. 102's
+/// (0, the equilibrium glide along the measured heading) to eq. 101's on the wind-fixed velocity
+/// `velocity` (1). `weight` is clamped to [0, 1]; 0 and 1 give [`tracking_errors`]'s rates.
+pub(crate) fn tracking_errors_blended(
+    position: DVec2,
+    psi: f64,
+    reference: &ReferencePoint,
+    horizontal_speed: f64,
+    velocity: DVec2,
+    weight: f64,
+) -> TrackingErrors {
+    let equilibrium = tracking_errors(position, psi, reference, horizontal_speed, None);
+    let weight = if weight.is_finite() {
+        weight.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    if weight == 0.0 {
+        return equilibrium;
+    }
+    let measured = tracking_errors(position, psi, reference, horizontal_speed, Some(velocity));
+    TrackingErrors {
+        // (1 − w)·a + w·b: exactly a at 0 and b at 1.
+        cross_track_rate: (1.0 - weight) * equilibrium.cross_track_rate
+            + weight * measured.cross_track_rate,
+        ..measured
     }
 }
 
@@ -325,6 +364,51 @@ mod tests {
             assert!(bank_command(&paper, 0.0, &e, 1.0).abs() < 1e-12);
             println!("{p:?}: offset at 0.2 V0 {before:.2} → {after:.2} m");
         }
+    }
+
+    #[test]
+    fn a_blended_rate_runs_from_eq_102_to_eq_101() {
+        let reference = ReferencePoint {
+            x: 0.0,
+            y: 0.0,
+            psi: 0.3,
+            curvature: 0.01,
+            ..Default::default()
+        };
+        let (position, psi, speed) = (DVec2::new(2.0, -3.0), 0.35, 8.4);
+        let velocity = DVec2::new(7.0, 4.5);
+        let eq102 = tracking_errors(position, psi, &reference, speed, None);
+        let eq101 = tracking_errors(position, psi, &reference, speed, Some(velocity));
+        assert_ne!(eq102.cross_track_rate, eq101.cross_track_rate);
+        let at = |w| tracking_errors_blended(position, psi, &reference, speed, velocity, w);
+        // The ends are the two equations bit for bit; nonsense weights are eq. 102.
+        assert_eq!(at(0.0), eq102);
+        assert_eq!(at(1.0), eq101);
+        assert_eq!(at(-1.0), eq102);
+        assert_eq!(at(f64::NAN), eq102);
+        assert_eq!(at(7.0), eq101);
+        // Between them, linear in the weight; the position and heading errors are the same.
+        let half = at(0.25);
+        let expected =
+            eq102.cross_track_rate + 0.25 * (eq101.cross_track_rate - eq102.cross_track_rate);
+        assert!((half.cross_track_rate - expected).abs() < 1e-12);
+        assert_eq!(
+            (half.along_track, half.cross_track, half.heading),
+            (eq101.along_track, eq101.cross_track, eq101.heading)
+        );
+        // The damping follows the same weight: ζ = 0.5 (eq. 102's, Parafoil 1) to 0.8.
+        let c = Preset::Parafoil1.canopy();
+        let perf = c.performance(1.2);
+        let (measured, paper) = (
+            TrackingGains::for_canopy(&c, &perf),
+            TrackingGains::for_equilibrium_rate(&c, &perf),
+        );
+        assert_eq!(measured.blended_damping(&paper, 0.0), paper);
+        assert_eq!(measured.blended_damping(&paper, 1.0), measured);
+        let mid = measured.blended_damping(&paper, 0.5);
+        assert_eq!(mid.cross_track, measured.cross_track);
+        let expected = 0.5 * (paper.cross_track_rate + measured.cross_track_rate);
+        assert!((mid.cross_track_rate - expected).abs() < 1e-15);
     }
 
     #[test]

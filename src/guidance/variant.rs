@@ -91,6 +91,16 @@ pub struct Additions {
     /// [`PERFORMANCE_LEARNING_S`]; a change of more than 1 % replans while a full turn's height
     /// is left. Else the nominal canopy throughout (the paper).
     pub performance_estimate: bool,
+    /// With [`Additions::cross_track_rate_gate`]: instead of switching from eq. 102 to eq. 101 when
+    /// the wind-error estimate reaches [`WIND_ERROR_GATE_SIGMAS`] of the filter's σ, blend them
+    /// in proportion to how significant the model error the filter finds is (weight
+    /// min(1, max(|W̃| / 2σ, |s| / 2σ_s)), the wind error's and the airspeed factor's, as
+    /// [`Additions::wind_error_gate`] books the estimate in proportion), and the damping ζ with
+    /// them, from eq. 102's (lowered to bound its steady offset, [`crate::guidance::tracking`])
+    /// to eq. 101's 0.8. Else the gate switches the rate alone and ζ stays 0.8 on the cycles eq. 102 gives
+    /// the rate, though there the navigation's heading error (Table 3's 2°) enters the rate as
+    /// V δψ and the bank through k_d.
+    pub cross_track_rate_blend: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -134,6 +144,7 @@ impl Additions {
         landing_heading_fence: false,
         stay_near_gate: false,
         performance_estimate: false,
+        cross_track_rate_blend: false,
     };
 
     /// Ours: every addition on.
@@ -155,10 +166,11 @@ impl Additions {
         landing_heading_fence: true,
         stay_near_gate: true,
         performance_estimate: true,
+        cross_track_rate_blend: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 17] = [
+    pub const NAMES: [&'static str; 18] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -176,6 +188,7 @@ impl Additions {
         "landing_heading_fence",
         "stay_near_gate",
         "performance_estimate",
+        "cross_track_rate_blend",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -198,6 +211,7 @@ impl Additions {
             "landing_heading_fence" => &mut self.landing_heading_fence,
             "stay_near_gate" => &mut self.stay_near_gate,
             "performance_estimate" => &mut self.performance_estimate,
+            "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

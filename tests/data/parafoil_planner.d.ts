@@ -1329,6 +1329,10 @@ export interface GuidanceOptions {
      * [`Additions::performance_estimate`].
      */
     performance_estimate?: boolean;
+    /**
+     * [`Additions::cross_track_rate_blend`].
+     */
+    cross_track_rate_blend?: boolean;
 }
 
 /**

@@ -66,6 +66,7 @@ export const ADDITION_KEYS = [
   'landing_heading_fence',
   'stay_near_gate',
   'performance_estimate',
+  'cross_track_rate_blend',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];
