@@ -230,10 +230,12 @@ fn tracking_error_is_bounded_and_longitudinal_control_shrinks_along_track_error(
         );
         // The bound: the replanning threshold plus what the booked wind error (issue 19's
         // whole-descent booking, which follows the estimate no faster than V0 moves it) can add
-        // before the next plan at the 0.2 Hz rate limit. Measured: 38.6, 33.7, 29.1, 32.9, 31.0
-        // and 26.3 m (seeds 1–6; 35.8 and 34.0 m for seeds 1 and 2 without
-        // `performance_estimate`); 241 m (seed 1) when the booking followed the estimate at
-        // once; under 25 m with the booking capped at τ_360's descent
+        // before the next plan at the 0.2 Hz rate limit. Measured: 47.9, 32.2, 29.1, 33.4, 37.9
+        // and 26.0 m (seeds 1–6; 38.6, 33.7, 29.1, 32.9, 31.0 and 26.3 m without
+        // `cross_track_rate_blend`, whose lower eq.-102 damping lets the first minute's
+        // cross-track error run further before the filter finds the wind error; 35.8 and 34.0 m
+        // for seeds 1 and 2 without `performance_estimate` too); 241 m (seed 1) when the booking
+        // followed the estimate at once; under 25 m with the booking capped at τ_360's descent
         // (`wind_error_full_horizon` off).
         let airspeed = Preset::Parafoil1.canopy().airspeed;
         let bound = 10.0 + airspeed / 0.2;
@@ -294,6 +296,12 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     s.release.east_m = 0.0;
     s.release.heading_deg = 0.0;
     s.release.altitude_agl_m = 300.0;
+    // `cross_track_rate_blend` (session 12) flies this calm-air drop at eq. 102's lower damping
+    // (ζ 0.58 for Parafoil 2, the filter finding no error): 39.6 and 30.2 m off for the two
+    // orders below, within R_min but not what the relaxation alone does; it is held off here as
+    // the replay tests of tests/experiment_options.rs hold later switches off (its P2 cost is in
+    // the README's ablation).
+    s.guidance_options.cross_track_rate_blend = Some(false);
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();
@@ -312,14 +320,10 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     assert!(kinds.iter().any(|k| *k != "homing"), "{kinds:?}");
     // `adaptive` relaxes to the reachable heading nearest the required one
     // (`relaxation_nearest_heading`): here a plan with η 0.06 that the flight cannot hold, so it
-    // lands 39.6 m off (48° off the heading), within R_min (97 m); taking the heading with most
-    // η (η 0.47), the switch off, lands 30.2 m off (57°). With `cross_track_rate_blend` off
-    // (session 11) 24.4 and 7.8 m: in calm air the filter finds no model error and the blend
-    // flies eq. 102 at its own damping, ζ 0.58 for Parafoil 2 instead of 0.8, which costs this
-    // drop as it costs P2 in the experiment (README, "Issue 19"); before session 9's
-    // minimum-control-energy grid change the most-η heading landed 2.0 m off. The experiment's
-    // cells favour the nearest heading; this drop is a counter-example on the miss. Both keep
-    // the target: within R_min.
+    // lands 24.4 m off (44° off the heading), within R_min (97 m); taking the heading with most
+    // η (η 0.47), the switch off, lands 7.8 m off (50°; 2.0 m and 60° before session 9's
+    // minimum-control-energy grid change). The experiment's cells favour the nearest heading
+    // (README, "Issue 19"); this drop is a counter-example on the miss.
     assert!(
         out.miss_m < p.canopy.min_turn_radius(),
         "miss {:.1} m",
@@ -338,9 +342,5 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
             .map(|p| p.altitude_margin)
             .collect::<Vec<_>>()
     );
-    assert!(
-        most_eta.miss_m < p.canopy.min_turn_radius(),
-        "miss {:.1} m",
-        most_eta.miss_m
-    );
+    assert!(most_eta.miss_m < 10.0, "miss {:.1} m", most_eta.miss_m);
 }

@@ -372,7 +372,7 @@ fn performance_estimate_plans_with_the_canopy_that_flies() {
 }
 
 #[test]
-fn cross_track_rate_blend_flies_eq_102_with_its_own_damping_when_no_wind_error_is_found() {
+fn cross_track_rate_blend_lowers_the_miss_where_no_wind_error_is_found() {
     // p1-navigation has no wind error: the gate flies eq. 102 most of the time, and with the
     // switch off at eq. 101's damping ζ = 0.8, where the navigation's 2° heading error enters the
     // rate as V δψ and the bank through k_d. The blend moves the rate and ζ with the model error

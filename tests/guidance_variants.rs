@@ -490,11 +490,43 @@ fn cross_track_rate_blend_reads_the_velocity_as_far_as_a_model_error_is_found() 
         libm::fabs(a.update(&next).bank - b.update(&moved).bank)
     };
     let (gate, blend) = (learnt(filtered_rate(true)), learnt(blended));
-    println!("learnt: gate {gate} blend {blend}");
+    // The response is k_d × the change of eq. 101's rate, which turns with the reference
+    // heading: the two flights' references differ by what the first minute's different tracking
+    // left (measured: a relative 3e-8 here). Half the blend would give 0.5 k_d(w) of it.
     assert!(
         gate > 0.0 && libm::fabs(blend / gate - 1.0) < 1e-6,
         "{gate} {blend}"
     );
+}
+
+#[test]
+fn cross_track_rate_blend_needs_the_gate_and_the_filter() {
+    // Without `cross_track_rate_gate`, or without the wind-error estimate its filter needs, the
+    // blend changes nothing: the flight is the same bits with it on or off.
+    for (lateral_only, base) in [
+        (false, "\"cross_track_rate_gate\": false"),
+        (true, "\"cross_track_rate_gate\": false"),
+        (false, "\"wind_error_estimate\": false"),
+        (false, "\"wind_error_kalman\": false"),
+        (false, "\"measured_cross_track_rate\": false"),
+    ] {
+        let on = fly(&scenario("adaptive", base, lateral_only));
+        let off = fly(&scenario(
+            "adaptive",
+            &format!("{base}, \"cross_track_rate_blend\": false"),
+            lateral_only,
+        ));
+        assert!(same_flight(&on, &off), "{base}: the blend acted");
+    }
+    // With them all on it acts (this drop has a wind error of 0.2 V0, found within seconds:
+    // before that the rate and damping are part eq. 102's).
+    let on = fly(&scenario("adaptive", "", false));
+    let off = fly(&scenario(
+        "adaptive",
+        "\"cross_track_rate_blend\": false",
+        false,
+    ));
+    assert!(!same_flight(&on, &off));
 }
 
 #[test]

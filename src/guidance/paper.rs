@@ -36,8 +36,8 @@ use crate::error::Result;
 use crate::frames::PlanningFrame;
 use crate::guidance::landing_fence;
 use crate::guidance::tracking::{
-    bank_command, longitudinal_command_with_gain, tracking_errors, tracking_errors_blended,
-    TrackingErrors, TrackingGains,
+    bank_command, longitudinal_command_with_gain, significance_weight, tracking_errors,
+    tracking_errors_blended, TrackingErrors, TrackingGains,
 };
 use crate::guidance::variant::{
     Additions, PaperSettings, STAY_NEAR_LEARNING_S, WIND_ERROR_GATE_SIGMAS,
@@ -552,27 +552,25 @@ impl PaperGuidance {
     }
 
     /// The weight of eq. 101 in the blended cross-track rate
-    /// ([`Additions::cross_track_rate_blend`]): how significant the model error the filter finds
-    /// is, the larger of |W̃| / 2σ and |s| / 2σ_s (the wind error's and the airspeed factor's),
-    /// at most 1; `None` where the blend does not apply (the switch or one it needs is off).
+    /// ([`Additions::cross_track_rate_blend`], [`significance_weight`]); `None` where the blend
+    /// does not apply (the switch or one it needs is off: without `wind_error_estimate` the
+    /// filter never runs).
     fn cross_track_rate_weight(&self) -> Option<f64> {
         let a = &self.additions;
         (a.cross_track_rate_blend
             && a.cross_track_rate_gate
             && a.measured_cross_track_rate
+            && a.wind_error_estimate
             && a.wind_error_kalman)
             .then(|| {
                 let e = &self.estimator;
-                let wind = e.wind_error().length() / self.wind_error_gate_size();
-                let airspeed = libm::fabs(e.airspeed_factor())
-                    / (WIND_ERROR_GATE_SIGMAS * e.airspeed_factor_sigma());
-                let w = wind.max(airspeed);
-                // A zero σ (never after the prior) books the estimate in full, as the gate does.
-                if w.is_finite() {
-                    w.min(1.0)
-                } else {
-                    1.0
-                }
+                significance_weight(
+                    e.wind_error().length(),
+                    e.wind_sigma(),
+                    e.airspeed_factor(),
+                    e.airspeed_factor_sigma(),
+                    WIND_ERROR_GATE_SIGMAS,
+                )
             })
     }
 
@@ -722,12 +720,14 @@ impl GuidanceLaw for PaperGuidance {
         let mut gains = self.gains;
         match self.cross_track_rate_weight() {
             Some(weight) => {
-                // No velocity this cycle: eq. 102 with its own gains.
-                let (velocity, weight) = if nav.ground_velocity == DVec2::ZERO {
-                    (DVec2::ZERO, 0.0)
-                } else {
-                    (wind_fixed_velocity(nav.ground_velocity), weight)
-                };
+                // No velocity this cycle (or not a number): eq. 102 with its own gains.
+                let v = nav.ground_velocity;
+                let (velocity, weight) =
+                    if v == DVec2::ZERO || !(v.x.is_finite() && v.y.is_finite()) {
+                        (DVec2::ZERO, 0.0)
+                    } else {
+                        (wind_fixed_velocity(nav.ground_velocity), weight)
+                    };
                 self.errors = tracking_errors_blended(
                     position, start.psi, &reference, speed, velocity, weight,
                 );

@@ -220,9 +220,34 @@ pub(crate) fn tracking_errors(
     }
 }
 
+/// The weight of eq. 101 in a blended cross-track rate: how significant the model error a
+/// filter finds is, the larger of |W̃| / (`sigmas` σ_W) and |s| / (`sigmas` σ_s) (the wind
+/// error's and the airspeed factor's sizes against `sigmas` of their own 1σ), at most 1. A ratio
+/// that is not a number (a zero σ) counts as significant, 1, as a gate `size ≥ sigmas σ` would
+/// find it.
+pub(crate) fn significance_weight(
+    wind_error: f64,
+    wind_sigma: f64,
+    airspeed_factor: f64,
+    airspeed_sigma: f64,
+    sigmas: f64,
+) -> f64 {
+    let ratio = |size: f64, sigma: f64| {
+        let r = libm::fabs(size) / (sigmas * sigma);
+        if r.is_nan() {
+            1.0
+        } else {
+            r.min(1.0)
+        }
+    };
+    ratio(wind_error, wind_sigma).max(ratio(airspeed_factor, airspeed_sigma))
+}
+
 /// Errors as [`tracking_errors`], with the cross-track rate `weight` of the way from eq. 102's
 /// (0, the equilibrium glide along the measured heading) to eq. 101's on the wind-fixed velocity
-/// `velocity` (1). `weight` is clamped to [0, 1]; 0 and 1 give [`tracking_errors`]'s rates.
+/// `velocity` (1). `weight` is clamped to [0, 1]; 0 and 1 give [`tracking_errors`]'s rates. A
+/// weight that is not a number, or a velocity that is not finite, gives eq. 102 (the paper's,
+/// which reads no velocity).
 pub(crate) fn tracking_errors_blended(
     position: DVec2,
     psi: f64,
@@ -237,7 +262,7 @@ pub(crate) fn tracking_errors_blended(
     } else {
         0.0
     };
-    if weight == 0.0 {
+    if weight == 0.0 || !(velocity.x.is_finite() && velocity.y.is_finite()) {
         return equilibrium;
     }
     let measured = tracking_errors(position, psi, reference, horizontal_speed, Some(velocity));
@@ -387,6 +412,9 @@ mod tests {
         assert_eq!(at(-1.0), eq102);
         assert_eq!(at(f64::NAN), eq102);
         assert_eq!(at(7.0), eq101);
+        let no_velocity =
+            tracking_errors_blended(position, psi, &reference, speed, DVec2::NAN, 0.5);
+        assert_eq!(no_velocity, eq102);
         // Between them, linear in the weight; the position and heading errors are the same.
         let half = at(0.25);
         let expected =
@@ -409,6 +437,22 @@ mod tests {
         assert_eq!(mid.cross_track, measured.cross_track);
         let expected = 0.5 * (paper.cross_track_rate + measured.cross_track_rate);
         assert!((mid.cross_track_rate - expected).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_blend_weight_is_the_larger_significance_capped_at_one() {
+        // Wind error 0.3 m/s against σ 0.5 (2σ = 1.0): 0.3; airspeed factor 1 % against σ 2 %
+        // (2σ = 4 %): 0.25. The larger counts; each in proportion; past 2σ 1.
+        let w = |wind: f64, s: f64| significance_weight(wind, 0.5, s, 0.02, 2.0);
+        assert!((w(0.3, 0.01) - 0.3).abs() < 1e-15);
+        assert!((w(0.1, 0.01) - 0.25).abs() < 1e-15);
+        assert!((w(0.1, -0.03) - 0.75).abs() < 1e-15);
+        assert_eq!(w(0.0, 0.0), 0.0);
+        assert_eq!(w(1.5, 0.0), 1.0);
+        assert_eq!(w(0.0, 0.09), 1.0);
+        // A zero σ: significant, as the gate's `size ≥ 2σ` finds it (0 ≥ 0).
+        assert_eq!(significance_weight(0.0, 0.0, 0.0, 0.02, 2.0), 1.0);
+        assert_eq!(significance_weight(0.1, 0.5, 0.0, 0.0, 2.0), 1.0);
     }
 
     #[test]

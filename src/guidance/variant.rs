@@ -91,13 +91,15 @@ pub struct Additions {
     /// [`PERFORMANCE_LEARNING_S`]; a change of more than 1 % replans while a full turn's height
     /// is left. Else the nominal canopy throughout (the paper).
     pub performance_estimate: bool,
-    /// With [`Additions::cross_track_rate_gate`]: instead of switching from eq. 102 to eq. 101 when
-    /// the wind-error estimate reaches [`WIND_ERROR_GATE_SIGMAS`] of the filter's σ, blend them
-    /// in proportion to how significant the model error the filter finds is (weight
-    /// min(1, max(|W̃| / 2σ, |s| / 2σ_s)), the wind error's and the airspeed factor's, as
-    /// [`Additions::wind_error_gate`] books the estimate in proportion), and the damping ζ with
-    /// them, from eq. 102's (lowered to bound its steady offset, [`crate::guidance::tracking`])
-    /// to eq. 101's 0.8. Else the gate switches the rate alone and ζ stays 0.8 on the cycles eq. 102 gives
+    /// With [`Additions::cross_track_rate_gate`] (and so eq. 101 and the filter, which needs
+    /// [`Additions::wind_error_estimate`]): instead of switching from eq. 102 to eq. 101 when the
+    /// wind-error estimate reaches [`WIND_ERROR_GATE_SIGMAS`] of the filter's σ, weigh them by
+    /// how significant the model error the filter finds is, w = min(1, max(|W̃| / 2σ,
+    /// |s| / 2σ_s)) (the wind error's and the airspeed factor's: a significant airspeed factor
+    /// alone gives w = 1 where the gate stays closed; the proportional rule is
+    /// [`Additions::wind_error_gate`]'s), and the damping ζ with the same weight, from eq. 102's
+    /// (lowered to bound its steady offset, [`crate::guidance::tracking`]) to eq. 101's 0.8; the
+    /// bank's response to the measured velocity is then w·k_d(w). Else the gate switches the rate alone and ζ stays 0.8 on the cycles eq. 102 gives
     /// the rate, though there the navigation's heading error (Table 3's 2°) enters the rate as
     /// V δψ and the bank through k_d.
     pub cross_track_rate_blend: bool,

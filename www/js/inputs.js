@@ -53,7 +53,7 @@ export const ADDITION_FIELDS = [
   { key: 'landing_heading_fence', label: 'Land within 80° of the required heading (fence in the last seconds)', type: 'checkbox' },
   { key: 'stay_near_gate', label: 'Stay-near winding only while a wind or airspeed error is found (after 30 s)', type: 'checkbox' },
   { key: 'performance_estimate', label: 'Estimate the canopy\'s sink rate and airspeed in flight and plan with them', type: 'checkbox' },
-  { key: 'cross_track_rate_blend', label: 'Cross-track rate and damping blended from the paper\'s to the measured in proportion to the wind-error estimate', type: 'checkbox' },
+  { key: 'cross_track_rate_blend', label: 'Cross-track rate and damping blended from the paper\'s to the measured by how significant the wind or airspeed error found is', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [
