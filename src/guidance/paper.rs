@@ -425,6 +425,8 @@ impl PaperGuidance {
     /// has none — it has to be known in advance.
     fn wind_error_horizon(&self, energy: f64, rho: f64) -> f64 {
         // The straight sink rate of the canopy the plan is made with (eq. 17 with its factors).
+        // Not quite `Performance::scaled`'s (V_G a sin γ' where scaled has V_G a cos γ_G / cos γ'
+        // × sin γ'; 0.2 % of the horizon at a 5 % factor): kept so the flights keep their bits.
         let (airspeed, sink_factor) = self.performance_factors;
         let k = self.canopy.glide_slope() * sink_factor / airspeed;
         let sink = self.canopy.straight_airspeed(rho) * airspeed * k / libm::sqrt(1.0 + k * k);
@@ -651,8 +653,7 @@ impl GuidanceLaw for PaperGuidance {
             if self.additions.performance_estimate {
                 self.performance_factors = self.estimated_factors();
                 if self.performance_factors != kept {
-                    let horizon = self.booking_horizon(energy, rho);
-                    (wind_fixed, start) = self.wind_fixed_start(nav, h, horizon);
+                    (wind_fixed, start) = self.start_for_factors(nav, h, energy, rho);
                 }
             }
             if !self.replan(nav, start) && self.performance_factors != kept {
@@ -660,8 +661,7 @@ impl GuidanceLaw for PaperGuidance {
                 // planned for.
                 self.performance_factors = kept;
                 self.set_planning_performance(h);
-                let horizon = self.booking_horizon(energy, rho);
-                (wind_fixed, start) = self.wind_fixed_start(nav, h, horizon);
+                (wind_fixed, start) = self.start_for_factors(nav, h, energy, rho);
             }
             if self.additions.final_heading_relaxation {
                 if let Some(relaxed) = self.relax_final_heading(nav, start, wind_fixed) {
@@ -726,7 +726,7 @@ impl GuidanceLaw for PaperGuidance {
                     if v == DVec2::ZERO || !(v.x.is_finite() && v.y.is_finite()) {
                         (DVec2::ZERO, 0.0)
                     } else {
-                        (wind_fixed_velocity(nav.ground_velocity), weight)
+                        (wind_fixed_velocity(v), weight)
                     };
                 self.errors = tracking_errors_blended(
                     position, start.psi, &reference, speed, velocity, weight,

@@ -100,4 +100,17 @@ impl PaperGuidance {
             nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
         (wind_fixed, self.planning_start(nav, wind_fixed))
     }
+
+    /// [`PaperGuidance::wind_fixed_start`] over the booking horizon of the factors now set, at
+    /// energy height `energy` and density `rho`: the start after the factors change.
+    pub(super) fn start_for_factors(
+        &mut self,
+        nav: &Navigation,
+        h: f64,
+        energy: f64,
+        rho: f64,
+    ) -> (DVec2, Config) {
+        let horizon = self.booking_horizon(energy, rho);
+        self.wind_fixed_start(nav, h, horizon)
+    }
 }
