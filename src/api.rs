@@ -380,6 +380,15 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     let h = prepared.canopy_start().1;
     let samples = prepared.scenario.options.reference_samples;
     let mut planner = Planner::new(prepared.performance(h), prepared.thresholds(), samples);
+    // Just out of reach the guidance's own first plan is the short Dubins one when its additions
+    // say so (`short_dubins_approach`); the planner's other defaults stay the paper planner's.
+    if let crate::guidance::variant::Law::Paper(settings) =
+        prepared.scenario.guidance_law(prepared.scenario.guidance)
+    {
+        planner.short_dubins = settings.additions.short_dubins_approach.then(|| {
+            crate::planning::hybrid::short_dubins_window(prepared.scenario.longitudinal_control)
+        });
+    }
     let mut plan = Plan::with_capacity(samples);
     planner
         .plan(prepared.release_config(), h, h, &mut plan)

@@ -302,6 +302,9 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     // the replay tests of tests/experiment_options.rs hold later switches off (its P2 cost is in
     // the README's ablation).
     s.guidance_options.cross_track_rate_blend = Some(false);
+    // `short_dubins_approach` (session 13) is held off for the same reason: the relaxation is
+    // what this test is about.
+    s.guidance_options.short_dubins_approach = Some(false);
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();

@@ -6,7 +6,9 @@ mod common;
 
 use parafoil_planner::experiment::{self, parse_cases, ExperimentOptions, CASES};
 use parafoil_planner::guidance::variant::Additions;
+use parafoil_planner::guidance::Phase;
 use parafoil_planner::montecarlo::RunResult;
+use parafoil_planner::scenario::canopy::Preset;
 use parafoil_planner::scenario::{GuidanceKind, GuidanceOptions};
 use parafoil_planner::sim::drop::FlightRecord;
 
@@ -225,8 +227,8 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
     // and 726 until session 9, then 237 and 500 until `cross_track_rate_gate`.)
     // The fence (`landing_heading_fence`, which came later) is off in both: it would turn the
     // downwind landing of the most-η order back toward the wind by itself; so is
-    // `performance_estimate` and `cross_track_rate_blend` (later still), which fly these drops
-    // otherwise.
+    // `performance_estimate`, `cross_track_rate_blend`, `short_dubins_approach` and
+    // `late_plan_hold` (later still), which fly these drops otherwise.
     let winds = common::sounding_profiles();
     let campaign = |on: bool| {
         let set = [
@@ -234,6 +236,8 @@ fn nearest_heading_relaxation_turns_downwind_landings_crosswind() {
             ("landing_heading_fence", false),
             ("performance_estimate", false),
             ("cross_track_rate_blend", false),
+            ("short_dubins_approach", false),
+            ("late_plan_hold", false),
         ];
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
@@ -316,14 +320,17 @@ fn landing_heading_fence_turns_downwind_landings_back_toward_the_wind() {
     // over the ground, 17.4 m short; run 921 turns away from a 9 m/s surface wind in its last
     // 20 m and lands 90.5° off. With the fence they land 73° and 88° off; 203 then lands
     // 40.7 m off, the 23 m the fence is allowed to cost (`LANDING_FENCE_MISS_BUDGET`, 25 m),
-    // 921 12.2 m (12.9 m). `performance_estimate` and `cross_track_rate_blend` (which came
-    // later, and fly these drops otherwise) are off in both.
+    // 921 12.2 m (12.9 m). `performance_estimate`, `cross_track_rate_blend`,
+    // `short_dubins_approach` and `late_plan_hold` (which came later, and fly these drops
+    // otherwise) are off in both.
     let winds = common::sounding_profiles();
     let campaign = |on: bool| {
         let set = [
             ("landing_heading_fence", on),
             ("performance_estimate", false),
             ("cross_track_rate_blend", false),
+            ("short_dubins_approach", false),
+            ("late_plan_hold", false),
         ];
         seed_1_cell_with(&winds, "p1-all", true, &set)
     };
@@ -386,4 +393,95 @@ fn cross_track_rate_blend_lowers_the_miss_where_no_wind_error_is_found() {
             "longitudinal {longitudinal}: {on:?} vs {off:?}"
         );
     }
+}
+
+#[test]
+fn short_dubins_approach_lands_into_the_wind_when_just_out_of_reach() {
+    // P2, all dispersions, lateral + longitudinal: a plan whose margin falls just below zero near
+    // the ground homed (or, relaxed, gave up the final heading) and landed across the wind; the
+    // short Dubins plan keeps the final heading and lands a little short. First 200 drops of
+    // seed 1 (with `late_plan_hold`, on in both), switch off → on: landings more than 30° off
+    // 23 → 1, mean touchdown ground speed 13.64 → 13.52 m/s, mean miss 9.40 → 9.86 m (the whole
+    // cells: README, "Issue 19").
+    let winds = common::sounding_profiles();
+    let stats = |on: bool| {
+        let mut c = seed_1_cell(&winds, "p2-all", true, "short_dubins_approach", on);
+        c.step(200);
+        let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
+        assert_eq!(landed.len(), 200);
+        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(|r| f(r)).sum::<f64>() / 200.0;
+        let over_30 = landed.iter().filter(|r| r.heading_error_deg > 30.0).count();
+        (
+            mean(&|r| r.miss_m),
+            over_30,
+            mean(&|r| r.touchdown_horizontal_mps),
+        )
+    };
+    let (on, off) = (stats(true), stats(false));
+    println!("p2-all short_dubins_approach: on {on:?}, off {off:?}");
+    assert!(2 * on.1 < off.1, "{on:?} vs {off:?}");
+    assert!(on.2 < off.2, "{on:?} vs {off:?}");
+    assert!(on.0 < 1.1 * off.0, "{on:?} vs {off:?}");
+}
+
+#[test]
+fn late_plan_hold_keeps_the_plan_instead_of_homing_near_the_ground() {
+    // P2, all dispersions, lateral + longitudinal, seed 1: runs whose last replan, below half a
+    // full turn's height (τ_360 ≈ 380 m for Parafoil 2), made a homing plan; homing took them
+    // straight at the target across the wind. Measured, switch off → on: run 25 homes from
+    // 62 m and lands 29.6° off, 13.5 m away → 6.7° off, 5.1 m; run 118 from 51 m, 21.2°,
+    // 13.2 m → 5.0°, 4.9 m; run 183 from 7 m, 34.3°, 22.8 m → 7.8°, 1.8 m.
+    let winds = common::sounding_profiles();
+    let (off, on) = (
+        seed_1_cell(&winds, "p2-all", true, "late_plan_hold", false),
+        seed_1_cell(&winds, "p2-all", true, "late_plan_hold", true),
+    );
+    for (run, a, b) in replay_pairs(&off, &on, &[25, 118, 183], ["homing", "held"]) {
+        assert!(a.heading_error_deg > 20.0, "run {run}: {a:?}");
+        assert!(b.heading_error_deg < 10.0, "run {run}: {b:?}");
+        assert!(b.miss_m < a.miss_m, "run {run}: {a:?} → {b:?}");
+    }
+    // With the hold, no flight among the first 100 switches to homing from another plan below
+    // 0.4 τ_360 (the hold's 0.5 τ_360 less what the canopy the filter finds moves τ_360 by),
+    // and without it some do.
+    let tau_360 = Preset::Parafoil2.canopy().performance(1.225).tau_360();
+    let late_homing = |c: &parafoil_planner::montecarlo::Campaign| {
+        let mut record = FlightRecord::new();
+        (0..100)
+            .filter(|&run| {
+                c.replay(run, &mut record).unwrap();
+                record
+                    .phase
+                    .windows(2)
+                    .zip(&record.height[1..])
+                    .any(|(p, &h)| {
+                        p[1] == Phase::Homing && p[0] != Phase::Homing && h < 0.4 * tau_360
+                    })
+            })
+            .count()
+    };
+    let (n_off, n_on) = (late_homing(&off), late_homing(&on));
+    println!("late homing in the first 100 drops: {n_off} without the hold, {n_on} with it");
+    assert!(n_off > 0);
+    assert_eq!(n_on, 0);
+}
+
+#[test]
+fn late_plan_hold_lands_p2_into_the_wind() {
+    // First 200 drops of the seed-1 P2 lat+lon cell, switch off → on: landings more than 15°
+    // off 26 → 7, mean miss 10.96 → 9.86 m (the whole cells: README, "Issue 19").
+    let winds = common::sounding_profiles();
+    let stats = |on: bool| {
+        let mut c = seed_1_cell(&winds, "p2-all", true, "late_plan_hold", on);
+        c.step(200);
+        let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
+        assert_eq!(landed.len(), 200);
+        let mean = landed.iter().map(|r| r.miss_m).sum::<f64>() / 200.0;
+        let over_15 = landed.iter().filter(|r| r.heading_error_deg > 15.0).count();
+        (mean, over_15)
+    };
+    let (on, off) = (stats(true), stats(false));
+    println!("p2-all late_plan_hold: on {on:?}, off {off:?}");
+    assert!(2 * on.1 < off.1, "{on:?} vs {off:?}");
+    assert!(on.0 < off.0, "{on:?} vs {off:?}");
 }

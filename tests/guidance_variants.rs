@@ -91,7 +91,9 @@ fn every_switch_changes_the_flight_it_applies_to() {
         // them (this drop, which lands into the wind, has none), and the stay-near gate only
         // where the filter finds no model error (this drop has a wind error of 0.2 V0); their
         // own tests show them acting (below, in `planning::hybrid`, `guidance::landing_fence`,
-        // `guidance::wind_estimate` and in tests/experiment_options.rs).
+        // `guidance::wind_estimate` and in tests/experiment_options.rs). So do the short Dubins
+        // plan and the late plan hold, which act only where a plan would home (none of this drop's
+        // plans does).
         if matches!(
             name,
             "short_middle_ccc"
@@ -100,11 +102,18 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "stay_near_min_energy"
                 | "landing_heading_fence"
                 | "stay_near_gate"
+                | "short_dubins_approach"
+                | "late_plan_hold"
         ) {
             continue;
         }
         assert!(!same_flight(&base, &off), "{name} off flies the same drop");
     }
+    let base = fly(&scenario("adaptive", "", false));
+    assert!(base
+        .plans
+        .iter()
+        .all(|p| p.kind != "homing" && p.kind != "short-dubins"));
 }
 
 #[test]
@@ -702,4 +711,40 @@ fn a_cycle_without_ground_velocity_does_not_corrupt_the_measured_sink_rate() {
     let (every, gaps) = (fly(false), fly(true));
     assert!(every < -0.05, "{every}");
     assert!((every - gaps).abs() < 0.005, "{every} against {gaps}");
+}
+
+/// Just out of reach with the final heading (P2 in a 5 m/s wind from the north, 400 m south and
+/// 150 m east of the target heading north, told to land into the wind, at 250 m: η −0.063).
+/// `adaptive` without `short_dubins_approach` homes (the relaxation finds no heading that is
+/// both in reach and plannable) and lands 47 m off, 17° off the wind; with it the first plan is
+/// the least-altitude Dubins path onto the final heading, compressed onto the altitude there is,
+/// and the drop lands 6.5 m off, 5° off the wind (measured). The paper's planner with the switch
+/// alone makes the same first plan.
+#[test]
+fn short_dubins_approach_keeps_the_final_heading_just_out_of_reach() {
+    let json = |guidance: &str, options: &str| {
+        format!(
+            r#"{{ "canopy": {{ "preset": "parafoil-2" }}, "guidance": "{guidance}",
+                 "guidance_options": {{ {options} }},
+                 "wind": {{ "kind": "constant", "from_deg": 0, "speed_mps": 5 }},
+                 "final_heading_deg": 0,
+                 "release": {{ "north_m": -400, "east_m": 150, "altitude_agl_m": 250, "heading_deg": 0 }} }}"#
+        )
+    };
+    let first = |doc: &str| api::plan(&Prepared::from_json(doc).unwrap()).unwrap();
+    let paper_with = first(&json("paper", "\"short_dubins_approach\": true"));
+    assert_eq!(paper_with.kind, "short-dubins");
+    assert!(paper_with.altitude_margin < 0.0 && paper_with.altitude_margin > -0.2);
+    assert_eq!(first(&json("paper", "")).kind, "homing");
+    let off = fly(&json("adaptive", "\"short_dubins_approach\": false"));
+    let on = fly(&json("adaptive", ""));
+    assert_eq!(off.plans[0].kind, "homing");
+    assert_eq!(on.plans[0].kind, "short-dubins");
+    println!(
+        "off: {:.1} m, {:.1}° off; on: {:.1} m, {:.1}° off",
+        off.miss_m, off.heading_error_deg, on.miss_m, on.heading_error_deg
+    );
+    assert!(on.miss_m < off.miss_m / 3.0);
+    assert!(on.heading_error_deg < off.heading_error_deg / 2.0);
+    assert!(on.touchdown_horizontal_mps < off.touchdown_horizontal_mps);
 }

@@ -89,7 +89,7 @@ fn tau_spacing_error(perf: &Performance, reference: &Reference) -> f64 {
 struct Tally {
     cases: usize,
     valid: usize,
-    by_kind: [usize; 4],
+    by_kind: [usize; 5],
     preferred_failed: usize,
     failures: Vec<String>,
     worst_position: f64,
@@ -104,6 +104,7 @@ fn kind_index(k: PlanKind) -> usize {
         PlanKind::MinimumControlEnergy => 1,
         PlanKind::ModifiedDubins => 2,
         PlanKind::Homing => 3,
+        PlanKind::ShortDubins => 4,
     }
 }
 

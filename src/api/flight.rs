@@ -156,13 +156,14 @@ impl FlightOutput {
 }
 
 /// Phase names in code order.
-pub const PHASE_NAMES: [&str; 6] = [
+pub const PHASE_NAMES: [&str; 7] = [
     "energy-management",
     "minimum-control-energy",
     "modified-dubins",
     "homing",
     "final-approach",
     "flare",
+    "short-dubins",
 ];
 
 pub(super) fn phase_code(p: crate::guidance::Phase) -> u8 {
@@ -174,6 +175,7 @@ pub(super) fn phase_code(p: crate::guidance::Phase) -> u8 {
         Homing => 3,
         FinalApproach => 4,
         Flare => 5,
+        ShortDubins => 6,
     }
 }
 

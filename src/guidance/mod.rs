@@ -53,6 +53,9 @@ pub enum Phase {
     ModifiedDubins,
     /// Flying straight at an aim point (η < 0 in the paper; the baselines' homing legs).
     Homing,
+    /// Tracking the short Dubins path (η just below 0, an addition of `adaptive`;
+    /// [`crate::planning::hybrid::PlanKind::ShortDubins`]).
+    ShortDubins,
     /// Final leg into the wind.
     FinalApproach,
     /// Flare just above the ground.
@@ -68,6 +71,7 @@ impl Phase {
             PlanKind::MinimumControlEnergy => Phase::MinimumControlEnergy,
             PlanKind::ModifiedDubins => Phase::ModifiedDubins,
             PlanKind::Homing => Phase::Homing,
+            PlanKind::ShortDubins => Phase::ShortDubins,
         }
     }
 }

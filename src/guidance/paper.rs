@@ -47,7 +47,7 @@ use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
 use crate::planning::dubins::Config;
-use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
+use crate::planning::hybrid::{short_dubins_window, Plan, PlanKind, Planner, Thresholds};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
@@ -176,6 +176,9 @@ impl PaperGuidance {
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
         let mut planner = Planner::new(perf, thresholds, samples);
         planner.short_middle_ccc = additions.short_middle_ccc;
+        planner.short_dubins = additions
+            .short_dubins_approach
+            .then(|| short_dubins_window(config.longitudinal_control));
         planner.stay_near_target = additions.stay_near_min_energy;
         if !additions.eta_at_planning_rate {
             planner.margin_tau_360 = Some(full.tau_360());
@@ -385,6 +388,10 @@ impl PaperGuidance {
         }
         self.plan_attempts += 1;
         if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
+            if self.holds_late_plan(h) {
+                self.last_plan_time = nav.time;
+                return false;
+            }
             core::mem::swap(&mut self.plan, &mut self.scratch);
             self.has_plan = true;
             self.plan_count += 1;

@@ -103,6 +103,23 @@ pub struct Additions {
     /// the rate, though there the navigation's heading error (Table 3's 2°) enters the rate as
     /// V δψ and the bank through k_d.
     pub cross_track_rate_blend: bool,
+    /// When η is just below zero (−[`crate::planning::hybrid::SHORT_DUBINS_MARGIN`] ≤ η < 0
+    /// with brake, at most a fifth of a full turn's altitude missing; a twentieth,
+    /// [`crate::planning::hybrid::SHORT_DUBINS_MARGIN_LATERAL`], with lateral control only), fly the least-altitude Dubins path
+    /// onto the required final heading with its τ compressed onto the altitude left
+    /// ([`crate::planning::hybrid::PlanKind::ShortDubins`]): the canopy lands a few metres short,
+    /// into the wind, and with brake the along-track control makes part of it good. Else such a
+    /// plan homes (paper Sec. IV step 4d) and, with [`Additions::final_heading_relaxation`],
+    /// gives up the final heading for one still in reach, landing on the target but off the
+    /// wind.
+    pub short_dubins_approach: bool,
+    /// Below [`LATE_PLAN_HOLD_TURNS`] of a full turn's height (τ_360), a new plan that would be
+    /// homing is not adopted: the canopy keeps flying the plan it has, which ends on the target
+    /// at the required final heading (the paper keeps the last good trajectory only when
+    /// planning fails, Sec. IV, and homes when η < 0, step 4d). So near the ground a tracking
+    /// error over the threshold, or a reference used up, no longer turns the canopy straight at
+    /// the target across the wind.
+    pub late_plan_hold: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -122,6 +139,15 @@ pub const STAY_NEAR_LEARNING_S: f64 = 30.0;
 /// 0.2 m of mean miss (p1-all lat+lon 2.89 → 3.10 m; P2 lat+lon 10.35 → 10.24 m); 20 s cost
 /// p1-all lateral-only 0.5 m.
 pub const PERFORMANCE_LEARNING_S: f64 = 10.0;
+
+/// The height below which [`Additions::late_plan_hold`] keeps the current plan rather than
+/// adopt a homing one, in full turns' heights (τ_360 at the planning limit): half a turn's, where
+/// a homing plan can no longer be turned onto the wind before touchdown. Chosen on seed 3 of the
+/// experiment among 0.25, 0.5 and 1 (τ_360 ≈ 380 m for Parafoil 2, so below about 190 m;
+/// 66 m for Parafoil 1): P2 lat+lon 10.44 m → 9.71 / 9.65 /
+/// 9.65 m with the share of landings more than 30° off the wind 3.8 % → 2.1 / 0.8 / 0.7 %;
+/// lateral-only 21.3 m → 20.8 / 20.9 / 22.1 m; every P1 cell within 0.01 m at 0.5.
+pub const LATE_PLAN_HOLD_TURNS: f64 = 0.5;
 
 /// Size of [`Additions::wind_error_gate`]'s gate in the filter's standard deviations.
 pub const WIND_ERROR_GATE_SIGMAS: f64 = 2.0;
@@ -147,6 +173,8 @@ impl Additions {
         stay_near_gate: false,
         performance_estimate: false,
         cross_track_rate_blend: false,
+        short_dubins_approach: false,
+        late_plan_hold: false,
     };
 
     /// Ours: every addition on.
@@ -169,10 +197,12 @@ impl Additions {
         stay_near_gate: true,
         performance_estimate: true,
         cross_track_rate_blend: true,
+        short_dubins_approach: true,
+        late_plan_hold: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 18] = [
+    pub const NAMES: [&'static str; 20] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -191,6 +221,8 @@ impl Additions {
         "stay_near_gate",
         "performance_estimate",
         "cross_track_rate_blend",
+        "short_dubins_approach",
+        "late_plan_hold",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -214,6 +246,8 @@ impl Additions {
             "stay_near_gate" => &mut self.stay_near_gate,
             "performance_estimate" => &mut self.performance_estimate,
             "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
+            "short_dubins_approach" => &mut self.short_dubins_approach,
+            "late_plan_hold" => &mut self.late_plan_hold,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

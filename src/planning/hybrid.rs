@@ -9,6 +9,11 @@
 //! | 0 ≤ η ≤ 1 | modified Dubins (Sec. III.F), else minimum control energy |
 //! | η < 0 | homing: straight toward the target (unreachable, minimise the miss) |
 //!
+//! With [`Planner::short_dubins`] (an addition of the `adaptive` guidance, off by default and in
+//! the paper), a margin just below zero (−[`SHORT_DUBINS_MARGIN`] ≤ η < 0 with brake,
+//! −[`SHORT_DUBINS_MARGIN_LATERAL`] with lateral control only) gives the short Dubins plan
+//! instead of homing ([`PlanKind::ShortDubins`]).
+//!
 //! When both methods fail the caller keeps its last good reference (the guidance does that).
 //! Thresholds are [`crate::guidance::variant::PaperSettings`] fields with the paper's defaults.
 
@@ -26,6 +31,35 @@ use crate::planning::sampling::push_word_path;
 /// the modified Dubins path when none converges, so a small budget keeps a plan cheap).
 const PLANNING_STARTS: usize = 4;
 
+/// How far below zero η may be for [`Planner::short_dubins`] to fly the short Dubins plan
+/// rather than home, with brake: the altitude missing is at most this fraction of a full turn's
+/// (τ_360). Homing from there lands up to a turn radius off and across the wind, and relaxing
+/// the final heading (the `adaptive` guidance's `final_heading_relaxation`) lands on the target
+/// but off the wind; the Dubins path held to the final heading lands a little short, into the
+/// wind, and the along-track control (eq. 104) takes brake off to make part of it good. Chosen
+/// on seed 3 of the experiment among 0.02, 0.05, 0.15, 0.2, 0.3 and 1 (the same window in both
+/// modes; a finer relaxation grid tried in the same session, not landed, on): P2's lat+lon
+/// landings more than 30° off the wind 11.2 % → 8.4 / 5.5 / 3.8 / 3.6 / 3.5 % from 0.02 to 0.3
+/// at a mean miss of 10.27 → 10.39 / 10.11 / 10.42 / 10.47 / 10.80 m; 1 (no homing at all) sent
+/// it to 26.3 m with 23 landings more than 90° off.
+pub const SHORT_DUBINS_MARGIN: f64 = 0.2;
+
+/// [`SHORT_DUBINS_MARGIN`] with lateral control only: no brake makes any of the altitude
+/// missing good, so every metre of it lands short. Chosen on seed 3 among 0.05, 0.1 and 0.2:
+/// P2's lateral-only mean miss 20.8 m (switch off) → 21.3 / 22.4 / 23.3 m with its median
+/// heading error 11.5° → 6.2° at all three.
+pub const SHORT_DUBINS_MARGIN_LATERAL: f64 = 0.05;
+
+/// The short Dubins window for [`Planner::short_dubins`]: [`SHORT_DUBINS_MARGIN`] with brake
+/// (`longitudinal_control`), else [`SHORT_DUBINS_MARGIN_LATERAL`].
+pub fn short_dubins_window(longitudinal_control: bool) -> f64 {
+    if longitudinal_control {
+        SHORT_DUBINS_MARGIN
+    } else {
+        SHORT_DUBINS_MARGIN_LATERAL
+    }
+}
+
 /// What kind of trajectory a plan is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "ts", derive(tsify::Tsify))]
@@ -39,6 +73,10 @@ pub enum PlanKind {
     ModifiedDubins,
     /// Straight toward the target: not enough altitude (η < 0).
     Homing,
+    /// The least-altitude Dubins path onto the final heading although it needs a little more
+    /// altitude than is left (η just below 0, [`Planner::short_dubins`]), its τ compressed onto
+    /// the altitude there is: a departure from the paper, which homes.
+    ShortDubins,
 }
 
 impl PlanKind {
@@ -49,6 +87,7 @@ impl PlanKind {
             PlanKind::MinimumControlEnergy => "minimum-control-energy",
             PlanKind::ModifiedDubins => "modified-dubins",
             PlanKind::Homing => "homing",
+            PlanKind::ShortDubins => "short-dubins",
         }
     }
 }
@@ -124,6 +163,8 @@ enum MethodFailure {
     EnergyManagement(energy_management::LoiterFailure),
     MinimumControlEnergy(crate::planning::min_energy::MinEnergyFailure),
     ModifiedDubins(crate::planning::modified_dubins::ModifiedDubinsError),
+    /// τ_min is not a positive finite altitude: no path to compress.
+    ShortDubins,
 }
 
 impl core::fmt::Display for MethodFailure {
@@ -132,6 +173,7 @@ impl core::fmt::Display for MethodFailure {
             MethodFailure::EnergyManagement(e) => write!(f, "{e}"),
             MethodFailure::MinimumControlEnergy(e) => write!(f, "{e:?}"),
             MethodFailure::ModifiedDubins(e) => write!(f, "{e:?}"),
+            MethodFailure::ShortDubins => write!(f, "no least-altitude Dubins path to compress"),
         }
     }
 }
@@ -156,6 +198,10 @@ pub struct Planner {
     /// τ_360 for η (eq. 65) when it is not the planning limit's (e.g. at the full turn rate);
     /// `None` (default): the planning limit's.
     pub margin_tau_360: Option<f64>,
+    /// `Some(m)`: for −m ≤ η < 0 plan [`PlanKind::ShortDubins`] instead of homing (see
+    /// `short_dubins_reference`; the guidance's m is [`SHORT_DUBINS_MARGIN`] or
+    /// [`SHORT_DUBINS_MARGIN_LATERAL`]). Default `None` (the paper's Sec. IV step 4d).
+    pub short_dubins: Option<f64>,
     warm_start: Option<Coefficients>,
     solver: MinEnergySolver,
 }
@@ -171,6 +217,7 @@ impl Planner {
             short_middle_ccc: true,
             stay_near_target: true,
             margin_tau_360: None,
+            short_dubins: None,
             warm_start: None,
             solver: {
                 let mut solver = MinEnergySolver::new(performance);
@@ -345,7 +392,10 @@ impl Planner {
         failed: &mut dyn FnMut(PlanKind, &MethodFailure),
     ) -> bool {
         let eta = margin.eta;
-        let kind = if eta.is_nan() || eta < 0.0 {
+        let short = self.short_dubins.is_some_and(|m| eta < 0.0 && eta >= -m);
+        let kind = if short {
+            PlanKind::ShortDubins
+        } else if eta.is_nan() || eta < 0.0 {
             PlanKind::Homing
         } else if eta > self.thresholds.energy_management {
             PlanKind::EnergyManagement
@@ -356,6 +406,7 @@ impl Planner {
         };
         let order: &[PlanKind] = match kind {
             PlanKind::Homing => &[PlanKind::Homing],
+            PlanKind::ShortDubins => &[PlanKind::ShortDubins, PlanKind::Homing],
             PlanKind::EnergyManagement => {
                 &[PlanKind::EnergyManagement, PlanKind::MinimumControlEnergy]
             }
@@ -388,6 +439,13 @@ impl Planner {
                     self.min_control_energy(start, tau_f, &mut plan.reference)
                 }
                 PlanKind::ModifiedDubins => self.modified_dubins(start, tau_f, &mut plan.reference),
+                PlanKind::ShortDubins => short_dubins_reference(
+                    &self.performance,
+                    margin,
+                    tau_f,
+                    self.samples,
+                    &mut plan.reference,
+                ),
             };
             match outcome {
                 Ok(()) => {
@@ -406,6 +464,36 @@ impl Planner {
         }
         false
     }
+}
+
+/// The short Dubins reference ([`PlanKind::ShortDubins`]): the least-altitude Dubins path of
+/// `margin` (the word that attains τ_min, at the planning limit, eq. 63), sampled as modified
+/// Dubins samples its path, with every τ scaled by τ_f / τ_min so that the path ends at the
+/// target at τ_f, the altitude there is. The reference then asks for a glide flatter than the
+/// planning model's by that factor (at most 1 / (1 − m τ_360 / τ_min), m the window):
+/// the along-track control (eq. 104) takes brake off to stretch it, and what it cannot make good
+/// the canopy lands short along the path: in the last turn onto the final heading (every word
+/// ends with it), a small deficit near its end, close to the wind.
+/// Fails (the planner then homes) when the scale is not a positive finite number; `out` is then
+/// left as it was.
+#[allow(clippy::result_large_err)] // see `MethodFailure`
+fn short_dubins_reference(
+    perf: &Performance,
+    margin: &dubins::Margin,
+    tau_f: f64,
+    samples: usize,
+    out: &mut Reference,
+) -> Result<(), MethodFailure> {
+    let scale = tau_f / margin.tau_min;
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(MethodFailure::ShortDubins);
+    }
+    out.points.clear();
+    push_word_path(perf, &margin.path, 0.0, samples, false, out);
+    for point in out.points.iter_mut() {
+        point.tau *= scale;
+    }
+    Ok(())
 }
 
 /// Homing reference: straight toward the target in the wind-fixed frame, the best one can do when
@@ -543,5 +631,81 @@ mod tests {
         }
         println!("{differ} of {total} minimum-control-energy plans differ, {nearer} nearer");
         assert!(total > 10 && differ > 0 && 2 * nearer > differ);
+    }
+
+    #[test]
+    fn short_dubins_flies_the_least_altitude_path_compressed_onto_the_altitude_left() {
+        let mut checked = 0;
+        for (start, tau_f) in starts(13, 400.0, (-SHORT_DUBINS_MARGIN, 0.0), 40) {
+            let mut on = planner(true, true);
+            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
+            let margin = on.margin(start, tau_f).unwrap();
+            assert!(margin.eta < 0.0 && margin.eta >= -SHORT_DUBINS_MARGIN);
+            let mut plan = Plan::with_capacity(200);
+            assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
+            assert_eq!(plan.kind, PlanKind::ShortDubins);
+            assert!(!plan.reachable && plan.altitude_margin == margin.eta);
+            let points = &plan.reference.points;
+            let (first, last) = (points[0], *points.last().unwrap());
+            // From the start to the target on the final heading, over the altitude there is.
+            assert_eq!(first.tau, 0.0);
+            assert!((first.x - start.x).abs() < 1e-9 && (first.y - start.y).abs() < 1e-9);
+            assert!(
+                (last.tau - tau_f).abs() < 1e-9 * tau_f,
+                "{} {tau_f}",
+                last.tau
+            );
+            assert!(libm::hypot(last.x, last.y) < 1e-6, "{last:?}");
+            assert!(crate::frames::wrap_pi(last.psi).abs() < 1e-9, "{last:?}");
+            // Every sample is the Dubins path's point at the uncompressed τ.
+            let scale = tau_f / margin.tau_min;
+            assert!(scale < 1.0);
+            for q in points {
+                let on_path = margin.path.point_at(q.tau / scale);
+                assert!(
+                    libm::hypot(q.x - on_path.x, q.y - on_path.y) < 1e-6,
+                    "{q:?}"
+                );
+            }
+            // Off (the paper), the same start homes.
+            let mut homing = Plan::with_capacity(200);
+            assert!(planner(true, true).try_plan(start, tau_f, tau_f, &mut homing));
+            assert_eq!(homing.kind, PlanKind::Homing);
+            checked += 1;
+        }
+        assert_eq!(checked, 40);
+    }
+
+    #[test]
+    fn short_dubins_leaves_other_margins_alone() {
+        // Further out of reach than the window: homing, with the switch on too.
+        for (start, tau_f) in starts(17, 400.0, (-1.0, -SHORT_DUBINS_MARGIN - 1e-6), 20) {
+            let mut on = planner(true, true);
+            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
+            let mut plan = Plan::with_capacity(200);
+            assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
+            assert_eq!(plan.kind, PlanKind::Homing);
+        }
+        // In reach: the same plan bit for bit.
+        for (start, tau_f) in starts(19, 300.0, (0.0, 1.0), 20) {
+            let mut on = planner(true, true);
+            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
+            let (mut a, mut b) = (Plan::with_capacity(200), Plan::with_capacity(200));
+            let planned_on = on.try_plan(start, tau_f, tau_f, &mut a);
+            let planned_off = planner(true, true).try_plan(start, tau_f, tau_f, &mut b);
+            assert_eq!(planned_on, planned_off);
+            if planned_on {
+                assert_eq!(a, b);
+            }
+        }
+        // A τ_min that is no altitude gives no compressed path: the planner homes.
+        let c = Preset::Parafoil1.canopy();
+        let perf = c.performance(c.reference_density);
+        let mut margin =
+            dubins::altitude_margin_for(&perf, Config::new(-300.0, 50.0, 0.5), 10.0).unwrap();
+        margin.tau_min = 0.0;
+        let mut out = Reference::with_capacity(10);
+        assert!(short_dubins_reference(&perf, &margin, 10.0, 20, &mut out).is_err());
+        assert!(out.points.is_empty());
     }
 }

@@ -1333,6 +1333,14 @@ export interface GuidanceOptions {
      * [`Additions::cross_track_rate_blend`].
      */
     cross_track_rate_blend?: boolean;
+    /**
+     * [`Additions::short_dubins_approach`].
+     */
+    short_dubins_approach?: boolean;
+    /**
+     * [`Additions::late_plan_hold`].
+     */
+    late_plan_hold?: boolean;
 }
 
 /**
@@ -1888,7 +1896,7 @@ export interface WindAdjustment {
 /**
  * What kind of trajectory a plan is.
  */
-export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing";
+export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "short-dubins";
 
 /**
  * Where the target is on Earth (optional: used for display and GeoJSON/KML export only).
@@ -1924,7 +1932,7 @@ export type OpeningHeading = "air-relative" | "aircraft";
  * The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
  * 0 ≤ η ≤ 1); the rest name the terminal and fallback modes shared with the baselines.
  */
-export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare";
+export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "short-dubins" | "final-approach" | "flare";
 
 /**
  * Which reading of eq. 107's bounded random walk (see the module docs).

@@ -67,6 +67,8 @@ export const ADDITION_KEYS = [
   'stay_near_gate',
   'performance_estimate',
   'cross_track_rate_blend',
+  'short_dubins_approach',
+  'late_plan_hold',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

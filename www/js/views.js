@@ -11,6 +11,7 @@ const PHASE_COLORS = {
   'minimum-control-energy': '#1f6fd1',
   'modified-dubins': '#1e9e50',
   homing: '#8e44ad',
+  'short-dubins': '#b7950b',
 };
 const FALLBACK = ['#c0392b', '#16a085', '#7f8c8d', '#b7950b', '#2c3e50', '#e84393'];
 
@@ -32,13 +33,14 @@ export function phaseColor(name, index = 0) {
 /**
  * Dash pattern of a phase: the flown path's phases are told apart by dash as well as colour
  * (energy management solid, minimum control energy long dashes, modified Dubins dots, homing
- * dash-dot), and the legend shows both.
+ * dash-dot, short Dubins dot-dash-dash), and the legend shows both.
  */
 const PHASE_DASHES = {
   'energy-management': [],
   'minimum-control-energy': [12, 5],
   'modified-dubins': [2, 4],
   homing: [12, 4, 2, 4],
+  'short-dubins': [2, 4, 8, 4],
 };
 const FALLBACK_DASHES = [[6, 3], [1, 3], [9, 3, 1, 3, 1, 3], [4, 6]];
 

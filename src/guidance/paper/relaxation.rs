@@ -12,6 +12,20 @@ use crate::planning::dubins::Config;
 use crate::planning::hybrid::PlanKind;
 
 impl PaperGuidance {
+    /// [`crate::guidance::variant::Additions::late_plan_hold`]: whether the plan just made into
+    /// the scratch plan is homing at a height `h` below
+    /// [`crate::guidance::variant::LATE_PLAN_HOLD_TURNS`] of τ_360 while the current plan is
+    /// not, so that the current one is kept (and the relaxation, which acts on a homing plan,
+    /// is not tried).
+    pub(super) fn holds_late_plan(&self, h: f64) -> bool {
+        self.additions.late_plan_hold
+            && self.has_plan
+            && self.scratch.kind == PlanKind::Homing
+            && self.plan.kind != PlanKind::Homing
+            && h < crate::guidance::variant::LATE_PLAN_HOLD_TURNS
+                * self.planner.performance.tau_360()
+    }
+
     /// When the plan just made is homing (η < 0: the final heading is out of reach), plans
     /// again with the final heading given up: homing arrives from the bearing anyway, and with
     /// energy to spare it would overfly the target (or, inside a turn radius of it, orbit it),

@@ -1,0 +1,151 @@
+//! The scenario's `guidance_options`: per-switch overrides of the paper guidance's additions
+//! ([`crate::guidance::variant::Additions`]), mapped onto them by [`GuidanceOptions::apply`].
+//! Its own file for the size of `scenario.rs`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::guidance::variant::Additions;
+
+/// Switches of the paper guidance's additions that override those of `guidance` (`paper`: all
+/// off, `adaptive`: all on); absent = the base's. Names and meanings:
+/// [`crate::guidance::variant::Additions`] (README, "Departures from the paper").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "ts", derive(tsify::Tsify))]
+#[serde(deny_unknown_fields, default)]
+pub struct GuidanceOptions {
+    /// [`Additions::wind_error_estimate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_estimate: Option<bool>,
+    /// [`Additions::periodic_replanning`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub periodic_replanning: Option<bool>,
+    /// [`Additions::final_heading_relaxation`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_heading_relaxation: Option<bool>,
+    /// [`Additions::measured_cross_track_rate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured_cross_track_rate: Option<bool>,
+    /// [`Additions::short_middle_ccc`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub short_middle_ccc: Option<bool>,
+    /// [`Additions::stay_near_min_energy`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stay_near_min_energy: Option<bool>,
+    /// [`Additions::bank_feed_forward`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bank_feed_forward: Option<bool>,
+    /// [`Additions::energy_height`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy_height: Option<bool>,
+    /// [`Additions::eta_at_planning_rate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eta_at_planning_rate: Option<bool>,
+    /// [`Additions::wind_error_full_horizon`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_full_horizon: Option<bool>,
+    /// [`Additions::wind_error_kalman`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_kalman: Option<bool>,
+    /// [`Additions::relaxation_nearest_heading`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relaxation_nearest_heading: Option<bool>,
+    /// [`Additions::wind_error_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_error_gate: Option<bool>,
+    /// [`Additions::cross_track_rate_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_track_rate_gate: Option<bool>,
+    /// [`Additions::landing_heading_fence`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing_heading_fence: Option<bool>,
+    /// [`Additions::stay_near_gate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stay_near_gate: Option<bool>,
+    /// [`Additions::performance_estimate`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub performance_estimate: Option<bool>,
+    /// [`Additions::cross_track_rate_blend`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cross_track_rate_blend: Option<bool>,
+    /// [`Additions::short_dubins_approach`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub short_dubins_approach: Option<bool>,
+    /// [`Additions::late_plan_hold`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub late_plan_hold: Option<bool>,
+}
+
+impl GuidanceOptions {
+    /// `base` with the switches given here replaced.
+    pub fn apply(&self, base: Additions) -> Additions {
+        let pick = |o: Option<bool>, b: bool| o.unwrap_or(b);
+        Additions {
+            wind_error_estimate: pick(self.wind_error_estimate, base.wind_error_estimate),
+            periodic_replanning: pick(self.periodic_replanning, base.periodic_replanning),
+            final_heading_relaxation: pick(
+                self.final_heading_relaxation,
+                base.final_heading_relaxation,
+            ),
+            measured_cross_track_rate: pick(
+                self.measured_cross_track_rate,
+                base.measured_cross_track_rate,
+            ),
+            short_middle_ccc: pick(self.short_middle_ccc, base.short_middle_ccc),
+            stay_near_min_energy: pick(self.stay_near_min_energy, base.stay_near_min_energy),
+            bank_feed_forward: pick(self.bank_feed_forward, base.bank_feed_forward),
+            energy_height: pick(self.energy_height, base.energy_height),
+            eta_at_planning_rate: pick(self.eta_at_planning_rate, base.eta_at_planning_rate),
+            wind_error_full_horizon: pick(
+                self.wind_error_full_horizon,
+                base.wind_error_full_horizon,
+            ),
+            wind_error_kalman: pick(self.wind_error_kalman, base.wind_error_kalman),
+            relaxation_nearest_heading: pick(
+                self.relaxation_nearest_heading,
+                base.relaxation_nearest_heading,
+            ),
+            wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
+            cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
+            landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
+            stay_near_gate: pick(self.stay_near_gate, base.stay_near_gate),
+            performance_estimate: pick(self.performance_estimate, base.performance_estimate),
+            cross_track_rate_blend: pick(self.cross_track_rate_blend, base.cross_track_rate_blend),
+            short_dubins_approach: pick(self.short_dubins_approach, base.short_dubins_approach),
+            late_plan_hold: pick(self.late_plan_hold, base.late_plan_hold),
+        }
+    }
+
+    /// Sets the switch `name` ([`Additions::NAMES`]) to `on`.
+    pub fn set(&mut self, name: &str, on: bool) -> Result<()> {
+        let slot = match name {
+            "wind_error_estimate" => &mut self.wind_error_estimate,
+            "periodic_replanning" => &mut self.periodic_replanning,
+            "final_heading_relaxation" => &mut self.final_heading_relaxation,
+            "measured_cross_track_rate" => &mut self.measured_cross_track_rate,
+            "short_middle_ccc" => &mut self.short_middle_ccc,
+            "stay_near_min_energy" => &mut self.stay_near_min_energy,
+            "bank_feed_forward" => &mut self.bank_feed_forward,
+            "energy_height" => &mut self.energy_height,
+            "eta_at_planning_rate" => &mut self.eta_at_planning_rate,
+            "wind_error_full_horizon" => &mut self.wind_error_full_horizon,
+            "wind_error_kalman" => &mut self.wind_error_kalman,
+            "relaxation_nearest_heading" => &mut self.relaxation_nearest_heading,
+            "wind_error_gate" => &mut self.wind_error_gate,
+            "cross_track_rate_gate" => &mut self.cross_track_rate_gate,
+            "landing_heading_fence" => &mut self.landing_heading_fence,
+            "stay_near_gate" => &mut self.stay_near_gate,
+            "performance_estimate" => &mut self.performance_estimate,
+            "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
+            "short_dubins_approach" => &mut self.short_dubins_approach,
+            "late_plan_hold" => &mut self.late_plan_hold,
+            other => {
+                // The guidance's own list names the known switches.
+                let mut probe = Additions::PAPER;
+                return probe.switch_mut(other).map(|_| ());
+            }
+        };
+        *slot = Some(on);
+        Ok(())
+    }
+}
