@@ -380,8 +380,10 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     let h = prepared.canopy_start().1;
     let samples = prepared.scenario.options.reference_samples;
     let mut planner = Planner::new(prepared.performance(h), prepared.thresholds(), samples);
-    // Just out of reach the guidance's own first plan is the short Dubins one when its additions
-    // say so (`short_dubins_approach`); the planner's other defaults stay the paper planner's.
+    // Just out of reach the guidance's first plan is the short Dubins one when its additions
+    // say so (`short_dubins_approach`), as here; this planner's other settings stay the paper
+    // planner's defaults, so its η (and the window's edges) can differ slightly from the
+    // guidance's (energy height, τ_360 at the planning rate).
     if let crate::guidance::variant::Law::Paper(settings) =
         prepared.scenario.guidance_law(prepared.scenario.guidance)
     {

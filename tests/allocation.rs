@@ -1,8 +1,8 @@
 //! Per-step guidance does not allocate (standing rule): whole drops are flown with every call of
 //! the guidance law's `update` measured by a counting global allocator (crate
 //! `allocation-counter`); after the first cycle (the plan made at release fills the buffers the
-//! law then reuses) no cycle may allocate, including the cycles that replan, fall back to homing
-//! or give the final heading up, and those of the two baseline laws; for both variants of the
+//! law then reuses) no cycle may allocate, including the cycles that replan, fall back to homing,
+//! fly a short Dubins plan or give the final heading up, and those of the two baseline laws; for both variants of the
 //! paper guidance (`adaptive`, the default, and `paper`, the published algorithm).
 
 #![cfg(not(target_arch = "wasm32"))]
@@ -103,6 +103,12 @@ fn guidance_cycles_do_not_allocate() {
              "wind": { "kind": "constant", "from_deg": 270, "speed_mps": 5 },
              "release": { "north_m": -300, "east_m": -200, "altitude_agl_m": 600, "heading_deg": 45 },
              "errors": { "navigation": true, "wind_error_fraction": 0.2 }, "seed": 7 }"#,
+        // Just out of reach with the final heading (η −0.06): short Dubins plans, replanned as
+        // the canopy falls behind them (`short_dubins_approach`).
+        r#"{ "canopy": { "preset": "parafoil-2" },
+             "wind": { "kind": "constant", "from_deg": 0, "speed_mps": 5 },
+             "final_heading_deg": 0,
+             "release": { "north_m": -400, "east_m": 150, "altitude_agl_m": 250, "heading_deg": 0 } }"#,
         // Unreachable: homing to the ground.
         r#"{ "canopy": { "preset": "parafoil-1" },
              "wind": { "kind": "constant", "from_deg": 0, "speed_mps": 3 },

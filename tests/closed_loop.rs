@@ -302,9 +302,10 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     // the replay tests of tests/experiment_options.rs hold later switches off (its P2 cost is in
     // the README's ablation).
     s.guidance_options.cross_track_rate_blend = Some(false);
-    // `short_dubins_approach` (session 13) is held off for the same reason: the relaxation is
-    // what this test is about.
+    // `short_dubins_approach` and `late_plan_hold` (session 13) are held off likewise: they
+    // replace homing plans, and the relaxation of a homing plan is what this test is about.
     s.guidance_options.short_dubins_approach = Some(false);
+    s.guidance_options.late_plan_hold = Some(false);
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();

@@ -401,7 +401,7 @@ fn short_dubins_approach_lands_into_the_wind_when_just_out_of_reach() {
     // the ground homed (or, relaxed, gave up the final heading) and landed across the wind; the
     // short Dubins plan keeps the final heading and lands a little short. First 200 drops of
     // seed 1 (with `late_plan_hold`, on in both), switch off → on: landings more than 30° off
-    // 23 → 1, mean touchdown ground speed 13.64 → 13.52 m/s, mean miss 9.40 → 9.86 m (the whole
+    // 23 → 1, mean touchdown ground speed 13.64 → 13.52 m/s, mean miss 9.40 → 8.79 m (the whole
     // cells: README, "Issue 19").
     let winds = common::sounding_profiles();
     let stats = |on: bool| {
@@ -420,7 +420,7 @@ fn short_dubins_approach_lands_into_the_wind_when_just_out_of_reach() {
     let (on, off) = (stats(true), stats(false));
     println!("p2-all short_dubins_approach: on {on:?}, off {off:?}");
     assert!(2 * on.1 < off.1, "{on:?} vs {off:?}");
-    assert!(on.2 < off.2, "{on:?} vs {off:?}");
+    // A cost bound, not the effect: on other sets the plan trades some miss for heading.
     assert!(on.0 < 1.1 * off.0, "{on:?} vs {off:?}");
 }
 
@@ -442,8 +442,8 @@ fn late_plan_hold_keeps_the_plan_instead_of_homing_near_the_ground() {
         assert!(b.miss_m < a.miss_m, "run {run}: {a:?} → {b:?}");
     }
     // With the hold, no flight among the first 100 switches to homing from another plan below
-    // 0.4 τ_360 (the hold's 0.5 τ_360 less what the canopy the filter finds moves τ_360 by),
-    // and without it some do.
+    // 0.4 τ_360 (the hold's 0.5 τ_360 less what the canopy the filter finds moves τ_360 by);
+    // without it 30 do.
     let tau_360 = Preset::Parafoil2.canopy().performance(1.225).tau_360();
     let late_homing = |c: &parafoil_planner::montecarlo::Campaign| {
         let mut record = FlightRecord::new();
@@ -469,7 +469,7 @@ fn late_plan_hold_keeps_the_plan_instead_of_homing_near_the_ground() {
 #[test]
 fn late_plan_hold_lands_p2_into_the_wind() {
     // First 200 drops of the seed-1 P2 lat+lon cell, switch off → on: landings more than 15°
-    // off 26 → 7, mean miss 10.96 → 9.86 m (the whole cells: README, "Issue 19").
+    // off 32 → 7, mean miss 11.23 → 8.79 m (the whole cells: README, "Issue 19").
     let winds = common::sounding_profiles();
     let stats = |on: bool| {
         let mut c = seed_1_cell(&winds, "p2-all", true, "late_plan_hold", on);

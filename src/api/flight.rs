@@ -351,9 +351,13 @@ mod tests {
             Homing,
             FinalApproach,
             Flare,
+            ShortDubins,
         ] {
             let name = PHASE_NAMES[phase_code(p) as usize];
             assert_eq!(serde_json::to_value(p).unwrap(), name);
+            // The exported code is the enum's order, which `flight_hash` hashes: a new phase
+            // goes last so that the others keep both.
+            assert_eq!(phase_code(p), p as u8);
         }
         use PlanKind as K;
         for k in [
@@ -361,6 +365,7 @@ mod tests {
             K::MinimumControlEnergy,
             K::ModifiedDubins,
             K::Homing,
+            K::ShortDubins,
         ] {
             assert_eq!(serde_json::to_value(k).unwrap(), k.id());
         }

@@ -39,7 +39,9 @@ pub struct Command {
 /// Which phase a guidance law is in (for records and colouring).
 ///
 /// The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
-/// 0 ≤ η ≤ 1); the rest name the terminal and fallback modes shared with the baselines.
+/// 0 ≤ η ≤ 1); homing, final approach and flare name the terminal and fallback modes shared
+/// with the baselines; the short Dubins path is an addition of `adaptive` (last, so that the
+/// others keep their codes and flight hashes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
@@ -53,13 +55,13 @@ pub enum Phase {
     ModifiedDubins,
     /// Flying straight at an aim point (η < 0 in the paper; the baselines' homing legs).
     Homing,
-    /// Tracking the short Dubins path (η just below 0, an addition of `adaptive`;
-    /// [`crate::planning::hybrid::PlanKind::ShortDubins`]).
-    ShortDubins,
     /// Final leg into the wind.
     FinalApproach,
     /// Flare just above the ground.
     Flare,
+    /// Tracking the short Dubins path (η just below 0, an addition of `adaptive`;
+    /// [`crate::planning::hybrid::PlanKind::ShortDubins`]).
+    ShortDubins,
 }
 
 impl Phase {

@@ -378,7 +378,9 @@ impl PaperGuidance {
         nav.time - self.last_plan_time >= h / sink / left as f64 - 1e-9
     }
 
-    /// Plans from `nav` into the scratch plan and adopts it on success.
+    /// Plans from `nav` into the scratch plan and adopts it on success, unless
+    /// [`Additions::late_plan_hold`] holds the current plan (`holds_late_plan`); false when no
+    /// plan was adopted.
     fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
         let h = nav.height.max(0.0);
         self.set_planning_performance(h);

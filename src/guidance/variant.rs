@@ -115,7 +115,7 @@ pub struct Additions {
     pub short_dubins_approach: bool,
     /// Below [`LATE_PLAN_HOLD_TURNS`] of a full turn's height (τ_360), a new plan that would be
     /// homing is not adopted: the canopy keeps flying the plan it has, which ends on the target
-    /// at the required final heading (the paper keeps the last good trajectory only when
+    /// at its final heading (the required one unless relaxed; the paper keeps the last good trajectory only when
     /// planning fails, Sec. IV, and homes when η < 0, step 4d). So near the ground a tracking
     /// error over the threshold, or a reference used up, no longer turns the canopy straight at
     /// the target across the wind.
@@ -143,8 +143,8 @@ pub const PERFORMANCE_LEARNING_S: f64 = 10.0;
 /// The height below which [`Additions::late_plan_hold`] keeps the current plan rather than
 /// adopt a homing one, in full turns' heights (τ_360 at the planning limit): half a turn's, where
 /// a homing plan can no longer be turned onto the wind before touchdown. Chosen on seed 3 of the
-/// experiment among 0.25, 0.5 and 1 (τ_360 ≈ 380 m for Parafoil 2, so below about 190 m;
-/// 66 m for Parafoil 1): P2 lat+lon 10.44 m → 9.71 / 9.65 /
+/// experiment among 0.25, 0.5 and 1 (τ_360 ≈ 380 m for Parafoil 2 and 66 m for Parafoil 1, so
+/// the hold acts below about 190 m and 33 m): P2 lat+lon 10.44 m → 9.71 / 9.65 /
 /// 9.65 m with the share of landings more than 30° off the wind 3.8 % → 2.1 / 0.8 / 0.7 %;
 /// lateral-only 21.3 m → 20.8 / 20.9 / 22.1 m; every P1 cell within 0.01 m at 0.5.
 pub const LATE_PLAN_HOLD_TURNS: f64 = 0.5;

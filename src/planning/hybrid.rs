@@ -41,7 +41,12 @@ const PLANNING_STARTS: usize = 4;
 /// modes; a finer relaxation grid tried in the same session, not landed, on): P2's lat+lon
 /// landings more than 30° off the wind 11.2 % → 8.4 / 5.5 / 3.8 / 3.6 / 3.5 % from 0.02 to 0.3
 /// at a mean miss of 10.27 → 10.39 / 10.11 / 10.42 / 10.47 / 10.80 m; 1 (no homing at all) sent
-/// it to 26.3 m with 23 landings more than 90° off.
+/// it to 26.3 m with 23 landings more than 90° off. The altitude missing must also be at most
+/// this fraction of the path's own (τ_f ≥ (1 − m) τ_min), so that the reference's glide is at
+/// most 1 / (1 − m) times flatter than the model's: near the ground, where τ_min is under a
+/// turn's height, the window alone let a path much longer than the altitude left be squeezed
+/// into it (found in review; seed 3: P2 lat+lon 9.65 → 9.29 m, lateral-only 20.89 → 20.48 m,
+/// every P1 cell within 0.01 m).
 pub const SHORT_DUBINS_MARGIN: f64 = 0.2;
 
 /// [`SHORT_DUBINS_MARGIN`] with lateral control only: no brake makes any of the altitude
@@ -198,7 +203,8 @@ pub struct Planner {
     /// τ_360 for η (eq. 65) when it is not the planning limit's (e.g. at the full turn rate);
     /// `None` (default): the planning limit's.
     pub margin_tau_360: Option<f64>,
-    /// `Some(m)`: for −m ≤ η < 0 plan [`PlanKind::ShortDubins`] instead of homing (see
+    /// `Some(m)`: for −m ≤ η < 0 with τ_f ≥ (1 − m) τ_min plan [`PlanKind::ShortDubins`]
+    /// instead of homing (see
     /// `short_dubins_reference`; the guidance's m is [`SHORT_DUBINS_MARGIN`] or
     /// [`SHORT_DUBINS_MARGIN_LATERAL`]). Default `None` (the paper's Sec. IV step 4d).
     pub short_dubins: Option<f64>,
@@ -392,7 +398,9 @@ impl Planner {
         failed: &mut dyn FnMut(PlanKind, &MethodFailure),
     ) -> bool {
         let eta = margin.eta;
-        let short = self.short_dubins.is_some_and(|m| eta < 0.0 && eta >= -m);
+        let short = self
+            .short_dubins
+            .is_some_and(|m| eta < 0.0 && eta >= -m && tau_f >= (1.0 - m) * margin.tau_min);
         let kind = if short {
             PlanKind::ShortDubins
         } else if eta.is_nan() || eta < 0.0 {
@@ -470,10 +478,11 @@ impl Planner {
 /// `margin` (the word that attains τ_min, at the planning limit, eq. 63), sampled as modified
 /// Dubins samples its path, with every τ scaled by τ_f / τ_min so that the path ends at the
 /// target at τ_f, the altitude there is. The reference then asks for a glide flatter than the
-/// planning model's by that factor (at most 1 / (1 − m τ_360 / τ_min), m the window):
-/// the along-track control (eq. 104) takes brake off to stretch it, and what it cannot make good
-/// the canopy lands short along the path: in the last turn onto the final heading (every word
-/// ends with it), a small deficit near its end, close to the wind.
+/// planning model's by that factor (at most 1 / (1 − m), m the window): the along-track control
+/// (eq. 104) takes brake off to stretch it. What it cannot make good builds up as along-track
+/// error from the first second (the compression is spread over the whole path), which the
+/// replans (10 m threshold) take up; what is left at the end lands the canopy short along the
+/// path, in or before its last turn onto the final heading (every word ends with that turn).
 /// Fails (the planner then homes) when the scale is not a positive finite number; `out` is then
 /// left as it was.
 #[allow(clippy::result_large_err)] // see `MethodFailure`
@@ -641,6 +650,8 @@ mod tests {
             on.short_dubins = Some(SHORT_DUBINS_MARGIN);
             let margin = on.margin(start, tau_f).unwrap();
             assert!(margin.eta < 0.0 && margin.eta >= -SHORT_DUBINS_MARGIN);
+            // (400 m out the path is far longer than the altitude missing: the floor holds.)
+            assert!(tau_f >= (1.0 - SHORT_DUBINS_MARGIN) * margin.tau_min);
             let mut plan = Plan::with_capacity(200);
             assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
             assert_eq!(plan.kind, PlanKind::ShortDubins);
@@ -698,9 +709,25 @@ mod tests {
                 assert_eq!(a, b);
             }
         }
-        // A τ_min that is no altitude gives no compressed path: the planner homes.
+        // Inside the window but with more than a fifth of the path's own altitude missing (near
+        // the ground, where τ_min is under a turn's height): homing, not a squeezed path.
         let c = Preset::Parafoil1.canopy();
         let perf = c.performance(c.reference_density);
+        let near = Config::new(-40.0, 5.0, 0.3);
+        let tau_min = dubins::altitude_margin_for(&perf, near, 0.0)
+            .unwrap()
+            .tau_min;
+        let tau_360 = perf.tau_360();
+        assert!(tau_min < 0.5 * tau_360, "{tau_min} {tau_360}");
+        // Missing: more than m τ_min, less than m τ_360.
+        let tau_f = tau_min - 0.5 * SHORT_DUBINS_MARGIN * (tau_min + tau_360);
+        let mut on = planner(true, true);
+        on.short_dubins = Some(SHORT_DUBINS_MARGIN);
+        assert!(on.margin(near, tau_f).unwrap().eta >= -SHORT_DUBINS_MARGIN);
+        let mut plan = Plan::with_capacity(200);
+        assert!(on.try_plan(near, tau_f, tau_f, &mut plan));
+        assert_eq!(plan.kind, PlanKind::Homing);
+        // A τ_min that is no altitude gives no compressed path: the planner homes.
         let mut margin =
             dubins::altitude_margin_for(&perf, Config::new(-300.0, 50.0, 0.5), 10.0).unwrap();
         margin.tau_min = 0.0;
