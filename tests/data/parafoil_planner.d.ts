@@ -314,7 +314,8 @@ export interface NavigationInput {
  */
 export interface PlanOutput {
     /**
-     * `energy-management`, `minimum-control-energy`, `modified-dubins` or `homing`.
+     * `energy-management`, `minimum-control-energy`, `modified-dubins`, `homing` or
+     * `short-dubins`.
      */
     kind: PlanKind;
     /**
@@ -1930,9 +1931,11 @@ export type OpeningHeading = "air-relative" | "aircraft";
  * Which phase a guidance law is in (for records and colouring).
  *
  * The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
- * 0 ≤ η ≤ 1); the rest name the terminal and fallback modes shared with the baselines.
+ * 0 ≤ η ≤ 1); homing, final approach and flare name the terminal and fallback modes shared
+ * with the baselines; the short Dubins path is an addition of `adaptive` (last, so that the
+ * others keep their codes and flight hashes).
  */
-export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "short-dubins" | "final-approach" | "flare";
+export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare" | "short-dubins";
 
 /**
  * Which reading of eq. 107's bounded random walk (see the module docs).
