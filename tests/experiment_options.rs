@@ -401,21 +401,11 @@ fn short_dubins_approach_lands_into_the_wind_when_just_out_of_reach() {
     // the ground homed (or, relaxed, gave up the final heading) and landed across the wind; the
     // short Dubins plan keeps the final heading and lands a little short. First 200 drops of
     // seed 1 (with `late_plan_hold`, on in both), switch off → on: landings more than 30° off
-    // 23 → 1, mean touchdown ground speed 13.64 → 13.52 m/s, mean miss 9.40 → 8.79 m (the whole
-    // cells: README, "Issue 19").
-    let winds = common::sounding_profiles();
+    // 23 → 1, mean miss 9.40 → 8.79 m (the whole cells: README, "Issue 19").
     let stats = |on: bool| {
-        let mut c = seed_1_cell(&winds, "p2-all", true, "short_dubins_approach", on);
-        c.step(200);
-        let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
-        assert_eq!(landed.len(), 200);
-        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(|r| f(r)).sum::<f64>() / 200.0;
+        let landed = p2_first_200("short_dubins_approach", on);
         let over_30 = landed.iter().filter(|r| r.heading_error_deg > 30.0).count();
-        (
-            mean(&|r| r.miss_m),
-            over_30,
-            mean(&|r| r.touchdown_horizontal_mps),
-        )
+        (mean_miss(&landed), over_30)
     };
     let (on, off) = (stats(true), stats(false));
     println!("p2-all short_dubins_approach: on {on:?}, off {off:?}");
@@ -470,18 +460,27 @@ fn late_plan_hold_keeps_the_plan_instead_of_homing_near_the_ground() {
 fn late_plan_hold_lands_p2_into_the_wind() {
     // First 200 drops of the seed-1 P2 lat+lon cell, switch off → on: landings more than 15°
     // off 32 → 7, mean miss 11.23 → 8.79 m (the whole cells: README, "Issue 19").
-    let winds = common::sounding_profiles();
     let stats = |on: bool| {
-        let mut c = seed_1_cell(&winds, "p2-all", true, "late_plan_hold", on);
-        c.step(200);
-        let landed: Vec<_> = c.results().iter().filter(|r| !r.failed).collect();
-        assert_eq!(landed.len(), 200);
-        let mean = landed.iter().map(|r| r.miss_m).sum::<f64>() / 200.0;
+        let landed = p2_first_200("late_plan_hold", on);
         let over_15 = landed.iter().filter(|r| r.heading_error_deg > 15.0).count();
-        (mean, over_15)
+        (mean_miss(&landed), over_15)
     };
     let (on, off) = (stats(true), stats(false));
     println!("p2-all late_plan_hold: on {on:?}, off {off:?}");
     assert!(2 * on.1 < off.1, "{on:?} vs {off:?}");
     assert!(on.0 < off.0, "{on:?} vs {off:?}");
+}
+
+/// The first 200 drops of the seed-1 P2 lat+lon cell with `switch` set to `on` (all landed).
+fn p2_first_200(switch: &str, on: bool) -> Vec<RunResult> {
+    let winds = common::sounding_profiles();
+    let mut c = seed_1_cell(&winds, "p2-all", true, switch, on);
+    c.step(200);
+    let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
+    assert_eq!(landed.len(), 200);
+    landed
+}
+
+fn mean_miss(landed: &[RunResult]) -> f64 {
+    landed.iter().map(|r| r.miss_m).sum::<f64>() / landed.len() as f64
 }
