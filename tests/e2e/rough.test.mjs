@@ -128,11 +128,14 @@ test('the Monte Carlo scatter is sized for the CEP circles and draws them over t
   const [ex] = await toPixel(page, 'scatter', r90, 0);
   const [width, height] = await page.$eval('#view-scatter', (c) => [c.clientWidth, c.clientHeight]);
   const side = Math.min(width, height);
-  // The view: 2 R_min or CEP90 with room; the CEP90 circle many points wide.
-  const [rx] = await toPixel(page, 'scatter', 2 * Number.parseFloat(rows.R_min), 0);
+  // The view: CEP90 with room, or 2 R_min with room up to ten CEP90s (a tight campaign is drawn
+  // about its landings); the CEP90 circle many points wide.
+  const twoRmin = 2 * Number.parseFloat(rows.R_min);
+  const ringsShown = Math.min(twoRmin, (10 * r90) / 1.2);
+  const [rx] = await toPixel(page, 'scatter', ringsShown, 0);
   assert.ok(ex - cx >= 15, `CEP90 (${r90} m) drawn ${ex - cx} px wide of ${side}: not a dot under the points`);
-  assert.ok(Math.max(ex, rx) - cx > side / 4, `the wider of CEP90 and 2 R_min fills the view: ${Math.max(ex, rx) - cx} px of ${side}`);
-  assert.ok(Math.max(ex, rx) - cx < side / 2, 'and fits in it');
+  assert.ok(Math.max(ex, rx) - cx > side / 4, `the wider of CEP90 and 2 R_min (at most 10 CEP90) fills the view: ${Math.max(ex, rx) - cx} px of ${side}`);
+  assert.ok(Math.max(ex, rx) - cx < side / 2 + 1, 'and fits in it');
   // Whatever the view leaves out is said under it.
   const outside = Number(await page.getAttribute('#view-scatter', 'data-outside'));
   if (outside) assert.match(await page.textContent('#mc-outside'), new RegExp(`^${outside} of \\d+ landings lie beyond the view`));

@@ -91,6 +91,13 @@ test('the Monte Carlo scatter is sized for the CEP circles, not for a few far la
   // Wider than CEP90 with room: counted outside, not fitted.
   assert.equal(scatterView([0, 2000, -1200], [0, 0, 0], 900, 33).outside, 2);
   assert.deepEqual(scatterView([], [], NaN, NaN), { half: 1, outside: 0 });
+  // A tight cloud (CEP90 2.9 m, 2 R_min 43 m): drawn about the landings, 2 R_min counting up to
+  // ten CEP90s, so the CEP90 circle is a tenth of the view, not a dot under the points.
+  const t = scatterView([1, -2, 3], [0, 1, -1], 2.9, 43);
+  assert.ok(Math.abs(t.half - 29) < 1e-9, `half-width ${t.half}`);
+  // No CEP (nothing landed, or every landing on the target): the rings size it.
+  assert.ok(Math.abs(scatterView([], [], NaN, 43).half - 1.2 * 43) < 1e-9);
+  assert.ok(Math.abs(scatterView([0], [0], 0, 43).half - 1.2 * 43) < 1e-9);
 });
 
 test('a label that would cross the plot edge is flipped to the other side of its point', () => {

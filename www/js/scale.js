@@ -164,15 +164,22 @@ export function padBounds(b, pad, equal) {
   return { x0: x0 - px, x1: x1 + px, y0: y0 - py, y1: y1 + py };
 }
 
+/** How many CEP90s the 2 R_min ring may size the Monte Carlo scatter's view to ([`scatterView`]). */
+export const SCATTER_RMIN_CAP = 10;
+
 /**
  * The Monte Carlo scatter's view: a square about the target sized for the circles that answer
  * "how close" (CEP90 with 30 % room, 2 R_min with 20 %), not for the farthest landings, which
- * shrank the circles to dots under the points. Returns the half-width and how many landings lie
- * outside it (the page says so under the plot).
+ * shrank the circles to dots under the points. 2 R_min counts only up to ten CEP90s
+ * ([`SCATTER_RMIN_CAP`]): a tight campaign (a big canopy's CEP90 a small share of its turn
+ * radius) is drawn about its landings, the rings left partly outside. Returns the half-width and
+ * how many landings lie outside it (the page says so under the plot).
  * @param {number[]} xs @param {number[]} ys display units @param {number} cep90 @param {number} twoRmin
  */
 export function scatterView(xs, ys, cep90, twoRmin) {
-  const half = Math.max(Number.isFinite(cep90) ? 1.3 * cep90 : 0, Number.isFinite(twoRmin) ? 1.2 * twoRmin : 0, 1);
+  const cep = Number.isFinite(cep90) && cep90 > 0 ? cep90 : NaN;
+  const rings = Number.isFinite(twoRmin) ? 1.2 * twoRmin : 0;
+  const half = Math.max(Number.isFinite(cep) ? 1.3 * cep : 0, Number.isFinite(cep) ? Math.min(rings, SCATTER_RMIN_CAP * cep) : rings, 1);
   const outside = xs.filter((x, i) => Math.max(Math.abs(x), Math.abs(ys[i])) > half).length;
   return { half, outside };
 }
