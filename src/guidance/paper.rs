@@ -389,21 +389,17 @@ impl PaperGuidance {
             self.gate_stay_near(nav.time);
         }
         self.plan_attempts += 1;
-        if self.planner.try_plan(start, h, tau_f, &mut self.scratch) {
-            if self.holds_late_plan(h) {
-                self.last_plan_time = nav.time;
-                return false;
-            }
+        self.last_plan_time = nav.time;
+        let adopt =
+            self.planner.try_plan(start, h, tau_f, &mut self.scratch) && !self.holds_late_plan(h);
+        if adopt {
             core::mem::swap(&mut self.plan, &mut self.scratch);
             self.has_plan = true;
             self.plan_count += 1;
-            self.last_plan_time = nav.time;
-            true
-        } else {
-            // Keep the last good trajectory (Sec. IV); try again after the rate limit.
-            self.last_plan_time = nav.time;
-            false
         }
+        // Otherwise the last good trajectory is kept (Sec. IV); another try after the rate
+        // limit.
+        adopt
     }
 
     /// [`Additions::stay_near_gate`]: after [`STAY_NEAR_LEARNING_S`] of flight, the

@@ -79,46 +79,36 @@ pub struct GuidanceOptions {
 impl GuidanceOptions {
     /// `base` with the switches given here replaced.
     pub fn apply(&self, base: Additions) -> Additions {
-        let pick = |o: Option<bool>, b: bool| o.unwrap_or(b);
-        Additions {
-            wind_error_estimate: pick(self.wind_error_estimate, base.wind_error_estimate),
-            periodic_replanning: pick(self.periodic_replanning, base.periodic_replanning),
-            final_heading_relaxation: pick(
-                self.final_heading_relaxation,
-                base.final_heading_relaxation,
-            ),
-            measured_cross_track_rate: pick(
-                self.measured_cross_track_rate,
-                base.measured_cross_track_rate,
-            ),
-            short_middle_ccc: pick(self.short_middle_ccc, base.short_middle_ccc),
-            stay_near_min_energy: pick(self.stay_near_min_energy, base.stay_near_min_energy),
-            bank_feed_forward: pick(self.bank_feed_forward, base.bank_feed_forward),
-            energy_height: pick(self.energy_height, base.energy_height),
-            eta_at_planning_rate: pick(self.eta_at_planning_rate, base.eta_at_planning_rate),
-            wind_error_full_horizon: pick(
-                self.wind_error_full_horizon,
-                base.wind_error_full_horizon,
-            ),
-            wind_error_kalman: pick(self.wind_error_kalman, base.wind_error_kalman),
-            relaxation_nearest_heading: pick(
-                self.relaxation_nearest_heading,
-                base.relaxation_nearest_heading,
-            ),
-            wind_error_gate: pick(self.wind_error_gate, base.wind_error_gate),
-            cross_track_rate_gate: pick(self.cross_track_rate_gate, base.cross_track_rate_gate),
-            landing_heading_fence: pick(self.landing_heading_fence, base.landing_heading_fence),
-            stay_near_gate: pick(self.stay_near_gate, base.stay_near_gate),
-            performance_estimate: pick(self.performance_estimate, base.performance_estimate),
-            cross_track_rate_blend: pick(self.cross_track_rate_blend, base.cross_track_rate_blend),
-            short_dubins_approach: pick(self.short_dubins_approach, base.short_dubins_approach),
-            late_plan_hold: pick(self.late_plan_hold, base.late_plan_hold),
+        let mut out = base;
+        let mut given = *self;
+        for name in Additions::NAMES {
+            if let (Some(Some(on)), Ok(slot)) =
+                (given.slot_mut(name).copied(), out.switch_mut(name))
+            {
+                *slot = on;
+            }
         }
+        out
     }
 
     /// Sets the switch `name` ([`Additions::NAMES`]) to `on`.
     pub fn set(&mut self, name: &str, on: bool) -> Result<()> {
-        let slot = match name {
+        match self.slot_mut(name) {
+            Some(slot) => {
+                *slot = Some(on);
+                Ok(())
+            }
+            // The guidance's own list names the known switches.
+            None => {
+                let mut probe = Additions::PAPER;
+                probe.switch_mut(name).map(|_| ())
+            }
+        }
+    }
+
+    /// The override of the switch `name`, `None` for a name that is no switch.
+    fn slot_mut(&mut self, name: &str) -> Option<&mut Option<bool>> {
+        Some(match name {
             "wind_error_estimate" => &mut self.wind_error_estimate,
             "periodic_replanning" => &mut self.periodic_replanning,
             "final_heading_relaxation" => &mut self.final_heading_relaxation,
@@ -139,13 +129,35 @@ impl GuidanceOptions {
             "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
             "short_dubins_approach" => &mut self.short_dubins_approach,
             "late_plan_hold" => &mut self.late_plan_hold,
-            other => {
-                // The guidance's own list names the known switches.
-                let mut probe = Additions::PAPER;
-                return probe.switch_mut(other).map(|_| ());
-            }
-        };
-        *slot = Some(on);
-        Ok(())
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_switch_has_an_override_and_each_sets_only_its_own() {
+        for name in Additions::NAMES {
+            let mut given = GuidanceOptions::default();
+            given.set(name, true).unwrap();
+            let mut expected = Additions::PAPER;
+            *expected.switch_mut(name).unwrap() = true;
+            assert_eq!(given.apply(Additions::PAPER), expected, "{name}");
+            let mut off = GuidanceOptions::default();
+            off.set(name, false).unwrap();
+            let mut expected = Additions::ADAPTIVE;
+            *expected.switch_mut(name).unwrap() = false;
+            assert_eq!(off.apply(Additions::ADAPTIVE), expected, "{name}");
+        }
+        assert_eq!(
+            GuidanceOptions::default().apply(Additions::ADAPTIVE),
+            Additions::ADAPTIVE
+        );
+        assert!(GuidanceOptions::default()
+            .set("no_such_switch", true)
+            .is_err());
     }
 }
