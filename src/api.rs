@@ -290,6 +290,10 @@ pub struct PlanOutput {
     pub surface_wind_mps: f64,
     /// What the scenario's wind speed cap changed (`null`: the winds are the input's).
     pub wind_adjustment: Option<WindAdjustment>,
+    /// Height where the plan ends and the landing flare starts, m (0: no flare). The series
+    /// go on past the plan's end with the flare's float, straight along the final heading to
+    /// touchdown.
+    pub flare_height_m: f64,
     /// τ per sample, m.
     #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
     #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
@@ -343,10 +347,31 @@ impl PlanOutput {
     pub(crate) fn from_plan(prepared: &Prepared, plan: &Plan) -> Self {
         let (from, speed) = prepared.wind.wind_from_at(0.0);
         let perf = prepared.performance(plan.reference.start_height);
-        let track = plan
-            .reference
-            .ground_track(&prepared.frame, &prepared.drift);
+        let track = plan_ground_track(prepared, plan);
         let pts = &plan.reference.points;
+        // With a flare the series go on past the reference's end: the float, straight along
+        // the final heading down to touchdown.
+        let tail = |f: &dyn Fn(f64) -> f64| -> Vec<f64> {
+            let n = FLARE_SAMPLES * usize::from(plan.flare.is_some());
+            (1..=n)
+                .map(|k| f(k as f64 / FLARE_SAMPLES as f64))
+                .collect()
+        };
+        let last = pts.last().copied();
+        let flare_height = plan.flare.map_or(0.0, |f| f.height);
+        let float = plan
+            .flare
+            .map_or(DVec2::ZERO, |f| prepared.frame.to_planning(f.float));
+        let series = |head: Vec<f64>, f: &dyn Fn(f64) -> f64| {
+            let mut v = head;
+            v.extend(tail(f));
+            v
+        };
+        let end_tau = last.map_or(0.0, |p| p.tau);
+        let end_heading = last.map_or(0.0, |p| {
+            heading_to_deg(prepared.frame.heading_to_ground(p.psi))
+        });
+        let (end_x, end_y) = last.map_or((0.0, 0.0), |p| (p.x, p.y));
         Self {
             kind: plan.kind.id(),
             reachable: plan.reachable,
@@ -361,19 +386,76 @@ impl PlanOutput {
             surface_wind_from_deg: from,
             surface_wind_mps: speed,
             wind_adjustment: prepared.wind_adjustment.clone(),
-            tau_m: pts.iter().map(|p| p.tau).collect(),
+            flare_height_m: flare_height,
+            tau_m: series(pts.iter().map(|p| p.tau).collect(), &|f| {
+                end_tau + f * flare_height
+            }),
             north_m: track.iter().map(|(g, _)| g.x).collect(),
             east_m: track.iter().map(|(g, _)| g.y).collect(),
             height_agl_m: track.iter().map(|(_, h)| *h).collect(),
-            heading_deg: pts
-                .iter()
-                .map(|p| heading_to_deg(prepared.frame.heading_to_ground(p.psi)))
-                .collect(),
-            bank_deg: pts.iter().map(|p| rad_to_deg(p.bank)).collect(),
-            wind_fixed_x_m: pts.iter().map(|p| p.x).collect(),
-            wind_fixed_y_m: pts.iter().map(|p| p.y).collect(),
+            heading_deg: series(
+                pts.iter()
+                    .map(|p| heading_to_deg(prepared.frame.heading_to_ground(p.psi)))
+                    .collect(),
+                &|_| end_heading,
+            ),
+            bank_deg: series(pts.iter().map(|p| rad_to_deg(p.bank)).collect(), &|_| 0.0),
+            wind_fixed_x_m: series(pts.iter().map(|p| p.x).collect(), &|f| end_x + f * float.x),
+            wind_fixed_y_m: series(pts.iter().map(|p| p.y).collect(), &|f| end_y + f * float.y),
         }
     }
+}
+
+/// Samples [`PlanOutput`] and the in-flight tracks add after a plan's end for its flare.
+const FLARE_SAMPLES: usize = 8;
+
+/// The ground track of `plan` (position, height per sample): its wind-fixed reference less
+/// eq. 30's drift at each sample's height, and, when it ends in a flare, less the flare's
+/// offset and followed by [`FLARE_SAMPLES`] samples of the float down to touchdown.
+pub(crate) fn plan_ground_track(prepared: &Prepared, plan: &Plan) -> Vec<(DVec2, f64)> {
+    let mut track = plan
+        .reference
+        .ground_track(&prepared.frame, &prepared.drift);
+    if let Some(flare) = plan.flare {
+        for (g, _) in &mut track {
+            *g -= flare.offset;
+        }
+        if let Some(&(end, _)) = track.last() {
+            for k in 1..=FLARE_SAMPLES {
+                let f = k as f64 / FLARE_SAMPLES as f64;
+                track.push((end + flare.float * f, flare.height * (1.0 - f)));
+            }
+        }
+    }
+    track
+}
+
+/// The flare the scenario's guidance flies at the end of its plans, for the nominal canopy at
+/// the ground's density (`landing_flare` with brake; [`crate::model::flare`]), and the offset
+/// and float its plans record ([`crate::model::flare::PlannedFlare`]) for a release with no
+/// wind-error estimate yet.
+fn scenario_flare(prepared: &Prepared) -> Option<crate::model::flare::PlannedFlare> {
+    let crate::guidance::variant::Law::Paper(settings) =
+        prepared.scenario.guidance_law(prepared.scenario.guidance)
+    else {
+        return None;
+    };
+    if !(settings.additions.landing_flare && prepared.scenario.longitudinal_control) {
+        return None;
+    }
+    let table = crate::model::flare::FlareTable::new(
+        &prepared.canopy,
+        (1.0, 1.0),
+        prepared.wind.density(0.0),
+    )?;
+    let flare = table.nominal_flare();
+    let along = crate::frames::heading_unit(prepared.final_heading) * flare.air_distance;
+    let wind = prepared.wind.wind(0.5 * flare.height);
+    Some(crate::model::flare::PlannedFlare {
+        height: flare.height,
+        offset: along + wind * flare.extra_duration(),
+        float: along + wind * flare.duration,
+    })
 }
 
 /// Plans the drop from the release (the first plan the guidance would make).
@@ -392,10 +474,22 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
             crate::planning::hybrid::short_dubins_window(prepared.scenario.longitudinal_control)
         });
     }
+    // With a flare the plan ends at its height, short of the target by its float (as the
+    // guidance plans, `guidance/paper/flare.rs`).
+    let flare = scenario_flare(prepared);
+    let mut start = prepared.release_config();
+    let mut tau_f = h;
+    if let Some(f) = flare {
+        let shift = prepared.frame.to_planning(f.offset);
+        start.x += shift.x;
+        start.y += shift.y;
+        tau_f -= f.height;
+    }
     let mut plan = Plan::with_capacity(samples);
     planner
-        .plan(prepared.release_config(), h, h, &mut plan)
+        .plan(start, h, tau_f, &mut plan)
         .map_err(|f| crate::Error::Planning(f.reasons.join("; ")))?;
+    plan.flare = flare;
     Ok(PlanOutput::from_plan(prepared, &plan))
 }
 

@@ -80,9 +80,10 @@ fn assert_finite(out: &FlightOutput) {
 }
 
 /// Issue 5: every preset lands within 1 m with under 5° of heading error. Measured (calm / OTX
-/// sounding, η = 3): Parafoil 1 0.02 / 0.03 m, Parafoil 2 0.04 / 0.08 m, Snowflake 0.03 / 0.12 m,
-/// X-38 0.03 / 0.06 m; the worst over η = 1.5, 3, 4.5 is Parafoil 2 at η = 1.5 (0.28 / 0.30 m);
-/// heading errors ≤ 0.4°.
+/// sounding, η = 3) with `adaptive`'s landing flare (session 14): Parafoil 1 0.23 / 0.12 m,
+/// Parafoil 2 0.28 / 0.15 m, Snowflake 0.06 / 0.09 m, X-38 0.29 / 0.34 m; the worst over
+/// η = 1.5, 3, 4.5 is X-38 at η = 1.5 (0.37 / 0.64 m); heading errors ≤ 1.9°. (Without the
+/// flare: at most 0.30 m and 0.4°; the float has no along-track control but its timing.)
 const MISS_BOUND_M: f64 = 1.0;
 
 fn nominal_drops(wind: impl Fn() -> WindSource, label: &str) -> Vec<(Preset, f64, f64, f64)> {
@@ -306,6 +307,9 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     // replace homing plans, and the relaxation of a homing plan is what this test is about.
     s.guidance_options.short_dubins_approach = Some(false);
     s.guidance_options.late_plan_hold = Some(false);
+    // `landing_flare` (session 14) likewise: its plans end at the flare height, short of the
+    // target by the float, which moves this drop's margins.
+    s.guidance_options.landing_flare = Some(false);
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();

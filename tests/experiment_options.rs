@@ -196,7 +196,10 @@ fn seed_1_cell(
     seed_1_cell_with(winds, case, longitudinal, &[(switch, on)])
 }
 
-/// [`seed_1_cell`] with several switches set.
+/// [`seed_1_cell`] with several switches set. `landing_flare` (session 14, the latest switch)
+/// is off unless `set` names it: these replays pin drops of the switches before it, which the
+/// flare's plans (ending at its height, short of the target) fly otherwise; its own effect is
+/// in the tests below and the README's ablation.
 fn seed_1_cell_with(
     winds: &[parafoil_planner::wind::profile::WindProfile],
     case: &str,
@@ -204,6 +207,7 @@ fn seed_1_cell_with(
     set: &[(&str, bool)],
 ) -> parafoil_planner::montecarlo::Campaign {
     let mut switches = GuidanceOptions::default();
+    switches.set("landing_flare", false).unwrap();
     for (switch, on) in set {
         switches.set(switch, *on).unwrap();
     }
@@ -469,6 +473,36 @@ fn late_plan_hold_lands_p2_into_the_wind() {
     println!("p2-all late_plan_hold: on {on:?}, off {off:?}");
     assert!(2 * on.1 < off.1, "{on:?} vs {off:?}");
     assert!(on.0 < off.0, "{on:?} vs {off:?}");
+}
+
+#[test]
+fn landing_flare_lands_softer_at_a_bounded_cost() {
+    // First 200 drops of the seed-1 lat+lon cells, switch off → on (measured): p1-all sink at
+    // touchdown 4.30 → 2.88 m/s, over the ground 5.04 → 4.92 m/s, mean miss 2.91 → 3.23 m;
+    // p2-all 8.19 → 5.71 m/s, 13.52 → 13.19 m/s, 8.79 → 12.38 m (the whole cells: README,
+    // "Issue 19", where the cost is reported).
+    let winds = common::sounding_profiles();
+    for case in ["p1-all", "p2-all"] {
+        let stats = |on: bool| {
+            let mut c = seed_1_cell(&winds, case, true, "landing_flare", on);
+            c.step(200);
+            let landed: Vec<RunResult> =
+                c.results().iter().filter(|r| !r.failed).cloned().collect();
+            assert_eq!(landed.len(), 200);
+            let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(f).sum::<f64>() / 200.0;
+            (
+                mean(&|r| r.miss_m),
+                mean(&|r| r.touchdown_vertical_mps),
+                mean(&|r| r.touchdown_horizontal_mps),
+            )
+        };
+        let (off, on) = (stats(false), stats(true));
+        println!("{case} landing_flare: on {on:?}, off {off:?}");
+        assert!(on.1 < 0.75 * off.1, "{case}: {on:?} vs {off:?}");
+        assert!(on.2 < off.2, "{case}: {on:?} vs {off:?}");
+        // A cost bound, not the effect: the float has no along-track control but its timing.
+        assert!(on.0 < 1.5 * off.0, "{case}: {on:?} vs {off:?}");
+    }
 }
 
 /// The first 200 drops of the seed-1 P2 lat+lon cell with `switch` set to `on` (all landed).

@@ -218,9 +218,7 @@ impl PlanLog<'_> {
             height_agl_m: Vec::new(),
         };
         if index.is_multiple_of(self.track_stride) {
-            let track = plan
-                .reference
-                .ground_track(&self.prepared.frame, &self.prepared.drift);
+            let track = crate::api::plan_ground_track(self.prepared, plan);
             let n = track.len();
             let m = n.min(MAX_TRACK_SAMPLES);
             for j in 0..m {

@@ -57,7 +57,8 @@ pub enum Phase {
     Homing,
     /// Final leg into the wind.
     FinalApproach,
-    /// Flare just above the ground.
+    /// Flare just above the ground (the T-approach's; `adaptive`'s
+    /// [`crate::guidance::variant::Additions::landing_flare`]).
     Flare,
     /// Tracking the short Dubins path (η just below 0, an addition of `adaptive`;
     /// [`crate::planning::hybrid::PlanKind::ShortDubins`]).

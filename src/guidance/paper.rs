@@ -51,6 +51,7 @@ use crate::planning::hybrid::{short_dubins_window, Plan, PlanKind, Planner, Thre
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
+mod flare;
 mod performance;
 mod relaxation;
 
@@ -152,6 +153,10 @@ pub struct PaperGuidance {
     estimate_time: f64,
     /// The (airspeed, sink-rate) factors the current plan was made with (1, 1: nominal).
     performance_factors: (f64, f64),
+    /// The landing flare ([`Additions::landing_flare`]; `None`: no flare) and whether it has
+    /// started.
+    flare: Option<crate::model::flare::FlareTable>,
+    flaring: bool,
 }
 
 impl PaperGuidance {
@@ -198,6 +203,13 @@ impl PaperGuidance {
             first_estimate_time: f64::NAN,
             estimate_time: f64::NAN,
             performance_factors: (1.0, 1.0),
+            flaring: false,
+            flare: flare::planned_flare(
+                &canopy,
+                &config.wind,
+                &additions,
+                config.longitudinal_control,
+            ),
             booked_wind_error: DVec2::ZERO,
             estimator: WindEstimator::new(WindEstimateTuning::for_airspeed(
                 canopy.airspeed,
@@ -335,6 +347,8 @@ impl PaperGuidance {
     /// [`PaperGuidance::energy_height`] with the density ρ(h) already looked up
     /// (V_G² = V0² ρ_ref / ρ, eq. 20).
     fn energy_height_at(&self, h: f64, rho: f64) -> f64 {
+        // With a flare the plans end at its height (`paper/flare.rs`).
+        let h = h - self.flare_height();
         if !self.additions.energy_height {
             // The paper's τ: height lost (Sec. II.B).
             return h;
@@ -396,6 +410,7 @@ impl PaperGuidance {
             core::mem::swap(&mut self.plan, &mut self.scratch);
             self.has_plan = true;
             self.plan_count += 1;
+            self.mark_flare();
         }
         // Otherwise the last good trajectory is kept (Sec. IV); another try after the rate
         // limit.
@@ -522,7 +537,7 @@ impl PaperGuidance {
 
     /// The wind error booked into the wind-fixed position: the slewed one under
     /// [`Additions::wind_error_full_horizon`], else the estimate itself.
-    fn booked_wind_error(&self) -> DVec2 {
+    pub(super) fn booked_wind_error(&self) -> DVec2 {
         if self.additions.wind_error_full_horizon {
             self.booked_wind_error
         } else {
@@ -585,29 +600,6 @@ impl PaperGuidance {
     fn wind_error_gate_size(&self) -> f64 {
         WIND_ERROR_GATE_SIGMAS * self.estimator.wind_sigma()
     }
-
-    /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
-    /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
-    /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
-    /// at once, the first seconds of a 1,500 m drop saw 241 m cross-track errors. So the booked
-    /// value follows the estimate only as fast as moves the booked position at the canopy's
-    /// airspeed V0: the tracking error it makes grows no faster than the canopy flies, and a
-    /// replan (10 m threshold) takes it up.
-    fn slew_booking(&mut self, time: f64, horizon: f64) {
-        let dt = self.since_last_estimate(time);
-        let change = self.gated_wind_error() - self.booked_wind_error;
-        let step = if horizon > 0.0 {
-            self.canopy.airspeed * dt / horizon
-        } else {
-            f64::INFINITY
-        };
-        let size = change.length();
-        self.booked_wind_error += if size > step {
-            change * (step / size)
-        } else {
-            change
-        };
-    }
 }
 
 impl GuidanceLaw for PaperGuidance {
@@ -636,7 +628,7 @@ impl GuidanceLaw for PaperGuidance {
         } else {
             retry_ok
         };
-        if self.has_plan && h > MIN_REPLAN_HEIGHT && rate_ok {
+        if self.has_plan && h > self.min_replan_height() && rate_ok {
             let tau = self.plan.tau_f - energy;
             // Tracking error above the threshold, the reference used up, or the end of energy
             // management (the first cycle with η ≤ 5, Sec. IV). With lateral control only,
@@ -651,13 +643,17 @@ impl GuidanceLaw for PaperGuidance {
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.settings.energy_management_margin);
         }
-        if want && (h > MIN_REPLAN_HEIGHT || !self.has_plan) && self.within_plan_budget(nav, h) {
+        if want
+            && (h > self.min_replan_height() || !self.has_plan)
+            && self.within_plan_budget(nav, h)
+        {
             // A new plan is made with the canopy the filter finds now, from the wind-fixed
             // position that canopy's drift and booking horizon give.
             let kept = self.performance_factors;
             if self.additions.performance_estimate {
                 self.performance_factors = self.estimated_factors();
                 if self.performance_factors != kept {
+                    self.update_flare();
                     (wind_fixed, start) = self.start_for_factors(nav, h, energy, rho);
                 }
             }
@@ -665,6 +661,7 @@ impl GuidanceLaw for PaperGuidance {
                 // The last good trajectory is kept (Sec. IV), and so is the canopy it was
                 // planned for.
                 self.performance_factors = kept;
+                self.update_flare();
                 self.set_planning_performance(h);
                 (wind_fixed, start) = self.start_for_factors(nav, h, energy, rho);
             }
@@ -679,7 +676,7 @@ impl GuidanceLaw for PaperGuidance {
         }
         // τ of the reference: energy height lost since the plan (see `energy_height`).
         let tau = self.plan.tau_f - energy;
-        let Some(reference) = self.plan.reference.at_tau(tau) else {
+        let Some(reference) = self.reference_at(tau) else {
             return Command::default();
         };
         // The reference is geometry (curvature per metre, eq. 77); the bank that flies it depends
@@ -706,9 +703,7 @@ impl GuidanceLaw for PaperGuidance {
         // bank arrives on time (the inverse of a first-order lag to first order).
         let reference_bank = if self.additions.bank_feed_forward {
             let lead = self.canopy.bank_time_constant * sink;
-            self.plan
-                .reference
-                .at_tau(tau + lead)
+            self.reference_at(tau + lead)
                 .map_or(bank_here, |r| perf.bank_near(r.curvature, r.bank))
         } else {
             bank_here
@@ -766,8 +761,13 @@ impl GuidanceLaw for PaperGuidance {
         } else {
             0.0
         };
+        let longitudinal = self.flare_brake(nav, h, sink, longitudinal);
         self.status = GuidanceStatus {
-            phase: Phase::of_plan(self.plan.kind),
+            phase: if self.flaring {
+                Phase::Flare
+            } else {
+                Phase::of_plan(self.plan.kind)
+            },
             altitude_margin: eta,
             along_track_error: self.errors.along_track,
             cross_track_error: self.errors.cross_track,

@@ -120,6 +120,13 @@ pub struct Additions {
     /// error over the threshold, or a reference used up, no longer turns the canopy straight at
     /// the target across the wind.
     pub late_plan_hold: bool,
+    /// With brake (lateral-longitudinal control): pull full brake a few seconds above the
+    /// ground, at a height within [`crate::model::flare::FLARE_WINDOW`] of
+    /// [`crate::model::flare::flare_height`] timed so that the float ends on the target, and
+    /// plan every path to end at the flare height, short of the target by the float
+    /// (`guidance/paper/flare.rs`); else the tracker's brake to touchdown (the paper has no
+    /// flare). With lateral control only the brake is not the guidance's and there is no flare.
+    pub landing_flare: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -175,6 +182,7 @@ impl Additions {
         cross_track_rate_blend: false,
         short_dubins_approach: false,
         late_plan_hold: false,
+        landing_flare: false,
     };
 
     /// Ours: every addition on.
@@ -199,10 +207,11 @@ impl Additions {
         cross_track_rate_blend: true,
         short_dubins_approach: true,
         late_plan_hold: true,
+        landing_flare: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 20] = [
+    pub const NAMES: [&'static str; 21] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -223,6 +232,7 @@ impl Additions {
         "cross_track_rate_blend",
         "short_dubins_approach",
         "late_plan_hold",
+        "landing_flare",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -248,6 +258,7 @@ impl Additions {
             "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
             "short_dubins_approach" => &mut self.short_dubins_approach,
             "late_plan_hold" => &mut self.late_plan_hold,
+            "landing_flare" => &mut self.landing_flare,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

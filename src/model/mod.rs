@@ -5,3 +5,4 @@ pub mod aero;
 pub mod atmosphere;
 pub mod brake;
 pub mod canopy;
+pub mod flare;

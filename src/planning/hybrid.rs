@@ -134,6 +134,10 @@ pub struct Plan {
     pub reachable: bool,
     /// The reference trajectory.
     pub reference: Reference,
+    /// The landing flare the plan ends in, when the guidance flies one
+    /// ([`crate::guidance::variant::Additions::landing_flare`]): the reference ends at its
+    /// height, short of the target by its float.
+    pub flare: Option<crate::model::flare::PlannedFlare>,
 }
 
 impl Plan {
@@ -148,6 +152,7 @@ impl Plan {
             word: None,
             reachable: false,
             reference: Reference::with_capacity(samples + 64),
+            flare: None,
         }
     }
 }

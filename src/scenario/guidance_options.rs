@@ -74,6 +74,9 @@ pub struct GuidanceOptions {
     /// [`Additions::late_plan_hold`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub late_plan_hold: Option<bool>,
+    /// [`Additions::landing_flare`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing_flare: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -129,6 +132,7 @@ impl GuidanceOptions {
             "cross_track_rate_blend" => &mut self.cross_track_rate_blend,
             "short_dubins_approach" => &mut self.short_dubins_approach,
             "late_plan_hold" => &mut self.late_plan_hold,
+            "landing_flare" => &mut self.landing_flare,
             _ => return None,
         })
     }

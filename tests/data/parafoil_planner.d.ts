@@ -367,6 +367,12 @@ export interface PlanOutput {
      */
     wind_adjustment: WindAdjustment | null;
     /**
+     * Height where the plan ends and the landing flare starts, m (0: no flare). The series
+     * go on past the plan's end with the flare's float, straight along the final heading to
+     * touchdown.
+     */
+    flare_height_m: number;
+    /**
      * τ per sample, m.
      */
     tau_m: Float64Array;
@@ -1342,6 +1348,10 @@ export interface GuidanceOptions {
      * [`Additions::late_plan_hold`].
      */
     late_plan_hold?: boolean;
+    /**
+     * [`Additions::landing_flare`].
+     */
+    landing_flare?: boolean;
 }
 
 /**

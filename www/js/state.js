@@ -69,6 +69,7 @@ export const ADDITION_KEYS = [
   'cross_track_rate_blend',
   'short_dubins_approach',
   'late_plan_hold',
+  'landing_flare',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

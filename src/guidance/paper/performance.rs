@@ -96,8 +96,10 @@ impl PaperGuidance {
         h: f64,
         horizon: f64,
     ) -> (DVec2, Config) {
-        let wind_fixed =
-            nav.position + self.planned_drift_at(h) + self.booked_wind_error() * horizon;
+        let wind_fixed = nav.position
+            + self.planned_drift_at(h)
+            + self.booked_wind_error() * horizon
+            + self.flare_offset();
         (wind_fixed, self.planning_start(nav, wind_fixed))
     }
 
@@ -112,5 +114,28 @@ impl PaperGuidance {
     ) -> (DVec2, Config) {
         let horizon = self.booking_horizon(energy, rho);
         self.wind_fixed_start(nav, h, horizon)
+    }
+
+    /// Moves the booked wind error toward the estimate ([`Additions::wind_error_full_horizon`]).
+    /// Booked over the whole descent, a change of the estimate moves the canopy's wind-fixed
+    /// position by the change × the time to go (100 m per m/s at 100 s): flown as tracking error
+    /// at once, the first seconds of a 1,500 m drop saw 241 m cross-track errors. So the booked
+    /// value follows the estimate only as fast as moves the booked position at the canopy's
+    /// airspeed V0: the tracking error it makes grows no faster than the canopy flies, and a
+    /// replan (10 m threshold) takes it up.
+    pub(super) fn slew_booking(&mut self, time: f64, horizon: f64) {
+        let dt = self.since_last_estimate(time);
+        let change = self.gated_wind_error() - self.booked_wind_error;
+        let step = if horizon > 0.0 {
+            self.canopy.airspeed * dt / horizon
+        } else {
+            f64::INFINITY
+        };
+        let size = change.length();
+        self.booked_wind_error += if size > step {
+            change * (step / size)
+        } else {
+            change
+        };
     }
 }

@@ -93,7 +93,8 @@ impl PaperGuidance {
                 _ => bearing + core::f64::consts::PI * i as f64 / 6.0,
             };
             let heading = self.frame.heading_to_ground(planning_heading);
-            let candidate = relaxed_start(heading, wind_fixed, nav.heading);
+            let candidate =
+                relaxed_start(heading, wind_fixed + self.flare_shift(heading), nav.heading);
             if let Ok(margin) = self.planner.margin(candidate, tau_f) {
                 if margin.eta >= 0.0 {
                     candidates[n] = (margin.eta, heading);
@@ -128,13 +129,15 @@ impl PaperGuidance {
             }
             tried += 1;
             self.plan_attempts += 1;
-            let relaxed = relaxed_start(heading, wind_fixed, nav.heading);
+            let relaxed =
+                relaxed_start(heading, wind_fixed + self.flare_shift(heading), nav.heading);
             let ok = self.planner.try_plan(relaxed, h, tau_f, &mut self.scratch)
                 && self.scratch.kind != PlanKind::Homing;
             if ok {
                 core::mem::swap(&mut self.plan, &mut self.scratch);
                 self.plan_count += 1;
                 self.frame = PlanningFrame::new(heading);
+                self.mark_flare();
                 return Some(relaxed);
             }
         }
