@@ -7,8 +7,9 @@ use glam::DVec2;
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::frames::{heading_from_deg, heading_to_deg, rad_to_deg, PlanningFrame};
+use crate::frames::{heading_from_deg, heading_to_deg, heading_unit, rad_to_deg, PlanningFrame};
 use crate::model::canopy::{Canopy, Performance};
+use crate::model::flare::PlannedFlare;
 use crate::planning::dubins::Config;
 use crate::planning::hybrid::{Plan, Planner, Thresholds};
 use crate::planning::release::{
@@ -153,6 +154,31 @@ impl Prepared {
         }
     }
 
+    /// The flare the scenario's guidance flies at the end of its plans, for the nominal canopy
+    /// at the ground's density (`landing_flare` with brake; [`crate::model::flare`]), and the
+    /// offset and float its plans record ([`PlannedFlare`]) for a release with no wind-error
+    /// estimate yet. `None` when the guidance does not flare.
+    pub fn planned_flare(&self) -> Option<PlannedFlare> {
+        let crate::guidance::variant::Law::Paper(settings) =
+            self.scenario.guidance_law(self.scenario.guidance)
+        else {
+            return None;
+        };
+        if !(settings.additions.landing_flare && self.scenario.longitudinal_control) {
+            return None;
+        }
+        let table =
+            crate::model::flare::FlareTable::new(&self.canopy, (1.0, 1.0), self.wind.density(0.0))?;
+        let flare = table.nominal_flare();
+        let along = heading_unit(self.final_heading) * flare.air_distance;
+        let wind = self.wind.wind(0.5 * flare.height);
+        Some(PlannedFlare {
+            height: flare.height,
+            offset: along + wind * flare.extra_duration(),
+            float: along + wind * flare.duration,
+        })
+    }
+
     /// The release geometry for margin maps and track searches.
     fn release_geometry<'a>(&'a self, perf: &'a Performance) -> ReleaseGeometry<'a> {
         let r = &self.scenario.release;
@@ -162,6 +188,7 @@ impl Prepared {
             frame: &self.frame,
             altitude: r.altitude_agl_m,
             heading: heading_from_deg(r.heading_deg),
+            flare: self.planned_flare(),
         }
     }
 }
@@ -430,34 +457,6 @@ pub(crate) fn plan_ground_track(prepared: &Prepared, plan: &Plan) -> Vec<(DVec2,
     track
 }
 
-/// The flare the scenario's guidance flies at the end of its plans, for the nominal canopy at
-/// the ground's density (`landing_flare` with brake; [`crate::model::flare`]), and the offset
-/// and float its plans record ([`crate::model::flare::PlannedFlare`]) for a release with no
-/// wind-error estimate yet.
-fn scenario_flare(prepared: &Prepared) -> Option<crate::model::flare::PlannedFlare> {
-    let crate::guidance::variant::Law::Paper(settings) =
-        prepared.scenario.guidance_law(prepared.scenario.guidance)
-    else {
-        return None;
-    };
-    if !(settings.additions.landing_flare && prepared.scenario.longitudinal_control) {
-        return None;
-    }
-    let table = crate::model::flare::FlareTable::new(
-        &prepared.canopy,
-        (1.0, 1.0),
-        prepared.wind.density(0.0),
-    )?;
-    let flare = table.nominal_flare();
-    let along = crate::frames::heading_unit(prepared.final_heading) * flare.air_distance;
-    let wind = prepared.wind.wind(0.5 * flare.height);
-    Some(crate::model::flare::PlannedFlare {
-        height: flare.height,
-        offset: along + wind * flare.extra_duration(),
-        float: along + wind * flare.duration,
-    })
-}
-
 /// Plans the drop from the release (the first plan the guidance would make).
 pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     let h = prepared.canopy_start().1;
@@ -476,7 +475,7 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     }
     // With a flare the plan ends at its height, short of the target by its float (as the
     // guidance plans, `guidance/paper/flare.rs`).
-    let flare = scenario_flare(prepared);
+    let flare = prepared.planned_flare();
     let mut start = prepared.release_config();
     let mut tau_f = h;
     if let Some(f) = flare {
@@ -508,6 +507,9 @@ pub struct MarginMapOutput {
     pub heading_deg: f64,
     /// Share of cells with η ≥ 0.
     pub feasible_fraction: f64,
+    /// Height where the guidance's plans end and its landing flare starts, m (0: no flare); η
+    /// counts the height above it ([`PlannedFlare::plan_from`]).
+    pub flare_height_m: f64,
     /// η per cell, index `i_north * resolution + i_east`.
     #[serde(skip_serializing_if = "crate::api::set_by_bindings")]
     #[cfg_attr(feature = "ts", tsify(type = "Float64Array"))]
@@ -519,7 +521,8 @@ pub fn margin_map(prepared: &Prepared, spec: &MarginMapSpec) -> Result<MarginMap
     let r = &prepared.scenario.release;
     let perf = prepared.performance(r.altitude_agl_m);
     let mut eta = Vec::new();
-    release::margin_map(&prepared.release_geometry(&perf), spec, &mut eta)?;
+    let geometry = prepared.release_geometry(&perf);
+    release::margin_map(&geometry, spec, &mut eta)?;
     let feasible = eta.iter().filter(|&&e| e >= 0.0).count();
     Ok(MarginMapOutput {
         resolution: spec.resolution,
@@ -527,6 +530,7 @@ pub fn margin_map(prepared: &Prepared, spec: &MarginMapSpec) -> Result<MarginMap
         altitude_agl_m: r.altitude_agl_m,
         heading_deg: r.heading_deg,
         feasible_fraction: feasible as f64 / eta.len().max(1) as f64,
+        flare_height_m: geometry.flare.map_or(0.0, |f| f.height),
         eta,
     })
 }

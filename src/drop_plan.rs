@@ -18,6 +18,7 @@ pub use crate::api::{canopy_start_for, open, DropConfig};
 use crate::error::{invalid, Result};
 use crate::frames::PlanningFrame;
 use crate::model::canopy::Canopy;
+use crate::model::flare::PlannedFlare;
 use crate::planning::carp::{self, CarpResult, RunIn, TrackPoint};
 use crate::planning::reach::{self, ReachMapSpec, ReachSetup, Realisation, Segment};
 use crate::wind::drift::DriftTable;
@@ -43,6 +44,8 @@ struct OpeningMargin {
     perf: crate::model::canopy::Performance,
     drift: DVec2,
     frame: PlanningFrame,
+    /// The guidance's landing flare: η counts from where its plans end.
+    flare: Option<PlannedFlare>,
 }
 
 impl OpeningMargin {
@@ -55,11 +58,17 @@ impl OpeningMargin {
             perf: prepared.performance(o.height_agl_m),
             drift: prepared.drift.drift(o.height_agl_m),
             frame: prepared.frame,
+            flare: prepared.planned_flare(),
         }
     }
 
     fn eta(&self, release: DVec2) -> f64 {
-        let p = self.frame.to_planning(release + self.offset + self.drift);
+        let (start, tau_f) = crate::model::flare::plan_from(
+            self.flare.as_ref(),
+            release + self.offset + self.drift,
+            self.height,
+        );
+        let p = self.frame.to_planning(start);
         crate::planning::dubins::altitude_margin_for(
             &self.perf,
             crate::planning::dubins::Config {
@@ -67,7 +76,7 @@ impl OpeningMargin {
                 y: p.y,
                 psi: self.psi,
             },
-            self.height,
+            tau_f,
         )
         .map_or(f64::NAN, |m| m.eta)
     }
@@ -139,6 +148,10 @@ pub struct CarpOutput {
     pub opening_heading_deg: f64,
     /// Deployment time, s.
     pub deployment_time_s: f64,
+    /// Height where the guidance's plans end and its landing flare starts, m (0: no flare);
+    /// η counts the height above it, from a start moved by what the flare floats beyond the
+    /// glide it replaces ([`PlannedFlare::offset`]).
+    pub flare_height_m: f64,
     /// η evaluations made.
     pub evaluations: usize,
 }
@@ -205,6 +218,7 @@ pub fn carp(prepared: &Prepared) -> Result<CarpOutput> {
         opening_height_agl_m: cfg.opening.height_agl_m,
         opening_heading_deg: cfg.opening.heading_deg,
         deployment_time_s: cfg.opening.time_s,
+        flare_height_m: m.flare.map_or(0.0, |f| f.height),
         evaluations: result.evaluations,
     })
 }
@@ -217,6 +231,8 @@ pub struct ReachMapJob {
     realisations: Vec<Realisation>,
     /// Realisations whose deployment failed (ground first): counted as not reaching.
     failed_realisations: usize,
+    /// The guidance's flare height, m (0: none).
+    flare_height: f64,
     probability: Vec<f64>,
     rows_done: usize,
 }
@@ -243,6 +259,10 @@ pub struct ReachMapOutput {
     pub spec: ReachMapSpec,
     /// Realisations whose deployment reached the ground first (counted as not reaching).
     pub failed_realisations: usize,
+    /// Height where the guidance's plans end and its landing flare starts, m (0: no flare): a
+    /// realisation reaches when its η above this height, from a start moved by the flare's
+    /// offset ([`PlannedFlare`], the nominal canopy's), is at least the reserve.
+    pub flare_height_m: f64,
     /// Largest probability on the grid.
     pub max_probability: f64,
     /// Contour pieces per level ("0.5", "0.9", "0.99"): [north, east, north, east] each.
@@ -279,6 +299,7 @@ impl ReachMapJob {
             &prepared.drift,
             &prepared.frame,
             &cfg,
+            prepared.planned_flare(),
             spec,
         )
     }
@@ -290,6 +311,7 @@ impl ReachMapJob {
         drift: &DriftTable,
         frame: &PlanningFrame,
         cfg: &DropConfig,
+        flare: Option<PlannedFlare>,
         spec: ReachMapSpec,
     ) -> Result<Self> {
         spec.validate()?;
@@ -302,6 +324,7 @@ impl ReachMapJob {
             frame,
             deployment: cfg.deployment.as_ref(),
             aircraft,
+            flare,
         };
         let mut realisations = Vec::with_capacity(spec.realisations);
         let mut failed = 0;
@@ -316,6 +339,7 @@ impl ReachMapJob {
             frame: *frame,
             realisations,
             failed_realisations: failed,
+            flare_height: flare.map_or(0.0, |f| f.height),
             probability: Vec::with_capacity(spec.resolution * spec.resolution),
             rows_done: 0,
         })
@@ -398,6 +422,7 @@ impl ReachMapJob {
         ReachMapOutput {
             spec,
             failed_realisations: self.failed_realisations,
+            flare_height_m: self.flare_height,
             max_probability: self.probability.iter().copied().fold(0.0, f64::max),
             contours,
             probability: self.probability.clone(),
@@ -432,6 +457,7 @@ pub fn closed_loop_miss(
         frame: &prepared.frame,
         deployment: cfg.deployment.as_ref(),
         aircraft: cfg.aircraft,
+        flare: None,
     };
     let (_, start, height, heading) = reach::realisation_opening(&setup, &d, release)?;
     let levels: Vec<_> = prepared

@@ -682,7 +682,10 @@ fn campaign_fingerprint(prepared: &Prepared, spec: &CampaignSpec, winds: &[WindP
     h.finish() & crate::random::SEED_MASK
 }
 
-/// η at release for a drop (a priori wind, nominal canopy, planning limit).
+/// η at release for a drop (a priori wind, nominal canopy, planning limit): eq. 65 from the
+/// release height to the ground whatever the guidance, so that the experiment's η ranges are
+/// the paper's (the drop-planning margins count from a flaring guidance's flare height instead,
+/// [`crate::model::flare::PlannedFlare::plan_from`]).
 pub fn release_margin(
     prepared: &Prepared,
     wind: &WindProfile,

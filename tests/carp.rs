@@ -1,12 +1,14 @@
 //! CARP and release window: on 500 random run-ins every window end is a reach / no-reach
 //! boundary within 1 s of track time, checked by flying the planning model (a fresh scenario
 //! released at the point: deployment, wind-fixed start, minimum-altitude Dubins η) from just
-//! inside and just outside; the CARP lies inside a window.
+//! inside and just outside (η from the flare height of the default guidance, which flares); the
+//! CARP lies inside a window.
 
 use glam::DVec2;
 use parafoil_planner::api::Prepared;
 use parafoil_planner::drop_plan;
-use parafoil_planner::planning::dubins::altitude_margin_for;
+use parafoil_planner::model::flare::plan_from;
+use parafoil_planner::planning::dubins::{altitude_margin_for, Config};
 use parafoil_planner::scenario::Scenario;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -51,8 +53,20 @@ fn eta_released_at(s: &Scenario, point: DVec2) -> f64 {
         Ok(p) => p,
         Err(_) => return f64::NAN, // the payload reached the ground: unreachable
     };
-    let (_, h, _) = p.canopy_start();
-    altitude_margin_for(&p.performance(h), p.release_config(), h).map_or(f64::NAN, |m| m.eta)
+    let (ground, h, _) = p.canopy_start();
+    // From where the guidance's plans start and down to its flare height (`adaptive` flares).
+    let (start, tau_f) = plan_from(
+        p.planned_flare().as_ref(),
+        p.drift.to_wind_fixed(ground, h),
+        h,
+    );
+    let q = p.frame.to_planning(start);
+    let config = Config {
+        x: q.x,
+        y: q.y,
+        psi: p.release_config().psi,
+    };
+    altitude_margin_for(&p.performance(h), config, tau_f).map_or(f64::NAN, |m| m.eta)
 }
 
 #[test]

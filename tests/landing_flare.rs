@@ -125,3 +125,55 @@ fn plan_ends_at_the_flare_height_and_its_float_ends_on_the_target() {
     assert_eq!(none.flare_height_m, 0.0);
     assert!(none.tau_f_m > plan.tau_f_m + 0.9 * nominal);
 }
+
+/// A Parafoil 2 static-line drop from a C-130-like run-in over the OTX sounding, with or without
+/// the flare, released at `at` (north, east) when given.
+fn run_in_json(flare: bool, at: Option<(f64, f64)>) -> String {
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&drop_json("parafoil-2", 1200.0, true, flare)).unwrap();
+    doc["aircraft"] = serde_json::json!({ "ground_speed_mps": 60.0, "heading_deg": 45.0, "altitude_agl_m": 1200.0 });
+    doc["deployment"] = serde_json::json!({ "preset": "static-line" });
+    doc["run_in"] = serde_json::json!({ "through_north_m": 0.0, "through_east_m": 0.0, "half_length_m": 4000.0, "reserve": 0.5 });
+    if let Some((n, e)) = at {
+        doc["release"]["north_m"] = n.into();
+        doc["release"]["east_m"] = e.into();
+    }
+    doc.to_string()
+}
+
+#[test]
+fn drop_planning_counts_the_flare() {
+    // The CARP, the release windows, the reach map and the margin map take η from the flare
+    // height and the flare's offset, as the guidance's plans do: the CARP's η is the η of the
+    // plan made from a release there, with the switch on or off.
+    use parafoil_planner::drop_plan;
+    let mut windows = Vec::new();
+    for flare in [true, false] {
+        let p = Prepared::from_json(&run_in_json(flare, None)).unwrap();
+        let carp = drop_plan::carp(&p).unwrap();
+        let expected = p.planned_flare().map_or(0.0, |f| f.height);
+        assert_eq!(carp.flare_height_m, expected);
+        assert_eq!(carp.flare_height_m > 30.0, flare, "{}", carp.flare_height_m);
+        let c = carp.carp.unwrap();
+        let at = Prepared::from_json(&run_in_json(flare, Some((c.point.north_m, c.point.east_m))))
+            .unwrap();
+        let plan = api::plan(&at).unwrap();
+        println!(
+            "flare {flare}: CARP η {:.4}, plan η {:.4}, window {:.1} s",
+            c.point.altitude_margin, plan.altitude_margin, carp.windows[0].duration_s
+        );
+        assert!(
+            (plan.altitude_margin - c.point.altitude_margin).abs() < 1e-6,
+            "flare {flare}: plan {} vs CARP {}",
+            plan.altitude_margin,
+            c.point.altitude_margin
+        );
+        let map = drop_plan::reach_map(&p, None).unwrap();
+        assert_eq!(map.flare_height_m, expected);
+        windows.push((c.point.altitude_margin, carp.windows[0].duration_s));
+    }
+    // The 41 m the flare takes off the plans' height leave a smaller margin and a shorter window.
+    let ((eta_on, window_on), (eta_off, window_off)) = (windows[0], windows[1]);
+    assert!(eta_on < eta_off, "{eta_on} vs {eta_off}");
+    assert!(window_on < window_off, "{window_on} vs {window_off}");
+}

@@ -73,6 +73,21 @@ pub struct PlannedFlare {
     pub float: DVec2,
 }
 
+impl PlannedFlare {
+    /// Where a plan that ends in this flare starts and how much height it has to lose: the
+    /// wind-fixed start `start` (north, east; eq. 30) moved by [`Self::offset`], and `tau_f`
+    /// less the flare height. The drop-planning margins (CARP, release windows, reach and
+    /// margin maps) take η from there, as the guidance does.
+    pub fn plan_from(&self, start: DVec2, tau_f: f64) -> (DVec2, f64) {
+        (start + self.offset, tau_f - self.height)
+    }
+}
+
+/// [`PlannedFlare::plan_from`] of an optional flare (none: `start` and `tau_f` unchanged).
+pub fn plan_from(flare: Option<&PlannedFlare>, start: DVec2, tau_f: f64) -> (DVec2, f64) {
+    flare.map_or((start, tau_f), |f| f.plan_from(start, tau_f))
+}
+
 /// Lowest and highest flare height the timed flare may choose, as fractions of the nominal
 /// [`flare_height`]: lower, the rounding-out has not yet taken the horizontal speed below the
 /// trim glide's (Parafoil 1 touches down faster than trim from flares shorter than about 1.8 s);

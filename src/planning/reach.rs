@@ -22,7 +22,10 @@
 //! point counts as reached when η (eq. 65, [`crate::planning::dubins::altitude_margin_for`] with
 //! the realisation's performance) ≥ the reserve. What this leaves out: the wind error of the
 //! closed-loop Monte Carlo is a random walk with gusts, not a constant bias; guidance and
-//! tracking errors; navigation errors; the flare. The check against closed-loop Monte Carlo is
+//! tracking errors; navigation errors; the flare's dependence on the realisation's canopy (the
+//! guidance's flare, [`ReachSetup::flare`], is the nominal canopy's: its height comes off the
+//! height to lose and its offset is added to the start, as the guidance plans). The check
+//! against closed-loop Monte Carlo is
 //! `tests/reach_vs_montecarlo.rs`.
 //!
 //! Speed: a point whose straight-line τ lower bound k_G |x| exceeds the realisation's height
@@ -39,6 +42,7 @@ use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, PlanningFrame};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
+use crate::model::flare::{self, PlannedFlare};
 use crate::planning::dubins::{self, Config};
 use crate::random::standard_normal;
 use crate::wind::drift::DriftTable;
@@ -244,10 +248,13 @@ pub(crate) fn dispersed_canopy(nominal: &Canopy, mass_factor: f64, lift_factor: 
 /// What a realisation contributes to every grid point.
 #[derive(Debug, Clone, Copy)]
 pub struct Realisation {
-    /// Wind-fixed start minus the release point (release error + deployment + drift), m.
+    /// Wind-fixed start minus the release point (release error + deployment + drift + the
+    /// flare's offset), m.
     pub offset: DVec2,
     /// Opening height AGL, m.
     pub height: f64,
+    /// Height the plan from the opening has to lose: the opening height less the flare's, m.
+    pub plan_height: f64,
     /// Opening heading in the planning frame, radians.
     pub psi: f64,
     /// Planning performance of the realisation's canopy.
@@ -271,6 +278,9 @@ pub struct ReachSetup<'a> {
     pub deployment: Option<&'a DeploymentSpec>,
     /// Aircraft at release, with its position at the origin.
     pub aircraft: ReleaseState,
+    /// The landing flare the guidance's plans end in, the nominal canopy's (`None`: they end at
+    /// the ground).
+    pub flare: Option<PlannedFlare>,
 }
 
 /// Descent time from `h` to the ground at the nominal straight-glide sink rate, s (composite
@@ -350,12 +360,14 @@ pub fn realisation(
         + d.wind_bias * descent_time(setup.drift, height) * sink_ratio;
     let performance = canopy.performance(setup.wind.density(0.5 * height));
     let margin_height = spec.reserve * performance.tau_360();
+    let (offset, plan_height) = flare::plan_from(setup.flare.as_ref(), open_pos + drift, height);
     Ok(Realisation {
-        offset: open_pos + drift,
+        offset,
         height,
+        plan_height,
         psi: setup.frame.heading_to_planning(heading),
         performance,
-        tau_budget: height - margin_height,
+        tau_budget: plan_height - margin_height,
     })
 }
 
@@ -375,7 +387,7 @@ fn start_config(r: &Realisation, frame: &PlanningFrame, w: DVec2) -> Config {
 #[inline]
 pub fn margin(r: &Realisation, frame: &PlanningFrame, point: DVec2) -> f64 {
     let start = start_config(r, frame, point + r.offset);
-    dubins::altitude_margin_for(&r.performance, start, r.height).map_or(f64::NAN, |m| m.eta)
+    dubins::altitude_margin_for(&r.performance, start, r.plan_height).map_or(f64::NAN, |m| m.eta)
 }
 
 /// Whether realisation `r` reaches the target (η ≥ reserve) from a release at `point`.
@@ -385,7 +397,7 @@ pub fn reaches(r: &Realisation, frame: &PlanningFrame, point: DVec2) -> bool {
     if r.performance.glide_slope * w.length() > r.tau_budget {
         return false;
     }
-    match dubins::altitude_margin_for(&r.performance, start_config(r, frame, w), r.height) {
+    match dubins::altitude_margin_for(&r.performance, start_config(r, frame, w), r.plan_height) {
         Ok(m) => m.tau_min <= r.tau_budget,
         Err(_) => false,
     }

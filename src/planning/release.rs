@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{heading_unit, PlanningFrame};
 use crate::model::canopy::Performance;
+use crate::model::flare::{self, PlannedFlare};
 use crate::planning::dubins::{self, Config};
 use crate::wind::drift::DriftTable;
 
@@ -33,20 +34,24 @@ pub struct ReleaseGeometry<'a> {
     pub altitude: f64,
     /// Release heading, radians (ground frame).
     pub heading: f64,
+    /// The landing flare the guidance's plans end in (`None`: they end at the ground).
+    pub flare: Option<PlannedFlare>,
 }
 
 impl ReleaseGeometry<'_> {
-    /// Altitude margin η of releasing at ground point `point` (north, east).
+    /// Altitude margin η of releasing at ground point `point` (north, east), from where a plan
+    /// ending in the flare starts ([`crate::model::flare::plan_from`]).
     #[inline]
     pub(crate) fn margin_at(&self, point: DVec2, drift_at_release: DVec2) -> f64 {
-        let p = self.frame.to_planning(point + drift_at_release);
+        let (start, tau_f) =
+            flare::plan_from(self.flare.as_ref(), point + drift_at_release, self.altitude);
+        let p = self.frame.to_planning(start);
         let start = Config {
             x: p.x,
             y: p.y,
             psi: self.frame.heading_to_planning(self.heading),
         };
-        dubins::altitude_margin_for(self.performance, start, self.altitude)
-            .map_or(f64::NAN, |m| m.eta)
+        dubins::altitude_margin_for(self.performance, start, tau_f).map_or(f64::NAN, |m| m.eta)
     }
 }
 

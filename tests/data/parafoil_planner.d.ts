@@ -188,6 +188,12 @@ export interface ReachMapResult {
      */
     failed_realisations: number;
     /**
+     * Height where the guidance's plans end and its landing flare starts, m (0: no flare): a
+     * realisation reaches when its η above this height, from a start moved by the flare's
+     * offset ([`PlannedFlare`], the nominal canopy's), is at least the reserve.
+     */
+    flare_height_m: number;
+    /**
      * Largest probability on the grid.
      */
     max_probability: number;
@@ -255,6 +261,11 @@ export interface MarginMap {
      * Share of cells with η ≥ 0.
      */
     feasible_fraction: number;
+    /**
+     * Height where the guidance's plans end and its landing flare starts, m (0: no flare); η
+     * counts the height above it ([`PlannedFlare::plan_from`]).
+     */
+    flare_height_m: number;
     /**
      * η per cell, index `i_north * resolution + i_east`.
      */
@@ -739,6 +750,12 @@ export interface Carp {
      * Deployment time, s.
      */
     deployment_time_s: number;
+    /**
+     * Height where the guidance's plans end and its landing flare starts, m (0: no flare);
+     * η counts the height above it, from a start moved by what the flare floats beyond the
+     * glide it replaces ([`PlannedFlare::offset`]).
+     */
+    flare_height_m: number;
     /**
      * η evaluations made.
      */

@@ -42,12 +42,12 @@ function facts() {
     ['Canopy', `${spec.name || s.canopy.preset}, suspended mass ${fmt(spec.mass_kg, 1)} kg`],
     ['Target', g ? `${formatLatLon(g.latitude_deg, g.longitude_deg)}, elevation ${ground !== null ? `${showLength(ground)} MSL` : 'not set (0 MSL taken)'}` : 'local frame (no latitude/longitude set)'],
     ['Release', releaseGeoText().replace(/^Release (at )?/, '').replace(/\.$/, '')],
-    p ? ['Plan', `${p.kind.replace(/-/g, ' ')}, η ${fmt(p.altitude_margin, 2)}, final heading ${fmt(p.final_heading_deg, 0)}° true, surface wind from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_mps)}`] : ['Plan', 'none (see the warnings)'],
+    p ? ['Plan', `${p.kind.replace(/-/g, ' ')}, η ${fmt(p.altitude_margin, 2)}${p.flare_height_m > 0 ? ` to the ${showLength(p.flare_height_m)} flare height` : ''}, final heading ${fmt(p.final_heading_deg, 0)}° true, surface wind from ${fmt(p.surface_wind_from_deg, 0)}° at ${showSpeed(p.surface_wind_mps)}`] : ['Plan', 'none (see the warnings)'],
   ];
   if (c) {
     rows.push(['Run-in', `${fmt(c.heading_deg, 0)}° true at ${showSpeed(c.ground_speed_mps)}, ${showLength(c.altitude_agl_m)} AGL, ${showLength(c.length_m)} from ${showLength(c.entry_north_m)} north, ${showLength(c.entry_east_m)} east${latLonSuffix(c.entry_north_m, c.entry_east_m)}`]);
     const where = (/** @type {any} */ q) => `${showLength(q.north_m)} north, ${showLength(q.east_m)} east${latLonSuffix(q.north_m, q.east_m)}`;
-    rows.push(['CARP', c.carp ? `${where(c.carp)}, ${fmt(c.carp.time_s, 1)} s after the entry point, η at opening ${fmt(c.carp.altitude_margin, 2)}` : `none: no point of the run-in reaches the target with η ≥ ${fmt(c.reserve, 1)}`]);
+    rows.push(['CARP', c.carp ? `${where(c.carp)}, ${fmt(c.carp.time_s, 1)} s after the entry point, η at opening ${fmt(c.carp.altitude_margin, 2)}${c.flare_height_m > 0 ? ` above the ${showLength(c.flare_height_m)} flare height` : ''}` : `none: no point of the run-in reaches the target with η ≥ ${fmt(c.reserve, 1)}`]);
     c.windows.forEach((/** @type {any} */ w, /** @type {number} */ i) => {
       rows.push([c.windows.length > 1 ? `Window ${i + 1}` : 'Release window', `green light ${fmt(w.green.time_s, 1)} s at ${where(w.green)}; red light ${fmt(w.red.time_s, 1)} s at ${where(w.red)}; ${fmt(w.duration_s, 1)} s open (times after the entry point)`]);
     });

@@ -38,6 +38,9 @@ const DEBOUNCE_MS = 300;
 
 const deg = Math.PI / 180;
 
+/** How η is counted when the guidance flares: above the flare height, where its plans end. */
+const aboveFlare = (flareHeightM) => (flareHeightM > 0 ? ` above the ${showLength(flareHeightM)} flare height` : '');
+
 /** The scenario without what the drop plan does not depend on: the release point and the campaign. */
 function carpKey(doc) {
   const { campaign, release, ...rest } = doc;
@@ -351,7 +354,7 @@ export class DropPanel {
       const r = msg.result;
       const s = r.spec;
       $('panel-drop').dataset.reach = 'done';
-      $('reach-status').textContent = `Probability of reach (η ≥ ${fmt(s.reserve, 1)} at opening, planning model): ${s.resolution} × ${s.resolution} release points × ${s.realisations} realisations in ${(msg.elapsed_ms / 1000).toFixed(2)} s; largest ${fmt(100 * r.max_probability, 1)} %; ${r.failed_realisations} realisation${r.failed_realisations === 1 ? '' : 's'} opened on the ground (counted as not reaching). Dispersions (1σ): wind error ${showSpeed(s.wind_error_mps)}, mass ${fmt(100 * s.mass_sigma, 0)} %, lift ${fmt(100 * s.lift_sigma, 0)} %, deployment time ${fmt(100 * s.deployment_time_sigma, 0)} %, ground speed ${showSpeed(s.ground_speed_sigma_mps)}, heading ${fmt(s.heading_sigma_deg, 0)}°, release ${showLength(s.release_sigma_m)}; not in it: gusts, navigation errors, guidance.`;
+      $('reach-status').textContent = `Probability of reach (η ≥ ${fmt(s.reserve, 1)} at opening${aboveFlare(r.flare_height_m)}, planning model): ${s.resolution} × ${s.resolution} release points × ${s.realisations} realisations in ${(msg.elapsed_ms / 1000).toFixed(2)} s; largest ${fmt(100 * r.max_probability, 1)} %; ${r.failed_realisations} realisation${r.failed_realisations === 1 ? '' : 's'} opened on the ground (counted as not reaching). Dispersions (1σ): wind error ${showSpeed(s.wind_error_mps)}, mass ${fmt(100 * s.mass_sigma, 0)} %, lift ${fmt(100 * s.lift_sigma, 0)} %, deployment time ${fmt(100 * s.deployment_time_sigma, 0)} %, ground speed ${showSpeed(s.ground_speed_sigma_mps)}, heading ${fmt(s.heading_sigma_deg, 0)}°, release ${showLength(s.release_sigma_m)}; not in it: gusts, navigation errors, guidance.`;
       this.#current();
       this.deps.redraw();
     }
@@ -385,7 +388,7 @@ export class DropPanel {
     const along = (p) => `${fmt(p.time_s, 1)} s after the entry point, ${showLength(p.distance_m)} along the track`;
     const items = [];
     if (c.carp) {
-      items.push(['CARP', `${where(c.carp)}; ${along(c.carp)}; η at opening ${fmt(c.carp.altitude_margin, 2)}`]);
+      items.push(['CARP', `${where(c.carp)}; ${along(c.carp)}; η at opening ${fmt(c.carp.altitude_margin, 2)}${aboveFlare(c.flare_height_m)}`]);
     } else {
       items.push(['CARP', `none: no point of this run-in reaches the target with η ≥ ${fmt(c.reserve, 1)} at opening`]);
     }
