@@ -7,7 +7,7 @@ use glam::DVec2;
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::frames::{heading_from_deg, heading_to_deg, heading_unit, rad_to_deg, PlanningFrame};
+use crate::frames::{heading_from_deg, heading_to_deg, rad_to_deg, PlanningFrame};
 use crate::model::canopy::{Canopy, Performance};
 use crate::model::flare::PlannedFlare;
 use crate::planning::dubins::Config;
@@ -167,16 +167,12 @@ impl Prepared {
         if !(settings.additions.landing_flare && self.scenario.longitudinal_control) {
             return None;
         }
-        let table =
-            crate::model::flare::FlareTable::new(&self.canopy, (1.0, 1.0), self.wind.density(0.0))?;
-        let flare = table.nominal_flare();
-        let along = heading_unit(self.final_heading) * flare.air_distance;
-        let wind = self.wind.wind(0.5 * flare.height);
-        Some(PlannedFlare {
-            height: flare.height,
-            offset: along + wind * flare.extra_duration(),
-            float: along + wind * flare.duration,
-        })
+        crate::model::flare::release_flare(
+            &self.canopy,
+            self.wind.density(0.0),
+            self.final_heading,
+            |h| self.wind.wind(h),
+        )
     }
 
     /// The release geometry for margin maps and track searches.

@@ -229,7 +229,8 @@ pub struct ReachMapJob {
     spec: ReachMapSpec,
     frame: PlanningFrame,
     realisations: Vec<Realisation>,
-    /// Realisations whose deployment failed (ground first): counted as not reaching.
+    /// Realisations whose deployment failed (ground first) or whose flare could not be
+    /// predicted: counted as not reaching.
     failed_realisations: usize,
     /// The guidance's flare height, m (0: none).
     flare_height: f64,
@@ -257,11 +258,12 @@ pub struct ReachMapOutput {
     /// The grid and dispersions used.
     #[cfg_attr(feature = "ts", tsify(type = "Required<ReachMapSpec>"))]
     pub spec: ReachMapSpec,
-    /// Realisations whose deployment reached the ground first (counted as not reaching).
+    /// Realisations whose deployment reached the ground first, or whose flare could not be
+    /// predicted (counted as not reaching).
     pub failed_realisations: usize,
     /// Height where the guidance's plans end and its landing flare starts, m (0: no flare): a
-    /// realisation reaches when its η above this height, from a start moved by the flare's
-    /// offset ([`PlannedFlare`], the nominal canopy's), is at least the reserve.
+    /// realisation reaches when its η above this height, from a start moved by its own canopy's
+    /// flare offset ([`PlannedFlare`]), is at least the reserve.
     pub flare_height_m: f64,
     /// Largest probability on the grid.
     pub max_probability: f64,
@@ -304,14 +306,16 @@ impl ReachMapJob {
         )
     }
 
-    /// From the parts.
+    /// From the parts; `nominal_flare` is the guidance's flare for the nominal canopy
+    /// ([`Prepared::planned_flare`]; `None`: the guidance does not flare): every realisation
+    /// flares from its height, floating as its own canopy does.
     pub fn with(
         canopy: &Canopy,
         wind: &WindProfile,
         drift: &DriftTable,
         frame: &PlanningFrame,
         cfg: &DropConfig,
-        flare: Option<PlannedFlare>,
+        nominal_flare: Option<PlannedFlare>,
         spec: ReachMapSpec,
     ) -> Result<Self> {
         spec.validate()?;
@@ -324,7 +328,7 @@ impl ReachMapJob {
             frame,
             deployment: cfg.deployment.as_ref(),
             aircraft,
-            flare,
+            flare_height: nominal_flare.map(|f| f.height),
         };
         let mut realisations = Vec::with_capacity(spec.realisations);
         let mut failed = 0;
@@ -339,7 +343,7 @@ impl ReachMapJob {
             frame: *frame,
             realisations,
             failed_realisations: failed,
-            flare_height: flare.map_or(0.0, |f| f.height),
+            flare_height: nominal_flare.map_or(0.0, |f| f.height),
             probability: Vec::with_capacity(spec.resolution * spec.resolution),
             rows_done: 0,
         })
@@ -457,7 +461,7 @@ pub fn closed_loop_miss(
         frame: &prepared.frame,
         deployment: cfg.deployment.as_ref(),
         aircraft: cfg.aircraft,
-        flare: None,
+        flare_height: None,
     };
     let (_, start, height, heading) = reach::realisation_opening(&setup, &d, release)?;
     let levels: Vec<_> = prepared

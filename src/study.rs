@@ -102,7 +102,9 @@ pub struct StudyRow {
     pub status: String,
     /// Why, when `status` is not `ok`.
     pub error: String,
-    /// η at the release with the sounding's wind (a priori, nominal canopy; eq. 65).
+    /// η at the release with the sounding's wind (a priori, nominal canopy; eq. 65): `plan()`'s,
+    /// above the flare height when the guidance flares (`unreachable_at_release` counts eq. 65
+    /// to the ground, as the Monte Carlo's `release_margin` does).
     pub eta_release: f64,
     /// η ≥ 0: the target is reachable from the release.
     pub feasible: bool,

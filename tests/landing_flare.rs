@@ -177,3 +177,84 @@ fn drop_planning_counts_the_flare() {
     assert!(eta_on < eta_off, "{eta_on} vs {eta_off}");
     assert!(window_on < window_off, "{window_on} vs {window_off}");
 }
+
+#[test]
+fn margin_map_counts_the_flare() {
+    // The margin map's η at a cell is the η of the plan made from a release at its centre
+    // (the scenario's release height and heading), with the flare on or off.
+    use parafoil_planner::planning::release::MarginMapSpec;
+    let spec = MarginMapSpec {
+        half_width_m: 1500.0,
+        resolution: 3,
+    };
+    for flare in [true, false] {
+        let json = drop_json("parafoil-2", 1200.0, true, flare);
+        let p = Prepared::from_json(&json).unwrap();
+        let map = api::margin_map(&p, &spec).unwrap();
+        assert_eq!(map.flare_height_m > 30.0, flare);
+        // Cell (0, 2): 1,000 m south and 1,000 m east of the target.
+        let mut doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+        doc["release"]["north_m"] = (-1000.0).into();
+        doc["release"]["east_m"] = 1000.0.into();
+        let plan = api::plan(&Prepared::from_json(&doc.to_string()).unwrap()).unwrap();
+        let eta = map.eta[2];
+        println!(
+            "flare {flare}: margin map η {eta:.4}, plan η {:.4}",
+            plan.altitude_margin
+        );
+        assert!(
+            (eta - plan.altitude_margin).abs() < 1e-6,
+            "{eta} vs {}",
+            plan.altitude_margin
+        );
+    }
+}
+
+#[test]
+fn reach_realisations_flare_from_the_guidance_height_in_their_own_wind() {
+    // The guidance's flare window is the nominal canopy's whatever the canopy, so every
+    // realisation's plans end at the nominal flare height; its float, and so the offset of its
+    // start, is its own canopy's in its biased wind: the offset moves with the wind bias by about
+    // the flare's extra time over the glide it replaces.
+    use parafoil_planner::drop_plan::ReachMapJob;
+    use parafoil_planner::model::flare::FlareTable;
+    use parafoil_planner::planning::reach;
+    let p = Prepared::from_json(&run_in_json(true, None)).unwrap();
+    let nominal = p.planned_flare().unwrap();
+    let on = ReachMapJob::new(&p, None).unwrap();
+    let off = ReachMapJob::new(
+        &Prepared::from_json(&run_in_json(false, None)).unwrap(),
+        None,
+    )
+    .unwrap();
+    let spec = p.scenario.reach_map.unwrap_or_default();
+    assert_eq!(on.realisations().len(), spec.realisations);
+    assert_eq!(off.realisations().len(), spec.realisations);
+    let (mut along_bias, mut bias_sq) = (0.0, 0.0);
+    for (k, (r, r_off)) in on.realisations().iter().zip(off.realisations()).enumerate() {
+        // Without the flare the plans lose the whole opening height.
+        assert_eq!(r_off.plan_height, r_off.height);
+        assert_eq!(r.height, r_off.height);
+        assert!(
+            (r.height - r.plan_height - nominal.height).abs() < 1e-9,
+            "realisation {k}"
+        );
+        // The flare's own offset (the rest of the start is the same with or without it).
+        let flare_offset = r.offset - r_off.offset;
+        let bias = reach::draw(&spec, k).wind_bias;
+        along_bias += (flare_offset - nominal.offset).dot(bias);
+        bias_sq += bias.length_squared();
+    }
+    let slope = along_bias / bias_sq;
+    let extra = FlareTable::new(&p.canopy, (1.0, 1.0), p.wind.density(0.0))
+        .unwrap()
+        .nominal_flare()
+        .extra_duration();
+    println!(
+        "offset per m/s of wind bias {slope:.2} s; the nominal flare's extra time {extra:.2} s"
+    );
+    assert!(
+        slope > 0.5 * extra && slope < 1.5 * extra,
+        "{slope} vs {extra}"
+    );
+}

@@ -83,6 +83,54 @@ impl PlannedFlare {
     }
 }
 
+/// The flare a guidance with the landing flare plans from the release for `canopy` (nominal
+/// factors: no performance estimate yet), landing along `final_heading` (radians, ground frame)
+/// at the ground's density `rho`, in the wind `wind_at(h)` (toward, m/s) and nothing booked for
+/// wind error: the nominal flare of its [`FlareTable`] ([`planned`]). `None` for a canopy the
+/// prediction cannot fly.
+pub fn release_flare(
+    canopy: &Canopy,
+    rho: f64,
+    final_heading: f64,
+    wind_at: impl Fn(f64) -> DVec2,
+) -> Option<PlannedFlare> {
+    let flare = FlareTable::new(canopy, (1.0, 1.0), rho)?.nominal_flare();
+    Some(planned(&flare, final_heading, wind_at))
+}
+
+/// The flare of a canopy `canopy` other than the one the guidance plans with (a reach map's
+/// realisation) from `height`, the guidance's flare height (its window is the nominal canopy's
+/// whatever the canopy, [`FlareTable`]): the float predicted for that canopy, as the guidance's
+/// performance estimate comes to predict it ([`planned`]). `None` for inputs
+/// [`predict_flare`] refuses.
+pub fn flare_from(
+    canopy: &Canopy,
+    rho: f64,
+    height: f64,
+    final_heading: f64,
+    wind_at: impl Fn(f64) -> DVec2,
+) -> Option<PlannedFlare> {
+    let flare = predict_flare(canopy, (1.0, 1.0), rho, height)?;
+    Some(planned(&flare, final_heading, wind_at))
+}
+
+/// `flare` as a plan books it: its height, and its air distance along `final_heading` plus the
+/// wind of its layer (`wind_at` at half its height) over its extra time (the offset) and over
+/// its whole time (the float).
+pub fn planned(
+    flare: &FlarePrediction,
+    final_heading: f64,
+    wind_at: impl Fn(f64) -> DVec2,
+) -> PlannedFlare {
+    let along = crate::frames::heading_unit(final_heading) * flare.air_distance;
+    let wind = wind_at(0.5 * flare.height);
+    PlannedFlare {
+        height: flare.height,
+        offset: along + wind * flare.extra_duration(),
+        float: along + wind * flare.duration,
+    }
+}
+
 /// [`PlannedFlare::plan_from`] of an optional flare (none: `start` and `tau_f` unchanged).
 pub fn plan_from(flare: Option<&PlannedFlare>, start: DVec2, tau_f: f64) -> (DVec2, f64) {
     flare.map_or((start, tau_f), |f| f.plan_from(start, tau_f))

@@ -22,10 +22,10 @@
 //! point counts as reached when η (eq. 65, [`crate::planning::dubins::altitude_margin_for`] with
 //! the realisation's performance) ≥ the reserve. What this leaves out: the wind error of the
 //! closed-loop Monte Carlo is a random walk with gusts, not a constant bias; guidance and
-//! tracking errors; navigation errors; the flare's dependence on the realisation's canopy (the
-//! guidance's flare, [`ReachSetup::flare`], is the nominal canopy's: its height comes off the
-//! height to lose and its offset is added to the start, as the guidance plans). The check
-//! against closed-loop Monte Carlo is
+//! tracking errors; navigation errors. A guidance that flares ([`ReachSetup::flare_height`])
+//! plans to the flare height, short of the target by the float: the height comes off the height
+//! to lose and each realisation's float from it (its canopy's, in its biased wind) moves the
+//! start. The check against closed-loop Monte Carlo is
 //! `tests/reach_vs_montecarlo.rs`.
 //!
 //! Speed: a point whose straight-line τ lower bound k_G |x| exceeds the realisation's height
@@ -42,7 +42,7 @@ use crate::error::{check_positive, check_range, invalid, Result};
 use crate::frames::{deg_to_rad, PlanningFrame};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
-use crate::model::flare::{self, PlannedFlare};
+use crate::model::flare;
 use crate::planning::dubins::{self, Config};
 use crate::random::standard_normal;
 use crate::wind::drift::DriftTable;
@@ -278,9 +278,10 @@ pub struct ReachSetup<'a> {
     pub deployment: Option<&'a DeploymentSpec>,
     /// Aircraft at release, with its position at the origin.
     pub aircraft: ReleaseState,
-    /// The landing flare the guidance's plans end in, the nominal canopy's (`None`: they end at
-    /// the ground).
-    pub flare: Option<PlannedFlare>,
+    /// The height the guidance's plans end at and its landing flare starts (the nominal
+    /// canopy's, [`crate::model::flare::flare_height`]; `None`: no flare). Each realisation
+    /// floats from there as its own canopy does, in its biased wind ([`flare::flare_from`]).
+    pub flare_height: Option<f64>,
 }
 
 /// Descent time from `h` to the ground at the nominal straight-glide sink rate, s (composite
@@ -344,7 +345,8 @@ pub(crate) fn realisation_opening(
     Ok((canopy, open_pos, height, heading))
 }
 
-/// Builds realisation `index`. Errors come from the deployment (ground reached first).
+/// Builds realisation `index`. Errors come from the deployment (ground reached first) or a
+/// flare that cannot be predicted for the realisation's canopy.
 pub fn realisation(
     setup: &ReachSetup<'_>,
     spec: &ReachMapSpec,
@@ -360,7 +362,25 @@ pub fn realisation(
         + d.wind_bias * descent_time(setup.drift, height) * sink_ratio;
     let performance = canopy.performance(setup.wind.density(0.5 * height));
     let margin_height = spec.reserve * performance.tau_360();
-    let (offset, plan_height) = flare::plan_from(setup.flare.as_ref(), open_pos + drift, height);
+    let flare = match setup.flare_height {
+        Some(flare_height) => Some(
+            flare::flare_from(
+                &canopy,
+                setup.wind.density(0.0),
+                flare_height,
+                setup.frame.final_heading,
+                |h| setup.wind.wind(h) + d.wind_bias,
+            )
+            .ok_or_else(|| {
+                invalid(
+                    "canopy",
+                    "the flare of a dispersed canopy cannot be predicted",
+                )
+            })?,
+        ),
+        None => None,
+    };
+    let (offset, plan_height) = flare::plan_from(flare.as_ref(), open_pos + drift, height);
     Ok(Realisation {
         offset,
         height,

@@ -184,13 +184,14 @@ export interface ReachMapResult {
      */
     spec: Required<ReachMapSpec>;
     /**
-     * Realisations whose deployment reached the ground first (counted as not reaching).
+     * Realisations whose deployment reached the ground first, or whose flare could not be
+     * predicted (counted as not reaching).
      */
     failed_realisations: number;
     /**
      * Height where the guidance's plans end and its landing flare starts, m (0: no flare): a
-     * realisation reaches when its η above this height, from a start moved by the flare's
-     * offset ([`PlannedFlare`], the nominal canopy's), is at least the reserve.
+     * realisation reaches when its η above this height, from a start moved by its own canopy's
+     * flare offset ([`PlannedFlare`]), is at least the reserve.
      */
     flare_height_m: number;
     /**
