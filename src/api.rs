@@ -138,13 +138,23 @@ impl Prepared {
 
     /// The canopy start ([`Self::canopy_start`]) in the wind-fixed planning frame.
     pub fn release_config(&self) -> Config {
+        self.plan_start(None).0
+    }
+
+    /// Where the first plan starts (the canopy start in the wind-fixed planning frame) and the
+    /// height it has to lose, for a plan ending in `flare` ([`PlannedFlare::plan_from`]; `None`:
+    /// at the ground).
+    fn plan_start(&self, flare: Option<&PlannedFlare>) -> (Config, f64) {
         let (ground, h, heading) = self.canopy_start();
-        let p = self.frame.to_planning(self.drift.to_wind_fixed(ground, h));
-        Config {
+        let (start, tau_f) =
+            crate::model::flare::plan_from(flare, self.drift.to_wind_fixed(ground, h), h);
+        let p = self.frame.to_planning(start);
+        let config = Config {
             x: p.x,
             y: p.y,
             psi: self.frame.heading_to_planning(heading),
-        }
+        };
+        (config, tau_f)
     }
 
     fn thresholds(&self) -> Thresholds {
@@ -472,14 +482,7 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     // With a flare the plan ends at its height, short of the target by its float (as the
     // guidance plans, `guidance/paper/flare.rs`).
     let flare = prepared.planned_flare();
-    let mut start = prepared.release_config();
-    let mut tau_f = h;
-    if let Some(f) = flare {
-        let shift = prepared.frame.to_planning(f.offset);
-        start.x += shift.x;
-        start.y += shift.y;
-        tau_f -= f.height;
-    }
+    let (start, tau_f) = prepared.plan_start(flare.as_ref());
     let mut plan = Plan::with_capacity(samples);
     planner
         .plan(start, h, tau_f, &mut plan)

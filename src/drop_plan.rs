@@ -301,21 +301,21 @@ impl ReachMapJob {
             &prepared.drift,
             &prepared.frame,
             &cfg,
-            prepared.planned_flare(),
+            prepared.planned_flare().map(|f| f.height),
             spec,
         )
     }
 
-    /// From the parts; `nominal_flare` is the guidance's flare for the nominal canopy
-    /// ([`Prepared::planned_flare`]; `None`: the guidance does not flare): every realisation
-    /// flares from its height, floating as its own canopy does.
+    /// From the parts; `flare_height` is where the guidance's plans end and its flare starts
+    /// (the nominal canopy's, [`Prepared::planned_flare`]; `None`: no flare): every realisation
+    /// flares from there, floating as its own canopy does.
     pub fn with(
         canopy: &Canopy,
         wind: &WindProfile,
         drift: &DriftTable,
         frame: &PlanningFrame,
         cfg: &DropConfig,
-        nominal_flare: Option<PlannedFlare>,
+        flare_height: Option<f64>,
         spec: ReachMapSpec,
     ) -> Result<Self> {
         spec.validate()?;
@@ -328,7 +328,7 @@ impl ReachMapJob {
             frame,
             deployment: cfg.deployment.as_ref(),
             aircraft,
-            flare_height: nominal_flare.map(|f| f.height),
+            flare_height,
         };
         let mut realisations = Vec::with_capacity(spec.realisations);
         let mut failed = 0;
@@ -343,7 +343,7 @@ impl ReachMapJob {
             frame: *frame,
             realisations,
             failed_realisations: failed,
-            flare_height: nominal_flare.map_or(0.0, |f| f.height),
+            flare_height: flare_height.unwrap_or(0.0),
             probability: Vec::with_capacity(spec.resolution * spec.resolution),
             rows_done: 0,
         })

@@ -204,7 +204,7 @@ impl PaperGuidance {
             estimate_time: f64::NAN,
             performance_factors: (1.0, 1.0),
             flaring: false,
-            flare: flare::planned_flare(
+            flare: flare::flare_table(
                 &canopy,
                 &config.wind,
                 &additions,

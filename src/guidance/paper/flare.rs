@@ -10,14 +10,14 @@ use crate::frames::heading_unit;
 use crate::guidance::variant::Additions;
 use crate::guidance::Navigation;
 use crate::model::canopy::Canopy;
-use crate::model::flare::{FlarePrediction, FlareTable, PlannedFlare};
+use crate::model::flare::{planned, FlarePrediction, FlareTable, PlannedFlare};
 use crate::planning::reference::ReferencePoint;
 use crate::wind::profile::WindProfile;
 
 /// The flares the guidance may fly, predicted once for the nominal canopy at the ground's
 /// density: `None` without [`Additions::landing_flare`], with lateral control only, or for a
 /// canopy the prediction cannot fly (no brake past trim).
-pub(super) fn planned_flare(
+pub(super) fn flare_table(
     canopy: &Canopy,
     wind: &WindProfile,
     additions: &Additions,
@@ -72,21 +72,20 @@ impl PaperGuidance {
             return DVec2::ZERO;
         };
         let flare = table.nominal_flare();
-        heading_unit(self.frame.final_heading) * flare.air_distance
-            + self.wind.wind(0.5 * flare.height) * flare.extra_duration()
+        planned(&flare, self.frame.final_heading, |h| self.wind.wind(h)).offset
             + self.booked_wind_error() * flare.duration
     }
 
-    /// Records the flare in the plan just adopted ([`crate::planning::hybrid::Plan::flare`]).
+    /// Records the flare in the plan just adopted ([`crate::planning::hybrid::Plan::flare`]):
+    /// its float in the a priori wind and the booked wind error.
     pub(super) fn mark_flare(&mut self) {
         self.plan.flare = self.flare.map(|table| {
-            let flare = table.nominal_flare();
-            let wind = self.wind.wind(0.5 * flare.height) + self.booked_wind_error();
+            let booked = self.booked_wind_error();
             PlannedFlare {
-                height: flare.height,
                 offset: self.flare_offset(),
-                float: heading_unit(self.frame.final_heading) * flare.air_distance
-                    + wind * flare.duration,
+                ..planned(&table.nominal_flare(), self.frame.final_heading, |h| {
+                    self.wind.wind(h) + booked
+                })
             }
         });
     }
