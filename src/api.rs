@@ -469,7 +469,8 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     let samples = prepared.scenario.options.reference_samples;
     let mut planner = Planner::new(prepared.performance(h), prepared.thresholds(), samples);
     // Just out of reach the guidance's first plan is the short Dubins one when its additions
-    // say so (`short_dubins_approach`), as here; this planner's other settings stay the paper
+    // say so (`short_dubins_approach`), and the stretched one where nothing else plans
+    // (`stretched_dubins_fallback`), as here; this planner's other settings stay the paper
     // planner's defaults, so its η (and the window's edges) can differ slightly from the
     // guidance's (energy height, τ_360 at the planning rate).
     if let crate::guidance::variant::Law::Paper(settings) =
@@ -478,6 +479,10 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
         planner.short_dubins = settings.additions.short_dubins_approach.then(|| {
             crate::planning::hybrid::short_dubins_window(prepared.scenario.longitudinal_control)
         });
+        planner.stretched_dubins = settings
+            .additions
+            .stretched_dubins_fallback
+            .then_some(crate::planning::hybrid::STRETCHED_DUBINS_MARGIN);
     }
     // With a flare the plan ends at its height, short of the target by its float (as the
     // guidance plans, `guidance/paper/flare.rs`).

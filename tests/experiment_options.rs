@@ -196,10 +196,11 @@ fn seed_1_cell(
     seed_1_cell_with(winds, case, longitudinal, &[(switch, on)])
 }
 
-/// [`seed_1_cell`] with several switches set. `landing_flare` (session 14, the latest switch)
-/// is off unless `set` names it: these replays pin drops of the switches before it, which the
-/// flare's plans (ending at its height, short of the target) fly otherwise; its own effect is
-/// in the tests below and the README's ablation.
+/// [`seed_1_cell`] with several switches set. `landing_flare` (session 14) and
+/// `stretched_dubins_fallback` (session 16), the latest switches, are off unless `set` names
+/// them: these replays pin drops of the switches before them, which the flare's plans (ending
+/// at its height, short of the target) and the stretched plans fly otherwise; their own
+/// effects are in the tests below and the README's ablation.
 fn seed_1_cell_with(
     winds: &[parafoil_planner::wind::profile::WindProfile],
     case: &str,
@@ -208,6 +209,7 @@ fn seed_1_cell_with(
 ) -> parafoil_planner::montecarlo::Campaign {
     let mut switches = GuidanceOptions::default();
     switches.set("landing_flare", false).unwrap();
+    switches.set("stretched_dubins_fallback", false).unwrap();
     for (switch, on) in set {
         switches.set(switch, *on).unwrap();
     }
@@ -517,4 +519,41 @@ fn p2_first_200(switch: &str, on: bool) -> Vec<RunResult> {
 
 fn mean_miss(landed: &[RunResult]) -> f64 {
     landed.iter().map(|r| r.miss_m).sum::<f64>() / landed.len() as f64
+}
+
+#[test]
+fn stretched_dubins_fallback_plans_where_the_paper_keeps_a_stale_plan() {
+    // P2, all dispersions, lateral + longitudinal, the whole seed-1 cell (1,000 drops): near the
+    // ground, a little high on final, modified Dubins finds no radius and minimum control
+    // energy does not converge; the paper keeps its last plan and fails again at every replan.
+    // With the switch the stretched least-altitude path is flown instead. Measured: mean miss
+    // 11.58 → 11.27 m over the cell (the first 200 drops alone 8.79 → 8.85 m: the gain is in
+    // the tail), with the drops it changes all flying a stretched plan and the rest the same
+    // bits (README, "Issue 19", `stretched_dubins_fallback`).
+    let winds = common::sounding_profiles();
+    let cell = |on: bool| {
+        let set = [("landing_flare", true), ("stretched_dubins_fallback", on)];
+        let mut c = seed_1_cell_with(&winds, "p2-all", true, &set);
+        c.step(1000);
+        let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
+        assert_eq!(landed.len(), 1000);
+        (c, landed)
+    };
+    let ((c, on), (_, off)) = (cell(true), cell(false));
+    let (m_on, m_off) = (mean_miss(&on), mean_miss(&off));
+    let changed: Vec<usize> = (0..on.len())
+        .filter(|&i| on[i].miss_m != off[i].miss_m)
+        .collect();
+    println!(
+        "p2-all stretched_dubins_fallback: mean miss on {m_on:.2} m, off {m_off:.2} m, {} of 1000 drops changed",
+        changed.len()
+    );
+    assert!(m_on < m_off, "{m_on} vs {m_off}");
+    // The drops it changes fly the stretched plan at some point (checked on the first 20).
+    let mut record = FlightRecord::new();
+    assert!(changed.len() >= 20, "{}", changed.len());
+    for &run in &changed[..20] {
+        c.replay(run, &mut record).unwrap();
+        assert!(record.phase.contains(&Phase::StretchedDubins), "run {run}");
+    }
 }

@@ -93,7 +93,8 @@ fn every_switch_changes_the_flight_it_applies_to() {
         // own tests show them acting (below, in `planning::hybrid`, `guidance::landing_fence`,
         // `guidance::wind_estimate` and in tests/experiment_options.rs). So do the short Dubins
         // plan and the late plan hold, which act only where a plan would home (none of this drop's
-        // plans does).
+        // plans does), and the stretched Dubins fallback, which acts only where modified Dubins
+        // and minimum control energy both fail (none of this drop's plans does: below).
         if matches!(
             name,
             "short_middle_ccc"
@@ -104,6 +105,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "stay_near_gate"
                 | "short_dubins_approach"
                 | "late_plan_hold"
+                | "stretched_dubins_fallback"
         ) {
             continue;
         }
@@ -113,7 +115,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
     assert!(base
         .plans
         .iter()
-        .all(|p| p.kind != "homing" && p.kind != "short-dubins"));
+        .all(|p| p.kind != "homing" && p.kind != "short-dubins" && p.kind != "stretched-dubins"));
 }
 
 #[test]

@@ -89,7 +89,7 @@ fn tau_spacing_error(perf: &Performance, reference: &Reference) -> f64 {
 struct Tally {
     cases: usize,
     valid: usize,
-    by_kind: [usize; 5],
+    by_kind: [usize; 6],
     preferred_failed: usize,
     failures: Vec<String>,
     worst_position: f64,
@@ -105,6 +105,7 @@ fn kind_index(k: PlanKind) -> usize {
         PlanKind::ModifiedDubins => 2,
         PlanKind::Homing => 3,
         PlanKind::ShortDubins => 4,
+        PlanKind::StretchedDubins => 5,
     }
 }
 

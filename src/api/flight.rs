@@ -156,7 +156,7 @@ impl FlightOutput {
 }
 
 /// Phase names in code order.
-pub const PHASE_NAMES: [&str; 7] = [
+pub const PHASE_NAMES: [&str; 8] = [
     "energy-management",
     "minimum-control-energy",
     "modified-dubins",
@@ -164,6 +164,7 @@ pub const PHASE_NAMES: [&str; 7] = [
     "final-approach",
     "flare",
     "short-dubins",
+    "stretched-dubins",
 ];
 
 pub(super) fn phase_code(p: crate::guidance::Phase) -> u8 {
@@ -176,6 +177,7 @@ pub(super) fn phase_code(p: crate::guidance::Phase) -> u8 {
         FinalApproach => 4,
         Flare => 5,
         ShortDubins => 6,
+        StretchedDubins => 7,
     }
 }
 
@@ -350,6 +352,7 @@ mod tests {
             FinalApproach,
             Flare,
             ShortDubins,
+            StretchedDubins,
         ] {
             let name = PHASE_NAMES[phase_code(p) as usize];
             assert_eq!(serde_json::to_value(p).unwrap(), name);
@@ -364,6 +367,7 @@ mod tests {
             K::ModifiedDubins,
             K::Homing,
             K::ShortDubins,
+            K::StretchedDubins,
         ] {
             assert_eq!(serde_json::to_value(k).unwrap(), k.id());
         }

@@ -40,8 +40,8 @@ pub struct Command {
 ///
 /// The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
 /// 0 ≤ η ≤ 1); homing, final approach and flare name the terminal and fallback modes shared
-/// with the baselines; the short Dubins path is an addition of `adaptive` (last, so that the
-/// others keep their codes and flight hashes).
+/// with the baselines; the short and stretched Dubins paths are additions of `adaptive` (last,
+/// so that the others keep their codes and flight hashes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 #[serde(rename_all = "kebab-case")]
@@ -63,6 +63,10 @@ pub enum Phase {
     /// Tracking the short Dubins path (η just below 0, an addition of `adaptive`;
     /// [`crate::planning::hybrid::PlanKind::ShortDubins`]).
     ShortDubins,
+    /// Tracking the stretched Dubins path (η just above 0 where modified Dubins and minimum
+    /// control energy give none, an addition of `adaptive`;
+    /// [`crate::planning::hybrid::PlanKind::StretchedDubins`]).
+    StretchedDubins,
 }
 
 impl Phase {
@@ -75,6 +79,7 @@ impl Phase {
             PlanKind::ModifiedDubins => Phase::ModifiedDubins,
             PlanKind::Homing => Phase::Homing,
             PlanKind::ShortDubins => Phase::ShortDubins,
+            PlanKind::StretchedDubins => Phase::StretchedDubins,
         }
     }
 }

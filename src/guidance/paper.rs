@@ -185,6 +185,9 @@ impl PaperGuidance {
             .short_dubins_approach
             .then(|| short_dubins_window(config.longitudinal_control));
         planner.stay_near_target = additions.stay_near_min_energy;
+        planner.stretched_dubins = additions
+            .stretched_dubins_fallback
+            .then_some(crate::planning::hybrid::STRETCHED_DUBINS_MARGIN);
         if !additions.eta_at_planning_rate {
             planner.margin_tau_360 = Some(full.tau_360());
         }

@@ -127,6 +127,12 @@ pub struct Additions {
     /// (`guidance/paper/flare.rs`); else the tracker's brake to touchdown (the paper has no
     /// flare). With lateral control only the brake is not the guidance's and there is no flare.
     pub landing_flare: bool,
+    /// Where for 0 ≤ η ≤ 5 modified Dubins finds no radius and minimum control energy does not
+    /// converge, and the altitude left is at most 1 + [`crate::planning::hybrid::STRETCHED_DUBINS_MARGIN`]
+    /// times the least-altitude path's, fly that path with its τ stretched onto the altitude
+    /// left ([`crate::planning::hybrid::PlanKind::StretchedDubins`]); else the last good plan
+    /// is kept (Sec. IV) and tried again at the next replan.
+    pub stretched_dubins_fallback: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -183,6 +189,7 @@ impl Additions {
         short_dubins_approach: false,
         late_plan_hold: false,
         landing_flare: false,
+        stretched_dubins_fallback: false,
     };
 
     /// Ours: every addition on.
@@ -208,10 +215,11 @@ impl Additions {
         short_dubins_approach: true,
         late_plan_hold: true,
         landing_flare: true,
+        stretched_dubins_fallback: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 21] = [
+    pub const NAMES: [&'static str; 22] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -233,6 +241,7 @@ impl Additions {
         "short_dubins_approach",
         "late_plan_hold",
         "landing_flare",
+        "stretched_dubins_fallback",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -259,6 +268,7 @@ impl Additions {
             "short_dubins_approach" => &mut self.short_dubins_approach,
             "late_plan_hold" => &mut self.late_plan_hold,
             "landing_flare" => &mut self.landing_flare,
+            "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -12,7 +12,10 @@
 //! With [`Planner::short_dubins`] (an addition of the `adaptive` guidance, off by default and in
 //! the paper), a margin just below zero (−[`SHORT_DUBINS_MARGIN`] ≤ η < 0 with brake,
 //! −[`SHORT_DUBINS_MARGIN_LATERAL`] with lateral control only) gives the short Dubins plan
-//! instead of homing ([`PlanKind::ShortDubins`]).
+//! instead of homing ([`PlanKind::ShortDubins`]). With [`Planner::stretched_dubins`] (another),
+//! where for 0 ≤ η ≤ 5 the preferred method and its fallback both give no reference and τ_f
+//! is at most 1 + [`STRETCHED_DUBINS_MARGIN`] times τ_min, the least-altitude Dubins path with
+//! its τ stretched onto τ_f ([`PlanKind::StretchedDubins`]).
 //!
 //! When both methods fail the caller keeps its last good reference (the guidance does that).
 //! Thresholds are [`crate::guidance::variant::PaperSettings`] fields with the paper's defaults.
@@ -55,6 +58,19 @@ pub const SHORT_DUBINS_MARGIN: f64 = 0.2;
 /// heading error 11.5° → 6.2° at all three.
 pub const SHORT_DUBINS_MARGIN_LATERAL: f64 = 0.05;
 
+/// How much longer than the least-altitude path's τ_min the altitude left τ_f may be for
+/// [`Planner::stretched_dubins`] to fly that path stretched onto it, as a fraction of τ_min.
+/// Below a turn's height the canopy is often on final approach, a little high, with the target
+/// ahead: modified Dubins then finds no radius (a larger one shortens the least-altitude word, or
+/// it stops existing, and the next word needs a full extra loop) and minimum control energy does
+/// not converge; the paper keeps the last good plan, which the replans (10 m threshold, 5 s)
+/// find failing again. The stretched path asks for a glide steeper than the model's by at most
+/// 1 + m: the along-track control (eq. 104) adds brake to make it good, and what it cannot
+/// lands the canopy long, into the wind. Chosen on seed 3 of the experiment among 0.15, 0.3,
+/// 0.5 and 1 (P2 lat+lon 12.27 m without → 12.07 / 11.70 / 11.69 / 11.73 m, lateral-only
+/// 20.48 → 19.93 / 19.85 / 19.98 / 20.13 m; p1-wind and p1-all within 0.01 m).
+pub const STRETCHED_DUBINS_MARGIN: f64 = 0.3;
+
 /// The short Dubins window for [`Planner::short_dubins`]: [`SHORT_DUBINS_MARGIN`] with brake
 /// (`longitudinal_control`), else [`SHORT_DUBINS_MARGIN_LATERAL`].
 pub fn short_dubins_window(longitudinal_control: bool) -> f64 {
@@ -82,6 +98,12 @@ pub enum PlanKind {
     /// altitude than is left (η just below 0, [`Planner::short_dubins`]), its τ compressed onto
     /// the altitude there is: a departure from the paper, which homes.
     ShortDubins,
+    /// The least-altitude Dubins path onto the final heading although a little more altitude
+    /// is left than it needs (0 ≤ η, τ_f ≤ (1 + [`STRETCHED_DUBINS_MARGIN`]) τ_min), its τ
+    /// stretched onto the altitude there is, when modified Dubins and minimum control energy
+    /// give no reference ([`Planner::stretched_dubins`]): a departure from the paper, which
+    /// keeps the last good plan.
+    StretchedDubins,
 }
 
 impl PlanKind {
@@ -93,6 +115,7 @@ impl PlanKind {
             PlanKind::ModifiedDubins => "modified-dubins",
             PlanKind::Homing => "homing",
             PlanKind::ShortDubins => "short-dubins",
+            PlanKind::StretchedDubins => "stretched-dubins",
         }
     }
 }
@@ -175,6 +198,8 @@ enum MethodFailure {
     ModifiedDubins(crate::planning::modified_dubins::ModifiedDubinsError),
     /// τ_min is not a positive finite altitude: no path to compress.
     ShortDubins,
+    /// No least-altitude path to stretch: τ_f over (1 + m) τ_min, or τ_min not positive.
+    StretchedDubins,
 }
 
 impl core::fmt::Display for MethodFailure {
@@ -184,6 +209,12 @@ impl core::fmt::Display for MethodFailure {
             MethodFailure::MinimumControlEnergy(e) => write!(f, "{e:?}"),
             MethodFailure::ModifiedDubins(e) => write!(f, "{e:?}"),
             MethodFailure::ShortDubins => write!(f, "no least-altitude Dubins path to compress"),
+            MethodFailure::StretchedDubins => {
+                write!(
+                    f,
+                    "too much altitude to stretch the least-altitude Dubins path"
+                )
+            }
         }
     }
 }
@@ -210,9 +241,14 @@ pub struct Planner {
     pub margin_tau_360: Option<f64>,
     /// `Some(m)`: for −m ≤ η < 0 with τ_f ≥ (1 − m) τ_min plan [`PlanKind::ShortDubins`]
     /// instead of homing (see
-    /// `short_dubins_reference`; the guidance's m is [`SHORT_DUBINS_MARGIN`] or
+    /// `scaled_dubins_reference`; the guidance's m is [`SHORT_DUBINS_MARGIN`] or
     /// [`SHORT_DUBINS_MARGIN_LATERAL`]). Default `None` (the paper's Sec. IV step 4d).
     pub short_dubins: Option<f64>,
+    /// `Some(m)`: when for 0 ≤ η ≤ 5 (below energy management) the preferred method and its
+    /// fallback give no reference and τ_f ≤ (1 + m) τ_min, plan [`PlanKind::StretchedDubins`]
+    /// (the guidance's m is [`STRETCHED_DUBINS_MARGIN`]). Default `None` (the paper keeps the
+    /// last good trajectory, Sec. IV).
+    pub stretched_dubins: Option<f64>,
     warm_start: Option<Coefficients>,
     solver: MinEnergySolver,
 }
@@ -229,6 +265,7 @@ impl Planner {
             stay_near_target: true,
             margin_tau_360: None,
             short_dubins: None,
+            stretched_dubins: None,
             warm_start: None,
             solver: {
                 let mut solver = MinEnergySolver::new(performance);
@@ -417,16 +454,32 @@ impl Planner {
         } else {
             PlanKind::ModifiedDubins
         };
+        // The stretched path is a fallback only where its τ_f is within the margin of τ_min.
+        let stretch = self
+            .stretched_dubins
+            .is_some_and(|m| eta >= 0.0 && tau_f <= (1.0 + m) * margin.tau_min);
         let order: &[PlanKind] = match kind {
             PlanKind::Homing => &[PlanKind::Homing],
             PlanKind::ShortDubins => &[PlanKind::ShortDubins, PlanKind::Homing],
             PlanKind::EnergyManagement => {
                 &[PlanKind::EnergyManagement, PlanKind::MinimumControlEnergy]
             }
+            PlanKind::MinimumControlEnergy if stretch => &[
+                PlanKind::MinimumControlEnergy,
+                PlanKind::ModifiedDubins,
+                PlanKind::StretchedDubins,
+            ],
             PlanKind::MinimumControlEnergy => {
                 &[PlanKind::MinimumControlEnergy, PlanKind::ModifiedDubins]
             }
+            PlanKind::ModifiedDubins if stretch => &[
+                PlanKind::ModifiedDubins,
+                PlanKind::MinimumControlEnergy,
+                PlanKind::StretchedDubins,
+            ],
             PlanKind::ModifiedDubins => &[PlanKind::ModifiedDubins, PlanKind::MinimumControlEnergy],
+            // Only ever the last fallback of the two above.
+            PlanKind::StretchedDubins => &[PlanKind::StretchedDubins],
         };
         for &method in order {
             let outcome = match method {
@@ -452,13 +505,22 @@ impl Planner {
                     self.min_control_energy(start, tau_f, &mut plan.reference)
                 }
                 PlanKind::ModifiedDubins => self.modified_dubins(start, tau_f, &mut plan.reference),
-                PlanKind::ShortDubins => short_dubins_reference(
+                PlanKind::ShortDubins => scaled_dubins_reference(
                     &self.performance,
                     margin,
                     tau_f,
                     self.samples,
                     &mut plan.reference,
-                ),
+                )
+                .map_err(|()| MethodFailure::ShortDubins),
+                PlanKind::StretchedDubins => scaled_dubins_reference(
+                    &self.performance,
+                    margin,
+                    tau_f,
+                    self.samples,
+                    &mut plan.reference,
+                )
+                .map_err(|()| MethodFailure::StretchedDubins),
             };
             match outcome {
                 Ok(()) => {
@@ -479,28 +541,28 @@ impl Planner {
     }
 }
 
-/// The short Dubins reference ([`PlanKind::ShortDubins`]): the least-altitude Dubins path of
-/// `margin` (the word that attains τ_min, at the planning limit, eq. 63), sampled as modified
-/// Dubins samples its path, with every τ scaled by τ_f / τ_min so that the path ends at the
-/// target at τ_f, the altitude there is. The reference then asks for a glide flatter than the
-/// planning model's by that factor (at most 1 / (1 − m), m the window): the along-track control
-/// (eq. 104) takes brake off to stretch it. What it cannot make good builds up as along-track
-/// error from the first second (the compression is spread over the whole path), which the
-/// replans (10 m threshold) take up; what is left at the end lands the canopy short along the
-/// path, in or before its last turn onto the final heading (every word ends with that turn).
-/// Fails (the planner then homes) when the scale is not a positive finite number; `out` is then
-/// left as it was.
-#[allow(clippy::result_large_err)] // see `MethodFailure`
-fn short_dubins_reference(
+/// The short and stretched Dubins references ([`PlanKind::ShortDubins`],
+/// [`PlanKind::StretchedDubins`]): the least-altitude Dubins path of `margin` (the word that
+/// attains τ_min, at the planning limit, eq. 63), sampled as modified Dubins samples its path,
+/// with every τ scaled by τ_f / τ_min so that the path ends at the target at τ_f, the altitude
+/// there is. The reference then asks for a glide flatter (short: at most 1 / (1 − m), m the
+/// window) or steeper (stretched: at most 1 + m) than the planning model's by that factor: the
+/// along-track control (eq. 104) takes brake off or adds it to make it good. What it cannot
+/// builds up as along-track error from the first second (the scaling is spread over the whole
+/// path), which the replans (10 m threshold) take up; what is left at the end lands the canopy
+/// short (long) along the path, in or before (after) its last turn onto the final heading
+/// (every word ends with that turn). Fails (`Err(())`: the planner then homes, or keeps its
+/// last plan) when the scale is not a positive finite number; `out` is then left as it was.
+fn scaled_dubins_reference(
     perf: &Performance,
     margin: &dubins::Margin,
     tau_f: f64,
     samples: usize,
     out: &mut Reference,
-) -> Result<(), MethodFailure> {
+) -> Result<(), ()> {
     let scale = tau_f / margin.tau_min;
     if !(scale.is_finite() && scale > 0.0) {
-        return Err(MethodFailure::ShortDubins);
+        return Err(());
     }
     out.points.clear();
     push_word_path(perf, &margin.path, 0.0, samples, false, out);
@@ -547,197 +609,4 @@ pub(crate) fn homing_reference(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scenario::canopy::Preset;
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    fn planner(short_middle_ccc: bool, stay_near_target: bool) -> Planner {
-        let c = Preset::Parafoil1.canopy();
-        let mut p = Planner::new(
-            c.performance(c.reference_density),
-            Thresholds::default(),
-            200,
-        );
-        p.short_middle_ccc = short_middle_ccc;
-        p.stay_near_target = stay_near_target;
-        p
-    }
-
-    /// Random starts within `radius` of the target with η in `band`: (start, τ_f).
-    fn starts(seed: u64, radius: f64, band: (f64, f64), n: usize) -> Vec<(Config, f64)> {
-        let p = planner(true, true);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        (0..n)
-            .map(|_| {
-                let start = Config::new(
-                    rng.random_range(-radius..radius),
-                    rng.random_range(-radius..radius),
-                    rng.random_range(0.0..crate::frames::TWO_PI),
-                );
-                let m = p.margin(start, 0.0).unwrap();
-                (
-                    start,
-                    m.tau_min + rng.random_range(band.0..band.1) * m.tau_360,
-                )
-            })
-            .collect()
-    }
-
-    #[test]
-    fn short_middle_switch_adds_the_ccc_branch() {
-        // Near the target with η ≤ 1 some starts are reached only by the short-middle branch:
-        // with the switch off those plans fall back to minimum control energy (or fail).
-        let mut found = 0;
-        for (start, tau_f) in starts(5, 60.0, (0.0, 1.0), 400) {
-            let c = Preset::Parafoil1.canopy();
-            let perf = c.performance(c.reference_density);
-            let with = modified_dubins::modified_dubins(&perf, start, Config::ORIGIN, tau_f);
-            let Ok(md) = with else { continue };
-            if !md.short_middle {
-                continue;
-            }
-            found += 1;
-            let mut on = Plan::with_capacity(200);
-            let mut off = Plan::with_capacity(200);
-            assert!(planner(true, true).try_plan(start, tau_f, tau_f, &mut on));
-            assert_eq!(on.kind, PlanKind::ModifiedDubins);
-            let planned = planner(false, true).try_plan(start, tau_f, tau_f, &mut off);
-            assert!(
-                !planned || off.kind != PlanKind::ModifiedDubins,
-                "{start:?}"
-            );
-        }
-        assert!(found > 0, "no start needed the short-middle branch");
-    }
-
-    #[test]
-    fn stay_near_switch_changes_the_winding() {
-        // 1 < η ≤ 5 near the target: several windings converge, and the preference picks one.
-        let (mut differ, mut total, mut nearer) = (0, 0, 0);
-        for (start, tau_f) in starts(9, 150.0, (1.5, 4.5), 30) {
-            let mut near = Plan::with_capacity(200);
-            let mut least = Plan::with_capacity(200);
-            let a = planner(true, true).try_plan(start, tau_f, tau_f, &mut near);
-            let b = planner(true, false).try_plan(start, tau_f, tau_f, &mut least);
-            if !(a && b)
-                || near.kind != PlanKind::MinimumControlEnergy
-                || least.kind != PlanKind::MinimumControlEnergy
-            {
-                continue;
-            }
-            total += 1;
-            let far = |p: &Plan| {
-                p.reference
-                    .points
-                    .iter()
-                    .map(|q| libm::hypot(q.x, q.y))
-                    .fold(0.0, f64::max)
-            };
-            if near.reference.points != least.reference.points {
-                differ += 1;
-                // The stay-near winding is ranked by its farthest point: mostly the nearer one.
-                if far(&near) <= far(&least) + 1.0 {
-                    nearer += 1;
-                }
-            }
-        }
-        println!("{differ} of {total} minimum-control-energy plans differ, {nearer} nearer");
-        assert!(total > 10 && differ > 0 && 2 * nearer > differ);
-    }
-
-    #[test]
-    fn short_dubins_flies_the_least_altitude_path_compressed_onto_the_altitude_left() {
-        let mut checked = 0;
-        for (start, tau_f) in starts(13, 400.0, (-SHORT_DUBINS_MARGIN, 0.0), 40) {
-            let mut on = planner(true, true);
-            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
-            let margin = on.margin(start, tau_f).unwrap();
-            assert!(margin.eta < 0.0 && margin.eta >= -SHORT_DUBINS_MARGIN);
-            // (400 m out the path is far longer than the altitude missing: the floor holds.)
-            assert!(tau_f >= (1.0 - SHORT_DUBINS_MARGIN) * margin.tau_min);
-            let mut plan = Plan::with_capacity(200);
-            assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
-            assert_eq!(plan.kind, PlanKind::ShortDubins);
-            assert!(!plan.reachable && plan.altitude_margin == margin.eta);
-            let points = &plan.reference.points;
-            let (first, last) = (points[0], *points.last().unwrap());
-            // From the start to the target on the final heading, over the altitude there is.
-            assert_eq!(first.tau, 0.0);
-            assert!((first.x - start.x).abs() < 1e-9 && (first.y - start.y).abs() < 1e-9);
-            assert!(
-                (last.tau - tau_f).abs() < 1e-9 * tau_f,
-                "{} {tau_f}",
-                last.tau
-            );
-            assert!(libm::hypot(last.x, last.y) < 1e-6, "{last:?}");
-            assert!(crate::frames::wrap_pi(last.psi).abs() < 1e-9, "{last:?}");
-            // Every sample is the Dubins path's point at the uncompressed τ.
-            let scale = tau_f / margin.tau_min;
-            assert!(scale < 1.0);
-            for q in points {
-                let on_path = margin.path.point_at(q.tau / scale);
-                assert!(
-                    libm::hypot(q.x - on_path.x, q.y - on_path.y) < 1e-6,
-                    "{q:?}"
-                );
-            }
-            // Off (the paper), the same start homes.
-            let mut homing = Plan::with_capacity(200);
-            assert!(planner(true, true).try_plan(start, tau_f, tau_f, &mut homing));
-            assert_eq!(homing.kind, PlanKind::Homing);
-            checked += 1;
-        }
-        assert_eq!(checked, 40);
-    }
-
-    #[test]
-    fn short_dubins_leaves_other_margins_alone() {
-        // Further out of reach than the window: homing, with the switch on too.
-        for (start, tau_f) in starts(17, 400.0, (-1.0, -SHORT_DUBINS_MARGIN - 1e-6), 20) {
-            let mut on = planner(true, true);
-            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
-            let mut plan = Plan::with_capacity(200);
-            assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
-            assert_eq!(plan.kind, PlanKind::Homing);
-        }
-        // In reach: the same plan bit for bit.
-        for (start, tau_f) in starts(19, 300.0, (0.0, 1.0), 20) {
-            let mut on = planner(true, true);
-            on.short_dubins = Some(SHORT_DUBINS_MARGIN);
-            let (mut a, mut b) = (Plan::with_capacity(200), Plan::with_capacity(200));
-            let planned_on = on.try_plan(start, tau_f, tau_f, &mut a);
-            let planned_off = planner(true, true).try_plan(start, tau_f, tau_f, &mut b);
-            assert_eq!(planned_on, planned_off);
-            if planned_on {
-                assert_eq!(a, b);
-            }
-        }
-        // Inside the window but with more than a fifth of the path's own altitude missing (near
-        // the ground, where τ_min is under a turn's height): homing, not a squeezed path.
-        let c = Preset::Parafoil1.canopy();
-        let perf = c.performance(c.reference_density);
-        let near = Config::new(-40.0, 5.0, 0.3);
-        let tau_min = dubins::altitude_margin_for(&perf, near, 0.0)
-            .unwrap()
-            .tau_min;
-        let tau_360 = perf.tau_360();
-        assert!(tau_min < 0.5 * tau_360, "{tau_min} {tau_360}");
-        // Missing: more than m τ_min, less than m τ_360.
-        let tau_f = tau_min - 0.5 * SHORT_DUBINS_MARGIN * (tau_min + tau_360);
-        let mut on = planner(true, true);
-        on.short_dubins = Some(SHORT_DUBINS_MARGIN);
-        assert!(on.margin(near, tau_f).unwrap().eta >= -SHORT_DUBINS_MARGIN);
-        let mut plan = Plan::with_capacity(200);
-        assert!(on.try_plan(near, tau_f, tau_f, &mut plan));
-        assert_eq!(plan.kind, PlanKind::Homing);
-        // A τ_min that is no altitude gives no compressed path: the planner homes.
-        let mut margin =
-            dubins::altitude_margin_for(&perf, Config::new(-300.0, 50.0, 0.5), 10.0).unwrap();
-        margin.tau_min = 0.0;
-        let mut out = Reference::with_capacity(10);
-        assert!(short_dubins_reference(&perf, &margin, 10.0, 20, &mut out).is_err());
-        assert!(out.points.is_empty());
-    }
-}
+mod tests;

@@ -77,6 +77,9 @@ pub struct GuidanceOptions {
     /// [`Additions::landing_flare`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landing_flare: Option<bool>,
+    /// [`Additions::stretched_dubins_fallback`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stretched_dubins_fallback: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -133,6 +136,7 @@ impl GuidanceOptions {
             "short_dubins_approach" => &mut self.short_dubins_approach,
             "late_plan_hold" => &mut self.late_plan_hold,
             "landing_flare" => &mut self.landing_flare,
+            "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
             _ => return None,
         })
     }

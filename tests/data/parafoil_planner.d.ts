@@ -1370,6 +1370,10 @@ export interface GuidanceOptions {
      * [`Additions::landing_flare`].
      */
     landing_flare?: boolean;
+    /**
+     * [`Additions::stretched_dubins_fallback`].
+     */
+    stretched_dubins_fallback?: boolean;
 }
 
 /**
@@ -1925,7 +1929,7 @@ export interface WindAdjustment {
 /**
  * What kind of trajectory a plan is.
  */
-export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "short-dubins";
+export type PlanKind = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "short-dubins" | "stretched-dubins";
 
 /**
  * Where the target is on Earth (optional: used for display and GeoJSON/KML export only).
@@ -1960,10 +1964,10 @@ export type OpeningHeading = "air-relative" | "aircraft";
  *
  * The first three are the paper's trajectory types (Sec. IV, step 4: η > 5, 1 < η ≤ 5,
  * 0 ≤ η ≤ 1); homing, final approach and flare name the terminal and fallback modes shared
- * with the baselines; the short Dubins path is an addition of `adaptive` (last, so that the
- * others keep their codes and flight hashes).
+ * with the baselines; the short and stretched Dubins paths are additions of `adaptive` (last,
+ * so that the others keep their codes and flight hashes).
  */
-export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare" | "short-dubins";
+export type Phase = "energy-management" | "minimum-control-energy" | "modified-dubins" | "homing" | "final-approach" | "flare" | "short-dubins" | "stretched-dubins";
 
 /**
  * Which reading of eq. 107's bounded random walk (see the module docs).

@@ -70,6 +70,7 @@ export const ADDITION_KEYS = [
   'short_dubins_approach',
   'late_plan_hold',
   'landing_flare',
+  'stretched_dubins_fallback',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

@@ -12,6 +12,7 @@ const PHASE_COLORS = {
   'modified-dubins': '#1e9e50',
   homing: '#8e44ad',
   'short-dubins': '#b7950b',
+  'stretched-dubins': '#17a2b8',
 };
 const FALLBACK = ['#c0392b', '#16a085', '#7f8c8d', '#b7950b', '#2c3e50', '#e84393'];
 
@@ -33,7 +34,8 @@ export function phaseColor(name, index = 0) {
 /**
  * Dash pattern of a phase: the flown path's phases are told apart by dash as well as colour
  * (energy management solid, minimum control energy long dashes, modified Dubins dots, homing
- * dash-dot, short Dubins dot-dash-dash), and the legend shows both.
+ * dash-dot, short Dubins dot-dash-dash, stretched Dubins dash-dot-dot), and the legend shows
+ * both.
  */
 const PHASE_DASHES = {
   'energy-management': [],
@@ -41,6 +43,7 @@ const PHASE_DASHES = {
   'modified-dubins': [2, 4],
   homing: [12, 4, 2, 4],
   'short-dubins': [2, 4, 8, 4],
+  'stretched-dubins': [8, 3, 2, 3, 2, 3],
 };
 const FALLBACK_DASHES = [[6, 3], [1, 3], [9, 3, 1, 3, 1, 3], [4, 6]];
 
