@@ -310,6 +310,10 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     // `landing_flare` (session 14) likewise: its plans end at the flare height, short of the
     // target by the float, which moves this drop's margins.
     s.guidance_options.landing_flare = Some(false);
+    // `landing_fence_radius_budget` (session 16) likewise: its wider budget lets the fence turn
+    // this drop's last seconds toward the required heading (most-η order 7.8 → 17.5 m, 56° off;
+    // nearest 24.4 → 31.8 m, 43° off), which is not the relaxation's doing.
+    s.guidance_options.landing_fence_radius_budget = Some(false);
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();

@@ -196,11 +196,12 @@ fn seed_1_cell(
     seed_1_cell_with(winds, case, longitudinal, &[(switch, on)])
 }
 
-/// [`seed_1_cell`] with several switches set. `landing_flare` (session 14) and
-/// `stretched_dubins_fallback` (session 16), the latest switches, are off unless `set` names
-/// them: these replays pin drops of the switches before them, which the flare's plans (ending
-/// at its height, short of the target) and the stretched plans fly otherwise; their own
-/// effects are in the tests below and the README's ablation.
+/// [`seed_1_cell`] with several switches set. `landing_flare` (session 14),
+/// `stretched_dubins_fallback` and `landing_fence_radius_budget` (session 16), the latest
+/// switches, are off unless `set` names them: these replays pin drops of the switches before
+/// them, which the flare's plans (ending at its height, short of the target), the stretched
+/// plans and the wider fence fly otherwise; their own effects are in the tests below and the
+/// README's ablation.
 fn seed_1_cell_with(
     winds: &[parafoil_planner::wind::profile::WindProfile],
     case: &str,
@@ -210,6 +211,7 @@ fn seed_1_cell_with(
     let mut switches = GuidanceOptions::default();
     switches.set("landing_flare", false).unwrap();
     switches.set("stretched_dubins_fallback", false).unwrap();
+    switches.set("landing_fence_radius_budget", false).unwrap();
     for (switch, on) in set {
         switches.set(switch, *on).unwrap();
     }
@@ -517,6 +519,16 @@ fn p2_first_200(switch: &str, on: bool) -> Vec<RunResult> {
     landed
 }
 
+/// The whole seed-1 P2 lat+lon cell (1,000 drops, all landed) with the switches `set`.
+fn p2_whole_cell(set: &[(&str, bool)]) -> (parafoil_planner::montecarlo::Campaign, Vec<RunResult>) {
+    let winds = common::sounding_profiles();
+    let mut c = seed_1_cell_with(&winds, "p2-all", true, set);
+    c.step(1000);
+    let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
+    assert_eq!(landed.len(), 1000);
+    (c, landed)
+}
+
 fn mean_miss(landed: &[RunResult]) -> f64 {
     landed.iter().map(|r| r.miss_m).sum::<f64>() / landed.len() as f64
 }
@@ -530,15 +542,8 @@ fn stretched_dubins_fallback_plans_where_the_paper_keeps_a_stale_plan() {
     // 11.58 → 11.27 m over the cell (the first 200 drops alone 8.79 → 8.85 m: the gain is in
     // the tail), with the drops it changes all flying a stretched plan and the rest the same
     // bits (README, "Issue 19", `stretched_dubins_fallback`).
-    let winds = common::sounding_profiles();
-    let cell = |on: bool| {
-        let set = [("landing_flare", true), ("stretched_dubins_fallback", on)];
-        let mut c = seed_1_cell_with(&winds, "p2-all", true, &set);
-        c.step(1000);
-        let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
-        assert_eq!(landed.len(), 1000);
-        (c, landed)
-    };
+    let cell =
+        |on: bool| p2_whole_cell(&[("landing_flare", true), ("stretched_dubins_fallback", on)]);
     let ((c, on), (_, off)) = (cell(true), cell(false));
     let (m_on, m_off) = (mean_miss(&on), mean_miss(&off));
     let changed: Vec<usize> = (0..on.len())
@@ -556,4 +561,32 @@ fn stretched_dubins_fallback_plans_where_the_paper_keeps_a_stale_plan() {
         c.replay(run, &mut record).unwrap();
         assert!(record.phase.contains(&Phase::StretchedDubins), "run {run}");
     }
+}
+
+#[test]
+fn landing_fence_radius_budget_keeps_p2_landings_within_90_degrees_of_the_wind() {
+    // P2, all dispersions, lateral + longitudinal, the whole seed-1 cell (1,000 drops), with
+    // the flare and the stretched fallback on as in `adaptive`: the fence's 25 m budget left
+    // P2 drops homing crosswind near the ground to land more than 90° off; three turn radii
+    // (about 360 m at sea level) let the fence turn them back. Measured: landings more than
+    // 90° off 1 → 0 (run 203), mean miss 11.27 → 11.45 m (README, "Issue 19",
+    // `landing_fence_radius_budget`).
+    let cell = |on: bool| {
+        let set = [
+            ("landing_flare", true),
+            ("stretched_dubins_fallback", true),
+            ("landing_fence_radius_budget", on),
+        ];
+        p2_whole_cell(&set).1
+    };
+    let (on, off) = (cell(true), cell(false));
+    let over_90 = |l: &[RunResult]| l.iter().filter(|r| r.heading_error_deg > 90.0).count();
+    let (n_on, n_off) = (over_90(&on), over_90(&off));
+    let (m_on, m_off) = (mean_miss(&on), mean_miss(&off));
+    println!(
+        "p2-all landing_fence_radius_budget: > 90° off {n_off} → {n_on}, mean miss {m_off:.2} → {m_on:.2} m"
+    );
+    assert!(n_on < n_off, "{n_on} vs {n_off}");
+    // A cost bound, not the effect: the drops it turns land further off.
+    assert!(m_on < 1.1 * m_off, "{m_on} vs {m_off}");
 }

@@ -94,7 +94,8 @@ fn every_switch_changes_the_flight_it_applies_to() {
         // `guidance::wind_estimate` and in tests/experiment_options.rs). So do the short Dubins
         // plan and the late plan hold, which act only where a plan would home (none of this drop's
         // plans does), and the stretched Dubins fallback, which acts only where modified Dubins
-        // and minimum control energy both fail (none of this drop's plans does: below).
+        // and minimum control energy both fail (none of this drop's plans does: below), and the
+        // fence's budget in turn radii (the fence never acts here).
         if matches!(
             name,
             "short_middle_ccc"
@@ -106,6 +107,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "short_dubins_approach"
                 | "late_plan_hold"
                 | "stretched_dubins_fallback"
+                | "landing_fence_radius_budget"
         ) {
             continue;
         }

@@ -35,6 +35,32 @@ pub const LANDING_HEADING_LIMIT: f64 = 80.0 * core::f64::consts::PI / 180.0;
 /// blown back by up to 380 m.
 pub const LANDING_FENCE_MISS_BUDGET: f64 = 25.0;
 
+/// With [`crate::guidance::variant::Additions::landing_fence_radius_budget`] and brake, the
+/// fence's miss budget in turn radii at the planning limit (when more than
+/// [`LANDING_FENCE_MISS_BUDGET`]): at sea level Parafoil 1 about 61 m, Parafoil 2 about 360 m. The same correction
+/// costs a slow-turning canopy far more metres (its window is longer and it flies faster), and
+/// 25 m let Parafoil 2's homing plans land crosswind or downwind. Chosen on seeds 3, 5, 11 and
+/// 13 of the experiment (P2 lat+lon, 4,000 drops; seeds 1 and 7 are the report's) among
+/// budgets of 25, 50, 100, 200 and 400 m, none, and 3, 4 and 6 turn radii: landings more than
+/// 90° off 8 → 7 / 6 / 3 / 1, none 1, radii 1 / 1 / 1, mean miss 11.46 → 11.49 / 11.56 / 11.69 /
+/// 11.99 m, none 12.00 m, radii 11.89 / 12.00 / 12.00 m; every P1 lat+lon cell of seed 3 the
+/// same at three radii. Lateral-only
+/// (no brake) the budget stays [`LANDING_FENCE_MISS_BUDGET`]: its heading goal is the median,
+/// and there three radii cost the P1 cells 0.01–0.07 m.
+pub const LANDING_FENCE_BUDGET_RADII: f64 = 3.0;
+
+/// The fence's miss budget, m: [`LANDING_FENCE_MISS_BUDGET`], or with `in_radii` (the
+/// addition, with brake) the larger of it and [`LANDING_FENCE_BUDGET_RADII`] × `min_radius`
+/// (the planning limit's turn radius, m).
+pub fn miss_budget(min_radius: f64, in_radii: bool) -> f64 {
+    let radii = LANDING_FENCE_BUDGET_RADII * min_radius;
+    if in_radii && radii > LANDING_FENCE_MISS_BUDGET {
+        radii
+    } else {
+        LANDING_FENCE_MISS_BUDGET
+    }
+}
+
 /// Shortest time the prediction is spread over, s (keeps the allowed rate finite at touchdown).
 const MIN_PREDICTION_TIME: f64 = 0.2;
 
@@ -226,6 +252,37 @@ mod tests {
         assert!((off(deg_to_rad(100.0), deg_to_rad(90.0)) - deg_to_rad(10.0)).abs() < 1e-12);
         assert!((off(deg_to_rad(350.0), deg_to_rad(10.0)) + deg_to_rad(20.0)).abs() < 1e-12);
         assert!((rad_deg(LANDING_HEADING_LIMIT) - 80.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_budget_in_turn_radii_is_the_larger_of_the_two() {
+        let (p1, _, _) = p1();
+        let p2 = crate::scenario::canopy::Preset::Parafoil2
+            .canopy()
+            .performance(1.225);
+        // Off: the metres alone, whatever the canopy.
+        for r in [p1.min_radius, p2.min_radius, 1.0, f64::NAN] {
+            assert_eq!(miss_budget(r, false), LANDING_FENCE_MISS_BUDGET);
+        }
+        // On: three turn radii where that is more (at sea level Parafoil 1 about 61 m, Parafoil 2
+        // about 360 m), the metres for a canopy that turns tighter, and for a radius that is no
+        // number.
+        let b1 = miss_budget(p1.min_radius, true);
+        let b2 = miss_budget(p2.min_radius, true);
+        assert_eq!(b1, LANDING_FENCE_BUDGET_RADII * p1.min_radius);
+        println!("budgets at sea level: Parafoil 1 {b1:.1} m, Parafoil 2 {b2:.1} m");
+        assert!(b1 > 50.0 && b1 < 70.0, "{b1}");
+        assert!(b2 > 300.0 && b2 < 420.0, "{b2}");
+        assert_eq!(miss_budget(5.0, true), LANDING_FENCE_MISS_BUDGET);
+        assert_eq!(miss_budget(f64::NAN, true), LANDING_FENCE_MISS_BUDGET);
+        // A correction over the metres but within the radii is fenced with the larger budget.
+        let (perf, max_bank, lag) = (p2, 0.6, 1.0);
+        let off = deg_to_rad(120.0);
+        let h = sink(&perf, 0.0) * 0.8 * fence_window(&perf, lag);
+        let small = fenced_bank(0.0, off, h, &perf, max_bank, lag, LANDING_FENCE_MISS_BUDGET);
+        let large = fenced_bank(0.0, off, h, &perf, max_bank, lag, b2);
+        assert_eq!(small.to_bits(), 0.0f64.to_bits());
+        assert!(large < 0.0, "{large}");
     }
 
     fn rad_deg(r: f64) -> f64 {

@@ -748,7 +748,8 @@ impl GuidanceLaw for PaperGuidance {
         if self.additions.landing_heading_fence {
             let off = crate::frames::wrap_pi(nav.heading - self.required_heading);
             let lag = self.canopy.bank_time_constant;
-            let budget = landing_fence::LANDING_FENCE_MISS_BUDGET;
+            let in_radii = self.additions.landing_fence_radius_budget && self.longitudinal_control;
+            let budget = landing_fence::miss_budget(perf.min_radius, in_radii);
             bank = landing_fence::fenced_bank(bank, off, h, &perf, self.max_bank, lag, budget);
         }
         let longitudinal = if self.longitudinal_control {

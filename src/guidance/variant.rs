@@ -133,6 +133,13 @@ pub struct Additions {
     /// left ([`crate::planning::hybrid::PlanKind::StretchedDubins`]); else the last good plan
     /// is kept (Sec. IV) and tried again at the next replan.
     pub stretched_dubins_fallback: bool,
+    /// With [`Additions::landing_heading_fence`] and brake (lateral-longitudinal control): the
+    /// fence's miss budget is the larger of
+    /// [`crate::guidance::landing_fence::LANDING_FENCE_MISS_BUDGET`] and
+    /// [`crate::guidance::landing_fence::LANDING_FENCE_BUDGET_RADII`] turn radii at the
+    /// planning limit, instead of the fixed metres alone: a large canopy turns slowly, so the
+    /// fence's window is long and the same correction costs more metres (V δ t / 2).
+    pub landing_fence_radius_budget: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -190,6 +197,7 @@ impl Additions {
         late_plan_hold: false,
         landing_flare: false,
         stretched_dubins_fallback: false,
+        landing_fence_radius_budget: false,
     };
 
     /// Ours: every addition on.
@@ -216,10 +224,11 @@ impl Additions {
         late_plan_hold: true,
         landing_flare: true,
         stretched_dubins_fallback: true,
+        landing_fence_radius_budget: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 22] = [
+    pub const NAMES: [&'static str; 23] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -242,6 +251,7 @@ impl Additions {
         "late_plan_hold",
         "landing_flare",
         "stretched_dubins_fallback",
+        "landing_fence_radius_budget",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -269,6 +279,7 @@ impl Additions {
             "late_plan_hold" => &mut self.late_plan_hold,
             "landing_flare" => &mut self.landing_flare,
             "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
+            "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

@@ -80,6 +80,9 @@ pub struct GuidanceOptions {
     /// [`Additions::stretched_dubins_fallback`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stretched_dubins_fallback: Option<bool>,
+    /// [`Additions::landing_fence_radius_budget`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing_fence_radius_budget: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -137,6 +140,7 @@ impl GuidanceOptions {
             "late_plan_hold" => &mut self.late_plan_hold,
             "landing_flare" => &mut self.landing_flare,
             "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
+            "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
             _ => return None,
         })
     }

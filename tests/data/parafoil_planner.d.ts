@@ -1374,6 +1374,10 @@ export interface GuidanceOptions {
      * [`Additions::stretched_dubins_fallback`].
      */
     stretched_dubins_fallback?: boolean;
+    /**
+     * [`Additions::landing_fence_radius_budget`].
+     */
+    landing_fence_radius_budget?: boolean;
 }
 
 /**

@@ -71,6 +71,7 @@ export const ADDITION_KEYS = [
   'late_plan_hold',
   'landing_flare',
   'stretched_dubins_fallback',
+  'landing_fence_radius_budget',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

@@ -111,28 +111,9 @@ fn short_dubins_flies_the_least_altitude_path_compressed_onto_the_altitude_left(
         assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
         assert_eq!(plan.kind, PlanKind::ShortDubins);
         assert!(!plan.reachable && plan.altitude_margin == margin.eta);
-        let points = &plan.reference.points;
-        let (first, last) = (points[0], *points.last().unwrap());
         // From the start to the target on the final heading, over the altitude there is.
-        assert_eq!(first.tau, 0.0);
-        assert!((first.x - start.x).abs() < 1e-9 && (first.y - start.y).abs() < 1e-9);
-        assert!(
-            (last.tau - tau_f).abs() < 1e-9 * tau_f,
-            "{} {tau_f}",
-            last.tau
-        );
-        assert!(libm::hypot(last.x, last.y) < 1e-6, "{last:?}");
-        assert!(crate::frames::wrap_pi(last.psi).abs() < 1e-9, "{last:?}");
-        // Every sample is the Dubins path's point at the uncompressed τ.
-        let scale = tau_f / margin.tau_min;
+        let scale = check_scaled_path(&plan, &margin, start, tau_f);
         assert!(scale < 1.0);
-        for q in points {
-            let on_path = margin.path.point_at(q.tau / scale);
-            assert!(
-                libm::hypot(q.x - on_path.x, q.y - on_path.y) < 1e-6,
-                "{q:?}"
-            );
-        }
         // Off (the paper), the same start homes.
         let mut homing = Plan::with_capacity(200);
         assert!(planner(true, true).try_plan(start, tau_f, tau_f, &mut homing));
@@ -219,27 +200,8 @@ fn stretched_dubins_flies_the_least_altitude_path_stretched_where_nothing_else_p
         assert!(on.try_plan(start, tau_f, tau_f, &mut plan));
         assert_eq!(plan.kind, PlanKind::StretchedDubins);
         assert!(plan.reachable && plan.altitude_margin == margin.eta);
-        let points = &plan.reference.points;
-        let (first, last) = (points[0], *points.last().unwrap());
-        assert_eq!(first.tau, 0.0);
-        assert!((first.x - start.x).abs() < 1e-9 && (first.y - start.y).abs() < 1e-9);
-        assert!(
-            (last.tau - tau_f).abs() < 1e-9 * tau_f,
-            "{} {tau_f}",
-            last.tau
-        );
-        assert!(libm::hypot(last.x, last.y) < 1e-6, "{last:?}");
-        assert!(crate::frames::wrap_pi(last.psi).abs() < 1e-9, "{last:?}");
-        // Every sample is the Dubins path's point at the unstretched τ.
-        let scale = tau_f / margin.tau_min;
+        let scale = check_scaled_path(&plan, &margin, start, tau_f);
         assert!((1.0..=1.0 + STRETCHED_DUBINS_MARGIN).contains(&scale));
-        for q in points {
-            let on_path = margin.path.point_at(q.tau / scale);
-            assert!(
-                libm::hypot(q.x - on_path.x, q.y - on_path.y) < 1e-6,
-                "{q:?}"
-            );
-        }
         // More altitude than the margin allows: still no plan.
         let high = margin.tau_min * (1.0 + STRETCHED_DUBINS_MARGIN) + 1e-6;
         let mut none = Plan::with_capacity(200);
@@ -266,4 +228,29 @@ fn stretched_dubins_leaves_plannable_starts_alone() {
             assert_eq!(a, b);
         }
     }
+}
+
+/// The short and stretched plans: from `start` to the target on the final heading over `tau_f`,
+/// every sample the least-altitude Dubins path's point at the unscaled τ. Returns the scale.
+fn check_scaled_path(plan: &Plan, margin: &dubins::Margin, start: Config, tau_f: f64) -> f64 {
+    let points = &plan.reference.points;
+    let (first, last) = (points[0], *points.last().unwrap());
+    assert_eq!(first.tau, 0.0);
+    assert!((first.x - start.x).abs() < 1e-9 && (first.y - start.y).abs() < 1e-9);
+    assert!(
+        (last.tau - tau_f).abs() < 1e-9 * tau_f,
+        "{} {tau_f}",
+        last.tau
+    );
+    assert!(libm::hypot(last.x, last.y) < 1e-6, "{last:?}");
+    assert!(crate::frames::wrap_pi(last.psi).abs() < 1e-9, "{last:?}");
+    let scale = tau_f / margin.tau_min;
+    for q in points {
+        let on_path = margin.path.point_at(q.tau / scale);
+        assert!(
+            libm::hypot(q.x - on_path.x, q.y - on_path.y) < 1e-6,
+            "{q:?}"
+        );
+    }
+    scale
 }
