@@ -295,8 +295,8 @@ pub fn wind_used(scenario: &Scenario) -> Result<WindUsed> {
 #[derive(Debug, Clone, Serialize)]
 #[cfg_attr(feature = "ts", derive(tsify::Tsify))]
 pub struct PlanOutput {
-    /// `energy-management`, `minimum-control-energy`, `modified-dubins`, `homing` or
-    /// `short-dubins`.
+    /// `energy-management`, `minimum-control-energy`, `modified-dubins`, `homing`,
+    /// `short-dubins` or `stretched-dubins`.
     #[cfg_attr(feature = "ts", tsify(type = "PlanKind"))]
     pub kind: &'static str,
     /// η ≥ 0.

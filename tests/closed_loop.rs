@@ -314,6 +314,8 @@ fn out_of_reach_final_heading_is_given_up_and_the_target_kept() {
     // this drop's last seconds toward the required heading (most-η order 7.8 → 17.5 m, 56° off;
     // nearest 24.4 → 31.8 m, 43° off), which is not the relaxation's doing.
     s.guidance_options.landing_fence_radius_budget = Some(false);
+    // `stretched_dubins_fallback` (session 16) is left on: it changes nothing here (24.4 and
+    // 7.8 m, as before it).
     let p = Prepared::new(s).unwrap();
     let first = api::plan(&p).unwrap();
     let out = api::simulate(&p).unwrap();

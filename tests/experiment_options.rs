@@ -540,8 +540,8 @@ fn stretched_dubins_fallback_plans_where_the_paper_keeps_a_stale_plan() {
     // energy does not converge; the paper keeps its last plan and fails again at every replan.
     // With the switch the stretched least-altitude path is flown instead. Measured: mean miss
     // 11.58 → 11.27 m over the cell (the first 200 drops alone 8.79 → 8.85 m: the gain is in
-    // the tail), with the drops it changes all flying a stretched plan and the rest the same
-    // bits (README, "Issue 19", `stretched_dubins_fallback`).
+    // the tail), 182 drops changed, those checked all flying a stretched plan (README, "Issue
+    // 19", `stretched_dubins_fallback`).
     let cell =
         |on: bool| p2_whole_cell(&[("landing_flare", true), ("stretched_dubins_fallback", on)]);
     let ((c, on), (_, off)) = (cell(true), cell(false));

@@ -37,24 +37,26 @@ pub const LANDING_FENCE_MISS_BUDGET: f64 = 25.0;
 
 /// With [`crate::guidance::variant::Additions::landing_fence_radius_budget`] and brake, the
 /// fence's miss budget in turn radii at the planning limit (when more than
-/// [`LANDING_FENCE_MISS_BUDGET`]): at sea level Parafoil 1 about 61 m, Parafoil 2 about 360 m. The same correction
-/// costs a slow-turning canopy far more metres (its window is longer and it flies faster), and
-/// 25 m let Parafoil 2's homing plans land crosswind or downwind. Chosen on seeds 3, 5, 11 and
-/// 13 of the experiment (P2 lat+lon, 4,000 drops; seeds 1 and 7 are the report's) among
-/// budgets of 25, 50, 100, 200 and 400 m, none, and 3, 4 and 6 turn radii: landings more than
-/// 90° off 8 → 7 / 6 / 3 / 1, none 1, radii 1 / 1 / 1, mean miss 11.46 → 11.49 / 11.56 / 11.69 /
-/// 11.99 m, none 12.00 m, radii 11.89 / 12.00 / 12.00 m; every P1 lat+lon cell of seed 3 the
-/// same at three radii. Lateral-only
-/// (no brake) the budget stays [`LANDING_FENCE_MISS_BUDGET`]: its heading goal is the median,
-/// and there three radii cost the P1 cells 0.01–0.07 m.
+/// [`LANDING_FENCE_MISS_BUDGET`]): at sea level Parafoil 1 about 61 m, Parafoil 2 about 360 m.
+/// The same correction costs a slow-turning canopy far more metres (Parafoil 2's fence window
+/// is 16.5 s against Parafoil 1's 6.2 s, at twice the airspeed), and 25 m let Parafoil 2's
+/// homing plans land crosswind or downwind. Chosen on seeds 3, 5, 11 and 13 of the experiment
+/// (P2 lat+lon, 4,000 drops; seeds 1 and 7 are the report's) among budgets of 25, 50, 100, 200
+/// and 400 m, none, and 3, 4 and 6 turn radii: landings more than 90° off 8 → 7 / 6 / 3 / 1,
+/// none 1, radii 1 / 1 / 1, mean miss 11.46 → 11.49 / 11.56 / 11.69 / 11.99 m, none 12.00 m,
+/// radii 11.89 / 12.00 / 12.00 m; every P1 lat+lon cell of seed 3 the same at three radii.
+/// Lateral-only (no brake) the budget stays [`LANDING_FENCE_MISS_BUDGET`]: its heading goal is
+/// the median, and there three radii cost the P1 cells 0.01–0.07 m.
 pub const LANDING_FENCE_BUDGET_RADII: f64 = 3.0;
 
 /// The fence's miss budget, m: [`LANDING_FENCE_MISS_BUDGET`], or with `in_radii` (the
 /// addition, with brake) the larger of it and [`LANDING_FENCE_BUDGET_RADII`] × `min_radius`
-/// (the planning limit's turn radius, m).
+/// (the planner's turn radius at the planning limit, m: the guidance passes its current plan's,
+/// at that plan's density and canopy factors). A radius that is no finite number gives the
+/// metres alone: an infinite radius (a canopy that cannot bank) must not lift the cost limit.
 pub fn miss_budget(min_radius: f64, in_radii: bool) -> f64 {
     let radii = LANDING_FENCE_BUDGET_RADII * min_radius;
-    if in_radii && radii > LANDING_FENCE_MISS_BUDGET {
+    if in_radii && radii.is_finite() && radii > LANDING_FENCE_MISS_BUDGET {
         radii
     } else {
         LANDING_FENCE_MISS_BUDGET
@@ -274,9 +276,14 @@ mod tests {
         assert!(b1 > 50.0 && b1 < 70.0, "{b1}");
         assert!(b2 > 300.0 && b2 < 420.0, "{b2}");
         assert_eq!(miss_budget(5.0, true), LANDING_FENCE_MISS_BUDGET);
-        assert_eq!(miss_budget(f64::NAN, true), LANDING_FENCE_MISS_BUDGET);
-        // A correction over the metres but within the radii is fenced with the larger budget.
-        let (perf, max_bank, lag) = (p2, 0.6, 1.0);
+        for r in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -200.0] {
+            assert_eq!(miss_budget(r, true), LANDING_FENCE_MISS_BUDGET, "{r}");
+        }
+        // A correction over the metres but within the radii is fenced with the larger budget
+        // (Parafoil 2's bank limit and lag).
+        let c2 = crate::scenario::canopy::Preset::Parafoil2.canopy();
+        let max_bank = c2.performance_with_fraction(1.225, 1.0).max_bank;
+        let (perf, lag) = (p2, c2.bank_time_constant);
         let off = deg_to_rad(120.0);
         let h = sink(&perf, 0.0) * 0.8 * fence_window(&perf, lag);
         let small = fenced_bank(0.0, off, h, &perf, max_bank, lag, LANDING_FENCE_MISS_BUDGET);

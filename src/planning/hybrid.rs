@@ -17,7 +17,8 @@
 //! is at most 1 + [`STRETCHED_DUBINS_MARGIN`] times τ_min, the least-altitude Dubins path with
 //! its τ stretched onto τ_f ([`PlanKind::StretchedDubins`]).
 //!
-//! When both methods fail the caller keeps its last good reference (the guidance does that).
+//! When every method tried fails the caller keeps its last good reference (the guidance does
+//! that).
 //! Thresholds are [`crate::guidance::variant::PaperSettings`] fields with the paper's defaults.
 
 use serde::{Deserialize, Serialize};
@@ -68,7 +69,7 @@ pub const SHORT_DUBINS_MARGIN_LATERAL: f64 = 0.05;
 /// 1 + m: the along-track control (eq. 104) adds brake to make it good, and what it cannot
 /// lands the canopy long, into the wind. Chosen on seed 3 of the experiment among 0.15, 0.3,
 /// 0.5 and 1 (P2 lat+lon 12.27 m without → 12.07 / 11.70 / 11.69 / 11.73 m, lateral-only
-/// 20.48 → 19.93 / 19.85 / 19.98 / 20.13 m; p1-wind and p1-all within 0.01 m).
+/// 20.48 → 19.93 / 19.84 / 19.98 / 20.13 m; p1-wind and p1-all within 0.01 m).
 pub const STRETCHED_DUBINS_MARGIN: f64 = 0.3;
 
 /// The short Dubins window for [`Planner::short_dubins`]: [`SHORT_DUBINS_MARGIN`] with brake
@@ -198,7 +199,8 @@ enum MethodFailure {
     ModifiedDubins(crate::planning::modified_dubins::ModifiedDubinsError),
     /// τ_min is not a positive finite altitude: no path to compress.
     ShortDubins,
-    /// No least-altitude path to stretch: τ_f over (1 + m) τ_min, or τ_min not positive.
+    /// τ_f / τ_min is not a positive finite scale: no least-altitude path to stretch (a τ_f
+    /// over (1 + m) τ_min never gets this far: the method is then not in the order).
     StretchedDubins,
 }
 
@@ -210,10 +212,7 @@ impl core::fmt::Display for MethodFailure {
             MethodFailure::ModifiedDubins(e) => write!(f, "{e:?}"),
             MethodFailure::ShortDubins => write!(f, "no least-altitude Dubins path to compress"),
             MethodFailure::StretchedDubins => {
-                write!(
-                    f,
-                    "too much altitude to stretch the least-altitude Dubins path"
-                )
+                write!(f, "no least-altitude Dubins path to stretch")
             }
         }
     }

@@ -326,8 +326,8 @@ export interface NavigationInput {
  */
 export interface PlanOutput {
     /**
-     * `energy-management`, `minimum-control-energy`, `modified-dubins`, `homing` or
-     * `short-dubins`.
+     * `energy-management`, `minimum-control-energy`, `modified-dubins`, `homing`,
+     * `short-dubins` or `stretched-dubins`.
      */
     kind: PlanKind;
     /**

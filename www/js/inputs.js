@@ -57,8 +57,8 @@ export const ADDITION_FIELDS = [
   { key: 'short_dubins_approach', label: 'Just out of reach (η down to −0.2 with brake, −0.05 without): fly the Dubins path onto the final heading and land short, not home', type: 'checkbox' },
   { key: 'late_plan_hold', label: 'Below half a turn\'s height, keep the plan rather than home across the wind', type: 'checkbox' },
   { key: 'landing_flare', label: 'Flare: full brake a few seconds above the ground, timed to end on the target (with brake only)', type: 'checkbox' },
-  { key: 'landing_fence_radius_budget', label: 'With brake, let the landing heading fence cost up to 3 turn radii (at least 25 m) to keep the landing within 80° of the wind', type: 'checkbox' },
   { key: 'stretched_dubins_fallback', label: 'A little high where no modified Dubins radius or minimum-control-energy path exists: fly the Dubins path stretched onto the height left, not the stale plan', type: 'checkbox' },
+  { key: 'landing_fence_radius_budget', label: 'With brake, let the landing heading fence cost up to 3 turn radii (at least 25 m) to keep the landing within 80° of the wind', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

@@ -12,7 +12,7 @@ const PHASE_COLORS = {
   'modified-dubins': '#1e9e50',
   homing: '#8e44ad',
   'short-dubins': '#b7950b',
-  'stretched-dubins': '#17a2b8',
+  'stretched-dubins': '#a0522d',
 };
 const FALLBACK = ['#c0392b', '#16a085', '#7f8c8d', '#b7950b', '#2c3e50', '#e84393'];
 
@@ -34,7 +34,7 @@ export function phaseColor(name, index = 0) {
 /**
  * Dash pattern of a phase: the flown path's phases are told apart by dash as well as colour
  * (energy management solid, minimum control energy long dashes, modified Dubins dots, homing
- * dash-dot, short Dubins dot-dash-dash, stretched Dubins dash-dot-dot), and the legend shows
+ * dash-dot, short Dubins dot-dash-dash, stretched Dubins dot-dot-gap), and the legend shows
  * both.
  */
 const PHASE_DASHES = {
@@ -43,7 +43,7 @@ const PHASE_DASHES = {
   'modified-dubins': [2, 4],
   homing: [12, 4, 2, 4],
   'short-dubins': [2, 4, 8, 4],
-  'stretched-dubins': [8, 3, 2, 3, 2, 3],
+  'stretched-dubins': [1, 2, 1, 7],
 };
 const FALLBACK_DASHES = [[6, 3], [1, 3], [9, 3, 1, 3, 1, 3], [4, 6]];
 

@@ -39,7 +39,11 @@ impl PaperGuidance {
     /// their angle to the required heading instead, nearest first. When none does at the
     /// planning limit (80 % of ψ̇max), the same is tried at the full turn rate: near the target
     /// the planning limit's wider circles can put it out of reach while the canopy can still
-    /// turn onto it, and homing then overflies it. Returns the start in the adopted frame.
+    /// turn onto it, and homing then overflies it. A candidate whose plan is the stretched
+    /// Dubins fallback ([`crate::guidance::variant::Additions::stretched_dubins_fallback`]) is
+    /// adopted like any other plan that is not homing: with the nearest-heading order that keeps
+    /// the heading nearest the wind rather than passing to one further off that another method
+    /// plans. Returns the start in the adopted frame.
     pub(super) fn relax_final_heading(
         &mut self,
         nav: &Navigation,

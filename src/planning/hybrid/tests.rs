@@ -217,6 +217,7 @@ fn stretched_dubins_flies_the_least_altitude_path_stretched_where_nothing_else_p
 /// Where the paper's methods plan, the switch changes nothing, bit for bit.
 #[test]
 fn stretched_dubins_leaves_plannable_starts_alone() {
+    let mut compared = 0;
     for (start, tau_f) in starts(29, 300.0, (0.0, 2.0), 60) {
         let mut on = planner(true, true);
         on.stretched_dubins = Some(STRETCHED_DUBINS_MARGIN);
@@ -226,8 +227,10 @@ fn stretched_dubins_leaves_plannable_starts_alone() {
         if planned_off {
             assert!(planned_on);
             assert_eq!(a, b);
+            compared += 1;
         }
     }
+    assert!(compared >= 50, "{compared}");
 }
 
 /// The short and stretched plans: from `start` to the target on the final heading over `tau_f`,
