@@ -476,13 +476,9 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     if let crate::guidance::variant::Law::Paper(settings) =
         prepared.scenario.guidance_law(prepared.scenario.guidance)
     {
-        planner.short_dubins = settings.additions.short_dubins_approach.then(|| {
-            crate::planning::hybrid::short_dubins_window(prepared.scenario.longitudinal_control)
-        });
-        planner.stretched_dubins = settings
+        settings
             .additions
-            .stretched_dubins_fallback
-            .then_some(crate::planning::hybrid::STRETCHED_DUBINS_MARGIN);
+            .set_planner_kinds(&mut planner, prepared.scenario.longitudinal_control);
     }
     // With a flare the plan ends at its height, short of the target by its float (as the
     // guidance plans, `guidance/paper/flare.rs`).

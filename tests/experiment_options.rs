@@ -485,14 +485,9 @@ fn landing_flare_lands_softer_at_a_bounded_cost() {
     // touchdown 4.30 → 2.88 m/s, over the ground 5.04 → 4.92 m/s, mean miss 2.91 → 3.23 m;
     // p2-all 8.19 → 5.71 m/s, 13.52 → 13.19 m/s, 8.79 → 12.38 m (the whole cells: README,
     // "Issue 19", where the cost is reported).
-    let winds = common::sounding_profiles();
     for case in ["p1-all", "p2-all"] {
         let stats = |on: bool| {
-            let mut c = seed_1_cell(&winds, case, true, "landing_flare", on);
-            c.step(200);
-            let landed: Vec<RunResult> =
-                c.results().iter().filter(|r| !r.failed).cloned().collect();
-            assert_eq!(landed.len(), 200);
+            let landed = seed_1_landed(case, &[("landing_flare", on)], 200).1;
             let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(f).sum::<f64>() / 200.0;
             (
                 mean(&|r| r.miss_m),
@@ -509,24 +504,29 @@ fn landing_flare_lands_softer_at_a_bounded_cost() {
     }
 }
 
+/// The first `runs` drops of the seed-1 lat+lon cell `case` ([`seed_1_cell_with`]'s switches
+/// `set`), all landed, and the campaign that flew them (for replays).
+fn seed_1_landed(
+    case: &str,
+    set: &[(&str, bool)],
+    runs: usize,
+) -> (parafoil_planner::montecarlo::Campaign, Vec<RunResult>) {
+    let winds = common::sounding_profiles();
+    let mut c = seed_1_cell_with(&winds, case, true, set);
+    c.step(runs);
+    let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
+    assert_eq!(landed.len(), runs);
+    (c, landed)
+}
+
 /// The first 200 drops of the seed-1 P2 lat+lon cell with `switch` set to `on` (all landed).
 fn p2_first_200(switch: &str, on: bool) -> Vec<RunResult> {
-    let winds = common::sounding_profiles();
-    let mut c = seed_1_cell(&winds, "p2-all", true, switch, on);
-    c.step(200);
-    let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
-    assert_eq!(landed.len(), 200);
-    landed
+    seed_1_landed("p2-all", &[(switch, on)], 200).1
 }
 
 /// The whole seed-1 P2 lat+lon cell (1,000 drops, all landed) with the switches `set`.
 fn p2_whole_cell(set: &[(&str, bool)]) -> (parafoil_planner::montecarlo::Campaign, Vec<RunResult>) {
-    let winds = common::sounding_profiles();
-    let mut c = seed_1_cell_with(&winds, "p2-all", true, set);
-    c.step(1000);
-    let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
-    assert_eq!(landed.len(), 1000);
-    (c, landed)
+    seed_1_landed("p2-all", set, 1000)
 }
 
 fn mean_miss(landed: &[RunResult]) -> f64 {

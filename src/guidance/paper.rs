@@ -47,7 +47,7 @@ use crate::guidance::{Command, GuidanceLaw, GuidanceStatus, Navigation, Phase};
 use crate::model::aero::Aerodynamics;
 use crate::model::canopy::{Canopy, Performance};
 use crate::planning::dubins::Config;
-use crate::planning::hybrid::{short_dubins_window, Plan, PlanKind, Planner, Thresholds};
+use crate::planning::hybrid::{Plan, PlanKind, Planner, Thresholds};
 use crate::wind::drift::DriftTable;
 use crate::wind::profile::WindProfile;
 
@@ -181,13 +181,8 @@ impl PaperGuidance {
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
         let mut planner = Planner::new(perf, thresholds, samples);
         planner.short_middle_ccc = additions.short_middle_ccc;
-        planner.short_dubins = additions
-            .short_dubins_approach
-            .then(|| short_dubins_window(config.longitudinal_control));
+        additions.set_planner_kinds(&mut planner, config.longitudinal_control);
         planner.stay_near_target = additions.stay_near_min_energy;
-        planner.stretched_dubins = additions
-            .stretched_dubins_fallback
-            .then_some(crate::planning::hybrid::STRETCHED_DUBINS_MARGIN);
         if !additions.eta_at_planning_rate {
             planner.margin_tau_360 = Some(full.tau_360());
         }

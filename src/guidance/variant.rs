@@ -15,6 +15,7 @@
 //! - Reference indexing by τ = height lost (Sec. II.B); the target configuration at τ_f.
 
 use crate::error::{check_range, Error, Result};
+use crate::planning::hybrid::{short_dubins_window, Planner, STRETCHED_DUBINS_MARGIN};
 
 /// One switch per departure of `adaptive` from the published algorithm (README, "Departures
 /// from the paper"). `false` everywhere is the paper ([`Additions::PAPER`]).
@@ -173,6 +174,19 @@ pub const LATE_PLAN_HOLD_TURNS: f64 = 0.5;
 pub const WIND_ERROR_GATE_SIGMAS: f64 = 2.0;
 
 impl Additions {
+    /// Sets `planner`'s plan kinds beyond the paper's as these additions say: the short Dubins
+    /// plan just out of reach ([`Additions::short_dubins_approach`], its window by
+    /// `longitudinal_control`) and the stretched one where nothing else plans
+    /// ([`Additions::stretched_dubins_fallback`]). The guidance and `plan()` both call it.
+    pub fn set_planner_kinds(&self, planner: &mut Planner, longitudinal_control: bool) {
+        planner.short_dubins = self
+            .short_dubins_approach
+            .then(|| short_dubins_window(longitudinal_control));
+        planner.stretched_dubins = self
+            .stretched_dubins_fallback
+            .then_some(STRETCHED_DUBINS_MARGIN);
+    }
+
     /// The published algorithm: every addition off.
     pub const PAPER: Additions = Additions {
         wind_error_estimate: false,

@@ -457,30 +457,28 @@ impl Planner {
         let stretch = self
             .stretched_dubins
             .is_some_and(|m| eta >= 0.0 && tau_f <= (1.0 + m) * margin.tau_min);
+        // `kind` is the η-preferred one, never the stretched fallback itself.
         let order: &[PlanKind] = match kind {
-            PlanKind::Homing => &[PlanKind::Homing],
+            PlanKind::Homing | PlanKind::StretchedDubins => &[PlanKind::Homing],
             PlanKind::ShortDubins => &[PlanKind::ShortDubins, PlanKind::Homing],
             PlanKind::EnergyManagement => {
                 &[PlanKind::EnergyManagement, PlanKind::MinimumControlEnergy]
             }
-            PlanKind::MinimumControlEnergy if stretch => &[
+            PlanKind::MinimumControlEnergy => &[
                 PlanKind::MinimumControlEnergy,
                 PlanKind::ModifiedDubins,
                 PlanKind::StretchedDubins,
             ],
-            PlanKind::MinimumControlEnergy => {
-                &[PlanKind::MinimumControlEnergy, PlanKind::ModifiedDubins]
-            }
-            PlanKind::ModifiedDubins if stretch => &[
+            PlanKind::ModifiedDubins => &[
                 PlanKind::ModifiedDubins,
                 PlanKind::MinimumControlEnergy,
                 PlanKind::StretchedDubins,
             ],
-            PlanKind::ModifiedDubins => &[PlanKind::ModifiedDubins, PlanKind::MinimumControlEnergy],
-            // Only ever the last fallback of the two above.
-            PlanKind::StretchedDubins => &[PlanKind::StretchedDubins],
         };
         for &method in order {
+            if method == PlanKind::StretchedDubins && !stretch {
+                continue;
+            }
             let outcome = match method {
                 PlanKind::Homing => {
                     homing_reference(
