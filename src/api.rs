@@ -476,9 +476,11 @@ pub fn plan(prepared: &Prepared) -> Result<PlanOutput> {
     if let crate::guidance::variant::Law::Paper(settings) =
         prepared.scenario.guidance_law(prepared.scenario.guidance)
     {
-        settings
-            .additions
-            .set_planner_kinds(&mut planner, prepared.scenario.longitudinal_control);
+        settings.additions.set_planner_kinds(
+            &mut planner,
+            prepared.scenario.longitudinal_control,
+            prepared.canopy.bank_time_constant,
+        );
     }
     // With a flare the plan ends at its height, short of the target by its float (as the
     // guidance plans, `guidance/paper/flare.rs`).

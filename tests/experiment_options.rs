@@ -197,11 +197,12 @@ fn seed_1_cell(
 }
 
 /// [`seed_1_cell`] with several switches set. `landing_flare` (session 14),
-/// `stretched_dubins_fallback` and `landing_fence_radius_budget` (session 16), the latest
-/// switches, are off unless `set` names them: these replays pin drops of the switches before
-/// them, which the flare's plans (ending at its height, short of the target), the stretched
-/// plans and the wider fence fly otherwise; their own effects are in the tests below and the
-/// README's ablation.
+/// `stretched_dubins_fallback` and `landing_fence_radius_budget` (session 16), `turn_drift` and
+/// `lateral_final_glide` (session 17), the latest switches, are off unless `set` names them:
+/// these replays pin drops of the switches before them, which the flare's plans (ending at its
+/// height, short of the target), the stretched plans, the wider fence, the turns' drift and the
+/// final glide fly otherwise; their own effects are in the tests below and the README's
+/// ablation.
 fn seed_1_cell_with(
     winds: &[parafoil_planner::wind::profile::WindProfile],
     case: &str,
@@ -212,6 +213,8 @@ fn seed_1_cell_with(
     switches.set("landing_flare", false).unwrap();
     switches.set("stretched_dubins_fallback", false).unwrap();
     switches.set("landing_fence_radius_budget", false).unwrap();
+    switches.set("turn_drift", false).unwrap();
+    switches.set("lateral_final_glide", false).unwrap();
     for (switch, on) in set {
         switches.set(switch, *on).unwrap();
     }
@@ -511,8 +514,18 @@ fn seed_1_landed(
     set: &[(&str, bool)],
     runs: usize,
 ) -> (parafoil_planner::montecarlo::Campaign, Vec<RunResult>) {
+    seed_1_landed_in(case, true, set, runs)
+}
+
+/// [`seed_1_landed`] with lateral + longitudinal control or (`longitudinal` false) lateral only.
+fn seed_1_landed_in(
+    case: &str,
+    longitudinal: bool,
+    set: &[(&str, bool)],
+    runs: usize,
+) -> (parafoil_planner::montecarlo::Campaign, Vec<RunResult>) {
     let winds = common::sounding_profiles();
-    let mut c = seed_1_cell_with(&winds, case, true, set);
+    let mut c = seed_1_cell_with(&winds, case, longitudinal, set);
     c.step(runs);
     let landed: Vec<RunResult> = c.results().iter().filter(|r| !r.failed).cloned().collect();
     assert_eq!(landed.len(), runs);
@@ -589,4 +602,99 @@ fn landing_fence_radius_budget_keeps_p2_landings_within_90_degrees_of_the_wind()
     assert!(n_on < n_off, "{n_on} vs {n_off}");
     // A cost bound, not the effect: the drops it turns land further off.
     assert!(m_on < 1.1 * m_off, "{m_on} vs {m_off}");
+}
+
+/// The switches of `adaptive` that [`seed_1_cell_with`] turns off by default, on, with `extra`.
+fn as_adaptive<'a>(extra: &[(&'a str, bool)]) -> Vec<(&'a str, bool)> {
+    let mut set = vec![
+        ("landing_flare", true),
+        ("stretched_dubins_fallback", true),
+        ("landing_fence_radius_budget", true),
+    ];
+    set.extend_from_slice(extra);
+    set
+}
+
+/// Mean signed along-track landing position of `landed` (> 0: beyond the target along the
+/// required final heading, into the surface wind of each drop's sounding), m.
+fn mean_along(c: &parafoil_planner::montecarlo::Campaign, landed: &[RunResult]) -> f64 {
+    let along = |r: &RunResult| {
+        let from = c.winds()[r.wind_index].wind_from_at(0.0).0;
+        let u = parafoil_planner::frames::heading_unit(parafoil_planner::frames::heading_from_deg(
+            from,
+        ));
+        r.north_m * u.x + r.east_m * u.y
+    };
+    landed.iter().map(along).sum::<f64>() / landed.len() as f64
+}
+
+#[test]
+fn turn_drift_takes_out_the_landing_upwind_after_turns() {
+    // P1, navigation errors, lateral control only, the whole seed-1 cell (1,000 drops), the
+    // other switches as in `adaptive` but the final glide: eq. 30 books the straight glide's
+    // time to go, a banked canopy sinks faster and drifts less, and without brake nothing
+    // makes that good: the canopy lands beyond the target, into the wind. Measured: mean
+    // along-track landing +0.93 → +0.30 m, mean miss 2.19 → 1.92 m (README, "Issue 19",
+    // `turn_drift`).
+    let cell = |on: bool| {
+        seed_1_landed_in(
+            "p1-navigation",
+            false,
+            &as_adaptive(&[("turn_drift", on)]),
+            1000,
+        )
+    };
+    let ((c_on, on), (c_off, off)) = (cell(true), cell(false));
+    let (a_on, a_off) = (mean_along(&c_on, &on), mean_along(&c_off, &off));
+    let (m_on, m_off) = (mean_miss(&on), mean_miss(&off));
+    println!("p1-navigation lateral-only turn_drift: along {a_off:+.2} → {a_on:+.2} m, miss {m_off:.2} → {m_on:.2} m");
+    assert!(a_off > 0.5, "{a_off}");
+    assert!(a_on.abs() < 0.5 * a_off, "{a_on} vs {a_off}");
+    assert!(m_on < m_off, "{m_on} vs {m_off}");
+}
+
+#[test]
+fn lateral_final_glide_lands_wings_level_and_softer() {
+    // P1, navigation errors, lateral control only, the whole seed-1 cell (1,000 drops), the
+    // other switches as in `adaptive`: every plan ends in its turn onto the final heading, so
+    // the canopy touches down banked, faster and sinking faster; the final glide ends the plans
+    // one and a half bank time constants up and flies the rest wings level. Measured: sink at
+    // touchdown 4.15 → 4.02 m/s, speed over the ground 4.89 → 4.86 m/s, mean miss 1.92 →
+    // 1.95 m, mean |bank| at touchdown of the first 50 drops 11.3° → 1.4° (README, "Issue 19",
+    // `lateral_final_glide`).
+    let stats = |on: bool| {
+        let set = as_adaptive(&[("turn_drift", true), ("lateral_final_glide", on)]);
+        let (c, landed) = seed_1_landed_in("p1-navigation", false, &set, 1000);
+        let mean = |f: &dyn Fn(&RunResult) -> f64| landed.iter().map(f).sum::<f64>() / 1000.0;
+        let means = (
+            mean(&|r| r.miss_m),
+            mean(&|r| r.touchdown_vertical_mps),
+            mean(&|r| r.touchdown_horizontal_mps),
+        );
+        (c, means)
+    };
+    let ((c_on, on), (c_off, off)) = (stats(true), stats(false));
+    // Wings level at touchdown: the mean |bank| of the first 50 drops as they touch down.
+    let bank_at_touchdown = |c: &parafoil_planner::montecarlo::Campaign| {
+        let mut record = FlightRecord::new();
+        let sum: f64 = (0..50)
+            .map(|run| {
+                c.replay(run, &mut record).unwrap();
+                record.bank.last().unwrap().to_degrees().abs()
+            })
+            .sum();
+        sum / 50.0
+    };
+    let (bank_on, bank_off) = (bank_at_touchdown(&c_on), bank_at_touchdown(&c_off));
+    println!(
+        "p1-navigation lateral-only lateral_final_glide: on {on:?}, off {off:?}, |bank| at touchdown {bank_off:.2}° → {bank_on:.2}°"
+    );
+    assert!(on.1 < off.1 - 0.05, "{on:?} vs {off:?}");
+    assert!(on.2 < off.2, "{on:?} vs {off:?}");
+    assert!(
+        bank_on < 2.0 && bank_on < 0.25 * bank_off,
+        "{bank_on}° vs {bank_off}°"
+    );
+    // A cost bound, not the effect: the glide's last seconds have no along-track control.
+    assert!(on.0 < 1.1 * off.0, "{on:?} vs {off:?}");
 }

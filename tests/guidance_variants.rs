@@ -77,9 +77,9 @@ fn all_switches_on_is_adaptive_and_all_off_is_paper() {
 #[test]
 fn every_switch_changes_the_flight_it_applies_to() {
     // Each switch, toggled alone from adaptive, changes the flight (in the lateral-only mode for
-    // the switch that only acts there).
+    // the switches that only act there).
     for name in Additions::NAMES {
-        let lateral_only = name == "periodic_replanning";
+        let lateral_only = matches!(name, "periodic_replanning" | "lateral_final_glide");
         let base = fly(&scenario("adaptive", "", lateral_only));
         let off = fly(&scenario(
             "adaptive",

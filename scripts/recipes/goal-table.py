@@ -8,6 +8,9 @@ ablation NAME=REPORT…  one column per report: mean / max of 100 (median) / sha
                        heading (%) / landings > 90° off, of its `adaptive` cells.
 heading REPORT         the `adaptive` lat+lon landings more than 90° off: case, run, miss,
                        heading error, touchdown speed over the ground.
+paired OFF ON          per cell, the mean miss of report OFF → report ON and the paired t of
+                       the change (the same drops: the same seed and cells), the signed
+                       along-track mean and the touchdown speeds.
 
 Only the standard library: the reports are the experiment's own JSON.
 """
@@ -97,9 +100,31 @@ def heading(path):
                       f"{r['heading_error_deg']:.0f}° off, {r['touchdown_horizontal_mps']:.1f} m/s")
 
 
+def paired(off_path, on_path):
+    off, on = cells(off_path), cells(on_path)
+    for key, c in on.items():
+        a = {r["run"]: r for r in off[key]["landings"] if not r["failed"]}
+        b = {r["run"]: r for r in c["landings"] if not r["failed"]}
+        runs = sorted(set(a) & set(b))
+        d = [b[r]["miss_m"] - a[r]["miss_m"] for r in runs]
+        n = len(d)
+        mean_d = sum(d) / n
+        sd = (sum((x - mean_d) ** 2 for x in d) / (n - 1)) ** 0.5
+        t = mean_d / (sd / n ** 0.5) if sd > 0 else 0.0
+        so, sn = off[key]["statistics"], c["statistics"]
+        print(f"{key[0]} {mode_name(key[1])}: {so['miss_m']['mean']:.2f} → "
+              f"{sn['miss_m']['mean']:.2f} m (t {t:+.1f}, {sum(1 for x in d if x != 0)} changed), "
+              f"along {so['along_track']['mean_m']:+.2f} → {sn['along_track']['mean_m']:+.2f} m, "
+              f"max/100 {so['max_of_100']['median_m']:.1f} → {sn['max_of_100']['median_m']:.1f}, "
+              f"td {so['touchdown_horizontal_mps']['mean']:.2f}/{so['touchdown_vertical_mps']['mean']:.2f}"
+              f" → {sn['touchdown_horizontal_mps']['mean']:.2f}/{sn['touchdown_vertical_mps']['mean']:.2f},"
+              f" >90° {n_over_90(off[key])} → {n_over_90(c)}")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 3 or sys.argv[1] not in ("goal", "ablation", "heading"):
+    if len(sys.argv) < 3 or sys.argv[1] not in ("goal", "ablation", "heading", "paired"):
         sys.exit(__doc__)
-    {"goal": lambda a: goal(a[0]), "ablation": ablation, "heading": lambda a: heading(a[0])}[
+    {"goal": lambda a: goal(a[0]), "ablation": ablation, "heading": lambda a: heading(a[0]),
+     "paired": lambda a: paired(a[0], a[1])}[
         sys.argv[1]
     ](sys.argv[2:])

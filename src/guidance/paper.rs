@@ -54,6 +54,7 @@ use crate::wind::profile::WindProfile;
 mod flare;
 mod performance;
 mod relaxation;
+mod turn_drift;
 
 /// Below this height no new plan is made: the canopy flies out the last reference.
 const MIN_REPLAN_HEIGHT: f64 = 5.0;
@@ -109,6 +110,11 @@ pub struct PaperGuidance {
     planner: Planner,
     plan: Plan,
     scratch: Plan,
+    /// R(τ) at each sample of the plan's reference ([`Additions::turn_drift`],
+    /// `paper/turn_drift.rs`); empty without it.
+    turn_drift: Vec<DVec2>,
+    /// The scratch plan's R(τ).
+    scratch_turn_drift: Vec<DVec2>,
     has_plan: bool,
     last_plan_time: f64,
     plan_count: usize,
@@ -181,7 +187,11 @@ impl PaperGuidance {
         let full = canopy.performance_with_fraction(config.wind.density(0.0), 1.0);
         let mut planner = Planner::new(perf, thresholds, samples);
         planner.short_middle_ccc = additions.short_middle_ccc;
-        additions.set_planner_kinds(&mut planner, config.longitudinal_control);
+        additions.set_planner_kinds(
+            &mut planner,
+            config.longitudinal_control,
+            canopy.bank_time_constant,
+        );
         planner.stay_near_target = additions.stay_near_min_energy;
         if !additions.eta_at_planning_rate {
             planner.margin_tau_360 = Some(full.tau_360());
@@ -228,6 +238,8 @@ impl PaperGuidance {
             planner,
             plan: Plan::with_capacity(samples),
             scratch: Plan::with_capacity(samples),
+            turn_drift: Vec::with_capacity(samples + 66),
+            scratch_turn_drift: Vec::with_capacity(samples + 66),
             has_plan: false,
             last_plan_time: f64::NEG_INFINITY,
             plan_count: 0,
@@ -402,10 +414,14 @@ impl PaperGuidance {
         }
         self.plan_attempts += 1;
         self.last_plan_time = nav.time;
-        let adopt =
-            self.planner.try_plan(start, h, tau_f, &mut self.scratch) && !self.holds_late_plan(h);
+        let mut adopt = self.planner.try_plan(start, h, tau_f, &mut self.scratch);
+        if adopt && self.additions.turn_drift {
+            self.settle_turn_drift(start, h, tau_f);
+        }
+        adopt &= !self.holds_late_plan(h);
         if adopt {
             core::mem::swap(&mut self.plan, &mut self.scratch);
+            core::mem::swap(&mut self.turn_drift, &mut self.scratch_turn_drift);
             self.has_plan = true;
             self.plan_count += 1;
             self.mark_flare();

@@ -15,6 +15,7 @@
 //! - Reference indexing by τ = height lost (Sec. II.B); the target configuration at τ_f.
 
 use crate::error::{check_range, Error, Result};
+use crate::planning::final_glide::FINAL_GLIDE_TIME_CONSTANTS;
 use crate::planning::hybrid::{short_dubins_window, Planner, STRETCHED_DUBINS_MARGIN};
 
 /// One switch per departure of `adaptive` from the published algorithm (README, "Departures
@@ -141,6 +142,20 @@ pub struct Additions {
     /// planning limit, instead of the fixed metres alone: a large canopy turns slowly, so the
     /// fence's window is long and the same correction costs more metres (V δ t / 2).
     pub landing_fence_radius_budget: bool,
+    /// With lateral control only: every plan but homing ends
+    /// [`crate::planning::final_glide::FINAL_GLIDE_TIME_CONSTANTS`] (1.5) bank time constants of
+    /// straight glide above the ground, short of the target by that glide, and the reference
+    /// runs wings level along the final heading from there ([`crate::planning::final_glide`]);
+    /// replans stop at its height. Else every plan ends in its turn onto the final heading at
+    /// the target (Sec. III.B), so the canopy touches down banked. With brake the flare
+    /// ([`Additions::landing_flare`]) ends the plans in its own straight float.
+    pub lateral_final_glide: bool,
+    /// Add the drift the plan's turns take off eq. 30's to the wind-fixed position, over the
+    /// reference still ahead ([`crate::guidance::paper`]'s `turn_drift.rs`: a banked canopy
+    /// sinks faster, so it spends less time, and drifts less, over the same height). Else eq.
+    /// 30 alone, whose straight-glide time to go makes the canopy land upwind of the target
+    /// after its turns, by metres in a strong wind.
+    pub turn_drift: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -177,14 +192,23 @@ impl Additions {
     /// Sets `planner`'s plan kinds beyond the paper's as these additions say: the short Dubins
     /// plan just out of reach ([`Additions::short_dubins_approach`], its window by
     /// `longitudinal_control`) and the stretched one where nothing else plans
-    /// ([`Additions::stretched_dubins_fallback`]). The guidance and `plan()` both call it.
-    pub fn set_planner_kinds(&self, planner: &mut Planner, longitudinal_control: bool) {
+    /// ([`Additions::stretched_dubins_fallback`]), and with lateral control only the final
+    /// glide ([`Additions::lateral_final_glide`], its time from the canopy's
+    /// `bank_time_constant`, s). The guidance and `plan()` both call it.
+    pub fn set_planner_kinds(
+        &self,
+        planner: &mut Planner,
+        longitudinal_control: bool,
+        bank_time_constant: f64,
+    ) {
         planner.short_dubins = self
             .short_dubins_approach
             .then(|| short_dubins_window(longitudinal_control));
         planner.stretched_dubins = self
             .stretched_dubins_fallback
             .then_some(STRETCHED_DUBINS_MARGIN);
+        planner.final_glide_s = (self.lateral_final_glide && !longitudinal_control)
+            .then_some(FINAL_GLIDE_TIME_CONSTANTS * bank_time_constant);
     }
 
     /// The published algorithm: every addition off.
@@ -212,6 +236,8 @@ impl Additions {
         landing_flare: false,
         stretched_dubins_fallback: false,
         landing_fence_radius_budget: false,
+        lateral_final_glide: false,
+        turn_drift: false,
     };
 
     /// Ours: every addition on.
@@ -239,10 +265,12 @@ impl Additions {
         landing_flare: true,
         stretched_dubins_fallback: true,
         landing_fence_radius_budget: true,
+        lateral_final_glide: true,
+        turn_drift: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 23] = [
+    pub const NAMES: [&'static str; 25] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -266,6 +294,8 @@ impl Additions {
         "landing_flare",
         "stretched_dubins_fallback",
         "landing_fence_radius_budget",
+        "lateral_final_glide",
+        "turn_drift",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -294,6 +324,8 @@ impl Additions {
             "landing_flare" => &mut self.landing_flare,
             "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
             "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
+            "lateral_final_glide" => &mut self.lateral_final_glide,
+            "turn_drift" => &mut self.turn_drift,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

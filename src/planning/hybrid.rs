@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 use crate::model::canopy::Performance;
 use crate::planning::dubins::{self, Config};
 use crate::planning::energy_management;
+use crate::planning::final_glide::FinalGlide;
 use crate::planning::min_energy::{Coefficients, MinEnergyProblem, MinEnergySolver, Preference};
 use crate::planning::modified_dubins;
 use crate::planning::reference::{Reference, ReferencePoint};
@@ -175,7 +176,8 @@ impl Plan {
             tau_360: 0.0,
             word: None,
             reachable: false,
-            reference: Reference::with_capacity(samples + 64),
+            // Room for the final glide's two samples besides what the planners push.
+            reference: Reference::with_capacity(samples + 66),
             flare: None,
         }
     }
@@ -248,6 +250,12 @@ pub struct Planner {
     /// (the guidance's m is [`STRETCHED_DUBINS_MARGIN`]). Default `None` (the paper keeps the
     /// last good trajectory, Sec. IV).
     pub stretched_dubins: Option<f64>,
+    /// `Some(t)`: every plan but homing ends in `t` seconds of straight glide along the final
+    /// heading ([`FinalGlide`]; the guidance's t is
+    /// [`crate::planning::final_glide::FINAL_GLIDE_TIME_CONSTANTS`] bank time constants), and
+    /// η, τ_min and the word are the path's to the glide's start. Default `None` (the paper's
+    /// plans end in their last turn at the target).
+    pub final_glide_s: Option<f64>,
     warm_start: Option<Coefficients>,
     solver: MinEnergySolver,
 }
@@ -265,6 +273,7 @@ impl Planner {
             margin_tau_360: None,
             short_dubins: None,
             stretched_dubins: None,
+            final_glide_s: None,
             warm_start: None,
             solver: {
                 let mut solver = MinEnergySolver::new(performance);
@@ -283,8 +292,20 @@ impl Planner {
         self.warm_start = None;
     }
 
-    /// The altitude margin of `start` with `tau_f` to lose (Sec. III.C).
+    /// The final glide every plan ends in, when [`Planner::final_glide_s`] asks for one and
+    /// `tau_f` leaves room for it: the glide and the start and τ_f of the path to its start.
+    fn final_glide(&self, start: Config, tau_f: f64) -> Option<(FinalGlide, Config, f64)> {
+        let glide = FinalGlide::of(&self.performance, self.final_glide_s?)?;
+        let (start, tau_f) = glide.path_start(start, tau_f)?;
+        Some((glide, start, tau_f))
+    }
+
+    /// The altitude margin of `start` with `tau_f` to lose (Sec. III.C); with
+    /// [`Planner::final_glide_s`], that of the path to the final glide's start.
     pub fn margin(&self, start: Config, tau_f: f64) -> crate::Result<dubins::Margin> {
+        let (start, tau_f) = self
+            .final_glide(start, tau_f)
+            .map_or((start, tau_f), |(_, s, t)| (s, t));
         let mut margin = dubins::altitude_margin_for(&self.performance, start, tau_f)?;
         if let Some(t360) = self.margin_tau_360 {
             margin.eta = dubins::altitude_margin(tau_f, margin.tau_min, t360);
@@ -439,9 +460,13 @@ impl Planner {
         failed: &mut dyn FnMut(PlanKind, &MethodFailure),
     ) -> bool {
         let eta = margin.eta;
+        // With a final glide the methods that end on the target plan the path to the glide's
+        // start (`margin`, and so η, is already that path's).
+        let glide = self.final_glide(start, tau_f);
+        let (path_start, path_tau) = glide.map_or((start, tau_f), |(_, s, t)| (s, t));
         let short = self
             .short_dubins
-            .is_some_and(|m| eta < 0.0 && eta >= -m && tau_f >= (1.0 - m) * margin.tau_min);
+            .is_some_and(|m| eta < 0.0 && eta >= -m && path_tau >= (1.0 - m) * margin.tau_min);
         let kind = if short {
             PlanKind::ShortDubins
         } else if eta.is_nan() || eta < 0.0 {
@@ -456,7 +481,7 @@ impl Planner {
         // The stretched path is a fallback only where its τ_f is within the margin of τ_min.
         let stretch = self
             .stretched_dubins
-            .is_some_and(|m| eta >= 0.0 && tau_f <= (1.0 + m) * margin.tau_min);
+            .is_some_and(|m| eta >= 0.0 && path_tau <= (1.0 + m) * margin.tau_min);
         // `kind` is the η-preferred one, never the stretched fallback itself.
         let order: &[PlanKind] = match kind {
             PlanKind::Homing | PlanKind::StretchedDubins => &[PlanKind::Homing],
@@ -479,12 +504,21 @@ impl Planner {
             if method == PlanKind::StretchedDubins && !stretch {
                 continue;
             }
+            // Homing goes straight at the target, and energy management's loiter ends where
+            // the next plan takes over, not at the target: neither ends in the glide.
+            let glides =
+                glide.is_some() && !matches!(method, PlanKind::Homing | PlanKind::EnergyManagement);
+            let (path_start, path_tau) = if glides {
+                (path_start, path_tau)
+            } else {
+                (start, tau_f)
+            };
             let outcome = match method {
                 PlanKind::Homing => {
                     homing_reference(
                         &self.performance,
-                        start,
-                        tau_f,
+                        path_start,
+                        path_tau,
                         self.samples,
                         &mut plan.reference,
                     );
@@ -492,20 +526,22 @@ impl Planner {
                 }
                 PlanKind::EnergyManagement => energy_management::plan(
                     &self.performance,
-                    start,
-                    tau_f,
+                    path_start,
+                    path_tau,
                     self.samples,
                     &mut plan.reference,
                 )
                 .map_err(MethodFailure::EnergyManagement),
                 PlanKind::MinimumControlEnergy => {
-                    self.min_control_energy(start, tau_f, &mut plan.reference)
+                    self.min_control_energy(path_start, path_tau, &mut plan.reference)
                 }
-                PlanKind::ModifiedDubins => self.modified_dubins(start, tau_f, &mut plan.reference),
+                PlanKind::ModifiedDubins => {
+                    self.modified_dubins(path_start, path_tau, &mut plan.reference)
+                }
                 PlanKind::ShortDubins => scaled_dubins_reference(
                     &self.performance,
                     margin,
-                    tau_f,
+                    path_tau,
                     self.samples,
                     &mut plan.reference,
                 )
@@ -513,7 +549,7 @@ impl Planner {
                 PlanKind::StretchedDubins => scaled_dubins_reference(
                     &self.performance,
                     margin,
-                    tau_f,
+                    path_tau,
                     self.samples,
                     &mut plan.reference,
                 )
@@ -521,6 +557,9 @@ impl Planner {
             };
             match outcome {
                 Ok(()) => {
+                    if let Some((g, _, _)) = glide.filter(|_| glides) {
+                        g.append_to(&mut plan.reference, tau_f);
+                    }
                     plan.kind = method;
                     plan.altitude_margin = eta;
                     plan.tau_f = tau_f;

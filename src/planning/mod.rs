@@ -4,6 +4,7 @@
 pub mod carp;
 pub mod dubins;
 pub mod energy_management;
+pub mod final_glide;
 pub mod hybrid;
 pub mod min_energy;
 pub mod modified_dubins;

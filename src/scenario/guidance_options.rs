@@ -83,6 +83,12 @@ pub struct GuidanceOptions {
     /// [`Additions::landing_fence_radius_budget`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landing_fence_radius_budget: Option<bool>,
+    /// [`Additions::lateral_final_glide`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral_final_glide: Option<bool>,
+    /// [`Additions::turn_drift`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turn_drift: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -141,6 +147,8 @@ impl GuidanceOptions {
             "landing_flare" => &mut self.landing_flare,
             "stretched_dubins_fallback" => &mut self.stretched_dubins_fallback,
             "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
+            "lateral_final_glide" => &mut self.lateral_final_glide,
+            "turn_drift" => &mut self.turn_drift,
             _ => return None,
         })
     }

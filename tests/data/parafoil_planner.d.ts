@@ -1378,6 +1378,14 @@ export interface GuidanceOptions {
      * [`Additions::landing_fence_radius_budget`].
      */
     landing_fence_radius_budget?: boolean;
+    /**
+     * [`Additions::lateral_final_glide`].
+     */
+    lateral_final_glide?: boolean;
+    /**
+     * [`Additions::turn_drift`].
+     */
+    turn_drift?: boolean;
 }
 
 /**

@@ -59,6 +59,8 @@ export const ADDITION_FIELDS = [
   { key: 'landing_flare', label: 'Flare: full brake a few seconds above the ground, timed to end on the target (with brake only)', type: 'checkbox' },
   { key: 'stretched_dubins_fallback', label: 'A little high where no modified Dubins radius or minimum-control-energy path exists: fly the Dubins path stretched onto the height left, not the stale plan', type: 'checkbox' },
   { key: 'landing_fence_radius_budget', label: 'With brake, let the landing heading fence cost up to 3 turn radii (at least 25 m) to keep the landing within 80° of the wind', type: 'checkbox' },
+  { key: 'lateral_final_glide', label: 'Without brake, end every plan in 1.5 bank time constants of straight glide, so the canopy lands wings level', type: 'checkbox' },
+  { key: 'turn_drift', label: 'Book the drift the plan\'s turns take off eq. 30\'s (a banked canopy sinks faster and drifts less)', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

@@ -72,6 +72,8 @@ export const ADDITION_KEYS = [
   'landing_flare',
   'stretched_dubins_fallback',
   'landing_fence_radius_budget',
+  'lateral_final_glide',
+  'turn_drift',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

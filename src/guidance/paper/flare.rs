@@ -37,12 +37,19 @@ impl PaperGuidance {
     }
 
     /// No replan below this height, m: [`super::MIN_REPLAN_HEIGHT`], or the nominal flare
-    /// height when that is higher (the plans end there); none once the flare has started.
+    /// height or the final glide's ([`Additions::lateral_final_glide`]) when higher (the plans
+    /// end there, and one made lower would end in a turn again); none once the flare has
+    /// started.
     pub(super) fn min_replan_height(&self) -> f64 {
         if self.flaring {
             return f64::INFINITY;
         }
-        super::MIN_REPLAN_HEIGHT.max(self.flare_height())
+        let glide = self.planner.final_glide_s.and_then(|t| {
+            crate::planning::final_glide::FinalGlide::of(&self.planner.performance, t)
+        });
+        super::MIN_REPLAN_HEIGHT
+            .max(self.flare_height())
+            .max(glide.map_or(0.0, |g| g.height))
     }
 
     /// Predicts the flares again for the canopy the filter finds (the plans' airspeed and

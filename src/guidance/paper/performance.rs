@@ -96,10 +96,12 @@ impl PaperGuidance {
         h: f64,
         horizon: f64,
     ) -> (DVec2, Config) {
+        let tau = self.plan.tau_f - self.energy_height(h);
         let wind_fixed = nav.position
             + self.planned_drift_at(h)
             + self.booked_wind_error() * horizon
-            + self.flare_offset();
+            + self.flare_offset()
+            + self.turn_drift_at(tau);
         (wind_fixed, self.planning_start(nav, wind_fixed))
     }
 

@@ -142,6 +142,7 @@ impl PaperGuidance {
                 self.plan_count += 1;
                 self.frame = PlanningFrame::new(heading);
                 self.mark_flare();
+                self.mark_turn_drift();
                 return Some(relaxed);
             }
         }

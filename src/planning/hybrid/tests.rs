@@ -257,3 +257,67 @@ fn check_scaled_path(plan: &Plan, margin: &dubins::Margin, start: Config, tau_f:
     }
     scale
 }
+
+/// With a final glide every plan but homing and energy management is the plan from the start moved the glide's
+/// distance along the final heading to the target, with the glide's height less, moved back,
+/// and then the glide: wings level on the final heading to the target over its height.
+#[test]
+fn final_glide_ends_every_plan_but_homing_in_a_straight_glide_to_the_target() {
+    let mut kinds = std::collections::BTreeSet::new();
+    for (start, tau_f) in starts(31, 600.0, (-0.3, 6.0), 80) {
+        let mut on = planner(true, true);
+        on.final_glide_s = Some(3.0);
+        on.short_dubins = Some(SHORT_DUBINS_MARGIN);
+        let glide = FinalGlide::of(&on.performance, 3.0).unwrap();
+        let Some((moved, path_tau)) = glide.path_start(start, tau_f) else {
+            continue;
+        };
+        // η is the path's to the glide's start.
+        let mut off = on.clone();
+        off.final_glide_s = None;
+        assert_eq!(
+            on.margin(start, tau_f).unwrap(),
+            off.margin(moved, path_tau).unwrap()
+        );
+        let (mut with, mut path) = (Plan::with_capacity(200), Plan::with_capacity(200));
+        let planned = on.try_plan(start, tau_f, tau_f, &mut with);
+        assert_eq!(planned, off.try_plan(moved, tau_f, path_tau, &mut path));
+        if !planned {
+            continue;
+        }
+        kinds.insert(with.kind.id());
+        assert_eq!(with.kind, path.kind);
+        assert_eq!(with.tau_f, tau_f);
+        let points = &with.reference.points;
+        if matches!(with.kind, PlanKind::Homing | PlanKind::EnergyManagement) {
+            // Planned from the start itself, with all of τ_f, and no glide.
+            let mut plain = Reference::with_capacity(300);
+            if with.kind == PlanKind::Homing {
+                homing_reference(&on.performance, start, tau_f, 200, &mut plain);
+            } else {
+                energy_management::plan(&on.performance, start, tau_f, 200, &mut plain).unwrap();
+            }
+            assert!(with.reference.points == plain.points, "{:?}", with.kind);
+            continue;
+        }
+        let n = path.reference.points.len();
+        assert_eq!(points.len(), n + 2);
+        for (a, b) in points.iter().zip(&path.reference.points) {
+            assert_eq!((a.tau, a.y, a.psi, a.bank), (b.tau, b.y, b.psi, b.bank));
+            assert!((a.x - (b.x - glide.distance)).abs() < 1e-9);
+        }
+        let (level, end) = (points[n], points[n + 1]);
+        let path_end = path.reference.points[n - 1].tau;
+        assert!((path_end - path_tau).abs() < 1e-9 * tau_f);
+        assert_eq!(
+            (level.tau, level.curvature, level.bank),
+            (path_end, 0.0, 0.0)
+        );
+        assert_eq!((end.tau, end.curvature, end.bank), (tau_f, 0.0, 0.0));
+        assert!(libm::hypot(end.x, end.y) < 1e-6, "{end:?}");
+        assert!(crate::frames::wrap_pi(end.psi).abs() < 1e-6, "{end:?}");
+    }
+    // Energy management, minimum control energy, modified Dubins, the short plan and homing.
+    println!("{kinds:?}");
+    assert!(kinds.len() >= 4, "{kinds:?}");
+}
