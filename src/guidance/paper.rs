@@ -115,6 +115,8 @@ pub struct PaperGuidance {
     turn_drift: Vec<DVec2>,
     /// The scratch plan's R(τ).
     scratch_turn_drift: Vec<DVec2>,
+    /// Where [`Additions::turn_drift`]'s second plan is made (`paper/turn_drift.rs`).
+    settle_plan: Plan,
     has_plan: bool,
     last_plan_time: f64,
     plan_count: usize,
@@ -240,6 +242,7 @@ impl PaperGuidance {
             scratch: Plan::with_capacity(samples),
             turn_drift: Vec::with_capacity(samples + 66),
             scratch_turn_drift: Vec::with_capacity(samples + 66),
+            settle_plan: Plan::with_capacity(samples),
             has_plan: false,
             last_plan_time: f64::NEG_INFINITY,
             plan_count: 0,

@@ -142,7 +142,7 @@ pub struct Additions {
     /// planning limit, instead of the fixed metres alone: a large canopy turns slowly, so the
     /// fence's window is long and the same correction costs more metres (V δ t / 2).
     pub landing_fence_radius_budget: bool,
-    /// With lateral control only: every plan but homing ends
+    /// With lateral control only: every plan but homing and energy management ends
     /// [`crate::planning::final_glide::FINAL_GLIDE_TIME_CONSTANTS`] (1.5) bank time constants of
     /// straight glide above the ground, short of the target by that glide, and the reference
     /// runs wings level along the final heading from there ([`crate::planning::final_glide`]);

@@ -1,7 +1,8 @@
 //! The final glide (beyond the paper; [`crate::guidance::variant::Additions::lateral_final_glide`]):
-//! every plan ends a few bank time constants above the ground, short of the target by the
-//! straight glide over that height, and the reference then runs wings level along the final
-//! heading to the target.
+//! every plan that ends on the target (all but homing and energy management) ends
+//! [`FINAL_GLIDE_TIME_CONSTANTS`] bank time constants above the ground, short of the target by
+//! the straight glide over that height, and the reference then runs wings level along the
+//! final heading to the target.
 //!
 //! Why: every Dubins word ends in its turn onto the final heading (Sec. III.B), and modified
 //! Dubins and the periodic replans of lateral control keep that turn to the last metre, so the
@@ -19,8 +20,8 @@ use crate::planning::dubins::Config;
 use crate::planning::reference::{Reference, ReferencePoint};
 
 /// Bank time constants τ_σ of straight glide that end every plan with
-/// [`crate::guidance::variant::Additions::lateral_final_glide`]. The bank feed-forward
-/// (`bank_feed_forward`) commands wings level τ_σ before the path ends, so at touchdown the
+/// [`crate::guidance::variant::Additions::lateral_final_glide`]. With the bank feed-forward
+/// (`bank_feed_forward`), which commands wings level τ_σ before the path ends, at touchdown the
 /// bank's lag (eq. 7) has left e^−2.5 ≈ 8 % of the last turn's bank. Chosen on seed 3 of the
 /// experiment among 1.5, 2 and 3 (lateral only, with `turn_drift`): the five P1 cells'
 /// sink at touchdown 4.13–4.18 m/s without → 4.01–4.06 m/s at each (`paper` 4.05–4.10), their

@@ -250,7 +250,8 @@ pub struct Planner {
     /// (the guidance's m is [`STRETCHED_DUBINS_MARGIN`]). Default `None` (the paper keeps the
     /// last good trajectory, Sec. IV).
     pub stretched_dubins: Option<f64>,
-    /// `Some(t)`: every plan but homing ends in `t` seconds of straight glide along the final
+    /// `Some(t)`: every plan but homing and energy management (whose loiter does not end on
+    /// the target) ends in `t` seconds of straight glide along the final
     /// heading ([`FinalGlide`]; the guidance's t is
     /// [`crate::planning::final_glide::FINAL_GLIDE_TIME_CONSTANTS`] bank time constants), and
     /// η, τ_min and the word are the path's to the glide's start. Default `None` (the paper's

@@ -44,6 +44,8 @@ impl PaperGuidance {
         if self.flaring {
             return f64::INFINITY;
         }
+        // The glide's height is in τ (energy height), a little above the height it starts at:
+        // comparing it with the height stops the replans a little early, never late.
         let glide = self.planner.final_glide_s.and_then(|t| {
             crate::planning::final_glide::FinalGlide::of(&self.planner.performance, t)
         });

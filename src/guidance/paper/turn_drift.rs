@@ -106,7 +106,8 @@ impl PaperGuidance {
     /// the current τ): its own R into the scratch buffer, and, when R(0) is more than
     /// [`TURN_DRIFT_SETTLE_M`] off what the start booked, the plan again from the start moved by
     /// the difference (once: the second plan's turns are the first's to within a small change
-    /// of the start). The scratch plan is left as the first when the second fails.
+    /// of the start). The second plan is made into a plan of its own and swapped in only when
+    /// it succeeds: a failing method can leave samples behind in the plan it was given.
     pub(super) fn settle_turn_drift(&mut self, start: Config, h: f64, tau_f: f64) {
         let booked_r = self.turn_drift_at(self.plan.tau_f - tau_f);
         self.fill_scratch_turn_drift();
@@ -123,7 +124,11 @@ impl PaperGuidance {
                 y: start.y + d.y,
                 ..start
             };
-            if self.planner.try_plan(moved, h, tau_f, &mut self.scratch) {
+            if self
+                .planner
+                .try_plan(moved, h, tau_f, &mut self.settle_plan)
+            {
+                core::mem::swap(&mut self.scratch, &mut self.settle_plan);
                 self.fill_scratch_turn_drift();
             }
         }
@@ -134,14 +139,23 @@ impl PaperGuidance {
     }
 
     /// [`turn_drift_of`] the scratch plan's reference into its buffer (`scratch`) or the
-    /// current plan's into its own, with the wind-error estimate booked now.
+    /// current plan's into its own, with the wind-error estimate booked now. An energy
+    /// management plan books none: its loiter runs on to the ground in the reference, but the
+    /// canopy flies it only until η falls to the threshold, and R of the turns never flown
+    /// would move the start of the plan that takes over by tens of metres.
     fn book_turn_drift(&mut self, scratch: bool) {
         let booked = self.booked_wind_error();
-        let (reference, out) = if scratch {
-            (&self.scratch.reference, &mut self.scratch_turn_drift)
+        let (plan, out) = if scratch {
+            (&self.scratch, &mut self.scratch_turn_drift)
         } else {
-            (&self.plan.reference, &mut self.turn_drift)
+            (&self.plan, &mut self.turn_drift)
         };
+        let reference = &plan.reference;
+        if plan.kind == crate::planning::hybrid::PlanKind::EnergyManagement {
+            out.clear();
+            out.resize(reference.points.len(), DVec2::ZERO);
+            return;
+        }
         let (perf, sink_factor) = (&self.planner.performance, self.performance_factors.1);
         turn_drift_of(&self.drift, perf, booked, sink_factor, reference, out);
     }

@@ -262,7 +262,7 @@ fn check_scaled_path(plan: &Plan, margin: &dubins::Margin, start: Config, tau_f:
 /// distance along the final heading to the target, with the glide's height less, moved back,
 /// and then the glide: wings level on the final heading to the target over its height.
 #[test]
-fn final_glide_ends_every_plan_but_homing_in_a_straight_glide_to_the_target() {
+fn final_glide_ends_the_plans_to_the_target_in_a_straight_glide() {
     let mut kinds = std::collections::BTreeSet::new();
     for (start, tau_f) in starts(31, 600.0, (-0.3, 6.0), 80) {
         let mut on = planner(true, true);
