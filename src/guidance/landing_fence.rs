@@ -129,10 +129,6 @@ mod tests {
         (perf, full.max_bank, canopy.bank_time_constant)
     }
 
-    fn sink(perf: &Performance, bank: f64) -> f64 {
-        -perf.airspeed(bank) * libm::sin(perf.glide_angle(bank))
-    }
-
     #[test]
     fn far_from_the_ground_the_command_is_untouched() {
         let (perf, max_bank, lag) = p1();
@@ -140,7 +136,7 @@ mod tests {
         assert!(window > 2.0 * lag && window < 30.0, "{window}");
         for off in [-3.0, -1.5, 0.0, 1.5, 3.0] {
             for bank in [-0.5, -0.1, 0.0, 0.2, 0.5] {
-                let h = sink(&perf, bank) * window * 1.01;
+                let h = perf.sink_rate(bank) * window * 1.01;
                 let fenced = fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY);
                 assert_eq!(
                     fenced.to_bits(),
@@ -157,13 +153,13 @@ mod tests {
         // A right turn, 3 s to go, 60° right of the required heading: the held rate lands far
         // past 80°.
         let bank = 0.4;
-        let h = sink(&perf, bank) * 3.0;
+        let h = perf.sink_rate(bank) * 3.0;
         let off = deg_to_rad(60.0);
         let fenced = fenced_bank(bank, off, h, &perf, max_bank, lag, f64::INFINITY);
         assert!(fenced < bank && fenced > 0.0, "{fenced}");
         // The cut-back rate lands on the limit: Δψ + ψ̇ (t_go − τ_σ) = 80°, to the model's
         // change of airspeed with bank (the fence uses V at the commanded bank).
-        let t = h / sink(&perf, bank) - lag;
+        let t = h / perf.sink_rate(bank) - lag;
         let landed = off + perf.turn_rate(fenced) * t;
         assert!(
             (rad_deg(landed) - 80.0).abs() < 1.0,
@@ -180,7 +176,7 @@ mod tests {
         let (perf, max_bank, lag) = p1();
         // Homing straight (no bank) 111° left of the required heading with 4 s to go.
         let off = deg_to_rad(-111.0);
-        let h = sink(&perf, 0.0) * 4.0;
+        let h = perf.sink_rate(0.0) * 4.0;
         let fenced = fenced_bank(0.0, off, h, &perf, max_bank, lag, f64::INFINITY);
         assert!(
             fenced > 0.0,
@@ -210,7 +206,7 @@ mod tests {
         // Homing straight 140° left of the required heading with 5 s to go: bringing the landing
         // heading to 80° parts the two paths by 60°, about V · 1.05 rad · 4.5 s / 2 ≈ 20 m.
         let off = deg_to_rad(-140.0);
-        let h = sink(&perf, 0.0) * 5.0;
+        let h = perf.sink_rate(0.0) * 5.0;
         let v = perf.airspeed(0.0) * libm::cos(perf.glide_angle(0.0));
         let cost = v * deg_to_rad(60.0) * (5.0 - lag) / 2.0;
         assert!(cost > 10.0 && cost < 40.0, "{cost}");
@@ -285,7 +281,7 @@ mod tests {
         let max_bank = c2.performance_with_fraction(1.225, 1.0).max_bank;
         let (perf, lag) = (p2, c2.bank_time_constant);
         let off = deg_to_rad(120.0);
-        let h = sink(&perf, 0.0) * 0.8 * fence_window(&perf, lag);
+        let h = perf.sink_rate(0.0) * 0.8 * fence_window(&perf, lag);
         let small = fenced_bank(0.0, off, h, &perf, max_bank, lag, LANDING_FENCE_MISS_BUDGET);
         let large = fenced_bank(0.0, off, h, &perf, max_bank, lag, b2);
         assert_eq!(small.to_bits(), 0.0f64.to_bits());

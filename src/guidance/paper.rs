@@ -397,8 +397,7 @@ impl PaperGuidance {
         if left == 0 {
             return false;
         }
-        let p = &self.planner.performance;
-        let sink = p.straight_airspeed * p.cos_glide_angle * p.glide_slope;
+        let sink = self.planner.performance.straight_sink_rate();
         if sink.is_nan() || sink <= 0.0 {
             return true;
         }

@@ -165,6 +165,18 @@ impl Performance {
         -libm::atan(self.turn_slope(bank))
     }
 
+    /// The straight glide's sink rate V_G cos γ_G k_G, m/s.
+    #[inline]
+    pub fn straight_sink_rate(&self) -> f64 {
+        self.straight_airspeed * self.cos_glide_angle * self.glide_slope
+    }
+
+    /// The sink rate at bank `bank`, V(σ) |sin γ(σ)| (eqs. 18–20), m/s.
+    #[inline]
+    pub fn sink_rate(&self, bank: f64) -> f64 {
+        self.airspeed(bank) * libm::fabs(libm::sin(self.glide_angle(bank)))
+    }
+
     /// cos² γ(σ) = cos²σ / (cos²σ + k_G²).
     #[inline]
     fn cos2_gamma(&self, bank: f64) -> f64 {

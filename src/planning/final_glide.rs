@@ -42,8 +42,7 @@ impl FinalGlide {
     /// The glide of `seconds` at the straight glide of `perf` (sink rate V_G sin γ_G); `None`
     /// when that is not a positive finite height and distance.
     pub fn of(perf: &Performance, seconds: f64) -> Option<FinalGlide> {
-        let sink = perf.straight_airspeed * perf.cos_glide_angle * perf.glide_slope;
-        let height = seconds * sink;
+        let height = seconds * perf.straight_sink_rate();
         let distance = height / perf.glide_slope;
         (height > 0.0 && height.is_finite() && distance > 0.0 && distance.is_finite())
             .then_some(FinalGlide { height, distance })
@@ -106,6 +105,7 @@ mod tests {
         let p = perf();
         let g = FinalGlide::of(&p, 3.0).unwrap();
         let sink = p.straight_airspeed * p.cos_glide_angle * p.glide_slope;
+        assert_eq!(p.straight_sink_rate(), sink);
         assert!((g.height - 3.0 * sink).abs() < 1e-12);
         // Horizontal speed × time: the air distance of 3 s of straight glide.
         let horizontal = p.straight_airspeed * p.cos_glide_angle;

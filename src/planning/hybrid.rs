@@ -293,6 +293,13 @@ impl Planner {
         self.warm_start = None;
     }
 
+    /// The height (τ) of the final glide [`Planner::final_glide_s`] asks for, m; 0 without one.
+    pub fn final_glide_height(&self) -> f64 {
+        self.final_glide_s
+            .and_then(|t| FinalGlide::of(&self.performance, t))
+            .map_or(0.0, |g| g.height)
+    }
+
     /// The final glide every plan ends in, when [`Planner::final_glide_s`] asks for one and
     /// `tau_f` leaves room for it: the glide and the start and τ_f of the path to its start.
     fn final_glide(&self, start: Config, tau_f: f64) -> Option<(FinalGlide, Config, f64)> {
@@ -464,7 +471,7 @@ impl Planner {
         // With a final glide the methods that end on the target plan the path to the glide's
         // start (`margin`, and so η, is already that path's).
         let glide = self.final_glide(start, tau_f);
-        let (path_start, path_tau) = glide.map_or((start, tau_f), |(_, s, t)| (s, t));
+        let path_tau = glide.map_or(tau_f, |(_, _, t)| t);
         let short = self
             .short_dubins
             .is_some_and(|m| eta < 0.0 && eta >= -m && path_tau >= (1.0 - m) * margin.tau_min);
@@ -507,19 +514,15 @@ impl Planner {
             }
             // Homing goes straight at the target, and energy management's loiter ends where
             // the next plan takes over, not at the target: neither ends in the glide.
-            let glides =
-                glide.is_some() && !matches!(method, PlanKind::Homing | PlanKind::EnergyManagement);
-            let (path_start, path_tau) = if glides {
-                (path_start, path_tau)
-            } else {
-                (start, tau_f)
-            };
+            let method_glide =
+                glide.filter(|_| !matches!(method, PlanKind::Homing | PlanKind::EnergyManagement));
+            let (from, to_lose) = method_glide.map_or((start, tau_f), |(_, s, t)| (s, t));
             let outcome = match method {
                 PlanKind::Homing => {
                     homing_reference(
                         &self.performance,
-                        path_start,
-                        path_tau,
+                        from,
+                        to_lose,
                         self.samples,
                         &mut plan.reference,
                     );
@@ -527,22 +530,22 @@ impl Planner {
                 }
                 PlanKind::EnergyManagement => energy_management::plan(
                     &self.performance,
-                    path_start,
-                    path_tau,
+                    from,
+                    to_lose,
                     self.samples,
                     &mut plan.reference,
                 )
                 .map_err(MethodFailure::EnergyManagement),
                 PlanKind::MinimumControlEnergy => {
-                    self.min_control_energy(path_start, path_tau, &mut plan.reference)
+                    self.min_control_energy(from, to_lose, &mut plan.reference)
                 }
                 PlanKind::ModifiedDubins => {
-                    self.modified_dubins(path_start, path_tau, &mut plan.reference)
+                    self.modified_dubins(from, to_lose, &mut plan.reference)
                 }
                 PlanKind::ShortDubins => scaled_dubins_reference(
                     &self.performance,
                     margin,
-                    path_tau,
+                    to_lose,
                     self.samples,
                     &mut plan.reference,
                 )
@@ -550,7 +553,7 @@ impl Planner {
                 PlanKind::StretchedDubins => scaled_dubins_reference(
                     &self.performance,
                     margin,
-                    path_tau,
+                    to_lose,
                     self.samples,
                     &mut plan.reference,
                 )
@@ -558,7 +561,7 @@ impl Planner {
             };
             match outcome {
                 Ok(()) => {
-                    if let Some((g, _, _)) = glide.filter(|_| glides) {
+                    if let Some((g, _, _)) = method_glide {
                         g.append_to(&mut plan.reference, tau_f);
                     }
                     plan.kind = method;

@@ -47,29 +47,43 @@ impl Reference {
         self.points.last().map_or(0.0, |p| p.tau)
     }
 
-    /// The reference at altitude lost `tau`, linearly interpolated; held at the ends.
-    /// Allocation-free; O(log n).
-    pub(crate) fn at_tau(&self, tau: f64) -> Option<ReferencePoint> {
+    /// Where altitude lost `tau` falls among the samples: `(i, t)`, the value there being
+    /// v[i] + (v[i + 1] − v[i]) t, or `(i, None)` where it is held at the sample `i` (an end).
+    /// `None` for an empty reference. Also indexes per-sample values kept beside the reference
+    /// (the guidance's turn drift). Allocation-free; O(log n).
+    pub(crate) fn locate(&self, tau: f64) -> Option<(usize, Option<f64>)> {
         let pts = &self.points;
-        let first = *pts.first()?;
-        let last = *pts.last()?;
+        let (first, last) = (pts.first()?, pts.last()?);
         if tau <= first.tau || pts.len() == 1 {
-            return Some(first);
+            return Some((0, None));
         }
         if tau >= last.tau {
-            return Some(last);
+            return Some((pts.len() - 1, None));
         }
         let i = pts
             .partition_point(|p| p.tau <= tau)
             .saturating_sub(1)
             .min(pts.len() - 2);
-        let (a, b) = (pts[i], pts[i + 1]);
-        let span = b.tau - a.tau;
-        let t = if span > 0.0 {
-            (tau - a.tau) / span
-        } else {
-            0.0
+        let span = pts[i + 1].tau - pts[i].tau;
+        Some((
+            i,
+            Some(if span > 0.0 {
+                (tau - pts[i].tau) / span
+            } else {
+                0.0
+            }),
+        ))
+    }
+
+    /// The reference at altitude lost `tau`, linearly interpolated; held at the ends.
+    /// Allocation-free; O(log n).
+    pub(crate) fn at_tau(&self, tau: f64) -> Option<ReferencePoint> {
+        let pts = &self.points;
+        let (i, t) = self.locate(tau)?;
+        let Some(t) = t else {
+            return Some(pts[i]);
         };
+        let (a, b) = (pts[i], pts[i + 1]);
         let lerp = |u: f64, v: f64| u + (v - u) * t;
         Some(ReferencePoint {
             tau,

@@ -46,12 +46,9 @@ impl PaperGuidance {
         }
         // The glide's height is in τ (energy height), a little above the height it starts at:
         // comparing it with the height stops the replans a little early, never late.
-        let glide = self.planner.final_glide_s.and_then(|t| {
-            crate::planning::final_glide::FinalGlide::of(&self.planner.performance, t)
-        });
         super::MIN_REPLAN_HEIGHT
             .max(self.flare_height())
-            .max(glide.map_or(0.0, |g| g.height))
+            .max(self.planner.final_glide_height())
     }
 
     /// Predicts the flares again for the canopy the filter finds (the plans' airspeed and

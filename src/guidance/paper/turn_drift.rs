@@ -20,15 +20,10 @@ use crate::planning::dubins::Config;
 use crate::planning::reference::Reference;
 use crate::wind::drift::DriftTable;
 
-/// The planning model's sink rate at bank `bank`, V(σ) |sin γ(σ)| (eqs. 18–20).
-fn sink_at(perf: &Performance, bank: f64) -> f64 {
-    perf.airspeed(bank) * libm::fabs(libm::sin(perf.glide_angle(bank)))
-}
-
-/// ḣ / ḣ(σ) of the planning model: the straight glide's sink rate `straight` (`sink_at` 0)
-/// over the turn's at bank `bank` (1 wings level).
+/// ḣ / ḣ(σ) of the planning model: the straight glide's sink rate `straight`
+/// ([`Performance::sink_rate`] at 0) over the turn's at bank `bank` (1 wings level).
 fn sink_ratio_from(perf: &Performance, straight: f64, bank: f64) -> f64 {
-    let turn = sink_at(perf, bank);
+    let turn = perf.sink_rate(bank);
     if turn > 0.0 && turn.is_finite() {
         straight / turn
     } else {
@@ -39,7 +34,7 @@ fn sink_ratio_from(perf: &Performance, straight: f64, bank: f64) -> f64 {
 /// [`sink_ratio_from`] with the straight glide's sink rate worked out here.
 #[cfg(test)]
 fn sink_ratio(perf: &Performance, bank: f64) -> f64 {
-    sink_ratio_from(perf, sink_at(perf, 0.0), bank)
+    sink_ratio_from(perf, perf.sink_rate(0.0), bank)
 }
 
 /// R at every sample of `reference` (ground frame, m; 0 at its end) into `out`: the sum over
@@ -58,7 +53,7 @@ pub(super) fn turn_drift_of(
     out.clear();
     let points = &reference.points;
     out.resize(points.len(), DVec2::ZERO);
-    let straight = sink_at(perf, 0.0);
+    let straight = perf.sink_rate(0.0);
     for i in (1..points.len()).rev() {
         let (a, b) = (points[i - 1], points[i]);
         let bank = 0.5 * (a.bank + b.bank);
@@ -81,25 +76,19 @@ pub(super) fn turn_drift_of(
 const TURN_DRIFT_SETTLE_M: f64 = 0.5;
 
 impl PaperGuidance {
-    /// R(τ) of the current plan ([`turn_drift_of`], linearly interpolated in τ; 0 past the
-    /// reference's end, its first value before its start); zero without
+    /// R(τ) of the current plan ([`turn_drift_of`], interpolated in τ as the reference is,
+    /// [`Reference::locate`]: held at its ends, so 0 past its end); zero without
     /// [`crate::guidance::variant::Additions::turn_drift`] or a plan.
     pub(super) fn turn_drift_at(&self, tau: f64) -> DVec2 {
-        let points = &self.plan.reference.points;
         let r = &self.turn_drift;
-        if !self.has_plan || r.len() != points.len() || r.is_empty() {
+        if !self.has_plan || r.len() != self.plan.reference.points.len() {
             return DVec2::ZERO;
         }
-        let i = points.partition_point(|p| p.tau <= tau);
-        if i == 0 {
-            return r[0];
+        match self.plan.reference.locate(tau) {
+            Some((i, Some(t))) => r[i] + (r[i + 1] - r[i]) * t,
+            Some((i, None)) => r[i],
+            None => DVec2::ZERO,
         }
-        if i >= points.len() {
-            return DVec2::ZERO;
-        }
-        let (a, b) = (points[i - 1].tau, points[i].tau);
-        let t = if b > a { (tau - a) / (b - a) } else { 0.0 };
-        r[i - 1] + (r[i] - r[i - 1]) * t
     }
 
     /// After a plan into the scratch plan from `start` (which booked the current plan's R at
@@ -110,7 +99,7 @@ impl PaperGuidance {
     /// it succeeds: a failing method can leave samples behind in the plan it was given.
     pub(super) fn settle_turn_drift(&mut self, start: Config, h: f64, tau_f: f64) {
         let booked_r = self.turn_drift_at(self.plan.tau_f - tau_f);
-        self.fill_scratch_turn_drift();
+        self.book_turn_drift(true);
         let delta = self
             .scratch_turn_drift
             .first()
@@ -129,13 +118,9 @@ impl PaperGuidance {
                 .try_plan(moved, h, tau_f, &mut self.settle_plan)
             {
                 core::mem::swap(&mut self.scratch, &mut self.settle_plan);
-                self.fill_scratch_turn_drift();
+                self.book_turn_drift(true);
             }
         }
-    }
-
-    fn fill_scratch_turn_drift(&mut self) {
-        self.book_turn_drift(true);
     }
 
     /// [`turn_drift_of`] the scratch plan's reference into its buffer (`scratch`) or the
