@@ -49,6 +49,25 @@ fn fly_measured(json: &str) -> (usize, Vec<(usize, u64)>, f64) {
     (law.cycles, law.allocating, outcome.miss_distance)
 }
 
+/// Parafoil 1 in a steady 8 m/s (0.95 of its horizontal airspeed), heavy, with the wind error
+/// at its bound.
+const STRONG_WIND: &str = r#"{ "canopy": { "preset": "parafoil-1" },
+     "wind": { "kind": "constant", "from_deg": 270, "speed_mps": 8 },
+     "release": { "north_m": 100, "east_m": -150, "altitude_agl_m": 500, "heading_deg": 90 },
+     "errors": { "navigation": true, "wind_error_fraction": 0.2, "wind_error_model": "bound", "mass_factor": 1.1 }, "seed": 9 }"#;
+
+#[test]
+fn the_strong_wind_case_flies_the_reserve() {
+    let with = fly_measured(STRONG_WIND).2;
+    let without = fly_measured(&STRONG_WIND.replace(
+        r#""seed": 9 }"#,
+        r#""seed": 9, "guidance_options": { "strong_wind_reserve": false } }"#,
+    ))
+    .2;
+    println!("strong wind: miss {with:.2} m with the reserve, {without:.2} m without");
+    assert_ne!(with.to_bits(), without.to_bits());
+}
+
 #[test]
 fn guidance_cycles_do_not_allocate() {
     let cases = [
@@ -113,6 +132,10 @@ fn guidance_cycles_do_not_allocate() {
         r#"{ "canopy": { "preset": "parafoil-1" },
              "wind": { "kind": "constant", "from_deg": 0, "speed_mps": 3 },
              "release": { "north_m": -3000, "east_m": 0, "altitude_agl_m": 300, "heading_deg": 90 } }"#,
+        // A wind near the airspeed with a model error to find: plans with the strong-wind
+        // reserve, and replans that spend it (`strong_wind_reserve`; it changes this flight,
+        // below).
+        STRONG_WIND,
     ];
     for (i, json) in cases.iter().enumerate() {
         let (cycles, allocating, miss) = fly_measured(json);

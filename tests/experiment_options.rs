@@ -198,7 +198,8 @@ fn seed_1_cell(
 
 /// [`seed_1_cell`] with several switches set. `landing_flare` (session 14),
 /// `stretched_dubins_fallback` and `landing_fence_radius_budget` (session 16), `turn_drift` and
-/// `lateral_final_glide` (session 17), the latest switches, are off unless `set` names them:
+/// `lateral_final_glide` (session 17), `strong_wind_reserve` (session 18), the latest switches,
+/// are off unless `set` names them:
 /// these replays pin drops of the switches before them, which the flare's plans (ending at its
 /// height, short of the target), the stretched plans, the wider fence, the turns' drift and the
 /// final glide fly otherwise; their own effects are in the tests below and the README's
@@ -215,6 +216,7 @@ fn seed_1_cell_with(
     switches.set("landing_fence_radius_budget", false).unwrap();
     switches.set("turn_drift", false).unwrap();
     switches.set("lateral_final_glide", false).unwrap();
+    switches.set("strong_wind_reserve", false).unwrap();
     for (switch, on) in set {
         switches.set(switch, *on).unwrap();
     }
@@ -697,4 +699,55 @@ fn lateral_final_glide_lands_wings_level_and_softer() {
     );
     // A cost bound, not the effect: the glide's last seconds have no along-track control.
     assert!(on.0 < 1.1 * off.0, "{on:?} vs {off:?}");
+}
+
+#[test]
+fn strong_wind_reserve_lands_the_strong_wind_drops_closer_and_leaves_the_rest() {
+    // P1, wind error at the bound, lateral + longitudinal, the whole seed-1 cell (1,000
+    // drops), the other switches as in `adaptive`: into a wind near the airspeed a plan that
+    // turns out short cannot be made good. Measured: mean miss over the 509 drops whose a
+    // priori wind reaches 0.8 V_h below the release height 1.68 → 1.51 m, the cell 1.17 →
+    // 1.09 m, the other 491 drops the same bits (README, "Issue 19", `strong_wind_reserve`). The reserve is sized to the model error the
+    // filter finds and kept only where the wind below the canopy reaches 0.9 of the planning
+    // airspeed, so a drop whose wind never comes near it flies the same bits.
+    let set = |on: bool| {
+        as_adaptive(&[
+            ("turn_drift", true),
+            ("lateral_final_glide", true),
+            ("strong_wind_reserve", on),
+        ])
+    };
+    let (c_on, on) = seed_1_landed_in("p1-wind", true, &set(true), 1000);
+    let (_, off) = seed_1_landed_in("p1-wind", true, &set(false), 1000);
+    let canopy = Preset::Parafoil1.canopy();
+    let perf = canopy.performance(canopy.reference_density);
+    let v = perf.straight_airspeed * libm::cos(perf.glide_angle(0.0));
+    let strong = |r: &RunResult| {
+        let wind = &c_on.winds()[r.wind_index];
+        (0..=400).any(|i| wind.wind(i as f64).length() >= 0.8 * v)
+    };
+    let (mut same, mut light) = (0, 0);
+    let (mut strong_on, mut strong_off, mut n_strong) = (0.0, 0.0, 0);
+    for (a, b) in on.iter().zip(&off) {
+        assert_eq!(a.run, b.run);
+        if strong(a) {
+            strong_on += a.miss_m;
+            strong_off += b.miss_m;
+            n_strong += 1;
+        } else {
+            light += 1;
+            same += usize::from(a.north_m.to_bits() == b.north_m.to_bits());
+        }
+    }
+    let (m_on, m_off) = (mean_miss(&on), mean_miss(&off));
+    let n = n_strong as f64;
+    println!(
+        "p1-wind lat+lon strong_wind_reserve: {n_strong} strong-wind drops {:.2} → {:.2} m, {light} others ({same} the same bits), cell {m_off:.2} → {m_on:.2} m",
+        strong_off / n,
+        strong_on / n
+    );
+    assert!(n_strong > 200 && light > 200, "{n_strong} / {light}");
+    assert_eq!(same, light);
+    assert!(strong_on < 0.95 * strong_off, "{strong_on} vs {strong_off}");
+    assert!(m_on < m_off, "{m_on} vs {m_off}");
 }

@@ -95,7 +95,9 @@ fn every_switch_changes_the_flight_it_applies_to() {
         // plan and the late plan hold, which act only where a plan would home (none of this drop's
         // plans does), and the stretched Dubins fallback, which acts only where modified Dubins
         // and minimum control energy both fail (none of this drop's plans does: below), and the
-        // fence's budget in turn radii (the fence never acts here).
+        // fence's budget in turn radii (the fence never acts here), and the strong-wind reserve,
+        // which acts only in winds of 90 % of the airspeed (this drop's 5 m/s is 60 %; its own
+        // tests are in `guidance::paper` and tests/experiment_options.rs).
         if matches!(
             name,
             "short_middle_ccc"
@@ -108,6 +110,7 @@ fn every_switch_changes_the_flight_it_applies_to() {
                 | "late_plan_hold"
                 | "stretched_dubins_fallback"
                 | "landing_fence_radius_budget"
+                | "strong_wind_reserve"
         ) {
             continue;
         }

@@ -54,6 +54,8 @@ use crate::wind::profile::WindProfile;
 mod flare;
 mod performance;
 mod relaxation;
+mod replanning;
+mod reserve;
 mod turn_drift;
 
 /// Below this height no new plan is made: the canopy flies out the last reference.
@@ -165,6 +167,10 @@ pub struct PaperGuidance {
     /// started.
     flare: Option<crate::model::flare::FlareTable>,
     flaring: bool,
+    /// [`Additions::strong_wind_reserve`]: the running maximum of the a priori wind speed at the
+    /// profile's levels (`paper/reserve.rs`), and the reserve the current plan was made with, m.
+    max_wind_at_levels: Vec<f64>,
+    plan_reserve: f64,
 }
 
 impl PaperGuidance {
@@ -221,6 +227,8 @@ impl PaperGuidance {
                 config.longitudinal_control,
             ),
             booked_wind_error: DVec2::ZERO,
+            max_wind_at_levels: reserve::max_wind_at_levels(&config.wind),
+            plan_reserve: 0.0,
             estimator: WindEstimator::new(WindEstimateTuning::for_airspeed(
                 canopy.airspeed,
                 WIND_ERROR_BOUND * canopy.airspeed,
@@ -388,67 +396,6 @@ impl PaperGuidance {
         };
         self.drift_cache = (h > 0.0 && h < top).then(|| (h, d, self.drift.integrand(h)));
         d
-    }
-
-    /// Whether a planning attempt now keeps the flight within [`MAX_PLAN_ATTEMPTS_PER_FLIGHT`]:
-    /// attempts left, and at least (expected time to go) / (attempts left) since the last one.
-    fn within_plan_budget(&self, nav: &Navigation, h: f64) -> bool {
-        let left = MAX_PLAN_ATTEMPTS_PER_FLIGHT.saturating_sub(self.plan_attempts);
-        if left == 0 {
-            return false;
-        }
-        let sink = self.planner.performance.straight_sink_rate();
-        if sink.is_nan() || sink <= 0.0 {
-            return true;
-        }
-        nav.time - self.last_plan_time >= h / sink / left as f64 - 1e-9
-    }
-
-    /// Plans from `nav` into the scratch plan and adopts it on success, unless
-    /// [`Additions::late_plan_hold`] holds the current plan (`holds_late_plan`); false when no
-    /// plan was adopted.
-    fn replan(&mut self, nav: &Navigation, start: Config) -> bool {
-        let h = nav.height.max(0.0);
-        self.set_planning_performance(h);
-        let tau_f = self.energy_height(h);
-        if self.additions.stay_near_gate {
-            self.gate_stay_near(nav.time);
-        }
-        self.plan_attempts += 1;
-        self.last_plan_time = nav.time;
-        let mut adopt = self.planner.try_plan(start, h, tau_f, &mut self.scratch);
-        if adopt && self.additions.turn_drift {
-            self.settle_turn_drift(start, h, tau_f);
-        }
-        adopt &= !self.holds_late_plan(h);
-        if adopt {
-            core::mem::swap(&mut self.plan, &mut self.scratch);
-            core::mem::swap(&mut self.turn_drift, &mut self.scratch_turn_drift);
-            self.has_plan = true;
-            self.plan_count += 1;
-            self.mark_flare();
-        }
-        // Otherwise the last good trajectory is kept (Sec. IV); another try after the rate
-        // limit.
-        adopt
-    }
-
-    /// [`Additions::stay_near_gate`]: after [`STAY_NEAR_LEARNING_S`] of flight, the
-    /// stay-near winding only while the filter finds a model error (wind error or airspeed
-    /// factor at least [`WIND_ERROR_GATE_SIGMAS`] of its σ), else the least-energy one; the warm
-    /// start is dropped when the choice changes, so the new winding is chosen afresh.
-    fn gate_stay_near(&mut self, time: f64) {
-        if !(self.additions.stay_near_min_energy && self.additions.wind_error_kalman) {
-            return;
-        }
-        let want = time < STAY_NEAR_LEARNING_S
-            || self
-                .estimator
-                .model_error_significant(WIND_ERROR_GATE_SIGMAS);
-        if want != self.planner.stay_near_target {
-            self.planner.stay_near_target = want;
-            self.planner.reset();
-        }
     }
 
     /// How far ahead the wind-error estimate is booked into the wind-fixed position, s: the
@@ -655,6 +602,7 @@ impl GuidanceLaw for PaperGuidance {
             want |= periodic
                 || (self.performance_changed() && h > self.planner.performance.tau_360())
                 || self.errors.magnitude() > self.settings.replan_threshold_m
+                || self.reserve_to_spend(h, energy)
                 || tau > self.plan.reference.tau_end()
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.settings.energy_management_margin);

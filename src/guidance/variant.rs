@@ -156,6 +156,13 @@ pub struct Additions {
     /// 30 alone, whose straight-glide time to go makes the canopy land upwind of the target
     /// after its turns, by metres in a strong wind.
     pub turn_drift: bool,
+    /// While the a priori wind below the canopy reaches 90 % of its horizontal airspeed, plan
+    /// for τ_f less a reserve sized to the model error the filter finds, and spend it in
+    /// replans as the canopy descends ([`crate::guidance::paper`]'s `reserve.rs`): into such a
+    /// wind a plan that turns out short cannot be made good (the brake has no along-track
+    /// authority, the canopy hovers downwind), one that turns out long can. Else every plan
+    /// spends all the energy height (Sec. III.C).
+    pub strong_wind_reserve: bool,
 }
 
 /// The flight time before which [`Additions::stay_near_gate`] keeps the stay-near winding
@@ -238,6 +245,7 @@ impl Additions {
         landing_fence_radius_budget: false,
         lateral_final_glide: false,
         turn_drift: false,
+        strong_wind_reserve: false,
     };
 
     /// Ours: every addition on.
@@ -267,10 +275,11 @@ impl Additions {
         landing_fence_radius_budget: true,
         lateral_final_glide: true,
         turn_drift: true,
+        strong_wind_reserve: true,
     };
 
     /// The switches' names (as in the scenario's `guidance_options`), in declaration order.
-    pub const NAMES: [&'static str; 25] = [
+    pub const NAMES: [&'static str; 26] = [
         "wind_error_estimate",
         "periodic_replanning",
         "final_heading_relaxation",
@@ -296,6 +305,7 @@ impl Additions {
         "landing_fence_radius_budget",
         "lateral_final_glide",
         "turn_drift",
+        "strong_wind_reserve",
     ];
 
     /// The switch named `name` (one of [`Additions::NAMES`]), for reading and setting it.
@@ -326,6 +336,7 @@ impl Additions {
             "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
             "lateral_final_glide" => &mut self.lateral_final_glide,
             "turn_drift" => &mut self.turn_drift,
+            "strong_wind_reserve" => &mut self.strong_wind_reserve,
             other => {
                 return Err(Error::InvalidParameter {
                     field: "guidance_options".into(),

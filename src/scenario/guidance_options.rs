@@ -89,6 +89,9 @@ pub struct GuidanceOptions {
     /// [`Additions::turn_drift`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub turn_drift: Option<bool>,
+    /// [`Additions::strong_wind_reserve`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strong_wind_reserve: Option<bool>,
 }
 
 impl GuidanceOptions {
@@ -149,6 +152,7 @@ impl GuidanceOptions {
             "landing_fence_radius_budget" => &mut self.landing_fence_radius_budget,
             "lateral_final_glide" => &mut self.lateral_final_glide,
             "turn_drift" => &mut self.turn_drift,
+            "strong_wind_reserve" => &mut self.strong_wind_reserve,
             _ => return None,
         })
     }

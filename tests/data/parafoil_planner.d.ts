@@ -1386,6 +1386,10 @@ export interface GuidanceOptions {
      * [`Additions::turn_drift`].
      */
     turn_drift?: boolean;
+    /**
+     * [`Additions::strong_wind_reserve`].
+     */
+    strong_wind_reserve?: boolean;
 }
 
 /**

@@ -61,6 +61,7 @@ export const ADDITION_FIELDS = [
   { key: 'landing_fence_radius_budget', label: 'With brake, let the landing heading fence cost up to 3 turn radii (at least 25 m) to keep the landing within 80° of the wind', type: 'checkbox' },
   { key: 'lateral_final_glide', label: 'Without brake, end every plan in 1.5 bank time constants of straight glide, so the canopy lands wings level', type: 'checkbox' },
   { key: 'turn_drift', label: 'Book the drift the plan\'s turns take off eq. 30\'s (a banked canopy sinks faster and drifts less)', type: 'checkbox' },
+  { key: 'strong_wind_reserve', label: 'In winds near the airspeed, keep an energy reserve sized to the model error found and spend it as the canopy descends', type: 'checkbox' },
 ];
 
 export const ERROR_FIELDS = [

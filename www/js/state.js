@@ -74,6 +74,7 @@ export const ADDITION_KEYS = [
   'landing_fence_radius_budget',
   'lateral_final_glide',
   'turn_drift',
+  'strong_wind_reserve',
 ];
 const PAPER_GUIDANCES = ['paper', 'adaptive'];
 const GUIDANCES = ['adaptive', 'paper', 'homing', 't-approach'];

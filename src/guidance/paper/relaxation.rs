@@ -143,6 +143,7 @@ impl PaperGuidance {
                 self.frame = PlanningFrame::new(heading);
                 self.mark_flare();
                 self.mark_turn_drift();
+                self.plan_reserve = 0.0;
                 return Some(relaxed);
             }
         }

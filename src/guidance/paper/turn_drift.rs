@@ -97,7 +97,7 @@ impl PaperGuidance {
     /// the difference (once: the second plan's turns are the first's to within a small change
     /// of the start). The second plan is made into a plan of its own and swapped in only when
     /// it succeeds: a failing method can leave samples behind in the plan it was given.
-    pub(super) fn settle_turn_drift(&mut self, start: Config, h: f64, tau_f: f64) {
+    pub(super) fn settle_turn_drift(&mut self, start: Config, h: f64, tau_f: f64, tau_plan: f64) {
         let booked_r = self.turn_drift_at(self.plan.tau_f - tau_f);
         self.book_turn_drift(true);
         let delta = self
@@ -115,7 +115,7 @@ impl PaperGuidance {
             };
             if self
                 .planner
-                .try_plan(moved, h, tau_f, &mut self.settle_plan)
+                .try_plan(moved, h, tau_plan, &mut self.settle_plan)
             {
                 core::mem::swap(&mut self.scratch, &mut self.settle_plan);
                 self.book_turn_drift(true);
