@@ -301,9 +301,11 @@ pub struct PlanOutput {
     pub kind: &'static str,
     /// η ≥ 0.
     pub reachable: bool,
-    /// η (eq. 65).
+    /// η (eq. 65) of the path planned.
     pub altitude_margin: f64,
-    /// Altitude to lose, m.
+    /// Altitude to lose, m. For a plan the `adaptive` guidance made with its strong-wind
+    /// reserve (`strong_wind_reserve`), the energy height it was made at: its path (η, `tau_m`)
+    /// covers that less the reserve, which is left at the path's end.
     pub tau_f_m: f64,
     /// τ_min, m.
     pub tau_min_m: f64,

@@ -49,10 +49,10 @@ fn fly_measured(json: &str) -> (usize, Vec<(usize, u64)>, f64) {
     (law.cycles, law.allocating, outcome.miss_distance)
 }
 
-/// Parafoil 1 in a steady 8 m/s (0.95 of its horizontal airspeed), heavy, with the wind error
+/// Parafoil 1 in a steady 9 m/s (about its horizontal airspeed), heavy, with the wind error
 /// at its bound.
 const STRONG_WIND: &str = r#"{ "canopy": { "preset": "parafoil-1" },
-     "wind": { "kind": "constant", "from_deg": 270, "speed_mps": 8 },
+     "wind": { "kind": "constant", "from_deg": 270, "speed_mps": 9 },
      "release": { "north_m": 100, "east_m": -150, "altitude_agl_m": 500, "heading_deg": 90 },
      "errors": { "navigation": true, "wind_error_fraction": 0.2, "wind_error_model": "bound", "mass_factor": 1.1 }, "seed": 9 }"#;
 

@@ -706,7 +706,7 @@ fn strong_wind_reserve_lands_the_strong_wind_drops_closer_and_leaves_the_rest() 
     // P1, wind error at the bound, lateral + longitudinal, the whole seed-1 cell (1,000
     // drops), the other switches as in `adaptive`: into a wind near the airspeed a plan that
     // turns out short cannot be made good. Measured: mean miss over the 509 drops whose a
-    // priori wind reaches 0.8 V_h below the release height 1.68 → 1.51 m, the cell 1.17 →
+    // priori wind reaches 0.8 V_h below the release height 1.68 → 1.52 m, the cell 1.17 →
     // 1.09 m, the other 491 drops the same bits (README, "Issue 19", `strong_wind_reserve`). The reserve is sized to the model error the
     // filter finds and kept only where the wind below the canopy reaches 0.9 of the planning
     // airspeed, so a drop whose wind never comes near it flies the same bits.

@@ -578,10 +578,8 @@ impl GuidanceLaw for PaperGuidance {
         let (mut wind_fixed, mut start) = self.wind_fixed_start(nav, h, horizon);
         let rate_ok = nav.time - self.last_plan_time >= 1.0 / self.settings.replan_rate_hz - 1e-9;
         // η now (six closed-form word costs: cheap enough for every cycle).
-        let eta = self
-            .planner
-            .margin(start, energy)
-            .map_or(f64::NAN, |m| m.eta);
+        let margin = self.planner.margin(start, energy).ok();
+        let eta = margin.as_ref().map_or(f64::NAN, |m| m.eta);
         // Without a plan yet, a failed attempt is retried at most every NO_PLAN_RETRY_S: a
         // failing attempt can cost far more than a plan (the solver tries every candidate),
         // and every cycle at 100 Hz made a 60 s drop take minutes.
@@ -602,7 +600,7 @@ impl GuidanceLaw for PaperGuidance {
             want |= periodic
                 || (self.performance_changed() && h > self.planner.performance.tau_360())
                 || self.errors.magnitude() > self.settings.replan_threshold_m
-                || self.reserve_to_spend(h, energy)
+                || self.reserve_to_spend(h, energy, margin.as_ref())
                 || tau > self.plan.reference.tau_end()
                 || (self.plan.kind == PlanKind::EnergyManagement
                     && eta <= self.settings.energy_management_margin);

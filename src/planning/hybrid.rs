@@ -145,9 +145,13 @@ impl Default for Thresholds {
 pub struct Plan {
     /// Trajectory type.
     pub kind: PlanKind,
-    /// Altitude margin η at planning time (eq. 65).
+    /// Altitude margin η at planning time (eq. 65), of the path planned.
     pub altitude_margin: f64,
-    /// Altitude to lose, m (τ_f).
+    /// Altitude to lose, m (τ_f). The planner's path covers all of it; a plan the guidance
+    /// adopts with its strong-wind reserve
+    /// ([`crate::guidance::variant::Additions::strong_wind_reserve`]) carries the energy height
+    /// it was made at, and its path (η, τ_min, the reference) covers that less the reserve:
+    /// `tau_f − reference.tau_end()` is left at the reference's end.
     pub tau_f: f64,
     /// Least altitude any Dubins word needs, m (τ_min, eq. 63).
     pub tau_min: f64,

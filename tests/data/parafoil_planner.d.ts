@@ -335,11 +335,13 @@ export interface PlanOutput {
      */
     reachable: boolean;
     /**
-     * η (eq. 65).
+     * η (eq. 65) of the path planned.
      */
     altitude_margin: number;
     /**
-     * Altitude to lose, m.
+     * Altitude to lose, m. For a plan the `adaptive` guidance made with its strong-wind
+     * reserve (`strong_wind_reserve`), the energy height it was made at: its path (η, `tau_m`)
+     * covers that less the reserve, which is left at the path's end.
      */
     tau_f_m: number;
     /**

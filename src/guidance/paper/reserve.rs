@@ -12,18 +12,23 @@
 //! Δ = [`RESERVE_GAIN`] · (U / V_h) · (h − h_floor),
 //! U = |Ŵ̃| + [`FACTOR_SPEED_WEIGHT`] · V_h · (|a − 1| + |s − 1|),
 //!
-//! U the model error the filter finds as a speed (the wind-error estimate, and the airspeed and
-//! sink-rate factors of [`Additions::performance_estimate`] as the speeds they are off by), h_floor
-//! = max([`RESERVE_FLOOR_M`], τ_360). A speed error U held over the time to go h / ḣ moves the
-//! wind-fixed target by U h / ḣ, which is (U / V_h) h of energy height at the glide slope: the
-//! reserve is [`RESERVE_GAIN`] of what the error the filter sees would cost were it as large
-//! again. It is zero where the filter sees none (no cost in the cells without a model error), and
-//! below h_floor (the last turn and the final approach are planned to the target). The reference
-//! keeps the plan's true τ_f (its τ runs with the energy lost), so it ends with Δ left; a replan
-//! is due, at the rate limit, when that is more than [`RESERVE_SPEND_M`] above the reserve
-//! wanted now, and each replan spends the difference in the plan's turns.
+//! U the model error the filter finds as a speed (the booked wind-error estimate, and the
+//! airspeed and sink-rate factors of [`Additions::performance_estimate`] as the speeds they are
+//! off by), h_floor = max([`RESERVE_FLOOR_M`], τ_360). A speed error U held over the time to go
+//! h / ḣ moves the wind-fixed target by U h / ḣ, which is (U / V_h) h of energy height at the
+//! glide slope: the reserve is [`RESERVE_GAIN`] of what the error the filter sees would cost
+//! were it as large again. It is zero where the filter sees none (no cost in the cells without a
+//! model error) and below h_floor (the last turn and the final approach are planned to the
+//! target); it is at most what the altitude margin affords (η − Δ / τ_360 ≥
+//! [`RESERVE_ETA_FLOOR`]: a target in reach stays in reach), and none during energy management.
+//! The reference keeps the plan's true τ_f (its τ runs with the energy lost), so it ends with Δ
+//! left; a replan is due, at the rate limit, when that is more than [`RESERVE_SPEND_M`] above
+//! the reserve wanted now (as the canopy descends, or when its margin falls), and each replan
+//! spends the difference in the plan's turns.
 
 use super::PaperGuidance;
+use crate::planning::dubins::Margin;
+use crate::planning::hybrid::PlanKind;
 use crate::wind::profile::WindProfile;
 
 /// The wind (a priori, somewhere below the canopy) over the straight glide's horizontal
@@ -42,6 +47,9 @@ pub const FACTOR_SPEED_WEIGHT: f64 = 2.0;
 pub const RESERVE_FLOOR_M: f64 = 30.0;
 /// A reserve below this is none, m (no plan for less).
 pub const RESERVE_MIN_M: f64 = 2.0;
+/// The least altitude margin η a reserve may leave the plan: a target in reach stays in reach
+/// (seed 3, 0 / 0.1 / 0.25: p1-all lat+lon 2.86 / 2.91 / 2.96 m, p1-wind 1.22 / 1.25 / 1.26 m).
+pub const RESERVE_ETA_FLOOR: f64 = 0.0;
 /// Energy left at the end of the current reference above the reserve wanted now that calls for
 /// a replan, m.
 pub const RESERVE_SPEND_M: f64 = 2.0;
@@ -73,9 +81,10 @@ impl PaperGuidance {
         levels.max(self.wind.wind(h).length())
     }
 
-    /// Δ at height `h` with energy height `tau_f` (module docs); 0 without
+    /// Δ at height `h` with energy height `tau_f` and the altitude margin `margin` of the start
+    /// for it (module docs; no margin, no reserve); 0 without
     /// [`Additions::strong_wind_reserve`].
-    pub(super) fn strong_wind_reserve(&self, h: f64, tau_f: f64) -> f64 {
+    pub(super) fn strong_wind_reserve(&self, h: f64, tau_f: f64, margin: Option<&Margin>) -> f64 {
         if !self.additions.strong_wind_reserve {
             return 0.0;
         }
@@ -88,7 +97,20 @@ impl PaperGuidance {
         let (a, s) = self.performance_factors;
         let factors = FACTOR_SPEED_WEIGHT * v * (libm::fabs(a - 1.0) + libm::fabs(s - 1.0));
         let error = self.booked_wind_error().length() + factors;
-        let reserve = (RESERVE_GAIN * error / v * (h - floor)).min(0.5 * tau_f);
+        // Only what the energy height affords: η of the plan made for τ_f − Δ is η − Δ / τ_360
+        // (eq. 65), kept at RESERVE_ETA_FLOOR or above (a plan pushed below zero would be the
+        // short Dubins or homing plan, and the heading relaxation, the reserve is there to
+        // avoid); none for energy management, whose loiter burns the excess anyway.
+        let Some(margin) = margin else {
+            return 0.0;
+        };
+        if margin.eta.is_nan() || margin.eta > self.settings.energy_management_margin {
+            return 0.0;
+        }
+        let affordable = (margin.eta - RESERVE_ETA_FLOOR) * margin.tau_360;
+        let reserve = (RESERVE_GAIN * error / v * (h - floor))
+            .min(0.5 * tau_f)
+            .min(affordable);
         if reserve >= RESERVE_MIN_M {
             reserve
         } else {
@@ -97,10 +119,12 @@ impl PaperGuidance {
     }
 
     /// Whether the current plan keeps more than [`RESERVE_SPEND_M`] of energy beyond the
-    /// reserve wanted at height `h` (energy height `energy`).
-    pub(super) fn reserve_to_spend(&self, h: f64, energy: f64) -> bool {
+    /// reserve wanted at height `h` (energy height `energy`, altitude margin `margin`): as the
+    /// canopy descends, or when its margin falls and the reserve is needed as height.
+    pub(super) fn reserve_to_spend(&self, h: f64, energy: f64, margin: Option<&Margin>) -> bool {
         self.plan_reserve > RESERVE_SPEND_M
-            && self.plan_reserve - self.strong_wind_reserve(h, energy) > RESERVE_SPEND_M
+            && self.plan.kind != PlanKind::EnergyManagement
+            && self.plan_reserve - self.strong_wind_reserve(h, energy, margin) > RESERVE_SPEND_M
     }
 }
 
@@ -109,6 +133,7 @@ mod tests {
     use super::*;
     use crate::guidance::paper::PaperGuidanceConfig;
     use crate::guidance::variant::{Additions, PaperSettings};
+    use crate::planning::dubins::Config;
     use crate::scenario::canopy::Preset;
     use crate::wind::profile::WindLevel;
     use glam::DVec2;
@@ -164,13 +189,30 @@ mod tests {
         }
     }
 
+    /// A start from which the plan for `tau_f` has margin η with P1 in `g`'s planning
+    /// performance: τ_f = τ_min + η τ_360 of a start 250 m south-west heading north.
+    fn margin_with_eta(g: &PaperGuidance, eta: f64) -> (Margin, f64) {
+        let start = Config {
+            x: -250.0,
+            y: -120.0,
+            psi: 0.0,
+        };
+        let m = g.planner.margin(start, 300.0).unwrap();
+        let tau_f = m.tau_min + eta * m.tau_360;
+        let m = g.planner.margin(start, tau_f).unwrap();
+        assert!((m.eta - eta).abs() < 1e-9);
+        (m, tau_f)
+    }
+
     #[test]
     fn the_reserve_is_the_gain_of_the_model_errors_cost_in_a_strong_wind_only() {
         // P1 (V_h ≈ 8.4 m/s) in 11 m/s somewhere below 100 m.
         let mut g = guidance(peaked_profile(), true);
         g.set_planning_performance(300.0);
+        let (ample, _) = margin_with_eta(&g, 3.0);
+        let m = Some(&ample);
         // No model error found: no reserve.
-        assert_eq!(g.strong_wind_reserve(300.0, 290.0), 0.0);
+        assert_eq!(g.strong_wind_reserve(300.0, 290.0, m), 0.0);
         // Airspeed 4 % and sink rate 2 % off: U = 2 V_h (0.04 + 0.02).
         g.performance_factors = (1.04, 0.98);
         let perf = g.planner.performance;
@@ -179,26 +221,60 @@ mod tests {
         let u = FACTOR_SPEED_WEIGHT * v * 0.06;
         let expected = RESERVE_GAIN * u / v * (300.0 - floor);
         assert!(expected > RESERVE_MIN_M, "{expected}");
-        assert!((g.strong_wind_reserve(300.0, 290.0) - expected).abs() < 1e-9);
+        assert!((g.strong_wind_reserve(300.0, 290.0, m) - expected).abs() < 1e-9);
         // At most half the energy height; none at or below the floor, none below the minimum.
-        assert_eq!(g.strong_wind_reserve(300.0, 6.0), 3.0);
-        assert_eq!(g.strong_wind_reserve(floor, floor), 0.0);
+        assert_eq!(g.strong_wind_reserve(300.0, 6.0, m), 3.0);
+        assert_eq!(g.strong_wind_reserve(floor, floor, m), 0.0);
         let just_above = floor + 0.5 * RESERVE_MIN_M / (RESERVE_GAIN * u / v);
-        assert_eq!(g.strong_wind_reserve(just_above, just_above), 0.0);
-        // The switch off, or a light wind (4 m/s at the ground is the strongest below 40 m): none.
+        assert_eq!(g.strong_wind_reserve(just_above, just_above, m), 0.0);
+        // Only what η affords (a plan in reach stays in reach), none without a margin, none
+        // for energy management.
+        let (tight, tau_f) = margin_with_eta(&g, 0.05);
+        let affordable = (0.05 - RESERVE_ETA_FLOOR) * tight.tau_360;
+        assert!(
+            affordable > RESERVE_MIN_M && affordable < expected,
+            "{affordable}"
+        );
+        let capped = g.strong_wind_reserve(300.0, tau_f, Some(&tight));
+        assert!(
+            (capped - affordable).abs() < 1e-9,
+            "{capped} vs {affordable}"
+        );
+        let (out_of_reach, _) = margin_with_eta(&g, -0.1);
+        assert_eq!(
+            g.strong_wind_reserve(300.0, 290.0, Some(&out_of_reach)),
+            0.0
+        );
+        assert_eq!(g.strong_wind_reserve(300.0, 290.0, None), 0.0);
+        let (loiter, _) = margin_with_eta(&g, 6.0);
+        assert_eq!(g.strong_wind_reserve(300.0, 290.0, Some(&loiter)), 0.0);
+        // The switch off: none.
         let mut off = guidance(peaked_profile(), false);
         off.set_planning_performance(300.0);
         off.performance_factors = (1.04, 0.98);
-        assert_eq!(off.strong_wind_reserve(300.0, 290.0), 0.0);
-        let light = WindProfile::constant(270.0, 0.7 * v, 0.0).unwrap();
-        let mut calm = guidance(light, true);
-        calm.set_planning_performance(300.0);
-        calm.performance_factors = (1.04, 0.98);
-        assert_eq!(calm.strong_wind_reserve(300.0, 290.0), 0.0);
-        // The same height in the peaked profile below the peak's height but above the 4 m/s
-        // ground: 40 m sees |(2.4, 4.4)| = 5.0 m/s < 0.9 V_h, so none either.
-        assert!(g.max_wind_below(40.0) < STRONG_WIND_RATIO * v);
-        assert_eq!(g.strong_wind_reserve(40.0, 40.0), 0.0);
+        assert_eq!(off.strong_wind_reserve(300.0, 290.0, m), 0.0);
+        // A light wind below, a strong one above: at 150 m (over the floor) the strongest
+        // wind below is 0.7 V_h, so none; at 300 m, with 1.2 V_h at 250 m below it, the reserve.
+        let level = |h: f64, speed: f64| WindLevel {
+            height_agl: h,
+            toward: DVec2::new(speed, 0.0),
+        };
+        let layered = WindProfile::new(
+            vec![
+                level(0.0, 0.7 * v),
+                level(200.0, 0.7 * v),
+                level(250.0, 1.2 * v),
+            ],
+            Vec::new(),
+            0.0,
+        )
+        .unwrap();
+        let mut high = guidance(layered, true);
+        high.set_planning_performance(300.0);
+        high.performance_factors = (1.04, 0.98);
+        assert!(150.0 > floor);
+        assert_eq!(high.strong_wind_reserve(150.0, 150.0, m), 0.0);
+        assert!(high.strong_wind_reserve(300.0, 290.0, m) > RESERVE_MIN_M);
     }
 
     #[test]
@@ -206,13 +282,24 @@ mod tests {
         let mut g = guidance(peaked_profile(), true);
         g.set_planning_performance(300.0);
         g.performance_factors = (1.04, 0.98);
-        let now = g.strong_wind_reserve(200.0, 195.0);
+        let (ample, _) = margin_with_eta(&g, 3.0);
+        let m = Some(&ample);
+        let now = g.strong_wind_reserve(200.0, 195.0, m);
+        assert!(now > RESERVE_MIN_M);
         g.plan_reserve = now + 0.5 * RESERVE_SPEND_M;
-        assert!(!g.reserve_to_spend(200.0, 195.0));
+        assert!(!g.reserve_to_spend(200.0, 195.0, m));
         g.plan_reserve = now + 2.0 * RESERVE_SPEND_M;
-        assert!(g.reserve_to_spend(200.0, 195.0));
+        assert!(g.reserve_to_spend(200.0, 195.0, m));
+        // The margin has fallen: the reserve is wanted as height.
+        let (tight, _) = margin_with_eta(&g, 0.0);
+        g.plan_reserve = now;
+        assert!(g.reserve_to_spend(200.0, 195.0, Some(&tight)));
+        // An energy-management plan spends its excess in its loiter, not in replans.
+        g.plan.kind = PlanKind::EnergyManagement;
+        assert!(!g.reserve_to_spend(200.0, 195.0, Some(&tight)));
         // A plan made without a reserve is never due on its account.
+        g.plan.kind = PlanKind::MinimumControlEnergy;
         g.plan_reserve = 0.0;
-        assert!(!g.reserve_to_spend(200.0, 195.0));
+        assert!(!g.reserve_to_spend(200.0, 195.0, m));
     }
 }
