@@ -34,7 +34,11 @@ impl PaperGuidance {
         self.plan_attempts += 1;
         self.last_plan_time = nav.time;
         // Planned for τ_f less the reserve; the reference keeps the true τ_f (`paper/reserve.rs`).
-        let margin = self.planner.margin(start, tau_f).ok();
+        let margin = self
+            .additions
+            .strong_wind_reserve
+            .then(|| self.planner.margin(start, tau_f).ok())
+            .flatten();
         let reserve = self.strong_wind_reserve(h, tau_f, margin.as_ref());
         let tau_plan = tau_f - reserve;
         let mut adopt = self.planner.try_plan(start, h, tau_plan, &mut self.scratch);
